@@ -1,0 +1,25 @@
+// Pinhole camera: a point (u, v) on the image plane, in pixels from the top-left corner.
+#ifndef VKM_CAMERA_GLSL
+#define VKM_CAMERA_GLSL
+#include "common/ray.glsl"
+#include "common/random.glsl"
+
+Ray cameraRay(vec2r pixelPoint) {
+  vec2r ndc = vec2r(R(2.0) * pixelPoint.x / real(scene.imageWidth) - R(1.0),
+                    R(1.0) - R(2.0) * pixelPoint.y / real(scene.imageHeight));
+  vec3r dir = vec3r(scene.cameraForward.xyz) + ndc.x * vec3r(scene.cameraRight.xyz) + ndc.y * vec3r(scene.cameraUp.xyz);
+  return Ray(vec3r(scene.cameraOrigin.xyz), normalize(dir));
+}
+
+// Position of sample s in its pixel: the centre for one sample per pixel, otherwise a jittered
+// point in stratum s of a strataX x (spp / strataX) grid (strataX divides spp, so every stratum
+// gets exactly one sample and the estimate is unbiased).
+vec2r samplePosition(uvec2 pixel, uint s) {
+  if (kSamplesPerPixel == 1u) return vec2r(pixel) + vec2r(0.5);
+  uint strataY = kSamplesPerPixel / scene.strataX;
+  vec2 jitter = random2(pixel, s, 0u);
+  vec2r cell = vec2r(real(s % scene.strataX), real(s / scene.strataX));
+  return vec2r(pixel) + (cell + vec2r(jitter)) / vec2r(real(scene.strataX), real(strataY));
+}
+
+#endif

@@ -1,0 +1,64 @@
+// Precision alias: every shader computes in `real`. VKM_DOUBLE=1 builds the double-precision
+// reference (needs shaderFloat64), otherwise float. GLSL has no double transcendental functions,
+// so the few the shaders need live here in both precisions.
+#ifndef VKM_PRECISION_GLSL
+#define VKM_PRECISION_GLSL
+
+#if VKM_DOUBLE
+#extension GL_ARB_gpu_shader_fp64 : require
+#define real double
+#define vec2r dvec2
+#define vec3r dvec3
+#define vec4r dvec4
+#define real4 dvec4
+#define R(x) x##LF
+// Relative size of the ray-origin offset: a few ulps at the magnitude of the hit point.
+#define VKM_REAL_EPSILON R(1e-13)
+#define VKM_REAL_MAX R(1.7976931348623157e308)
+#else
+#define real float
+#define vec2r vec2
+#define vec3r vec3
+#define vec4r vec4
+#define real4 vec4
+#define R(x) x
+#define VKM_REAL_EPSILON R(2e-5)
+#define VKM_REAL_MAX R(3.402823466e38)
+#endif
+
+#if VKM_DOUBLE
+// log2 for double: x = m * 2^e with m in [sqrt(1/2), sqrt(2)), log(m) = 2 atanh((m-1)/(m+1)).
+double log2r(double x) {
+  int e;
+  double m = frexp(x, e);
+  if (m < 0.70710678118654752LF) { m *= 2.0LF; e -= 1; }
+  double s = (m - 1.0LF) / (m + 1.0LF);
+  double s2 = s * s;
+  double term = s, sum = 0.0LF;
+  for (int k = 1; k <= 27; k += 2) { sum += term / double(k); term *= s2; }
+  return double(e) + 2.0LF * sum * 1.4426950408889634074LF;
+}
+// exp2 for double: 2^y = 2^n * e^(f ln 2) with n = round(y), |f| <= 1/2.
+double exp2r(double y) {
+  if (y > 1024.0LF) return VKM_REAL_MAX * 2.0LF;  // +Inf
+  if (y < -1075.0LF) return 0.0LF;
+  double n = floor(y + 0.5LF);
+  double x = (y - n) * 0.69314718055994530942LF;
+  double term = 1.0LF, sum = 1.0LF;
+  for (int k = 1; k <= 18; ++k) { term *= x / double(k); sum += term; }
+  return ldexp(sum, int(n));
+}
+#else
+float log2r(float x) { return log2(x); }
+float exp2r(float y) { return exp2(y); }
+#endif
+
+// x^n for x >= 0 (n >= 0): stable for huge n (the result underflows to 0 cleanly) and x = 0.
+real powr(real x, real n) {
+  if (x <= R(0.0)) return n == R(0.0) ? R(1.0) : R(0.0);
+  return exp2r(n * log2r(x));
+}
+
+real maxComponent(vec3r v) { return max(v.x, max(v.y, v.z)); }
+
+#endif

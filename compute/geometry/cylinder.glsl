@@ -1,0 +1,64 @@
+#ifndef VKM_CYLINDER_GLSL
+#define VKM_CYLINDER_GLSL
+#include "quadratic.glsl"
+
+// Hit of a ray with a cap disk (axial coordinate `y`, radius `radius`), in cylinder coordinates.
+real capHit(real y, real radius, real oa, real da, vec3r op, vec3r dp, real tMin, real tMax) {
+  if (da == R(0.0)) return tMax;
+  real t = (y - oa) / da;
+  if (!(t > tMin && t < tMax)) return tMax;
+  vec3r q = op + t * dp;
+  return dot(q, q) <= radius * radius ? t : tMax;
+}
+
+// Capped cylinder: the side is a 2-D circle in the plane perpendicular to the axis, solved with the
+// same stable discriminant as the sphere; side roots outside [0, height] are rejected.
+real intersectCylinder(Ray ray, Cylinder cyl, real tMin, real tMax) {
+  vec3r axis = vec3r(cyl.axisHeight.xyz);
+  real height = real(cyl.axisHeight.w);
+  real radius = real(cyl.baseRadius.w);
+  vec3r o = ray.origin - vec3r(cyl.baseRadius.xyz);
+  real oa = dot(o, axis);
+  real da = dot(ray.direction, axis);
+  vec3r op = o - oa * axis;
+  vec3r dp = ray.direction - da * axis;
+  real best = tMax;
+  real a = dot(dp, dp);
+  if (a > R(0.0)) {
+    real h = -dot(op, dp);
+    vec3r perp = op + (h / a) * dp;
+    real lenPerp = length(perp);
+    real disc = a * (radius - lenPerp) * (radius + lenPerp);
+    if (disc >= R(0.0)) {
+      real q = h + (h >= R(0.0) ? sqrt(disc) : -sqrt(disc));
+      real lenO = length(op);
+      real c = (lenO - radius) * (lenO + radius);
+      real t0 = q / a;
+      real t1 = q != R(0.0) ? c / q : t0;
+      for (int k = 0; k < 2; ++k) {
+        real t = k == 0 ? t0 : t1;
+        real y = oa + t * da;
+        if (t > tMin && t < best && y >= R(0.0) && y <= height) best = t;
+      }
+    }
+  }
+  best = min(best, capHit(R(0.0), radius, oa, da, op, dp, tMin, best));
+  best = min(best, capHit(height, radius, oa, da, op, dp, tMin, best));
+  return best;
+}
+
+vec3r cylinderNormal(Cylinder cyl, vec3r p) {
+  vec3r axis = vec3r(cyl.axisHeight.xyz);
+  real height = real(cyl.axisHeight.w);
+  real radius = real(cyl.baseRadius.w);
+  vec3r o = p - vec3r(cyl.baseRadius.xyz);
+  real y = dot(o, axis);
+  vec3r radial = o - y * axis;
+  real rho = length(radial);
+  // Whichever surface the point is closest to, relative to the cylinder's size.
+  real capDistance = min(abs(y), abs(height - y));
+  if (capDistance < abs(radius - rho) || rho == R(0.0)) return y < R(0.5) * height ? -axis : axis;
+  return radial / rho;
+}
+
+#endif

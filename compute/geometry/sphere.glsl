@@ -1,0 +1,28 @@
+#ifndef VKM_SPHERE_GLSL
+#define VKM_SPHERE_GLSL
+#include "quadratic.glsl"
+
+// Ray-sphere with the discriminant in the stable form a (r^2 - |f_perp|^2) (Haines et al.,
+// Ray Tracing Gems ch. 7), so distant rays keep their precision (b^2 - ac cancels catastrophically
+// when |f| >> r), and roots c/q, q/a that never subtract nearly equal numbers. A ray that starts
+// inside returns the far side.
+real intersectSphere(Ray ray, Sphere sphere, real tMin, real tMax) {
+  vec3r center = vec3r(sphere.centerRadius.xyz);
+  real radius = real(sphere.centerRadius.w);
+  vec3r f = ray.origin - center;
+  vec3r d = ray.direction;
+  real a = dot(d, d);
+  real h = -dot(f, d);                 // half of -b
+  real r2 = radius * radius;
+  real c = dot(f, f) - r2;
+  if (c > R(0.0) && h <= R(0.0)) return tMax;  // origin outside, sphere behind: the common shadow-ray miss
+  vec3r fPerp = f + (h / a) * d;       // f minus its projection on d
+  real disc = a * (r2 - dot(fPerp, fPerp));
+  return nearestQuadraticRoot(a, h, c, disc, tMin, tMax);
+}
+
+vec3r sphereNormal(Sphere sphere, vec3r p) {
+  return (p - vec3r(sphere.centerRadius.xyz)) / real(sphere.centerRadius.w);
+}
+
+#endif

@@ -1,0 +1,45 @@
+// The render pass: one invocation a pixel of the current tile, samples [sampleBegin, sampleEnd).
+// The accumulator keeps the running sum of samples; the engine divides by the sample count.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+
+#include "scene/bindings.glsl"
+#include "common/random.glsl"
+#include "camera.glsl"
+#include "lighting/classic.glsl"
+
+layout(local_size_x = VKM_WORKGROUP_X, local_size_y = VKM_WORKGROUP_Y) in;
+// A storage buffer, not an image: lavapipe stores to a linear buffer several times faster.
+layout(std430, set = 0, binding = VKM_BINDING_OUTPUT) buffer AccumulatorBuffer { vec4 accumulator[]; };
+layout(std430, set = 0, binding = VKM_BINDING_COUNTERS) buffer CounterBuffer { uint counters[]; };
+layout(push_constant) uniform PushBlock { DispatchParams params; };
+
+// Radiance of one camera sample; counts the rays it traced.
+vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
+  Ray ray = cameraRay(samplePosition(pixel, s));
+  ++rays;
+  Hit hit = traceClosest(ray, R(0.0), VKM_REAL_MAX);
+  vec3r radiance = hit.primitive == VKM_NO_HIT ? vec3r(scene.background.rgb) : shadeClassic(ray, hit, rays);
+  if (any(isnan(radiance)) || any(isinf(radiance))) {
+    radiance = vec3r(0);
+    ++nonFinite;
+  }
+  return radiance;
+}
+
+void main() {
+  uvec2 local = gl_GlobalInvocationID.xy;
+  if (local.x >= params.tileWidth || local.y >= params.tileHeight) return;
+  uvec2 pixel = uvec2(params.tileX, params.tileY) + local;
+  uint rays = 0u, nonFinite = 0u;
+  vec3r sum = vec3r(0);
+  if (kSamplesPerPixel == 1u) {
+    sum = traceSample(pixel, 0u, rays, nonFinite);
+  } else {
+    for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) sum += traceSample(pixel, s, rays, nonFinite);
+  }
+  uint index = pixel.y * scene.imageWidth + pixel.x;
+  vec4 previous = params.firstPass != 0u ? vec4(0) : accumulator[index];
+  accumulator[index] = previous + vec4(vec3(sum), float(rays));
+  if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);
+}

@@ -1,0 +1,44 @@
+// The scene's buffers. Each array is declared only when the scene has that kind, so a shader holds
+// exactly what its scene uses; the engine binds every binding regardless.
+#ifndef VKM_BINDINGS_GLSL
+#define VKM_BINDINGS_GLSL
+#include "../common/precision.glsl"
+#include "../shared/constants.h"
+#include "../shared/structs.h"
+
+layout(constant_id = VKM_SPEC_SPHERE_COUNT) const uint kSphereCount = 0u;
+layout(constant_id = VKM_SPEC_PLANE_COUNT) const uint kPlaneCount = 0u;
+layout(constant_id = VKM_SPEC_BOX_COUNT) const uint kBoxCount = 0u;
+layout(constant_id = VKM_SPEC_DISK_COUNT) const uint kDiskCount = 0u;
+layout(constant_id = VKM_SPEC_CYLINDER_COUNT) const uint kCylinderCount = 0u;
+layout(constant_id = VKM_SPEC_CONE_COUNT) const uint kConeCount = 0u;
+layout(constant_id = VKM_SPEC_LIGHT_COUNT) const uint kLightCount = 0u;
+layout(constant_id = VKM_SPEC_SAMPLES) const uint kSamplesPerPixel = 1u;
+
+layout(std140, set = 0, binding = VKM_BINDING_HEADER) uniform SceneHeaderBlock { SceneHeader scene; };
+layout(std430, set = 0, binding = VKM_BINDING_PRIMITIVES) readonly buffer PrimitiveBuffer { Primitive primitives[]; };
+layout(std430, set = 0, binding = VKM_BINDING_MATERIALS) readonly buffer MaterialBuffer { Material materials[]; };
+layout(std430, set = 0, binding = VKM_BINDING_LIGHTS) readonly buffer LightBuffer { Light lights[]; };
+#if VKM_HAS_SPHERE
+layout(std430, set = 0, binding = VKM_BINDING_SPHERES) readonly buffer SphereBuffer { Sphere spheres[]; };
+#endif
+#if VKM_HAS_PLANE
+layout(std430, set = 0, binding = VKM_BINDING_PLANES) readonly buffer PlaneBuffer { Plane planes[]; };
+#endif
+#if VKM_HAS_BOX
+layout(std430, set = 0, binding = VKM_BINDING_BOXES) readonly buffer BoxBuffer { Box boxes[]; };
+#endif
+#if VKM_HAS_DISK
+layout(std430, set = 0, binding = VKM_BINDING_DISKS) readonly buffer DiskBuffer { Disk disks[]; };
+#endif
+#if VKM_HAS_CYLINDER
+layout(std430, set = 0, binding = VKM_BINDING_CYLINDERS) readonly buffer CylinderBuffer { Cylinder cylinders[]; };
+#endif
+#if VKM_HAS_CONE
+layout(std430, set = 0, binding = VKM_BINDING_CONES) readonly buffer ConeBuffer { Cone cones[]; };
+#endif
+#if VKM_HAS_TRANSFORMS
+layout(std430, set = 0, binding = VKM_BINDING_TRANSFORMS) readonly buffer TransformBuffer { Transform transforms[]; };
+#endif
+
+#endif

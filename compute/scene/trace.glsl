@@ -1,0 +1,117 @@
+// Ray queries over the scene's primitives: closest hit for camera rays, any hit for shadow rays.
+// Primitives are sorted by kind, so each kind is one loop over its own array and a hit's
+// primitive id is the kind's base plus the index in that array.
+#ifndef VKM_TRACE_GLSL
+#define VKM_TRACE_GLSL
+#include "../common/ray.glsl"
+#include "transform.glsl"
+#include "../geometry/sphere.glsl"
+#include "../geometry/plane.glsl"
+#include "../geometry/box.glsl"
+#include "../geometry/disk.glsl"
+#include "../geometry/cylinder.glsl"
+#include "../geometry/cone.glsl"
+
+// Per kind: `hitKIND(i, base, ray, tMin, tMax)` intersects record i, moving the ray to object
+// space first when that kind has transformed records (VKM_XFORM_KIND).
+#if VKM_HAS_TRANSFORMS
+#define VKM_LOCAL_RAY(XFORM, base, i, ray) \
+  (XFORM != 0 && primitives[base + i].transform != VKM_NO_TRANSFORM ? toObject(ray, primitives[base + i].transform) : ray)
+#else
+#define VKM_LOCAL_RAY(XFORM, base, i, ray) ray
+#endif
+
+#define VKM_DEFINE_HIT(NAME, INTERSECT, ARRAY, XFORM) \
+  real NAME(uint i, uint base, Ray ray, real tMin, real tMax) { \
+    return INTERSECT(VKM_LOCAL_RAY(XFORM, base, i, ray), ARRAY[i], tMin, tMax); \
+  }
+
+#if VKM_HAS_SPHERE
+VKM_DEFINE_HIT(hitSphere, intersectSphere, spheres, VKM_XFORM_SPHERE)
+#endif
+#if VKM_HAS_PLANE
+VKM_DEFINE_HIT(hitPlane, intersectPlane, planes, 0)
+#endif
+#if VKM_HAS_BOX
+VKM_DEFINE_HIT(hitBox, intersectBox, boxes, VKM_XFORM_BOX)
+#endif
+#if VKM_HAS_DISK
+VKM_DEFINE_HIT(hitDisk, intersectDisk, disks, VKM_XFORM_DISK)
+#endif
+#if VKM_HAS_CYLINDER
+VKM_DEFINE_HIT(hitCylinder, intersectCylinder, cylinders, VKM_XFORM_CYLINDER)
+#endif
+#if VKM_HAS_CONE
+VKM_DEFINE_HIT(hitCone, intersectCone, cones, VKM_XFORM_CONE)
+#endif
+
+// Loops over one kind's records; `base` advances past the kind either way.
+#define VKM_CLOSEST_LOOP(HIT, COUNT) \
+  for (uint i = 0u; i < COUNT; ++i) { \
+    real t = HIT(i, base, ray, tMin, hit.t); \
+    if (t < hit.t) { hit.t = t; hit.primitive = base + i; } \
+  }
+#define VKM_ANY_LOOP(HIT, COUNT) \
+  for (uint i = 0u; i < COUNT; ++i) { \
+    if (HIT(i, base, ray, tMin, tMax) < tMax) return true; \
+  }
+
+Hit traceClosest(Ray ray, real tMin, real tMax) {
+  Hit hit = Hit(tMax, VKM_NO_HIT);
+  uint base = 0u;
+#if VKM_HAS_SPHERE
+  VKM_CLOSEST_LOOP(hitSphere, kSphereCount)
+#endif
+  base += kSphereCount;
+#if VKM_HAS_PLANE
+  VKM_CLOSEST_LOOP(hitPlane, kPlaneCount)
+#endif
+  base += kPlaneCount;
+#if VKM_HAS_BOX
+  VKM_CLOSEST_LOOP(hitBox, kBoxCount)
+#endif
+  base += kBoxCount;
+#if VKM_HAS_DISK
+  VKM_CLOSEST_LOOP(hitDisk, kDiskCount)
+#endif
+  base += kDiskCount;
+#if VKM_HAS_CYLINDER
+  VKM_CLOSEST_LOOP(hitCylinder, kCylinderCount)
+#endif
+  base += kCylinderCount;
+#if VKM_HAS_CONE
+  VKM_CLOSEST_LOOP(hitCone, kConeCount)
+#endif
+  return hit;
+}
+
+// True when anything lies on the open segment (tMin, tMax) of the ray.
+bool traceAny(Ray ray, real tMin, real tMax) {
+  uint base = 0u;
+#if VKM_HAS_SPHERE
+  VKM_ANY_LOOP(hitSphere, kSphereCount)
+#endif
+  base += kSphereCount;
+#if VKM_HAS_PLANE
+  VKM_ANY_LOOP(hitPlane, kPlaneCount)
+#endif
+  base += kPlaneCount;
+#if VKM_HAS_BOX
+  VKM_ANY_LOOP(hitBox, kBoxCount)
+#endif
+  base += kBoxCount;
+#if VKM_HAS_DISK
+  VKM_ANY_LOOP(hitDisk, kDiskCount)
+#endif
+  base += kDiskCount;
+#if VKM_HAS_CYLINDER
+  VKM_ANY_LOOP(hitCylinder, kCylinderCount)
+#endif
+  base += kCylinderCount;
+#if VKM_HAS_CONE
+  VKM_ANY_LOOP(hitCone, kConeCount)
+#endif
+  return false;
+}
+
+#endif

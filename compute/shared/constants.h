@@ -1,0 +1,69 @@
+// Constants shared by the C++ engine and the GLSL shaders. Plain macros so that both languages read
+// the same numbers (GLSL layout qualifiers need them as literal constant expressions).
+#ifndef VKM_SHARED_CONSTANTS_H
+#define VKM_SHARED_CONSTANTS_H
+
+// Workgroup shape of every image-space pass; 8x8 fills lavapipe's 8-wide SIMD and GPUs alike.
+#define VKM_WORKGROUP_X 8
+#define VKM_WORKGROUP_Y 8
+// Workgroup size of one-dimensional passes (probes, tests).
+#define VKM_WORKGROUP_LINEAR 64
+
+// Descriptor set 0 bindings of the render pass.
+#define VKM_BINDING_OUTPUT     0  // vec4[] per pixel, row-major: sum of samples (rgb), rays traced (w)
+#define VKM_BINDING_HEADER     1  // uniform SceneHeader
+#define VKM_BINDING_PRIMITIVES 2  // Primitive[]
+#define VKM_BINDING_SPHERES    3  // Sphere[]
+#define VKM_BINDING_PLANES     4  // Plane[]
+#define VKM_BINDING_BOXES      5  // Box[]
+#define VKM_BINDING_DISKS      6  // Disk[]
+#define VKM_BINDING_CYLINDERS  7  // Cylinder[]
+#define VKM_BINDING_CONES      8  // Cone[]
+#define VKM_BINDING_TRANSFORMS 9  // Transform[]
+#define VKM_BINDING_MATERIALS  10 // Material[]
+#define VKM_BINDING_LIGHTS     11 // Light[]
+#define VKM_BINDING_COUNTERS   12 // uint[]: VKM_COUNTER_COUNT counters per dispatch slot
+// Bindings used only by probe shaders (tests): rays in, results out.
+#define VKM_BINDING_PROBE_INPUT  13
+#define VKM_BINDING_PROBE_OUTPUT 14
+
+// Specialization constant ids: per-scene counts become pipeline constants, so loops over the
+// scene's primitives and lights have constant trip counts and the driver unrolls them. The shader
+// source (and its SPIR-V) stays shared by every scene with the same features.
+#define VKM_SPEC_SPHERE_COUNT   0
+#define VKM_SPEC_PLANE_COUNT    1
+#define VKM_SPEC_BOX_COUNT      2
+#define VKM_SPEC_DISK_COUNT     3
+#define VKM_SPEC_CYLINDER_COUNT 4
+#define VKM_SPEC_CONE_COUNT     5
+#define VKM_SPEC_LIGHT_COUNT    6
+#define VKM_SPEC_SAMPLES        7  // samples per pixel of the frame
+#define VKM_SPEC_COUNT          8
+
+// Primitive kinds. Primitives are sorted by kind, so each kind is a contiguous id range.
+#define VKM_PRIM_SPHERE   0u
+#define VKM_PRIM_PLANE    1u
+#define VKM_PRIM_BOX      2u
+#define VKM_PRIM_DISK     3u
+#define VKM_PRIM_CYLINDER 4u
+#define VKM_PRIM_CONE     5u
+#define VKM_PRIM_KIND_COUNT 6u
+
+// Light kinds (spot and Warn lights will join these).
+#define VKM_LIGHT_POINT       0u
+#define VKM_LIGHT_DIRECTIONAL 1u
+#define VKM_LIGHT_KIND_COUNT  2u
+
+// Light flags.
+#define VKM_LIGHT_CASTS_SHADOWS 1u
+
+// Sentinels.
+#define VKM_NO_TRANSFORM 0xffffffffu
+#define VKM_NO_HIT       0xffffffffu
+
+// Counters, per dispatch slot (one slot a dispatch keeps every counter far below 2^32). Rays are
+// counted per pixel in the accumulator's fourth channel instead: no atomics on the hot path.
+#define VKM_COUNTER_NONFINITE    0   // samples that came out NaN or Inf and were replaced by 0
+#define VKM_COUNTER_COUNT        1
+
+#endif

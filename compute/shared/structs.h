@@ -1,0 +1,100 @@
+// GPU data layout, std430 (and std140-compatible for SceneHeader), shared by C++ and GLSL.
+// Written against two aliases: `real4` (vec4 or dvec4, chosen by the precision build) and `uint`.
+// Rules that keep the two languages in step: members are real4 or groups of four uints; no vec3,
+// mat3, bool or arrays of scalars. The C++ side checks every size and offset (engine/gpu/layout.cpp).
+// This file has no include guard on purpose: C++ includes it once per precision.
+
+// One entry per primitive, sorted by kind; `index` selects the record in that kind's array.
+struct Primitive {
+  uint kind;       // VKM_PRIM_*
+  uint index;      // into the kind's array (Sphere[], Plane[], ...)
+  uint material;   // into Material[]
+  uint transform;  // into Transform[], or VKM_NO_TRANSFORM when the record is in world space
+};
+
+// Geometry records. A record is in world space, or in object space when its Primitive names a
+// transform (the engine folds every similarity into world-space records and keeps the rest).
+struct Sphere {
+  real4 centerRadius;  // xyz centre, w radius
+};
+struct Plane {
+  real4 normalOffset;  // xyz unit normal n, w offset d: the plane is dot(n, p) = d
+};
+struct Box {
+  real4 boxMin;  // xyz, w unused
+  real4 boxMax;  // xyz, w unused
+};
+struct Disk {
+  real4 centerRadius;  // xyz centre, w radius
+  real4 normal;        // xyz unit normal, w unused
+};
+struct Cylinder {      // capped; from `base` along the unit axis for `height`
+  real4 baseRadius;    // xyz base centre, w radius
+  real4 axisHeight;    // xyz unit axis, w height
+};
+struct Cone {          // capped frustum: radius w of baseRadius at the base, topRadius.x at the top
+  real4 baseRadius;    // xyz base centre, w base radius
+  real4 axisHeight;    // xyz unit axis, w height
+  real4 topRadius;     // x top radius (0: a pointed cone), yzw unused
+};
+
+// Rows of the affine 3x4 matrix objectFromWorld. Normals go back with its transpose.
+struct Transform {
+  real4 row0;
+  real4 row1;
+  real4 row2;
+};
+
+// The classic model's coefficients. Fields marked "full model" are laid out now and read by the
+// shader once reflection, transparency and W(theta) land.
+struct Material {
+  real4 colorAmbient;    // rgb diffuse colour, w k_a
+  real4 specularKs;      // rgb specular colour (white by default), w k_s
+  real4 diffuseShine;    // x k_d, y shininess n, z k_r (full model), w k_t (full model)
+  real4 optics;          // x index of refraction (full model), yzw unused
+};
+
+struct Light {
+  uint kind;             // VKM_LIGHT_*
+  uint flags;            // VKM_LIGHT_CASTS_SHADOWS
+  uint gridX;            // Warn grid (full model)
+  uint gridY;
+  real4 position;        // xyz world position (point), w unused
+  real4 direction;       // xyz unit direction the light travels (directional), w unused
+  real4 intensity;       // rgb I_l, w unused
+  real4 attenuation;     // a0, a1, a2 of 1/(a0 + a1*d + a2*d^2), w unused
+};
+
+// Everything one frame needs besides the arrays; a uniform block.
+struct SceneHeader {
+  real4 cameraOrigin;    // xyz eye position, w unused
+  real4 cameraRight;     // xyz right vector scaled by tan(fov/2) * aspect
+  real4 cameraUp;        // xyz up vector scaled by tan(fov/2)
+  real4 cameraForward;   // xyz unit view direction
+  real4 background;      // rgb radiance of rays that hit nothing
+  real4 ambient;         // rgb I_a
+  uint sphereCount;
+  uint planeCount;
+  uint boxCount;
+  uint diskCount;
+  uint cylinderCount;
+  uint coneCount;
+  uint lightCount;
+  uint primitiveCount;
+  uint imageWidth;
+  uint imageHeight;
+  uint samplesPerPixel;  // total samples of the frame
+  uint strataX;          // samples are stratified on a strataX x ceil(spp / strataX) grid
+};
+
+// Push constants of one dispatch: the tile and the sample range it covers.
+struct DispatchParams {
+  uint tileX;
+  uint tileY;
+  uint tileWidth;
+  uint tileHeight;
+  uint sampleBegin;
+  uint sampleEnd;
+  uint counterSlot;
+  uint firstPass;        // 1: overwrite the accumulator, 0: add to it
+};

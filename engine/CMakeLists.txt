@@ -1,0 +1,47 @@
+# The engine library (everything but main) and the thin vkmarch executable.
+set(VKMARCH_COMPUTE_DIR "${PROJECT_SOURCE_DIR}/compute")
+file(GLOB_RECURSE VKMARCH_SHADER_FILES CONFIGURE_DEPENDS
+  "${VKMARCH_COMPUTE_DIR}/*.glsl" "${VKMARCH_COMPUTE_DIR}/*.comp" "${VKMARCH_COMPUTE_DIR}/*.h")
+vkmarch_embed_files(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp" BASE "${VKMARCH_COMPUTE_DIR}"
+  NAMESPACE vkm::shaders FILES ${VKMARCH_SHADER_FILES})
+vkmarch_embed_files(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp" BASE "${PROJECT_SOURCE_DIR}/scenes"
+  NAMESPACE vkm::builtin_scenes FILES "${PROJECT_SOURCE_DIR}/scenes/default.json")
+
+add_library(engine STATIC
+  core/text.cpp
+  vulkan/check.cpp
+  vulkan/context.cpp
+  vulkan/resources.cpp
+  vulkan/compute_program.cpp
+  shader/compiler.cpp
+  gpu/layout.cpp
+  gpu/gpu_scene.cpp
+  scene/json_reader.cpp
+  scene/scene_loader.cpp
+  scene/placement.cpp
+  scene/features.cpp
+  render/dispatch_plan.cpp
+  render/renderer.cpp
+  io/atomic_file.cpp
+  io/image_writer.cpp
+  io/progress.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp"
+  "${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp")
+target_include_directories(engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${VKMARCH_COMPUTE_DIR}")
+target_link_libraries(engine
+  PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
+  PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV
+          glslang::glslang-default-resource-limits PkgConfig::OIIO)
+target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)
+
+add_library(vkmarch_cli STATIC
+  cli/common_options.cpp
+  cli/stats_json.cpp
+  cli/render_command.cpp
+  cli/bench_command.cpp
+  cli/devices_command.cpp)
+target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings)
+
+add_executable(vkmarch cli/main.cpp)
+target_link_libraries(vkmarch PRIVATE vkmarch_cli vkmarch_warnings)
+set_target_properties(vkmarch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

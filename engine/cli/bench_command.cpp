@@ -1,0 +1,114 @@
+// `vkmarch bench`: renders each scene repeatedly on one device and reports medians.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/stats_json.h"
+#include "core/timer.h"
+#include "render/renderer.h"
+#include "scene/scene_loader.h"
+
+namespace vkm::cli {
+namespace {
+
+struct BenchOptions {
+  std::vector<std::string> scenes;
+  uint32_t frames = 10;
+  uint32_t warmup = 2;
+  std::string json;
+  CommonOptions common;
+};
+
+struct Summary {
+  double median, min, max;
+};
+
+Summary summarize(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  size_t n = v.size();
+  double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return {median, v.front(), v.back()};
+}
+
+nlohmann::json summaryJson(const Summary& s) { return {{"median", s.median}, {"min", s.min}, {"max", s.max}}; }
+
+int runBench(const BenchOptions& opt) {
+  if (!opt.json.empty() && opt.json != "-") checkStatsPath(opt.json);
+  std::vector<std::string> scenes = opt.scenes;
+  if (scenes.empty()) scenes.push_back("");  // the built-in default scene
+  // Load every scene before touching the device: a bad scene fails fast.
+  std::vector<SceneDesc> descs;
+  for (const std::string& s : scenes) descs.push_back(s.empty() ? defaultScene() : loadScene(s));
+
+  Context ctx(opt.common.contextOptions());
+  const DeviceInfo& dev = ctx.info();
+  std::printf("device: %s (%s), driver %s: %s\n", dev.name.c_str(), dev.typeName().c_str(), dev.driverName.c_str(),
+              dev.driverInfo.c_str());
+  nlohmann::json results = nlohmann::json::array();
+  for (const SceneDesc& scene : descs) {
+    RenderSettings settings = opt.common.renderSettings();
+    settings.progress = false;
+    Stopwatch setupWatch;
+    Renderer renderer(ctx, scene, settings);
+    FrameStats frame;
+    Stopwatch firstWatch;
+    renderer.render(&frame);  // the first dispatch of a pipeline pays llvmpipe's lazy JIT
+    double firstFrameMs = firstWatch.ms();
+    for (uint32_t i = 1; i < opt.warmup; ++i) renderer.render(&frame);
+    std::vector<double> dispatch, whole, mrays;
+    for (uint32_t i = 0; i < opt.frames; ++i) {
+      renderer.render(&frame);
+      dispatch.push_back(frame.dispatchGpuMs);
+      whole.push_back(frame.frameMs);
+      mrays.push_back(double(frame.rays()) / (frame.dispatchGpuMs * 1e-3) * 1e-6);
+    }
+    Summary d = summarize(dispatch), w = summarize(whole), r = summarize(mrays);
+    const SetupStats& setup = renderer.setupStats();
+    std::printf("\nscene: %s\n", scene.file.c_str());
+    std::printf("  resolution     %ux%u, %u spp, %s\n", renderer.width(), renderer.height(), renderer.samplesPerPixel(),
+                setup.features.c_str());
+    std::printf("  dispatch ms    median %8.2f   min %8.2f   max %8.2f   (GPU timestamps, %u frames)\n", d.median,
+                d.min, d.max, opt.frames);
+    std::printf("  frame ms       median %8.2f   min %8.2f   max %8.2f   (incl. readback)\n", w.median, w.min, w.max);
+    std::printf("  Mrays/s        median %8.1f   (%llu primary + %llu shadow rays a frame, counted)\n", r.median,
+                static_cast<unsigned long long>(frame.primaryRays), static_cast<unsigned long long>(frame.shadowRays));
+    std::printf("  compile ms %.1f, pipeline ms %.1f, upload ms %.1f, first frame ms %.1f\n", setup.compileMs,
+                setup.pipelineMs, setup.uploadMs, firstFrameMs);
+    results.push_back({{"scene", scene.file},
+                       {"width", renderer.width()},
+                       {"height", renderer.height()},
+                       {"samples_per_pixel", renderer.samplesPerPixel()},
+                       {"features", setup.features},
+                       {"frames", opt.frames},
+                       {"dispatch_ms", summaryJson(d)},
+                       {"frame_ms", summaryJson(w)},
+                       {"mrays_per_s", summaryJson(r)},
+                       {"primary_rays", frame.primaryRays},
+                       {"shadow_rays", frame.shadowRays},
+                       {"compile_ms", setup.compileMs},
+                       {"pipeline_ms", setup.pipelineMs},
+                       {"upload_ms", setup.uploadMs},
+                       {"first_frame_ms", firstFrameMs}});
+  }
+  if (!opt.json.empty()) writeStatsJson(opt.json, {{"device", deviceJson(dev)}, {"scenes", results}});
+  return validationExitCode(ctx);
+}
+
+}  // namespace
+
+Command addBenchCommand(CLI::App& app) {
+  auto opt = std::make_shared<BenchOptions>();
+  CLI::App* sub = app.add_subcommand("bench", "render scenes repeatedly and report per-frame timings");
+  sub->add_option("scenes", opt->scenes, "scene files (default: the built-in default scene)");
+  sub->add_option("--frames", opt->frames, "timed frames per scene")->check(CLI::Range(1u, 100000u))->capture_default_str();
+  sub->add_option("--warmup", opt->warmup, "untimed frames first (the first pays the JIT)")
+      ->check(CLI::Range(1u, 1000u))
+      ->capture_default_str();
+  sub->add_option("--json", opt->json, "also write the results as JSON (- for stdout)");
+  opt->common.add(*sub);
+  return [opt] { return runBench(*opt); };
+}
+
+}  // namespace vkm::cli

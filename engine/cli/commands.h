@@ -1,0 +1,36 @@
+#pragma once
+// The CLI's subcommands. Each registers its options on a CLI11 app and runs when selected.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+#include "render/render_types.h"
+#include "scene/features.h"
+#include "vulkan/context.h"
+
+namespace vkm::cli {
+
+// Options every rendering command shares.
+struct CommonOptions {
+  std::string device = "auto";
+  std::string precision = "float";
+  uint32_t width = 0, height = 0, spp = 0;
+  uint32_t tile = 512;
+
+  void add(CLI::App& app);
+  ContextOptions contextOptions() const;
+  RenderSettings renderSettings() const;
+  Precision precisionValue() const { return precision == "double" ? Precision::Double : Precision::Float; }
+};
+
+// Registers a subcommand; the returned function runs it and gives the exit status.
+using Command = std::function<int()>;
+Command addRenderCommand(CLI::App& app);
+Command addBenchCommand(CLI::App& app);
+Command addDevicesCommand(CLI::App& app);
+
+// Non-zero when validation was fatal and saw messages (VKMARCH_VALIDATION=fatal).
+int validationExitCode(const Context& ctx);
+
+}  // namespace vkm::cli

@@ -1,0 +1,45 @@
+#include <cstdio>
+
+#include "cli/commands.h"
+
+namespace vkm::cli {
+
+void CommonOptions::add(CLI::App& app) {
+  app.add_option("--device", device, "auto (prefer a GPU), cpu (lavapipe), or a device index from `vkmarch devices`")
+      ->capture_default_str();
+  app.add_option("--width", width, "image width in pixels (overrides the scene)")->check(CLI::Range(1u, 32768u));
+  app.add_option("--height", height, "image height in pixels (overrides the scene)")->check(CLI::Range(1u, 32768u));
+  app.add_option("--spp", spp, "stratified samples per pixel (overrides the scene)")->check(CLI::Range(1u, 65536u));
+  app.add_option("--tile", tile, "tile edge in pixels: the image is dispatched tile by tile")
+      ->check(CLI::Range(8u, 32768u))
+      ->capture_default_str();
+  app.add_option("--precision", precision, "shader arithmetic: float, or double (the reference)")
+      ->check(CLI::IsMember({"float", "double"}))
+      ->capture_default_str();
+}
+
+ContextOptions CommonOptions::contextOptions() const {
+  ContextOptions options;
+  options.device = device;
+  options.validation = validationFromEnvironment();
+  return options;
+}
+
+RenderSettings CommonOptions::renderSettings() const {
+  RenderSettings settings;
+  settings.width = width;
+  settings.height = height;
+  settings.samplesPerPixel = spp;
+  settings.precision = precisionValue();
+  settings.tileSize = tile;
+  return settings;
+}
+
+int validationExitCode(const Context& ctx) {
+  if (validationFromEnvironment() != Validation::Fatal || ctx.validationMessages() == 0) return 0;
+  std::fprintf(stderr, "vkmarch: %llu validation message(s) (VKMARCH_VALIDATION=fatal)\n",
+               static_cast<unsigned long long>(ctx.validationMessages()));
+  return 5;
+}
+
+}  // namespace vkm::cli

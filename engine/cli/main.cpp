@@ -1,0 +1,35 @@
+// vkmarch: classic-illumination ray marching on Vulkan compute.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vkmarch: classic-illumination ray marcher on Vulkan compute (lavapipe or a GPU)"};
+  app.require_subcommand(0, 1);
+  app.set_version_flag("--version", "vkmarch 0.1.0");
+  vkm::cli::Command render = vkm::cli::addRenderCommand(app);
+  vkm::cli::Command bench = vkm::cli::addBenchCommand(app);
+  vkm::cli::Command devices = vkm::cli::addDevicesCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (app.got_subcommand("bench")) return bench();
+    if (app.got_subcommand("devices")) return devices();
+    if (app.got_subcommand("render")) return render();
+    std::printf("%s", app.help().c_str());
+    return 0;
+  } catch (const vkm::Error& e) {
+    std::fprintf(stderr, "vkmarch: error: %s\n", e.what());
+    return e.exitCode();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vkmarch: internal error: %s\n", e.what());
+    return static_cast<int>(vkm::ErrorKind::Internal);
+  }
+}

@@ -1,0 +1,54 @@
+#include "cli/stats_json.h"
+
+#include <cstdio>
+
+#include "io/atomic_file.h"
+
+namespace vkm::cli {
+
+nlohmann::json deviceJson(const DeviceInfo& d) {
+  return {{"name", d.name},        {"type", d.typeName()},          {"driver", d.driverName},
+          {"driver_info", d.driverInfo}, {"vulkan", d.apiVersionString()}};
+}
+
+nlohmann::json renderStatsJson(const RenderReport& r) {
+  double seconds = r.frame.dispatchGpuMs * 1e-3;
+  return {
+      {"scene", r.scene},
+      {"device", deviceJson(r.device)},
+      {"width", r.width},
+      {"height", r.height},
+      {"samples_per_pixel", r.spp},
+      {"features", r.setup.features},
+      {"times_ms",
+       {{"load", r.loadMs},
+        {"compile", r.setup.compileMs},
+        {"pipeline", r.setup.pipelineMs},
+        {"upload", r.setup.uploadMs},
+        {"dispatch", r.frame.dispatchGpuMs},
+        {"dispatch_wall", r.frame.dispatchWallMs},
+        {"readback", r.frame.readbackMs},
+        {"encode", r.encodeMs},
+        {"total", r.totalMs}}},
+      {"rays",
+       {{"primary", r.frame.primaryRays},
+        {"shadow", r.frame.shadowRays},
+        {"total", r.frame.rays()},
+        {"mrays_per_s", seconds > 0 ? double(r.frame.rays()) / seconds * 1e-6 : 0.0}}},
+      {"non_finite_samples", r.frame.nonFiniteSamples},
+      {"dispatches", r.frame.dispatches},
+      {"submissions", r.frame.submissions},
+  };
+}
+
+void writeStatsJson(const std::string& path, const nlohmann::json& j) {
+  if (path == "-") {
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  writeFileAtomically(path, j.dump(2) + "\n");
+}
+
+void checkStatsPath(const std::string& path) { checkWritablePath(path); }
+
+}  // namespace vkm::cli

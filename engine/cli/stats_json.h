@@ -1,0 +1,26 @@
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "render/render_types.h"
+#include "vulkan/context.h"
+
+namespace vkm::cli {
+
+struct RenderReport {
+  std::string scene;
+  DeviceInfo device;
+  SetupStats setup;
+  FrameStats frame;
+  uint32_t width, height, spp;
+  double loadMs, encodeMs, totalMs;
+};
+
+nlohmann::json deviceJson(const DeviceInfo& d);
+nlohmann::json renderStatsJson(const RenderReport& r);
+// "-" prints to stdout; otherwise written atomically.
+void writeStatsJson(const std::string& path, const nlohmann::json& j);
+void checkStatsPath(const std::string& path);
+
+}  // namespace vkm::cli

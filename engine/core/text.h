@@ -1,0 +1,14 @@
+#pragma once
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace vkm {
+
+// Edit distance, for "did you mean" suggestions.
+size_t editDistance(std::string_view a, std::string_view b);
+
+// The candidate nearest to `word`, or "" when none is plausibly a typo of it.
+std::string nearestWord(std::string_view word, std::span<const std::string_view> candidates);
+
+}  // namespace vkm

@@ -1,0 +1,121 @@
+#include "gpu/gpu_scene.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "gpu/layout.h"
+
+namespace vkm {
+namespace {
+
+template <typename T>
+void append(Bytes& out, const T& value) {
+  size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &value, sizeof(T));
+}
+
+template <typename L>
+typename L::real4 r4(glm::dvec3 v, double w = 0) {
+  using R = typename L::real;
+  return {static_cast<R>(v.x), static_cast<R>(v.y), static_cast<R>(v.z), static_cast<R>(w)};
+}
+
+template <typename L>
+GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame) {
+  GpuSceneData out;
+  // Camera basis: right and up scaled so that ndc in [-1, 1] spans the field of view.
+  const CameraDesc& cam = scene.camera;
+  glm::dvec3 forward = glm::normalize(cam.lookAt - cam.position);
+  glm::dvec3 right = glm::normalize(glm::cross(forward, cam.up));
+  glm::dvec3 up = glm::cross(right, forward);
+  double tanHalf = std::tan(glm::radians(cam.fovY) * 0.5);
+  double aspect = double(frame.width) / double(frame.height);
+
+  typename L::SceneHeader h{};
+  h.cameraOrigin = r4<L>(cam.position);
+  h.cameraRight = r4<L>(right * tanHalf * aspect);
+  h.cameraUp = r4<L>(up * tanHalf);
+  h.cameraForward = r4<L>(forward);
+  h.background = r4<L>(scene.background);
+  h.ambient = r4<L>(scene.ambient);
+  const auto& c = placed.kindCounts;
+  h.sphereCount = c[0];
+  h.planeCount = c[1];
+  h.boxCount = c[2];
+  h.diskCount = c[3];
+  h.cylinderCount = c[4];
+  h.coneCount = c[5];
+  h.lightCount = static_cast<uint32_t>(scene.lights.size());
+  h.primitiveCount = static_cast<uint32_t>(placed.primitives.size());
+  h.imageWidth = frame.width;
+  h.imageHeight = frame.height;
+  h.samplesPerPixel = frame.samplesPerPixel;
+  h.strataX = strataColumns(frame.samplesPerPixel);
+  append(out.header, h);
+
+  std::array<uint32_t, 6> next{};
+  uint32_t transformCount = 0;
+  for (const PlacedPrimitive& p : placed.primitives) {
+    auto kind = static_cast<size_t>(p.kind);
+    typename L::Primitive prim{static_cast<uint32_t>(kind), next[kind]++, p.material, VKM_NO_TRANSFORM};
+    if (p.objectFromWorld) {
+      prim.transform = transformCount++;
+      glm::dmat4 m = glm::transpose(*p.objectFromWorld);  // rows of objectFromWorld as columns
+      typename L::Transform t{};
+      t.row0 = r4<L>(glm::dvec3(m[0]), m[0].w);
+      t.row1 = r4<L>(glm::dvec3(m[1]), m[1].w);
+      t.row2 = r4<L>(glm::dvec3(m[2]), m[2].w);
+      append(out.transforms, t);
+    }
+    append(out.primitives, prim);
+    switch (p.kind) {
+      case PrimitiveKind::Sphere: append(out.spheres, typename L::Sphere{r4<L>(p.center, p.radius)}); break;
+      case PrimitiveKind::Plane: append(out.planes, typename L::Plane{r4<L>(p.normal, p.planeOffset)}); break;
+      case PrimitiveKind::Box: append(out.boxes, typename L::Box{r4<L>(p.boxMin), r4<L>(p.boxMax)}); break;
+      case PrimitiveKind::Disk: append(out.disks, typename L::Disk{r4<L>(p.center, p.radius), r4<L>(p.normal)}); break;
+      case PrimitiveKind::Cylinder:
+        append(out.cylinders, typename L::Cylinder{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
+        break;
+      case PrimitiveKind::Cone:
+        append(out.cones, typename L::Cone{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height),
+                                           r4<L>(glm::dvec3(p.topRadius, 0, 0))});
+        break;
+    }
+  }
+  for (const MaterialDesc& m : scene.materials) {
+    typename L::Material g{};
+    g.colorAmbient = r4<L>(m.color, m.ka);
+    g.specularKs = r4<L>(m.specularColor, m.ks);
+    g.diffuseShine = r4<L>(glm::dvec3(m.kd, m.shininess, 0), 0);
+    g.optics = r4<L>(glm::dvec3(1, 0, 0));
+    append(out.materials, g);
+  }
+  for (const LightDesc& l : scene.lights) {
+    typename L::Light g{};
+    g.kind = l.kind == LightKind::Point ? VKM_LIGHT_POINT : VKM_LIGHT_DIRECTIONAL;
+    g.flags = l.castsShadows ? VKM_LIGHT_CASTS_SHADOWS : 0u;
+    g.position = r4<L>(l.position);
+    g.direction = r4<L>(l.direction);
+    g.intensity = r4<L>(l.intensity);
+    g.attenuation = r4<L>(l.attenuation);
+    append(out.lights, g);
+  }
+  return out;
+}
+
+}  // namespace
+
+uint32_t strataColumns(uint32_t spp) {
+  uint32_t best = 1;
+  for (uint32_t d = 1; d * d <= spp; ++d)
+    if (spp % d == 0) best = d;
+  return best;
+}
+
+GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame) {
+  return precision == Precision::Double ? pack<gpu::LayoutD>(scene, placed, frame)
+                                        : pack<gpu::LayoutF>(scene, placed, frame);
+}
+
+}  // namespace vkm

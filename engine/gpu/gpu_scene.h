@@ -1,0 +1,31 @@
+#pragma once
+// Packs a placed scene into the byte images of the shared std430 layout, in the build's precision.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "scene/features.h"
+#include "scene/placement.h"
+#include "scene/scene_desc.h"
+
+namespace vkm {
+
+using Bytes = std::vector<std::byte>;
+
+struct FrameSetup {
+  uint32_t width = 0, height = 0, samplesPerPixel = 1;
+};
+
+// Buffers in binding order of compute/shared/constants.h (header first, then the arrays).
+struct GpuSceneData {
+  Bytes header;
+  Bytes primitives, spheres, planes, boxes, disks, cylinders, cones, transforms, materials, lights;
+};
+
+GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame);
+
+// Columns of the stratification grid: the largest divisor of spp not above sqrt(spp).
+uint32_t strataColumns(uint32_t samplesPerPixel);
+
+}  // namespace vkm

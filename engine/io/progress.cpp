@@ -1,0 +1,43 @@
+#include "io/progress.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace vkm {
+
+bool Progress::stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
+
+Progress::Progress(std::string label, uint64_t total, bool enabled)
+    : label_(std::move(label)), total_(total == 0 ? 1 : total), enabled_(enabled && stderrIsTerminal()) {}
+
+Progress::~Progress() { finish(); }
+
+void Progress::update(uint64_t done) {
+  if (!enabled_) return;
+  double now = watch_.ms();
+  if (now < 1000.0 || (now - lastDrawMs_ < 100.0 && done < total_)) return;
+  lastDrawMs_ = now;
+  shown_ = true;
+  double fraction = static_cast<double>(done) / static_cast<double>(total_);
+  constexpr int kWidth = 30;
+  int filled = static_cast<int>(fraction * kWidth);
+  char bar[kWidth + 1];
+  for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '-';
+  bar[kWidth] = '\0';
+  double eta = fraction > 0 ? now * (1.0 - fraction) / fraction : 0.0;
+  std::fprintf(stderr, "\r%s [%s] %3.0f%%  %.1fs  ETA %.1fs ", label_.c_str(), bar, fraction * 100.0, now / 1000.0,
+               eta / 1000.0);
+  std::fflush(stderr);
+}
+
+void Progress::finish() {
+  if (shown_) {
+    update(total_);
+    std::fprintf(stderr, "\n");
+    shown_ = false;
+  }
+  enabled_ = false;
+}
+
+}  // namespace vkm

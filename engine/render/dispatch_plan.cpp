@@ -1,0 +1,49 @@
+#include "render/dispatch_plan.h"
+
+#include <vulkan/vulkan.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "core/error.h"
+
+namespace vkm {
+
+uint64_t driverLoopIterationCap(uint32_t driverId, const std::string& driverInfo) {
+  if (driverId != VK_DRIVER_ID_MESA_LLVMPIPE) return 0;
+  int major = 0, minor = 0;
+  if (std::sscanf(driverInfo.c_str(), "Mesa %d.%d", &major, &minor) < 1) return 0;
+  return major < 23 ? 65535 : 0;
+}
+
+DispatchPlan planDispatches(const PlanInput& in) {
+  DispatchPlan plan;
+  uint64_t tilePixels = uint64_t(in.tileSize) * in.tileSize;
+  // Keep each counter of a dispatch below 2^31.
+  uint64_t byCounters = std::max<uint64_t>(1, (uint64_t(1) << 31) / (tilePixels * std::max(1u, in.raysPerSample)));
+  uint64_t samplesPerPass = std::min<uint64_t>(in.samplesPerPixel, byCounters);
+  if (in.loopIterationBudget) {
+    // Leave headroom for the loops outside the sample loop.
+    uint64_t budget = in.loopIterationBudget - in.loopIterationBudget / 8;
+    if (in.loopIterationsPerSample > budget)
+      fail(ErrorKind::Device, "one sample of this scene needs about " + std::to_string(in.loopIterationsPerSample) +
+                                  " shader loop iterations, more than this driver's limit of " +
+                                  std::to_string(in.loopIterationBudget) +
+                                  " per invocation (Mesa < 23 llvmpipe); install Mesa 25 from bookworm-backports "
+                                  "(cmake/setup.sh does)");
+    samplesPerPass = std::min<uint64_t>(samplesPerPass, budget / std::max<uint64_t>(1, in.loopIterationsPerSample));
+  }
+  plan.samplesPerPass = static_cast<uint32_t>(std::max<uint64_t>(1, samplesPerPass));
+  plan.passes = (in.samplesPerPixel + plan.samplesPerPass - 1) / plan.samplesPerPass;
+  for (uint32_t pass = 0; pass < plan.passes; ++pass) {
+    uint32_t begin = pass * plan.samplesPerPass;
+    uint32_t end = std::min(in.samplesPerPixel, begin + plan.samplesPerPass);
+    for (uint32_t y = 0; y < in.height; y += in.tileSize)
+      for (uint32_t x = 0; x < in.width; x += in.tileSize)
+        plan.dispatches.push_back({x, y, std::min(in.tileSize, in.width - x), std::min(in.tileSize, in.height - y),
+                                   begin, end, pass == 0});
+  }
+  return plan;
+}
+
+}  // namespace vkm

@@ -1,0 +1,45 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene/features.h"
+
+namespace vkm {
+
+struct RenderSettings {
+  uint32_t width = 0, height = 0;   // 0: the scene's
+  uint32_t samplesPerPixel = 0;     // 0: the scene's
+  Precision precision = Precision::Float;
+  uint32_t tileSize = 512;          // pixels per tile edge
+  double submitBudgetMs = 100;      // aim for submissions about this long
+  bool progress = true;             // progress bar on a terminal for renders over a second
+};
+
+// Linear RGB, row-major from the top-left, 3 floats a pixel.
+struct RenderedImage {
+  uint32_t width = 0, height = 0;
+  std::vector<float> rgb;
+};
+
+struct FrameStats {
+  double dispatchGpuMs = 0;   // GPU timestamps around the dispatches, summed over submissions
+  double dispatchWallMs = 0;  // host time from the first submit to the last dispatch's fence
+  double readbackMs = 0;      // copy to host and conversion
+  double frameMs = 0;         // whole frame: record, submit, dispatch, readback
+  uint64_t primaryRays = 0;
+  uint64_t shadowRays = 0;
+  uint64_t nonFiniteSamples = 0;
+  uint32_t dispatches = 0;
+  uint32_t submissions = 0;
+  uint64_t rays() const { return primaryRays + shadowRays; }
+};
+
+struct SetupStats {
+  double compileMs = 0;      // GLSL -> SPIR-V (0 when cached)
+  double pipelineMs = 0;     // vkCreateComputePipelines and layouts
+  double uploadMs = 0;       // scene buffers
+  std::string features;      // FeatureSet::describe()
+};
+
+}  // namespace vkm

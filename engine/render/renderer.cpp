@@ -1,0 +1,297 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "core/error.h"
+#include "core/timer.h"
+#include "gpu/gpu_scene.h"
+#include "gpu/layout.h"
+#include "io/progress.h"
+#include "render/dispatch_plan.h"
+#include "scene/features.h"
+#include "scene/placement.h"
+#include "shader/compiler.h"
+#include "vulkan/check.h"
+#include "vulkan/compute_program.h"
+#include "vulkan/context.h"
+#include "vulkan/resources.h"
+
+namespace vkm {
+namespace {
+
+constexpr std::array<BindingSpec, 13> kRenderBindings = {{
+    {VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_HEADER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER},
+    {VKM_BINDING_PRIMITIVES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_SPHERES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_PLANES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_BOXES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_DISKS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_CYLINDERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_CONES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_TRANSFORMS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_MATERIALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_LIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+    {VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+}};
+
+uint32_t groups(uint32_t n, uint32_t size) { return (n + size - 1) / size; }
+
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags srcAccess, VkPipelineStageFlags dst,
+                   VkAccessFlags dstAccess) {
+  VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  b.srcAccessMask = srcAccess;
+  b.dstAccessMask = dstAccess;
+  vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &b, 0, nullptr, 0, nullptr);
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  const Context& ctx;
+  SceneDesc scene;
+  RenderSettings settings;
+  FrameSetup frame;
+  SetupStats setup;
+  DispatchPlan plan;
+  Buffer header, counters, accumulator, readback;  // readback only where accumulator is not host-visible
+  std::array<Buffer, 10> arrays;  // primitives .. lights, in kRenderBindings order
+  TimestampPool timestamps;
+  std::unique_ptr<ComputeProgram> program;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+
+  Impl(const Context& c, const SceneDesc& s, const RenderSettings& r) : ctx(c), scene(s), settings(r) {}
+
+  ~Impl() {
+    if (fence) vkDestroyFence(ctx.device(), fence, nullptr);
+    if (cmd) vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd);
+  }
+
+  void checkLimits() const {
+    const DeviceInfo& info = ctx.info();
+    uint32_t limit = info.maxImageDimension2D;
+    if (frame.width > limit || frame.height > limit)
+      fail(ErrorKind::Device, scene.file + ": image " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                                  " exceeds the device's limit of " + std::to_string(limit) + " pixels per side (" +
+                                  info.name + ")");
+    if (settings.precision == Precision::Double && !info.shaderFloat64)
+      fail(ErrorKind::Device, "double precision needs shaderFloat64, which " + info.name + " lacks");
+  }
+
+  void build() {
+    PlacedScene placed = placeScene(scene);
+    FeatureSet features = analyseFeatures(scene, placed, settings.precision);
+    setup.features = features.describe();
+
+    // Plan: an upper bound of the loop iterations one sample costs (primitive loops for the camera
+    // ray and each shadow ray, the light loop, the box slab loop, pow's series in double).
+    uint64_t prims = placed.primitives.size();
+    uint64_t lights = scene.lights.size();
+    uint64_t perSample = (prims * 3 + 1) * (1 + lights) + lights * 48 + 16;
+    uint64_t cap = driverLoopIterationCap(ctx.info().driverId, ctx.info().driverInfo);
+    plan = planDispatches({frame.width, frame.height, frame.samplesPerPixel, settings.tileSize,
+                           static_cast<uint32_t>(1 + lights), perSample, cap});
+    if (cap && plan.passes > 1)
+      std::fprintf(stderr,
+                   "vkmarch: %s ends shader loops after %llu iterations; rendering %u sample(s) per pass in %u passes\n",
+                   ctx.info().driverInfo.c_str(), static_cast<unsigned long long>(cap), plan.samplesPerPass,
+                   plan.passes);
+
+    CompiledShader shader = compileShader({"render.comp", features.defines(), ""});
+    setup.compileMs = shader.compileMs;
+    Stopwatch pipelineWatch;
+    std::array<uint32_t, VKM_SPEC_COUNT> spec{};
+    for (size_t k = 0; k < placed.kindCounts.size(); ++k) spec[VKM_SPEC_SPHERE_COUNT + k] = placed.kindCounts[k];
+    spec[VKM_SPEC_LIGHT_COUNT] = static_cast<uint32_t>(scene.lights.size());
+    spec[VKM_SPEC_SAMPLES] = frame.samplesPerPixel;
+    program = std::make_unique<ComputeProgram>(ctx, shader.spirv, kRenderBindings,
+                                               static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)), spec,
+                                               "render");
+    setup.pipelineMs = pipelineWatch.ms();
+
+    Stopwatch uploadWatch;
+    GpuSceneData data = packScene(scene, placed, settings.precision, frame);
+    header = Buffer(ctx, data.header.size(), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "scene header");
+    header.write(data.header.data(), data.header.size());
+    const Bytes* sources[] = {&data.primitives, &data.spheres, &data.planes,     &data.boxes,     &data.disks,
+                              &data.cylinders,  &data.cones,   &data.transforms, &data.materials, &data.lights};
+    for (size_t i = 0; i < arrays.size(); ++i) {
+      const Bytes& bytes = *sources[i];
+      arrays[i] = Buffer(ctx, std::max<size_t>(bytes.size(), 64), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload,
+                         "scene array " + std::to_string(i));
+      if (!bytes.empty()) arrays[i].write(bytes.data(), bytes.size());
+      program->bindBuffer(kRenderBindings[i + 2].binding, arrays[i].handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    }
+    program->bindBuffer(VKM_BINDING_HEADER, header.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+
+    size_t counterBytes = plan.dispatches.size() * VKM_COUNTER_COUNT * sizeof(uint32_t);
+    counters = Buffer(ctx, counterBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      MemoryUse::Readback, "ray counters");
+    program->bindBuffer(VKM_BINDING_COUNTERS, counters.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    VkDeviceSize imageBytes = VkDeviceSize(frame.width) * frame.height * 4 * sizeof(float);
+    accumulator = Buffer(ctx, imageBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                         MemoryUse::Device, "accumulator");
+    program->bindBuffer(VKM_BINDING_OUTPUT, accumulator.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    // CPU devices and unified memory: read the accumulator in place; otherwise copy it out.
+    if (!accumulator.mapped())
+      readback = Buffer(ctx, imageBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback, "readback");
+    setup.uploadMs = uploadWatch.ms();
+
+    if (ctx.info().timestamps) timestamps = TimestampPool(ctx, 2 * static_cast<uint32_t>(plan.dispatches.size()));
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = ctx.commandPool();
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    VKM_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd));
+    VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VKM_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &fence));
+  }
+
+  // Records dispatches [first, last) into one submission; the first also clears, the last reads back.
+  void record(size_t first, size_t last, uint32_t submission) {
+    VKM_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VKM_CHECK(vkBeginCommandBuffer(cmd, &begin));
+    if (first == 0) {
+      vkCmdFillBuffer(cmd, counters.handle(), 0, VK_WHOLE_SIZE, 0);
+      memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    }
+    if (timestamps.valid()) {
+      vkCmdResetQueryPool(cmd, timestamps.handle(), 2 * submission, 2);
+      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps.handle(), 2 * submission);
+    }
+    program->bind(cmd);
+    for (size_t i = first; i < last; ++i) {
+      const DispatchRegion& r = plan.dispatches[i];
+      // A later pass over the same pixels reads what the previous pass wrote.
+      if (!r.firstPass && (i == first || plan.dispatches[i - 1].firstPass != r.firstPass ||
+                           plan.dispatches[i - 1].sampleBegin != r.sampleBegin))
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+      gpu::LayoutF::DispatchParams params{r.x, r.y, r.width, r.height, r.sampleBegin, r.sampleEnd,
+                                          static_cast<uint32_t>(i), r.firstPass ? 1u : 0u};
+      program->pushConstants(cmd, &params, sizeof(params));
+      vkCmdDispatch(cmd, groups(r.width, VKM_WORKGROUP_X), groups(r.height, VKM_WORKGROUP_Y), 1);
+    }
+    if (timestamps.valid())
+      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps.handle(), 2 * submission + 1);
+    VKM_CHECK(vkEndCommandBuffer(cmd));
+  }
+
+  // Makes the frame visible to the host: a barrier, and a copy where the accumulator is not mapped.
+  // A submission of its own, so the dispatch figures exclude it.
+  void recordReadback() {
+    VKM_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VKM_CHECK(vkBeginCommandBuffer(cmd, &begin));
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+                  VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
+    if (readback.handle()) {
+      VkBufferCopy copy{0, 0, accumulator.size()};
+      vkCmdCopyBuffer(cmd, accumulator.handle(), readback.handle(), 1, &copy);
+      memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+                    VK_ACCESS_HOST_READ_BIT);
+    }
+    VKM_CHECK(vkEndCommandBuffer(cmd));
+  }
+
+  void submitAndWait() {
+    VKM_CHECK(vkResetFences(ctx.device(), 1, &fence));
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    VKM_CHECK(vkQueueSubmit(ctx.queue(), 1, &submit, fence));
+    VKM_CHECK(vkWaitForFences(ctx.device(), 1, &fence, VK_TRUE, UINT64_MAX));
+  }
+
+  RenderedImage render(FrameStats& stats) {
+    Stopwatch frameWatch;
+    stats = {};
+    Progress progress("render", plan.dispatches.size(), settings.progress);
+    size_t done = 0, batch = 1;
+    uint32_t submission = 0;
+    while (done < plan.dispatches.size()) {
+      size_t last = std::min(plan.dispatches.size(), done + batch);
+      record(done, last, submission);
+      Stopwatch submitWatch;
+      submitAndWait();
+      double ms = submitWatch.ms();
+      stats.dispatchWallMs += ms;
+      if (timestamps.valid()) stats.dispatchGpuMs += timestamps.elapsedNs(2 * submission, 2 * submission + 1) * 1e-6;
+      // Grow or shrink the batch so a submission takes about the budget.
+      double perDispatch = std::max(ms / double(last - done), 1e-3);
+      batch = std::clamp<size_t>(static_cast<size_t>(settings.submitBudgetMs / perDispatch), 1, 2 * (last - done));
+      done = last;
+      ++submission;
+      progress.update(done);
+    }
+    progress.finish();
+    stats.submissions = submission;
+    stats.dispatches = static_cast<uint32_t>(plan.dispatches.size());
+    if (!timestamps.valid()) stats.dispatchGpuMs = stats.dispatchWallMs;
+
+    Stopwatch readWatch;
+    recordReadback();
+    submitAndWait();
+    counters.invalidate();
+    const auto* c = static_cast<const uint32_t*>(counters.mapped());
+    for (size_t i = 0; i < plan.dispatches.size(); ++i)
+      stats.nonFiniteSamples += c[i * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE];
+    Buffer& result = readback.handle() ? readback : accumulator;
+    result.invalidate();
+    RenderedImage image;
+    image.width = frame.width;
+    image.height = frame.height;
+    size_t pixels = size_t(frame.width) * frame.height;
+    image.rgb.resize(pixels * 3);
+    const auto* src = static_cast<const float*>(result.mapped());
+    const float scale = 1.0f / static_cast<float>(frame.samplesPerPixel);
+    uint64_t rays = 0;
+    for (size_t p = 0; p < pixels; ++p) {
+      for (int ch = 0; ch < 3; ++ch) {
+        float v = src[p * 4 + ch] * scale;
+        image.rgb[p * 3 + ch] = std::isfinite(v) ? v : 0.0f;  // never write a NaN or Inf pixel
+      }
+      rays += static_cast<uint64_t>(src[p * 4 + 3]);  // exact: per-pixel counts stay far below 2^24
+    }
+    // Every sample traces exactly one camera ray; the rest are shadow rays.
+    stats.primaryRays = uint64_t(pixels) * frame.samplesPerPixel;
+    stats.shadowRays = rays - std::min(rays, stats.primaryRays);
+    stats.readbackMs = readWatch.ms();
+    stats.frameMs = frameWatch.ms();
+    return image;
+  }
+};
+
+Renderer::Renderer(const Context& ctx, const SceneDesc& scene, const RenderSettings& settings)
+    : impl_(std::make_unique<Impl>(ctx, scene, settings)) {
+  Impl& m = *impl_;
+  m.frame.width = settings.width ? settings.width : scene.width;
+  m.frame.height = settings.height ? settings.height : scene.height;
+  m.frame.samplesPerPixel = settings.samplesPerPixel ? settings.samplesPerPixel : scene.samplesPerPixel;
+  m.checkLimits();
+  m.build();
+}
+
+Renderer::~Renderer() = default;
+
+RenderedImage Renderer::render(FrameStats* stats) {
+  FrameStats local;
+  return impl_->render(stats ? *stats : local);
+}
+
+const SetupStats& Renderer::setupStats() const { return impl_->setup; }
+uint32_t Renderer::width() const { return impl_->frame.width; }
+uint32_t Renderer::height() const { return impl_->frame.height; }
+uint32_t Renderer::samplesPerPixel() const { return impl_->frame.samplesPerPixel; }
+
+}  // namespace vkm

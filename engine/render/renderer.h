@@ -1,0 +1,32 @@
+#pragma once
+// Renders a scene on a Context: specialises and compiles the shader for the scene's features,
+// uploads the scene, then renders frames tile by tile and reads them back.
+#include <memory>
+
+#include "render/render_types.h"
+#include "scene/scene_desc.h"
+
+namespace vkm {
+
+class Context;
+
+class Renderer {
+ public:
+  Renderer(const Context& ctx, const SceneDesc& scene, const RenderSettings& settings);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  RenderedImage render(FrameStats* stats = nullptr);
+
+  const SetupStats& setupStats() const;
+  uint32_t width() const;
+  uint32_t height() const;
+  uint32_t samplesPerPixel() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vkm

@@ -1,0 +1,32 @@
+#pragma once
+// The one place that decides what a scene needs from the shader. The FeatureSet becomes the
+// shader's define preamble and keys the pipeline cache: scenes with equal features share a pipeline.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "scene/scene_desc.h"
+#include "shader/compiler.h"
+
+namespace vkm {
+
+enum class Precision { Float, Double };
+
+struct PlacedScene;
+
+struct FeatureSet {
+  std::array<bool, 6> primitiveKinds{};     // indexed by PrimitiveKind
+  std::array<bool, 6> transformedKinds{};   // kinds with at least one object-space record
+  bool pointLights = false;
+  bool directionalLights = false;
+  bool shadows = false;                     // some light casts shadows onto some primitive
+  Precision precision = Precision::Float;
+
+  std::vector<ShaderDefine> defines() const;
+  std::string describe() const;             // e.g. "sphere plane | point | shadows | float"
+  bool operator==(const FeatureSet&) const = default;
+};
+
+FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Precision precision);
+
+}  // namespace vkm

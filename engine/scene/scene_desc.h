@@ -1,0 +1,69 @@
+#pragma once
+// Plain description of a scene as the user wrote it, after parsing and validation. Every element
+// remembers where it came from (file and JSON pointer) so later stages can report errors too.
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vkm {
+
+struct CameraDesc {
+  glm::dvec3 position{0, 1, 5};
+  glm::dvec3 lookAt{0, 0, 0};
+  glm::dvec3 up{0, 1, 0};
+  double fovY = 45;  // vertical field of view, degrees
+};
+
+struct MaterialDesc {
+  std::string name;
+  glm::dvec3 color{0.8};          // diffuse colour C
+  glm::dvec3 specularColor{1.0};  // S
+  double ka = 0.1, kd = 0.9, ks = 0.0, shininess = 32;
+};
+
+enum class PrimitiveKind : uint32_t { Sphere, Plane, Box, Disk, Cylinder, Cone };
+const char* primitiveKindName(PrimitiveKind kind);
+
+// A primitive in its own placement (centre, axis, ...) followed by an affine worldFromObject
+// transform (identity unless the scene gives one).
+struct PrimitiveDesc {
+  PrimitiveKind kind = PrimitiveKind::Sphere;
+  std::string where;                // JSON pointer, e.g. /objects/3
+  uint32_t material = 0;            // index into SceneDesc::materials
+  glm::dvec3 center{0};             // sphere, disk; box centre
+  glm::dvec3 normal{0, 1, 0};       // plane, disk
+  glm::dvec3 size{1};               // box edge lengths
+  glm::dvec3 axis{0, 1, 0};         // cylinder, cone (base at `center`)
+  double radius = 1;                // sphere, disk, cylinder; cone base radius
+  double topRadius = 0;             // cone
+  double height = 1;                // cylinder, cone
+  glm::dmat4 worldFromObject{1.0};
+};
+
+enum class LightKind : uint32_t { Point, Directional };
+
+struct LightDesc {
+  LightKind kind = LightKind::Point;
+  std::string where;
+  glm::dvec3 position{0, 10, 0};
+  glm::dvec3 direction{0, -1, 0};   // unit, the direction the light travels
+  glm::dvec3 intensity{1.0};
+  glm::dvec3 attenuation{1, 0, 0};  // a0, a1, a2
+  bool castsShadows = true;
+};
+
+struct SceneDesc {
+  std::string file;                 // path, or "<built-in default scene>"
+  CameraDesc camera;
+  uint32_t width = 1280, height = 720;
+  uint32_t samplesPerPixel = 1;
+  glm::dvec3 background{0.05, 0.05, 0.08};
+  glm::dvec3 ambient{1.0};          // I_a
+  std::vector<MaterialDesc> materials;
+  std::vector<PrimitiveDesc> primitives;
+  std::vector<LightDesc> lights;
+};
+
+}  // namespace vkm

@@ -1,0 +1,266 @@
+#include "scene/scene_loader.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <map>
+
+#include "core/embedded_files.h"
+#include "core/error.h"
+#include "core/text.h"
+
+namespace vkm {
+namespace {
+
+constexpr uint32_t kMaxImageSize = 1u << 15;  // device limits are checked again at render time
+constexpr uint32_t kMaxSamples = 1u << 16;
+
+void parseImage(const JsonObject& root, SceneDesc& scene) {
+  if (!root.has("image")) return;
+  JsonObject image = root.object("image", {"width", "height", "samples"});
+  scene.width = image.integer("width", 1, kMaxImageSize, scene.width);
+  scene.height = image.integer("height", 1, kMaxImageSize, scene.height);
+  scene.samplesPerPixel = image.integer("samples", 1, kMaxSamples, scene.samplesPerPixel);
+}
+
+void parseCamera(const JsonObject& root, SceneDesc& scene) {
+  if (!root.has("camera")) return;
+  JsonObject cam = root.object("camera", {"position", "look_at", "up", "fov"});
+  CameraDesc& c = scene.camera;
+  c.position = cam.vec3("position", c.position);
+  c.lookAt = cam.vec3("look_at", c.lookAt);
+  c.up = cam.direction("up", c.up);
+  c.fovY = cam.number("fov", c.fovY);
+  if (!(c.fovY > 0 && c.fovY < 180)) cam.fail("fov", "must be in (0, 180) degrees, got " + formatNumber(c.fovY));
+  glm::dvec3 view = c.lookAt - c.position;
+  if (!(glm::length(view) > 0)) cam.fail("look_at", "must differ from the camera position");
+  glm::dvec3 side = glm::cross(view / glm::length(view), c.up);
+  if (!(glm::length(side) > 1e-9)) cam.fail("up", "must not be parallel to the view direction");
+}
+
+MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
+  MaterialDesc d;
+  d.name = name;
+  d.color = m.rgb("color", d.color);
+  d.specularColor = m.rgb("specular_color", d.specularColor);
+  d.ka = m.nonNegative("ka", d.ka);
+  d.kd = m.nonNegative("kd", d.kd);
+  d.ks = m.nonNegative("ks", d.ks);
+  d.shininess = m.nonNegative("shininess", d.shininess);
+  return d;
+}
+
+void parseMaterials(const JsonObject& root, SceneDesc& scene) {
+  scene.materials.push_back(MaterialDesc{"default"});
+  if (!root.has("materials")) return;
+  const Json& mats = root.raw("materials");
+  if (!mats.is_object()) root.fail("materials", "expected an object of named materials, got " + jsonTypeName(mats));
+  for (const auto& [name, value] : mats.items()) {
+    JsonObject m(value, root.pointer("materials") + "/" + name, root.file(),
+                 {"color", "specular_color", "ka", "kd", "ks", "shininess"});
+    if (name == "default") scene.materials[0] = parseMaterial(m, name);
+    else scene.materials.push_back(parseMaterial(m, name));
+  }
+}
+
+// scale, then rotate (degrees about x, then y, then z), then translate.
+glm::dmat4 parseTransform(const JsonObject& obj) {
+  if (!obj.has("transform")) return glm::dmat4(1.0);
+  JsonObject t = obj.object("transform", {"translate", "rotate", "scale"});
+  glm::dvec3 scale(1.0);
+  if (t.has("scale") && t.raw("scale").is_number()) scale = glm::dvec3(t.number("scale"));
+  else scale = t.vec3("scale", glm::dvec3(1.0));
+  for (int i = 0; i < 3; ++i)
+    if (scale[i] == 0) t.fail("scale", "a zero scale collapses the object; components must be non-zero");
+  glm::dvec3 rotate = t.vec3("rotate", glm::dvec3(0.0));
+  glm::dvec3 translate = t.vec3("translate", glm::dvec3(0.0));
+  glm::dmat4 m = glm::translate(glm::dmat4(1.0), translate);
+  m = glm::rotate(m, glm::radians(rotate.z), glm::dvec3(0, 0, 1));
+  m = glm::rotate(m, glm::radians(rotate.y), glm::dvec3(0, 1, 0));
+  m = glm::rotate(m, glm::radians(rotate.x), glm::dvec3(1, 0, 0));
+  return glm::scale(m, scale);
+}
+
+uint32_t materialIndex(const JsonObject& obj, const SceneDesc& scene) {
+  if (!obj.has("material")) return 0;
+  std::string name = obj.string("material");
+  std::vector<std::string_view> names;
+  for (uint32_t i = 0; i < scene.materials.size(); ++i) {
+    if (scene.materials[i].name == name) return i;
+    names.push_back(scene.materials[i].name);
+  }
+  std::string hint = nearestWord(name, names);
+  obj.fail("material", "unknown material '" + name + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+}
+
+PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const SceneDesc& scene) {
+  static const std::map<std::string, PrimitiveKind, std::less<>> kinds = {
+      {"sphere", PrimitiveKind::Sphere}, {"plane", PrimitiveKind::Plane},       {"box", PrimitiveKind::Box},
+      {"disk", PrimitiveKind::Disk},     {"cylinder", PrimitiveKind::Cylinder}, {"cone", PrimitiveKind::Cone}};
+  if (!node.is_object()) failAt(scene.file, pointer, "expected an object, got " + jsonTypeName(node));
+  if (!node.contains("type")) failAt(scene.file, pointer + "/type", "required field is missing");
+  if (!node["type"].is_string()) failAt(scene.file, pointer + "/type", "expected a string, got " + jsonTypeName(node["type"]));
+  std::string type = node["type"].get<std::string>();
+  auto kind = kinds.find(type);
+  if (kind == kinds.end()) {
+    std::vector<std::string_view> names;
+    for (const auto& [n, k] : kinds) names.push_back(n);
+    std::string hint = nearestWord(type, names);
+    failAt(scene.file, pointer + "/type",
+           "unknown object type '" + type + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+  }
+
+  PrimitiveDesc p;
+  p.kind = kind->second;
+  p.where = pointer;
+  const std::string& f = scene.file;
+  switch (p.kind) {
+    case PrimitiveKind::Sphere: {
+      JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "radius"});
+      p.center = o.vec3("center", glm::dvec3(0));
+      p.radius = o.positive("radius", 1.0);
+      p.material = materialIndex(o, scene);
+      p.worldFromObject = parseTransform(o);
+      break;
+    }
+    case PrimitiveKind::Plane: {
+      JsonObject o(node, pointer, f, {"type", "material", "transform", "point", "normal"});
+      p.center = o.vec3("point", glm::dvec3(0));
+      p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
+      p.material = materialIndex(o, scene);
+      p.worldFromObject = parseTransform(o);
+      break;
+    }
+    case PrimitiveKind::Box: {
+      JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "size"});
+      p.center = o.vec3("center", glm::dvec3(0));
+      p.size = o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1));
+      for (int i = 0; i < 3; ++i)
+        if (!(p.size[i] > 0)) o.fail("size", "box edge lengths must be greater than 0, got " + formatNumber(p.size[i]));
+      p.material = materialIndex(o, scene);
+      p.worldFromObject = parseTransform(o);
+      break;
+    }
+    case PrimitiveKind::Disk: {
+      JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "normal", "radius"});
+      p.center = o.vec3("center", glm::dvec3(0));
+      p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
+      p.radius = o.positive("radius", 1.0);
+      p.material = materialIndex(o, scene);
+      p.worldFromObject = parseTransform(o);
+      break;
+    }
+    case PrimitiveKind::Cylinder: {
+      JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "height"});
+      p.center = o.vec3("base", glm::dvec3(0));
+      p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+      p.radius = o.positive("radius", 1.0);
+      p.height = o.positive("height", 1.0);
+      p.material = materialIndex(o, scene);
+      p.worldFromObject = parseTransform(o);
+      break;
+    }
+    case PrimitiveKind::Cone: {
+      JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "top_radius", "height"});
+      p.center = o.vec3("base", glm::dvec3(0));
+      p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+      p.radius = o.nonNegative("radius", 1.0);
+      p.topRadius = o.nonNegative("top_radius", 0.0);
+      if (!(p.radius > 0 || p.topRadius > 0)) o.fail("radius", "radius and top_radius cannot both be 0");
+      p.height = o.positive("height", 1.0);
+      p.material = materialIndex(o, scene);
+      p.worldFromObject = parseTransform(o);
+      break;
+    }
+  }
+  return p;
+}
+
+// a0 + a1 d + a2 d^2 > 0 for every d >= 0.
+bool attenuationPositive(glm::dvec3 a) {
+  if (!(a.x > 0) || a.z < 0) return false;
+  if (a.y >= 0) return true;
+  return a.z > 0 && a.y * a.y < 4 * a.x * a.z;  // minimum at d = -a1 / (2 a2) stays positive
+}
+
+LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDesc& scene) {
+  if (!node.is_object()) failAt(scene.file, pointer, "expected an object, got " + jsonTypeName(node));
+  std::string type = node.contains("type") && node["type"].is_string() ? node["type"].get<std::string>() : "";
+  LightDesc l;
+  l.where = pointer;
+  if (type == "point") {
+    JsonObject o(node, pointer, scene.file, {"type", "position", "intensity", "attenuation", "shadows"});
+    l.kind = LightKind::Point;
+    l.position = o.vec3("position");
+    l.intensity = o.rgb("intensity", glm::dvec3(1.0));
+    l.attenuation = o.vec3("attenuation", glm::dvec3(1, 0, 0));
+    if (!attenuationPositive(l.attenuation))
+      o.fail("attenuation", "a0 + a1*d + a2*d^2 must be positive for every distance d >= 0 (needs a0 > 0, a2 >= 0, "
+                            "and a1^2 < 4*a0*a2 when a1 < 0); got [" +
+                                formatNumber(l.attenuation.x) + ", " + formatNumber(l.attenuation.y) + ", " +
+                                formatNumber(l.attenuation.z) + "]");
+    l.castsShadows = o.boolean("shadows", true);
+  } else if (type == "directional") {
+    JsonObject o(node, pointer, scene.file, {"type", "direction", "intensity", "shadows"});
+    l.kind = LightKind::Directional;
+    l.direction = o.direction("direction");
+    l.intensity = o.rgb("intensity", glm::dvec3(1.0));
+    l.castsShadows = o.boolean("shadows", true);
+  } else {
+    std::vector<std::string_view> names = {"point", "directional"};
+    if (!node.contains("type")) failAt(scene.file, pointer + "/type", "required field is missing (point or directional)");
+    std::string hint = nearestWord(type, names);
+    failAt(scene.file, pointer + "/type",
+           "unknown light type '" + (type.empty() ? jsonTypeName(node["type"]) : type) + "' (expected point or directional)" +
+               (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+  }
+  return l;
+}
+
+template <typename Parse, typename Out>
+void parseArray(const JsonObject& root, std::string_view key, const SceneDesc& scene, Parse parse, Out& out) {
+  if (!root.has(key)) return;
+  const Json& arr = root.raw(key);
+  if (!arr.is_array()) root.fail(key, "expected an array, got " + jsonTypeName(arr));
+  for (size_t i = 0; i < arr.size(); ++i) out.push_back(parse(arr[i], root.pointer(key) + "/" + std::to_string(i), scene));
+}
+
+}  // namespace
+
+const char* primitiveKindName(PrimitiveKind kind) {
+  switch (kind) {
+    case PrimitiveKind::Sphere: return "sphere";
+    case PrimitiveKind::Plane: return "plane";
+    case PrimitiveKind::Box: return "box";
+    case PrimitiveKind::Disk: return "disk";
+    case PrimitiveKind::Cylinder: return "cylinder";
+    case PrimitiveKind::Cone: return "cone";
+  }
+  return "?";
+}
+
+SceneDesc sceneFromJson(const Json& json, const std::string& file) {
+  SceneDesc scene;
+  scene.file = file;
+  JsonObject root(json, "", scene.file, {"image", "camera", "background", "ambient", "materials", "objects", "lights"});
+  parseImage(root, scene);
+  parseCamera(root, scene);
+  scene.background = root.rgb("background", scene.background);
+  scene.ambient = root.rgb("ambient", scene.ambient);
+  parseMaterials(root, scene);
+  parseArray(root, "objects", scene, parseObject, scene.primitives);
+  parseArray(root, "lights", scene, parseLight, scene.lights);
+  return scene;
+}
+
+SceneDesc parseScene(const std::string& text, const std::string& file) { return sceneFromJson(parseJson(text, file), file); }
+
+SceneDesc loadScene(const std::string& path) { return sceneFromJson(readJsonFile(path), path); }
+
+SceneDesc defaultScene() {
+  auto text = findEmbedded(builtin_scenes::embeddedFiles(), "default.json");
+  if (!text) fail(ErrorKind::Internal, "the built-in default scene is missing from this build");
+  return parseScene(std::string(*text), "<built-in default scene>");
+}
+
+}  // namespace vkm

@@ -1,0 +1,17 @@
+#pragma once
+#include <string>
+
+#include "scene/scene_desc.h"
+#include "scene/json_reader.h"
+
+namespace vkm {
+
+// Parses and validates a scene file. Throws Error(Input) naming the file, JSON pointer and reason.
+SceneDesc loadScene(const std::string& path);
+// Same, from JSON text; `file` names it in messages.
+SceneDesc parseScene(const std::string& text, const std::string& file);
+SceneDesc sceneFromJson(const Json& root, const std::string& file);
+// The scene `vkmarch render` draws without arguments (scenes/default.json, embedded).
+SceneDesc defaultScene();
+
+}  // namespace vkm

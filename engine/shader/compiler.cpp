@@ -1,0 +1,129 @@
+#include "shader/compiler.h"
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+#include <glslang/SPIRV/GlslangToSpv.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+
+#include "core/embedded_files.h"
+#include "core/error.h"
+#include "core/timer.h"
+
+namespace vkm {
+namespace {
+
+std::optional<std::string> readSource(const std::string& path) {
+  if (const char* dir = std::getenv("VKMARCH_SHADER_DIR"); dir && *dir) {
+    std::ifstream in(std::filesystem::path(dir) / path, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+  if (auto data = findEmbedded(shaders::embeddedFiles(), path)) return std::string(*data);
+  return std::nullopt;
+}
+
+// "a/b/../c.glsl" -> "a/c.glsl"; keeps paths relative to compute/.
+std::string normalize(const std::filesystem::path& p) { return p.lexically_normal().generic_string(); }
+
+class Includer : public glslang::TShader::Includer {
+ public:
+  IncludeResult* includeLocal(const char* headerName, const char* includerName, size_t) override {
+    std::filesystem::path base = std::filesystem::path(includerName).parent_path();
+    return load(normalize(base / headerName));
+  }
+  IncludeResult* includeSystem(const char* headerName, const char*, size_t) override {
+    return load(normalize(headerName));
+  }
+  void releaseInclude(IncludeResult* result) override {
+    if (!result) return;
+    delete static_cast<std::string*>(result->userData);
+    delete result;
+  }
+
+ private:
+  IncludeResult* load(const std::string& path) {
+    auto text = readSource(path);
+    if (!text) return nullptr;  // glslang reports the missing include with file and line
+    auto* owned = new std::string(std::move(*text));
+    return new IncludeResult(path, owned->data(), owned->size(), owned);
+  }
+};
+
+struct GlslangProcess {
+  GlslangProcess() { glslang::InitializeProcess(); }
+  ~GlslangProcess() { glslang::FinalizeProcess(); }
+};
+
+std::string cacheKey(const ShaderProgramSource& source) { return source.entry + "\n" + shaderPreamble(source); }
+
+}  // namespace
+
+std::string shaderPreamble(const ShaderProgramSource& source) {
+  std::string text;
+  for (const ShaderDefine& d : source.defines) text += "#define " + d.name + " " + d.value + "\n";
+  text += source.extraPreamble;
+  return text;
+}
+
+std::vector<std::string> shaderFiles() {
+  std::vector<std::string> files;
+  for (const EmbeddedFile& f : shaders::embeddedFiles()) files.emplace_back(f.path);
+  return files;
+}
+
+CompiledShader compileShader(const ShaderProgramSource& source) {
+  static GlslangProcess process;
+  static std::mutex mutex;
+  static std::map<std::string, std::vector<uint32_t>> cache;
+  std::lock_guard lock(mutex);
+
+  std::string key = cacheKey(source);
+  if (auto it = cache.find(key); it != cache.end()) return {it->second, 0.0, true};
+
+  Stopwatch watch;
+  auto text = readSource(source.entry);
+  if (!text) fail(ErrorKind::Internal, "shader " + source.entry + " not found");
+  EShLanguage stage = EShLangCompute;
+  glslang::TShader shader(stage);
+  const char* strings[] = {text->c_str()};
+  const int lengths[] = {static_cast<int>(text->size())};
+  const char* names[] = {source.entry.c_str()};
+  shader.setStringsWithLengthsAndNames(strings, lengths, names, 1);
+  std::string preamble = shaderPreamble(source);
+  shader.setPreamble(preamble.c_str());
+  shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
+  shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_2);
+  shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_5);
+  Includer includer;
+  auto messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
+  if (!shader.parse(GetDefaultResources(), 460, false, messages, includer))
+    fail(ErrorKind::Internal, "shader compilation failed (" + source.entry + "):\n" + shader.getInfoLog());
+
+  glslang::TProgram program;
+  program.addShader(&shader);
+  if (!program.link(messages))
+    fail(ErrorKind::Internal, "shader link failed (" + source.entry + "):\n" + program.getInfoLog());
+
+  std::vector<uint32_t> spirv;
+  spv::SpvBuildLogger logger;
+  glslang::SpvOptions options;
+  options.disableOptimizer = false;
+  options.optimizeSize = false;
+  glslang::GlslangToSpv(*program.getIntermediate(stage), spirv, &logger, &options);
+  if (!logger.getAllMessages().empty() && spirv.empty())
+    fail(ErrorKind::Internal, "SPIR-V generation failed (" + source.entry + "): " + logger.getAllMessages());
+  cache.emplace(key, spirv);
+  return {std::move(spirv), watch.ms(), false};
+}
+
+}  // namespace vkm

@@ -1,0 +1,122 @@
+#include "vulkan/compute_program.h"
+
+#include <map>
+
+#include "vulkan/check.h"
+#include "vulkan/context.h"
+
+namespace vkm {
+
+ComputeProgram::ComputeProgram(const Context& ctx, std::span<const uint32_t> spirv,
+                               std::span<const BindingSpec> bindings, uint32_t pushConstantBytes,
+                               std::span<const uint32_t> specialization, const std::string& name)
+    : ctx_(ctx) {
+  VkDevice device = ctx.device();
+  VkShaderModule module = VK_NULL_HANDLE;
+  try {
+    std::vector<VkDescriptorSetLayoutBinding> layoutBindings;
+    std::map<VkDescriptorType, uint32_t> typeCounts;
+    for (const BindingSpec& b : bindings) {
+      layoutBindings.push_back({b.binding, b.type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+      ++typeCounts[b.type];
+    }
+    VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    setInfo.bindingCount = static_cast<uint32_t>(layoutBindings.size());
+    setInfo.pBindings = layoutBindings.data();
+    VKM_CHECK(vkCreateDescriptorSetLayout(device, &setInfo, nullptr, &setLayout_));
+
+    VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushConstantBytes};
+    VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    layoutInfo.setLayoutCount = 1;
+    layoutInfo.pSetLayouts = &setLayout_;
+    layoutInfo.pushConstantRangeCount = pushConstantBytes ? 1 : 0;
+    layoutInfo.pPushConstantRanges = &range;
+    VKM_CHECK(vkCreatePipelineLayout(device, &layoutInfo, nullptr, &layout_));
+
+    VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    moduleInfo.codeSize = spirv.size_bytes();
+    moduleInfo.pCode = spirv.data();
+    VKM_CHECK(vkCreateShaderModule(device, &moduleInfo, nullptr, &module));
+
+    std::vector<VkSpecializationMapEntry> entries;
+    for (uint32_t i = 0; i < specialization.size(); ++i)
+      entries.push_back({i, static_cast<uint32_t>(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    VkSpecializationInfo specInfo{static_cast<uint32_t>(entries.size()), entries.data(), specialization.size_bytes(),
+                                  specialization.data()};
+    VkComputePipelineCreateInfo pipelineInfo{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    pipelineInfo.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    pipelineInfo.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    pipelineInfo.stage.module = module;
+    pipelineInfo.stage.pName = "main";
+    pipelineInfo.stage.pSpecializationInfo = specialization.empty() ? nullptr : &specInfo;
+    pipelineInfo.layout = layout_;
+    VKM_CHECK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipelineInfo, nullptr, &pipeline_));
+    vkDestroyShaderModule(device, module, nullptr);
+    module = VK_NULL_HANDLE;
+    ctx.setName(reinterpret_cast<uint64_t>(pipeline_), VK_OBJECT_TYPE_PIPELINE, name);
+
+    std::vector<VkDescriptorPoolSize> sizes;
+    for (auto [type, count] : typeCounts) sizes.push_back({type, count});
+    VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    poolInfo.maxSets = 1;
+    poolInfo.poolSizeCount = static_cast<uint32_t>(sizes.size());
+    poolInfo.pPoolSizes = sizes.data();
+    VKM_CHECK(vkCreateDescriptorPool(device, &poolInfo, nullptr, &pool_));
+    VkDescriptorSetAllocateInfo allocInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    allocInfo.descriptorPool = pool_;
+    allocInfo.descriptorSetCount = 1;
+    allocInfo.pSetLayouts = &setLayout_;
+    VKM_CHECK(vkAllocateDescriptorSets(device, &allocInfo, &set_));
+  } catch (...) {
+    if (module) vkDestroyShaderModule(device, module, nullptr);
+    release();
+    throw;
+  }
+}
+
+ComputeProgram::~ComputeProgram() { release(); }
+
+void ComputeProgram::release() {
+  VkDevice device = ctx_.device();
+  if (pool_) vkDestroyDescriptorPool(device, pool_, nullptr);
+  if (pipeline_) vkDestroyPipeline(device, pipeline_, nullptr);
+  if (layout_) vkDestroyPipelineLayout(device, layout_, nullptr);
+  if (setLayout_) vkDestroyDescriptorSetLayout(device, setLayout_, nullptr);
+  pool_ = VK_NULL_HANDLE;
+  pipeline_ = VK_NULL_HANDLE;
+  layout_ = VK_NULL_HANDLE;
+  setLayout_ = VK_NULL_HANDLE;
+}
+
+void ComputeProgram::bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type) const {
+  VkDescriptorBufferInfo info{buffer, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = set_;
+  write.dstBinding = binding;
+  write.descriptorCount = 1;
+  write.descriptorType = type;
+  write.pBufferInfo = &info;
+  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+}
+
+void ComputeProgram::bindStorageImage(uint32_t binding, VkImageView view) const {
+  VkDescriptorImageInfo info{VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = set_;
+  write.dstBinding = binding;
+  write.descriptorCount = 1;
+  write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  write.pImageInfo = &info;
+  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+}
+
+void ComputeProgram::bind(VkCommandBuffer cmd) const {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
+}
+
+void ComputeProgram::pushConstants(VkCommandBuffer cmd, const void* data, uint32_t bytes) const {
+  vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, bytes, data);
+}
+
+}  // namespace vkm

@@ -1,0 +1,45 @@
+#pragma once
+// A compute pipeline with its descriptor set layout, pipeline layout, and one descriptor set.
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace vkm {
+
+class Context;
+
+struct BindingSpec {
+  uint32_t binding;
+  VkDescriptorType type;
+};
+
+class ComputeProgram {
+ public:
+  // `specialization[i]` is the value of constant_id i (all 32-bit).
+  ComputeProgram(const Context& ctx, std::span<const uint32_t> spirv, std::span<const BindingSpec> bindings,
+                 uint32_t pushConstantBytes, std::span<const uint32_t> specialization, const std::string& name);
+  ~ComputeProgram();
+  ComputeProgram(const ComputeProgram&) = delete;
+  ComputeProgram& operator=(const ComputeProgram&) = delete;
+
+  void bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type) const;
+  void bindStorageImage(uint32_t binding, VkImageView view) const;
+
+  // Binds pipeline and descriptor set on `cmd`.
+  void bind(VkCommandBuffer cmd) const;
+  void pushConstants(VkCommandBuffer cmd, const void* data, uint32_t bytes) const;
+
+ private:
+  void release();
+  const Context& ctx_;
+  VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+};
+
+}  // namespace vkm
