@@ -21,6 +21,7 @@ add_library(engine STATIC
   scene/placement.cpp
   scene/features.cpp
   render/dispatch_plan.cpp
+  render/scene_buffers.cpp
   render/renderer.cpp
   io/atomic_file.cpp
   io/image_writer.cpp

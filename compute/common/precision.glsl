@@ -11,7 +11,9 @@
 #define vec3r dvec3
 #define vec4r dvec4
 #define real4 dvec4
-#define R(x) x##LF
+// Literals: R(x) for exactly representable values only (0, 0.5, 1, 2, ...); glslang cannot paste
+// an LF suffix, and a float literal converted to double keeps only float precision.
+#define R(x) double(x)
 // Relative size of the ray-origin offset: a few ulps at the magnitude of the hit point.
 #define VKM_REAL_EPSILON R(1e-13)
 #define VKM_REAL_MAX R(1.7976931348623157e308)

@@ -98,3 +98,16 @@ struct DispatchParams {
   uint counterSlot;
   uint firstPass;        // 1: overwrite the accumulator, 0: add to it
 };
+
+// Probe passes (tests): one ray in, its closest hit out.
+struct ProbeRay {
+  real4 origin;     // xyz
+  real4 direction;  // xyz, any length
+};
+struct ProbeHit {
+  uint primitive;   // VKM_NO_HIT for a miss
+  uint anyHit;      // traceAny over (0, inf) found something
+  uint pad0;
+  uint pad1;
+  real4 normalT;    // xyz unit world normal at the hit, w t
+};

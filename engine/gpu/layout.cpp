@@ -42,6 +42,10 @@ constexpr bool checkLayout() {
   using D = typename L::DispatchParams;
   static_assert(sizeof(D) == 32 && offsetof(D, sampleBegin) == 16 && offsetof(D, counterSlot) == 24 &&
                 offsetof(D, firstPass) == 28);
+  using PR = typename L::ProbeRay;
+  static_assert(sizeof(PR) == 2 * r4 && offsetof(PR, direction) == r4);
+  using PH = typename L::ProbeHit;
+  static_assert(offsetof(PH, anyHit) == 4 && offsetof(PH, normalT) == r4 && sizeof(PH) == 2 * r4);
   return true;
 }
 

@@ -18,10 +18,7 @@ uint64_t driverLoopIterationCap(uint32_t driverId, const std::string& driverInfo
 
 DispatchPlan planDispatches(const PlanInput& in) {
   DispatchPlan plan;
-  uint64_t tilePixels = uint64_t(in.tileSize) * in.tileSize;
-  // Keep each counter of a dispatch below 2^31.
-  uint64_t byCounters = std::max<uint64_t>(1, (uint64_t(1) << 31) / (tilePixels * std::max(1u, in.raysPerSample)));
-  uint64_t samplesPerPass = std::min<uint64_t>(in.samplesPerPixel, byCounters);
+  uint64_t samplesPerPass = in.samplesPerPixel;
   if (in.loopIterationBudget) {
     // Leave headroom for the loops outside the sample loop.
     uint64_t budget = in.loopIterationBudget - in.loopIterationBudget / 8;

@@ -1,7 +1,6 @@
 #pragma once
 // How a frame is cut into dispatches: tiles of the image, times sample passes. A pass holds all
-// samples unless the driver caps loop iterations (Mesa < 23 llvmpipe) or the ray counters of one
-// dispatch could overflow 32 bits.
+// samples unless the driver caps loop iterations per invocation (Mesa < 23 llvmpipe).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,7 +21,6 @@ struct DispatchPlan {
 
 struct PlanInput {
   uint32_t width, height, samplesPerPixel, tileSize;
-  uint32_t raysPerSample;             // 1 + shadow rays, an upper bound
   uint64_t loopIterationsPerSample;   // upper bound of loop back-edges a sample costs
   uint64_t loopIterationBudget;       // 0: unlimited
 };

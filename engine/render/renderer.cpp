@@ -12,6 +12,7 @@
 #include "gpu/layout.h"
 #include "io/progress.h"
 #include "render/dispatch_plan.h"
+#include "render/scene_buffers.h"
 #include "scene/features.h"
 #include "scene/placement.h"
 #include "shader/compiler.h"
@@ -22,22 +23,6 @@
 
 namespace vkm {
 namespace {
-
-constexpr std::array<BindingSpec, 13> kRenderBindings = {{
-    {VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_HEADER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER},
-    {VKM_BINDING_PRIMITIVES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_SPHERES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_PLANES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_BOXES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_DISKS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_CYLINDERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_CONES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_TRANSFORMS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_MATERIALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_LIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-    {VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-}};
 
 uint32_t groups(uint32_t n, uint32_t size) { return (n + size - 1) / size; }
 
@@ -58,8 +43,8 @@ struct Renderer::Impl {
   FrameSetup frame;
   SetupStats setup;
   DispatchPlan plan;
-  Buffer header, counters, accumulator, readback;  // readback only where accumulator is not host-visible
-  std::array<Buffer, 10> arrays;  // primitives .. lights, in kRenderBindings order
+  std::unique_ptr<SceneBuffers> sceneBuffers;
+  Buffer counters, accumulator, readback;  // readback only where the accumulator is not host-visible
   TimestampPool timestamps;
   std::unique_ptr<ComputeProgram> program;
   VkCommandBuffer cmd = VK_NULL_HANDLE;
@@ -94,8 +79,7 @@ struct Renderer::Impl {
     uint64_t lights = scene.lights.size();
     uint64_t perSample = (prims * 3 + 1) * (1 + lights) + lights * 48 + 16;
     uint64_t cap = driverLoopIterationCap(ctx.info().driverId, ctx.info().driverInfo);
-    plan = planDispatches({frame.width, frame.height, frame.samplesPerPixel, settings.tileSize,
-                           static_cast<uint32_t>(1 + lights), perSample, cap});
+    plan = planDispatches({frame.width, frame.height, frame.samplesPerPixel, settings.tileSize, perSample, cap});
     if (cap && plan.passes > 1)
       std::fprintf(stderr,
                    "vkmarch: %s ends shader loops after %llu iterations; rendering %u sample(s) per pass in %u passes\n",
@@ -105,29 +89,17 @@ struct Renderer::Impl {
     CompiledShader shader = compileShader({"render.comp", features.defines(), ""});
     setup.compileMs = shader.compileMs;
     Stopwatch pipelineWatch;
-    std::array<uint32_t, VKM_SPEC_COUNT> spec{};
-    for (size_t k = 0; k < placed.kindCounts.size(); ++k) spec[VKM_SPEC_SPHERE_COUNT + k] = placed.kindCounts[k];
-    spec[VKM_SPEC_LIGHT_COUNT] = static_cast<uint32_t>(scene.lights.size());
-    spec[VKM_SPEC_SAMPLES] = frame.samplesPerPixel;
-    program = std::make_unique<ComputeProgram>(ctx, shader.spirv, kRenderBindings,
-                                               static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)), spec,
-                                               "render");
+    std::vector<BindingSpec> bindings = sceneBindings();
+    bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    bindings.push_back({VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
+                                               static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
+                                               sceneSpecialization(scene, placed, frame), "render");
     setup.pipelineMs = pipelineWatch.ms();
 
     Stopwatch uploadWatch;
-    GpuSceneData data = packScene(scene, placed, settings.precision, frame);
-    header = Buffer(ctx, data.header.size(), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "scene header");
-    header.write(data.header.data(), data.header.size());
-    const Bytes* sources[] = {&data.primitives, &data.spheres, &data.planes,     &data.boxes,     &data.disks,
-                              &data.cylinders,  &data.cones,   &data.transforms, &data.materials, &data.lights};
-    for (size_t i = 0; i < arrays.size(); ++i) {
-      const Bytes& bytes = *sources[i];
-      arrays[i] = Buffer(ctx, std::max<size_t>(bytes.size(), 64), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload,
-                         "scene array " + std::to_string(i));
-      if (!bytes.empty()) arrays[i].write(bytes.data(), bytes.size());
-      program->bindBuffer(kRenderBindings[i + 2].binding, arrays[i].handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    }
-    program->bindBuffer(VKM_BINDING_HEADER, header.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+    sceneBuffers = std::make_unique<SceneBuffers>(ctx, scene, placed, settings.precision, frame);
+    sceneBuffers->bind(*program);
 
     size_t counterBytes = plan.dispatches.size() * VKM_COUNTER_COUNT * sizeof(uint32_t);
     counters = Buffer(ctx, counterBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,

@@ -46,6 +46,12 @@ Json parseJson(const std::string& text, const std::string& file) {
     std::string what = e.what();
     auto at = what.find("parse error");
     fail(ErrorKind::Input, file + ": malformed JSON: " + (at == std::string::npos ? what : what.substr(at)));
+  } catch (const Json::out_of_range& e) {
+    // e.g. "number overflow parsing '1e999'": JSON numbers must be finite doubles.
+    std::string what = e.what();
+    auto at = what.find("] ");
+    fail(ErrorKind::Input, file + ": malformed JSON: " + (at == std::string::npos ? what : what.substr(at + 2)) +
+                               " (numbers must be finite)");
   }
 }
 

@@ -64,6 +64,12 @@ struct GlslangProcess {
   ~GlslangProcess() { glslang::FinalizeProcess(); }
 };
 
+// Sources from VKMARCH_SHADER_DIR are editable, so they are never cached.
+bool cacheable() {
+  const char* dir = std::getenv("VKMARCH_SHADER_DIR");
+  return !dir || !*dir;
+}
+
 std::string cacheKey(const ShaderProgramSource& source) { return source.entry + "\n" + shaderPreamble(source); }
 
 }  // namespace
@@ -88,7 +94,7 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
   std::lock_guard lock(mutex);
 
   std::string key = cacheKey(source);
-  if (auto it = cache.find(key); it != cache.end()) return {it->second, 0.0, true};
+  if (auto it = cache.find(key); cacheable() && it != cache.end()) return {it->second, 0.0, true};
 
   Stopwatch watch;
   auto text = readSource(source.entry);
@@ -122,7 +128,7 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
   glslang::GlslangToSpv(*program.getIntermediate(stage), spirv, &logger, &options);
   if (!logger.getAllMessages().empty() && spirv.empty())
     fail(ErrorKind::Internal, "SPIR-V generation failed (" + source.entry + "): " + logger.getAllMessages());
-  cache.emplace(key, spirv);
+  if (cacheable()) cache.emplace(key, spirv);
   return {std::move(spirv), watch.ms(), false};
 }
 

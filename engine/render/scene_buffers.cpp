@@ -1,0 +1,55 @@
+#include "render/scene_buffers.h"
+
+#include <algorithm>
+#include <string>
+
+#include "shared/constants.h"
+#include "vulkan/context.h"
+
+namespace vkm {
+namespace {
+
+constexpr std::array<uint32_t, 10> kArrayBindings = {
+    VKM_BINDING_PRIMITIVES, VKM_BINDING_SPHERES,    VKM_BINDING_PLANES,    VKM_BINDING_BOXES,
+    VKM_BINDING_DISKS,      VKM_BINDING_CYLINDERS,  VKM_BINDING_CONES,     VKM_BINDING_TRANSFORMS,
+    VKM_BINDING_MATERIALS,  VKM_BINDING_LIGHTS};
+
+}  // namespace
+
+std::vector<BindingSpec> sceneBindings() {
+  std::vector<BindingSpec> b = {{VKM_BINDING_HEADER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
+  for (uint32_t binding : kArrayBindings) b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+  return b;
+}
+
+std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame) {
+  std::vector<uint32_t> spec(VKM_SPEC_COUNT, 0);
+  for (size_t k = 0; k < placed.kindCounts.size(); ++k) spec[VKM_SPEC_SPHERE_COUNT + k] = placed.kindCounts[k];
+  spec[VKM_SPEC_LIGHT_COUNT] = static_cast<uint32_t>(scene.lights.size());
+  spec[VKM_SPEC_SAMPLES] = frame.samplesPerPixel;
+  return spec;
+}
+
+SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, Precision precision,
+                           FrameSetup frame) {
+  GpuSceneData data = packScene(scene, placed, precision, frame);
+  header_ = Buffer(ctx, data.header.size(), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "scene header");
+  header_.write(data.header.data(), data.header.size());
+  const Bytes* sources[] = {&data.primitives, &data.spheres, &data.planes,     &data.boxes,     &data.disks,
+                            &data.cylinders,  &data.cones,   &data.transforms, &data.materials, &data.lights};
+  for (size_t i = 0; i < arrays_.size(); ++i) {
+    const Bytes& bytes = *sources[i];
+    // Empty arrays still need a buffer to bind.
+    arrays_[i] = Buffer(ctx, std::max<size_t>(bytes.size(), 64), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload,
+                        "scene array " + std::to_string(kArrayBindings[i]));
+    if (!bytes.empty()) arrays_[i].write(bytes.data(), bytes.size());
+  }
+}
+
+void SceneBuffers::bind(const ComputeProgram& program) const {
+  program.bindBuffer(VKM_BINDING_HEADER, header_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+  for (size_t i = 0; i < arrays_.size(); ++i)
+    program.bindBuffer(kArrayBindings[i], arrays_[i].handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+}
+
+}  // namespace vkm

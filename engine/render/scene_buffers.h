@@ -1,0 +1,32 @@
+#pragma once
+// The scene's GPU buffers (header and arrays, in the shared layout) and the pipeline shape every
+// scene pass uses: the bindings, the feature defines and the specialization constants.
+#include <array>
+#include <vector>
+
+#include "gpu/gpu_scene.h"
+#include "vulkan/compute_program.h"
+#include "vulkan/resources.h"
+
+namespace vkm {
+
+class Context;
+
+// The bindings of compute/scene/bindings.glsl, shared by the render pass and probe passes.
+std::vector<BindingSpec> sceneBindings();
+
+// Specialization constants: per-kind counts, light count, samples per pixel.
+std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame);
+
+class SceneBuffers {
+ public:
+  SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, Precision precision,
+               FrameSetup frame);
+  void bind(const ComputeProgram& program) const;
+
+ private:
+  Buffer header_;
+  std::array<Buffer, 10> arrays_;  // primitives .. lights
+};
+
+}  // namespace vkm

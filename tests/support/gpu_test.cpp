@@ -1,0 +1,114 @@
+#include "support/gpu_test.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "gpu/gpu_scene.h"
+#include "gpu/layout.h"
+#include "render/scene_buffers.h"
+#include "scene/placement.h"
+#include "shader/compiler.h"
+#include "vulkan/compute_program.h"
+#include "vulkan/resources.h"
+
+namespace vkm::test {
+
+Context& gpu() {
+  static std::unique_ptr<Context> ctx = [] {
+    ContextOptions options;
+    options.device = "auto";
+    options.validation = Validation::On;
+    return std::make_unique<Context>(options);
+  }();
+  return *ctx;
+}
+
+namespace {
+
+template <typename L>
+std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision) {
+  Context& ctx = gpu();
+  PlacedScene placed = placeScene(scene);
+  FrameSetup frame{16, 16, 1};
+  FeatureSet features = analyseFeatures(scene, placed, precision);
+  CompiledShader shader = compileShader({"probe/intersect.comp", features.defines(), ""});
+  std::vector<BindingSpec> bindings = sceneBindings();
+  bindings.push_back({VKM_BINDING_PROBE_INPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+  bindings.push_back({VKM_BINDING_PROBE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+  ComputeProgram program(ctx, shader.spirv, bindings, sizeof(uint32_t), sceneSpecialization(scene, placed, frame),
+                         "probe");
+  SceneBuffers buffers(ctx, scene, placed, precision, frame);
+  buffers.bind(program);
+
+  using R = typename L::real;
+  std::vector<typename L::ProbeRay> input;
+  for (const Ray3& r : rays)
+    input.push_back({{R(r.origin.x), R(r.origin.y), R(r.origin.z), 0},
+                     {R(r.direction.x), R(r.direction.y), R(r.direction.z), 0}});
+  Buffer in(ctx, input.size() * sizeof(input[0]), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "probe rays");
+  in.write(input.data(), input.size() * sizeof(input[0]));
+  Buffer out(ctx, rays.size() * sizeof(typename L::ProbeHit), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback,
+             "probe hits");
+  program.bindBuffer(VKM_BINDING_PROBE_INPUT, in.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  program.bindBuffer(VKM_BINDING_PROBE_OUTPUT, out.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  uint32_t count = static_cast<uint32_t>(rays.size());
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    program.bind(cmd);
+    program.pushConstants(cmd, &count, sizeof(count));
+    vkCmdDispatch(cmd, (count + VKM_WORKGROUP_LINEAR - 1) / VKM_WORKGROUP_LINEAR, 1, 1);
+    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &barrier, 0,
+                         nullptr, 0, nullptr);
+  });
+  out.invalidate();
+  std::vector<ProbeResult> results;
+  const auto* hits = static_cast<const typename L::ProbeHit*>(out.mapped());
+  for (uint32_t i = 0; i < count; ++i) {
+    const auto& h = hits[i];
+    results.push_back({h.primitive != VKM_NO_HIT, h.primitive, h.anyHit != 0, double(h.normalT.w),
+                       glm::dvec3(h.normalT.x, h.normalT.y, h.normalT.z)});
+  }
+  return results;
+}
+
+}  // namespace
+
+std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision) {
+  return precision == Precision::Double ? runProbe<gpu::LayoutD>(scene, rays, precision)
+                                        : runProbe<gpu::LayoutF>(scene, rays, precision);
+}
+
+RenderedImage renderScene(const SceneDesc& scene, Precision precision, uint32_t spp, FrameStats* stats) {
+  RenderSettings settings;
+  settings.precision = precision;
+  settings.samplesPerPixel = spp;
+  settings.progress = false;
+  settings.tileSize = 64;  // several tiles even for small test images
+  Renderer renderer(gpu(), scene, settings);
+  return renderer.render(stats);
+}
+
+Ray3 cameraRay(const SceneDesc& scene, double x, double y) {
+  const CameraDesc& cam = scene.camera;
+  glm::dvec3 forward = glm::normalize(cam.lookAt - cam.position);
+  glm::dvec3 right = glm::normalize(glm::cross(forward, cam.up));
+  glm::dvec3 up = glm::cross(right, forward);
+  double tanHalf = std::tan(glm::radians(cam.fovY) * 0.5);
+  double aspect = double(scene.width) / double(scene.height);
+  double nx = 2.0 * (x + 0.5) / scene.width - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / scene.height;
+  return {cam.position, glm::normalize(forward + nx * tanHalf * aspect * right + ny * tanHalf * up)};
+}
+
+std::string sourcePath(const std::string& relative) { return std::string(VKMARCH_TEST_SOURCE_DIR) + "/" + relative; }
+
+glm::dvec3 pixel(const RenderedImage& image, uint32_t x, uint32_t y) {
+  size_t i = (size_t(y) * image.width + x) * 3;
+  return {image.rgb[i], image.rgb[i + 1], image.rgb[i + 2]};
+}
+
+}  // namespace vkm::test

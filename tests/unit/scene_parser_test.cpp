@@ -1,0 +1,106 @@
+// Scene parsing and validation on the CPU: values, defaults, and every error naming the JSON path.
+#include <gtest/gtest.h>
+#include <vulkan/vulkan.h>
+
+#include "core/error.h"
+#include "render/dispatch_plan.h"
+#include "scene/placement.h"
+#include "scene/scene_loader.h"
+
+namespace vkm {
+namespace {
+
+std::string errorOf(const std::string& json) {
+  try {
+    parseScene(json, "s.json");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SceneParser, ReadsFieldsAndDefaults) {
+  SceneDesc s = parseScene(R"({"image": {"width": 20, "height": 10, "samples": 4},
+    "materials": {"m": {"color": 0.5, "ks": 0.2}},
+    "objects": [{"type": "sphere", "radius": 2, "material": "m"}, {"type": "plane"}],
+    "lights": [{"type": "point", "position": [1, 2, 3], "attenuation": [1, 0.5, 0.25]}]})", "s.json");
+  EXPECT_EQ(s.width, 20u);
+  EXPECT_EQ(s.samplesPerPixel, 4u);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[1].color, glm::dvec3(0.5));
+  EXPECT_EQ(s.primitives[0].material, 1u);
+  EXPECT_EQ(s.primitives[1].material, 0u);  // the default material
+  EXPECT_EQ(s.lights[0].attenuation, glm::dvec3(1, 0.5, 0.25));
+  EXPECT_TRUE(s.lights[0].castsShadows);
+}
+
+TEST(SceneParser, ErrorsNameThePathAndReason) {
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere", "radius": -1}]})"),
+            "s.json: /objects/0/radius: must be greater than 0, got -1");
+  EXPECT_EQ(errorOf(R"({"camera": {"fov": 180}})"), "s.json: /camera/fov: must be in (0, 180) degrees, got 180");
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere", "radus": 1}]})"),
+            "s.json: /objects/0/radus: unknown field; did you mean 'radius'?");
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere", "material": "gren"}], "materials": {"green": {}}})"),
+            "s.json: /objects/0/material: unknown material 'gren'; did you mean 'green'?");
+  EXPECT_EQ(errorOf(R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})"),
+            "s.json: /lights/0/direction: a direction must have non-zero length");
+  EXPECT_NE(errorOf(R"({"lights": [{"type": "point", "position": [0, 1, 0], "attenuation": [0, 0, 1]}]})")
+                .find("s.json: /lights/0/attenuation: a0 + a1*d + a2*d^2 must be positive"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"lights": [{"type": "point", "position": [0, 1, 0], "attenuation": [1, -3, 1]}]})")
+                .find("/lights/0/attenuation"),
+            std::string::npos);
+  EXPECT_EQ(errorOf(R"({"image": {"width": 0}})"), "s.json: /image/width: must be in [1, 32768], got 0");
+  EXPECT_EQ(errorOf(R"({"image": {"width": "wide"}})"), "s.json: /image/width: expected an integer, got a string");
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere", "center": [0, 1e999, 0]}]})"),
+            "s.json: malformed JSON: number overflow parsing '1e999' (numbers must be finite)");
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "spere"}]})"),
+            "s.json: /objects/0/type: unknown object type 'spere'; did you mean 'sphere'?");
+  EXPECT_EQ(errorOf(R"({"camera": {"position": [0, 0, 0], "look_at": [0, 0, 0]}})"),
+            "s.json: /camera/look_at: must differ from the camera position");
+  EXPECT_NE(errorOf("{\n  \"image\": {,}\n}").find("s.json: malformed JSON: parse error at line 2, column"),
+            std::string::npos);
+}
+
+TEST(Placement, FoldsSimilaritiesIntoWorldSpace) {
+  SceneDesc s = parseScene(R"({"objects": [
+    {"type": "sphere", "center": [1, 0, 0], "radius": 1, "transform": {"scale": 2, "rotate": [0, 90, 0], "translate": [0, 1, 0]}},
+    {"type": "sphere", "radius": 1, "transform": {"scale": [1, 2, 1]}},
+    {"type": "box", "size": 2, "transform": {"scale": [1, 3, 1], "translate": [1, 0, 0]}}]})", "s.json");
+  PlacedScene placed = placeScene(s);
+  ASSERT_EQ(placed.primitives.size(), 3u);
+  const PlacedPrimitive& a = placed.primitives[0];
+  EXPECT_FALSE(a.objectFromWorld.has_value());
+  EXPECT_NEAR(a.radius, 2.0, 1e-12);
+  EXPECT_NEAR(a.center.x, 0.0, 1e-12);   // (1,0,0) rotated 90 about y is (0,0,-1), scaled, moved up
+  EXPECT_NEAR(a.center.y, 1.0, 1e-12);
+  EXPECT_NEAR(a.center.z, -2.0, 1e-12);
+  EXPECT_TRUE(placed.primitives[1].objectFromWorld.has_value());  // an ellipsoid stays in object space
+  EXPECT_FALSE(placed.primitives[2].objectFromWorld.has_value());  // axis-aligned scale keeps an AABB
+  EXPECT_NEAR(placed.primitives[2].boxMax.y, 3.0, 1e-12);
+}
+
+TEST(DispatchPlan, TilesCoverTheImageOnce) {
+  DispatchPlan plan = planDispatches({100, 70, 3, 32, 10, 0});
+  EXPECT_EQ(plan.passes, 1u);
+  uint64_t pixels = 0;
+  for (const auto& d : plan.dispatches) pixels += uint64_t(d.width) * d.height;
+  EXPECT_EQ(pixels, 100u * 70u);
+  EXPECT_EQ(plan.dispatches.size(), 4u * 3u);
+}
+
+TEST(DispatchPlan, LoopCappedDriversGetSamplePasses) {
+  // 10,000 iterations a sample under a 65,535 cap: 5 samples a pass (with headroom), 20 passes.
+  DispatchPlan plan = planDispatches({64, 64, 100, 64, 10000, 65535});
+  EXPECT_EQ(plan.samplesPerPass, 5u);
+  EXPECT_EQ(plan.passes, 20u);
+  EXPECT_EQ(plan.dispatches.back().sampleEnd, 100u);
+  EXPECT_FALSE(plan.dispatches.back().firstPass);
+  EXPECT_THROW(planDispatches({64, 64, 1, 64, 70000, 65535}), Error);
+  EXPECT_EQ(driverLoopIterationCap(VK_DRIVER_ID_MESA_LLVMPIPE, "Mesa 22.3.6 (LLVM 15.0.6)"), 65535u);
+  EXPECT_EQ(driverLoopIterationCap(VK_DRIVER_ID_MESA_LLVMPIPE, "Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"), 0u);
+}
+
+}  // namespace
+}  // namespace vkm

@@ -1,0 +1,71 @@
+// Every entry shader compiles in float and in double with every feature define on (so every module
+// in compute/ is compiled), and a shader error names the file and line.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "scene/features.h"
+#include "shader/compiler.h"
+
+namespace vkm {
+namespace {
+
+std::vector<ShaderDefine> allFeatures(Precision precision) {
+  FeatureSet f;
+  f.primitiveKinds.fill(true);
+  f.transformedKinds.fill(true);
+  f.pointLights = f.directionalLights = f.shadows = true;
+  f.precision = precision;
+  return f.defines();
+}
+
+TEST(ShaderCompile, EveryEntryInBothPrecisions) {
+  int entries = 0;
+  for (const std::string& file : shaderFiles()) {
+    if (!file.ends_with(".comp")) continue;
+    ++entries;
+    for (Precision p : {Precision::Float, Precision::Double}) {
+      CompiledShader s = compileShader({file, allFeatures(p), ""});
+      EXPECT_GT(s.spirv.size(), 100u) << file;
+      EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";
+    }
+  }
+  EXPECT_GE(entries, 2);
+}
+
+TEST(ShaderCompile, EveryModuleIsEmbedded) {
+  std::filesystem::path dir = std::filesystem::path(VKMARCH_TEST_SOURCE_DIR) / ".." / "compute";
+  std::vector<std::string> embedded = shaderFiles();
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    std::string rel = std::filesystem::relative(entry.path(), dir).generic_string();
+    EXPECT_NE(std::find(embedded.begin(), embedded.end(), rel), embedded.end()) << rel;
+  }
+}
+
+TEST(ShaderCompile, ErrorsNameFileAndLine) {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "vkmarch-shader-error-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(std::filesystem::path(VKMARCH_TEST_SOURCE_DIR) / ".." / "compute", dir,
+                        std::filesystem::copy_options::recursive);
+  {
+    std::ofstream broken(dir / "geometry" / "plane.glsl", std::ios::app);
+    broken << "\nthis is not glsl;\n";
+  }
+  setenv("VKMARCH_SHADER_DIR", dir.c_str(), 1);
+  try {
+    compileShader({"render.comp", allFeatures(Precision::Float), ""});
+    ADD_FAILURE() << "a broken shader compiled";
+  } catch (const Error& e) {
+    std::string message = e.what();
+    EXPECT_NE(message.find("geometry/plane.glsl:"), std::string::npos) << message;
+  }
+  unsetenv("VKMARCH_SHADER_DIR");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace vkm
