@@ -7,10 +7,13 @@ struct Ray {
   vec3r direction;
 };
 
-// Closest-hit query result: parametric distance and the primitive hit (VKM_NO_HIT for none).
+// Closest-hit query result: parametric distance, the primitive hit (VKM_NO_HIT for none) and its
+// material. The material is picked up in the traversal loop, where the primitive index is uniform
+// across the subgroup, so shading needs no divergent load of the primitive table.
 struct Hit {
   real t;
   uint primitive;
+  uint material;
 };
 
 vec3r rayAt(Ray ray, real t) { return ray.origin + t * ray.direction; }

@@ -9,40 +9,59 @@ struct Surface {
   uint material;
 };
 
+// Kind and index in the kind's array of a primitive id: ids are sorted by kind, and the counts are
+// specialization constants, so this is a few constant comparisons and no memory access.
+uvec2 kindAndIndex(uint id) {
+  uint base = 0u;
+  if (id < base + kSphereCount) return uvec2(VKM_PRIM_SPHERE, id - base);
+  base += kSphereCount;
+  if (id < base + kPlaneCount) return uvec2(VKM_PRIM_PLANE, id - base);
+  base += kPlaneCount;
+  if (id < base + kBoxCount) return uvec2(VKM_PRIM_BOX, id - base);
+  base += kBoxCount;
+  if (id < base + kDiskCount) return uvec2(VKM_PRIM_DISK, id - base);
+  base += kDiskCount;
+  if (id < base + kCylinderCount) return uvec2(VKM_PRIM_CYLINDER, id - base);
+  base += kCylinderCount;
+  return uvec2(VKM_PRIM_CONE, id - base);
+}
+
 // Outward normal of a primitive at a point given in the record's own space.
-vec3r localNormal(Primitive prim, vec3r p) {
-  switch (prim.kind) {
+vec3r localNormal(uvec2 prim, vec3r p) {
+  uint index = prim.y;
+  switch (prim.x) {
 #if VKM_HAS_SPHERE
-    case VKM_PRIM_SPHERE: return sphereNormal(spheres[prim.index], p);
+    case VKM_PRIM_SPHERE: return sphereNormal(spheres[index], p);
 #endif
 #if VKM_HAS_PLANE
-    case VKM_PRIM_PLANE: return planeNormal(planes[prim.index]);
+    case VKM_PRIM_PLANE: return planeNormal(planes[index]);
 #endif
 #if VKM_HAS_BOX
-    case VKM_PRIM_BOX: return boxNormal(boxes[prim.index], p);
+    case VKM_PRIM_BOX: return boxNormal(boxes[index], p);
 #endif
 #if VKM_HAS_DISK
-    case VKM_PRIM_DISK: return diskNormal(disks[prim.index]);
+    case VKM_PRIM_DISK: return diskNormal(disks[index]);
 #endif
 #if VKM_HAS_CYLINDER
-    case VKM_PRIM_CYLINDER: return cylinderNormal(cylinders[prim.index], p);
+    case VKM_PRIM_CYLINDER: return cylinderNormal(cylinders[index], p);
 #endif
 #if VKM_HAS_CONE
-    case VKM_PRIM_CONE: return coneNormal(cones[prim.index], p);
+    case VKM_PRIM_CONE: return coneNormal(cones[index], p);
 #endif
     default: return vec3r(0, 1, 0);
   }
 }
 
 Surface surfaceAt(Ray ray, Hit hit) {
-  Primitive prim = primitives[hit.primitive];
+  uvec2 prim = kindAndIndex(hit.primitive);
   Surface s;
   s.position = rayAt(ray, hit.t);
-  s.material = prim.material;
+  s.material = hit.material;
 #if VKM_HAS_TRANSFORMS
-  if (prim.transform != VKM_NO_TRANSFORM) {
-    vec3r local = pointToObject(s.position, prim.transform);
-    s.normal = normalize(normalToWorld(localNormal(prim, local), prim.transform));
+  uint transform = primitives[hit.primitive].transform;
+  if (transform != VKM_NO_TRANSFORM) {
+    vec3r local = pointToObject(s.position, transform);
+    s.normal = normalize(normalToWorld(localNormal(prim, local), transform));
     return s;
   }
 #endif

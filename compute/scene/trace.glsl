@@ -49,7 +49,7 @@ VKM_DEFINE_HIT(hitCone, intersectCone, cones, VKM_XFORM_CONE)
 #define VKM_CLOSEST_LOOP(HIT, COUNT) \
   for (uint i = 0u; i < COUNT; ++i) { \
     real t = HIT(i, base, ray, tMin, hit.t); \
-    if (t < hit.t) { hit.t = t; hit.primitive = base + i; } \
+    if (t < hit.t) { hit.t = t; hit.primitive = base + i; hit.material = primitives[base + i].material; } \
   }
 #define VKM_ANY_LOOP(HIT, COUNT) \
   for (uint i = 0u; i < COUNT; ++i) { \
@@ -57,7 +57,7 @@ VKM_DEFINE_HIT(hitCone, intersectCone, cones, VKM_XFORM_CONE)
   }
 
 Hit traceClosest(Ray ray, real tMin, real tMax) {
-  Hit hit = Hit(tMax, VKM_NO_HIT);
+  Hit hit = Hit(tMax, VKM_NO_HIT, 0u);
   uint base = 0u;
 #if VKM_HAS_SPHERE
   VKM_CLOSEST_LOOP(hitSphere, kSphereCount)

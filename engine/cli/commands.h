@@ -16,7 +16,7 @@ struct CommonOptions {
   std::string device = "auto";
   std::string precision = "float";
   uint32_t width = 0, height = 0, spp = 0;
-  uint32_t tile = 512;
+  uint32_t tile = 256;
 
   void add(CLI::App& app);
   ContextOptions contextOptions() const;

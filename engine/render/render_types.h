@@ -11,7 +11,7 @@ struct RenderSettings {
   uint32_t width = 0, height = 0;   // 0: the scene's
   uint32_t samplesPerPixel = 0;     // 0: the scene's
   Precision precision = Precision::Float;
-  uint32_t tileSize = 512;          // pixels per tile edge
+  uint32_t tileSize = 256;          // pixels per tile edge (256 measured fastest on lavapipe)
   double submitBudgetMs = 100;      // aim for submissions about this long
   bool progress = true;             // progress bar on a terminal for renders over a second
 };

@@ -70,7 +70,9 @@ bool cacheable() {
   return !dir || !*dir;
 }
 
-std::string cacheKey(const ShaderProgramSource& source) { return source.entry + "\n" + shaderPreamble(source); }
+std::string cacheKey(const ShaderProgramSource& source) {
+  return source.entry + "\n" + shaderPreamble(source) + "\n" + source.text;
+}
 
 }  // namespace
 
@@ -97,7 +99,7 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
   if (auto it = cache.find(key); cacheable() && it != cache.end()) return {it->second, 0.0, true};
 
   Stopwatch watch;
-  auto text = readSource(source.entry);
+  auto text = source.text.empty() ? readSource(source.entry) : std::optional<std::string>(source.text);
   if (!text) fail(ErrorKind::Internal, "shader " + source.entry + " not found");
   EShLanguage stage = EShLangCompute;
   glslang::TShader shader(stage);
