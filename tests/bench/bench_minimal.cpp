@@ -114,9 +114,10 @@ class MinimalRenderer {
     return timestamps_.elapsedNs(0, 1) * 1e-6;
   }
 
-  float channel(size_t pixel, int c) {
+  // RGBA floats of the last frame.
+  const float* pixels() {
     pixels_.invalidate();
-    return static_cast<const float*>(pixels_.mapped())[pixel * 4 + c];
+    return static_cast<const float*>(pixels_.mapped());
   }
 
  private:
@@ -161,9 +162,10 @@ int main(int argc, char** argv) {
     }
     double maxDiff = 0;
     size_t differing = 0, pixels = size_t(image.width) * image.height;
+    const float* reference = minimal.pixels();
     for (size_t p = 0; p < pixels; ++p)
       for (int c = 0; c < 3; ++c) {
-        double d = std::abs(double(image.rgb[p * 3 + c]) - minimal.channel(p, c));
+        double d = std::abs(double(image.rgb[p * 3 + c]) - double(reference[p * 4 + c]));
         maxDiff = std::max(maxDiff, d);
         if (d > 1e-3) ++differing;
       }
