@@ -22,7 +22,3 @@ target_link_libraries(cli_tests PRIVATE GTest::gtest_main vkmarch_warnings)
 target_compile_definitions(cli_tests PRIVATE VKMARCH_EXE="$<TARGET_FILE:vkmarch>")
 add_dependencies(cli_tests vkmarch)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
-
-if(VKMARCH_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()

@@ -130,7 +130,13 @@ int typeRank(VkPhysicalDeviceType type) {
 
 Validation validationFromEnvironment() {
   const char* value = std::getenv("VKMARCH_VALIDATION");
-  if (!value || !*value || std::strcmp(value, "0") == 0) return Validation::Off;
+#ifdef NDEBUG
+  constexpr Validation kDefault = Validation::Off;  // release: opt-in
+#else
+  constexpr Validation kDefault = Validation::On;   // debug builds validate unless told not to
+#endif
+  if (!value || !*value) return kDefault;
+  if (std::strcmp(value, "0") == 0) return Validation::Off;
   if (std::strcmp(value, "fatal") == 0) return Validation::Fatal;
   return Validation::On;
 }

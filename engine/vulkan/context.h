@@ -16,7 +16,6 @@ enum class Validation { Off, On, Fatal };
 struct ContextOptions {
   // "auto" (prefer a real GPU, fall back to a CPU device), "cpu", or a device index.
   std::string device = "auto";
-  // Off by default for users; VKMARCH_VALIDATION=1 (or =fatal) in the environment turns it on.
   Validation validation = Validation::Off;
   // Instance extensions a window system needs (the preview's surface).
   std::vector<const char*> instanceExtensions;
@@ -24,7 +23,8 @@ struct ContextOptions {
   std::function<bool(VkInstance, VkPhysicalDevice, uint32_t family)> queueFamilyFilter;
 };
 
-// Reads VKMARCH_VALIDATION: unset/0 Off, "fatal" Fatal, anything else On.
+// Reads VKMARCH_VALIDATION: 0 Off, "fatal" Fatal (non-zero exit on any message), anything else On;
+// unset: On in debug builds, Off in release builds.
 Validation validationFromEnvironment();
 
 struct DeviceInfo {
