@@ -1,6 +1,10 @@
 // Known-answer renders: the classic model evaluated in closed form at chosen pixels.
-#include <cmath>
+#include <OpenImageIO/imagebuf.h>
 
+#include <cmath>
+#include <filesystem>
+
+#include "io/image_writer.h"
 #include "scene/scene_loader.h"
 #include "support/gpu_test.h"
 
@@ -22,16 +26,19 @@ TEST_F(KnownAnswerTest, PlaneUnderDirectionalLightIsUniform) {
     "lights": [{"type": "directional", "direction": )" + dir + R"(, "intensity": [1.0, 0.8, 0.5]}]
   })", "<test>");
   for (Precision precision : {Precision::Float, Precision::Double}) {
-    RenderedImage image = renderScene(scene, precision);
+    // Through the EXR writer and back: linear float end to end.
+    std::string path = (std::filesystem::temp_directory_path() / "vkmarch-known-answer.exr").string();
+    writeImage(path, renderScene(scene, precision));
+    OIIO::ImageBuf exr(path);
+    ASSERT_TRUE(exr.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << exr.geterror();
     glm::dvec3 c(0.9, 0.6, 0.3), ia(0.2, 0.3, 0.4), il(1.0, 0.8, 0.5);
     glm::dvec3 want = c * (0.5 * ia + 0.7 * il * std::cos(theta));
     double worst = 0;
-    for (uint32_t y = 0; y < image.height; ++y)
-      for (uint32_t x = 0; x < image.width; ++x) {
-        glm::dvec3 got = pixel(image, x, y);
-        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(got[k] - want[k]));
-      }
+    for (int y = 0; y < exr.spec().height; ++y)
+      for (int x = 0; x < exr.spec().width; ++x)
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(double(exr.getchannel(x, y, 0, k)) - want[k]));
     EXPECT_LT(worst, 1e-5) << (precision == Precision::Double ? "double" : "float");
+    std::filesystem::remove(path);
   }
 }
 
