@@ -228,12 +228,13 @@ struct Renderer::Impl {
     const auto* src = static_cast<const float*>(result.mapped());
     const float scale = 1.0f / static_cast<float>(frame.samplesPerPixel);
     uint64_t rays = 0;
+    float* dst = image.rgb.data();
     for (size_t p = 0; p < pixels; ++p) {
       for (int ch = 0; ch < 3; ++ch) {
         float v = src[p * 4 + ch] * scale;
-        image.rgb[p * 3 + ch] = std::isfinite(v) ? v : 0.0f;  // never write a NaN or Inf pixel
+        dst[p * 3 + ch] = v - v == 0.0f ? v : 0.0f;  // false for NaN and Inf: never write one
       }
-      rays += static_cast<uint64_t>(src[p * 4 + 3]);  // exact: per-pixel counts stay far below 2^24
+      rays += static_cast<uint32_t>(static_cast<int32_t>(src[p * 4 + 3]));  // exact: counts stay below 2^24
     }
     // Every sample traces exactly one camera ray; the rest are shadow rays.
     stats.primaryRays = uint64_t(pixels) * frame.samplesPerPixel;

@@ -185,7 +185,9 @@ Context::~Context() { release(); }
 
 void Context::release() {
   if (device_) {
-    vkDeviceWaitIdle(device_);
+    // A destructor cannot throw: report a failed wait and go on releasing.
+    if (VkResult r = vkDeviceWaitIdle(device_); r != VK_SUCCESS)
+      std::fprintf(stderr, "vkmarch: vkDeviceWaitIdle failed: %s\n", vkResultName(r));
     if (commandPool_) vkDestroyCommandPool(device_, commandPool_, nullptr);
     vkDestroyDevice(device_, nullptr);
   }
