@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <future>
+#include <thread>
+#include <vector>
 
 #include "core/error.h"
 #include "core/timer.h"
@@ -32,6 +35,31 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags 
   b.srcAccessMask = srcAccess;
   b.dstAccessMask = dstAccess;
   vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &b, 0, nullptr, 0, nullptr);
+}
+
+// Accumulator (rgb sum, ray count) to linear RGB: scales by 1/spp, replaces any non-finite value by
+// 0 and returns the rays counted. Large frames are split over the host's threads.
+uint64_t convertAccumulator(const float* src, float* dst, size_t pixels, float scale) {
+  auto convert = [=](size_t begin, size_t end) {
+    uint64_t rays = 0;
+    for (size_t p = begin; p < end; ++p) {
+      for (int ch = 0; ch < 3; ++ch) {
+        float v = src[p * 4 + ch] * scale;
+        dst[p * 3 + ch] = v - v == 0.0f ? v : 0.0f;  // false for NaN and Inf: never write one
+      }
+      rays += static_cast<uint32_t>(static_cast<int32_t>(src[p * 4 + 3]));  // exact: counts stay below 2^24
+    }
+    return rays;
+  };
+  size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
+  if (pixels < (size_t(1) << 18) || threads == 1) return convert(0, pixels);
+  std::vector<std::future<uint64_t>> parts;
+  size_t chunk = (pixels + threads - 1) / threads;
+  for (size_t t = 1; t < threads; ++t)
+    parts.push_back(std::async(std::launch::async, convert, std::min(pixels, t * chunk), std::min(pixels, (t + 1) * chunk)));
+  uint64_t rays = convert(0, std::min(pixels, chunk));
+  for (auto& part : parts) rays += part.get();
+  return rays;
 }
 
 }  // namespace
@@ -227,15 +255,7 @@ struct Renderer::Impl {
     image.rgb.resize(pixels * 3);
     const auto* src = static_cast<const float*>(result.mapped());
     const float scale = 1.0f / static_cast<float>(frame.samplesPerPixel);
-    uint64_t rays = 0;
-    float* dst = image.rgb.data();
-    for (size_t p = 0; p < pixels; ++p) {
-      for (int ch = 0; ch < 3; ++ch) {
-        float v = src[p * 4 + ch] * scale;
-        dst[p * 3 + ch] = v - v == 0.0f ? v : 0.0f;  // false for NaN and Inf: never write one
-      }
-      rays += static_cast<uint32_t>(static_cast<int32_t>(src[p * 4 + 3]));  // exact: counts stay below 2^24
-    }
+    uint64_t rays = convertAccumulator(src, image.rgb.data(), pixels, scale);
     // Every sample traces exactly one camera ray; the rest are shadow rays.
     stats.primaryRays = uint64_t(pixels) * frame.samplesPerPixel;
     stats.shadowRays = rays - std::min(rays, stats.primaryRays);
