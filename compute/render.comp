@@ -6,7 +6,7 @@
 #include "scene/bindings.glsl"
 #include "common/random.glsl"
 #include "camera.glsl"
-#include "lighting/classic.glsl"
+#include "lighting/secondary.glsl"
 
 layout(local_size_x = VKM_WORKGROUP_X, local_size_y = VKM_WORKGROUP_Y) in;
 // A storage buffer, not an image: lavapipe stores to a linear buffer several times faster.
@@ -18,8 +18,20 @@ layout(push_constant) uniform PushBlock { DispatchParams params; };
 vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
   Ray ray = cameraRay(samplePosition(pixel, s));
   ++rays;
+#if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY
+  vec3r radiance = traceRadiance(ray, rays);
+#else
+  // Primary rays only: no stack to keep.
   Hit hit = traceClosest(ray, R(0.0), VKM_REAL_MAX);
-  vec3r radiance = hit.primitive == VKM_NO_HIT ? vec3r(scene.background.rgb) : shadeClassic(ray, hit, rays);
+  vec3r radiance = vec3r(scene.background.rgb);
+  if (hit.primitive != VKM_NO_HIT) {
+    Surface surf = surfaceAt(ray, hit);
+    vec3r viewDir = -normalize(ray.direction);
+    // Two-sided: shade the side the ray arrived from (planes, disks, a camera inside a sphere).
+    vec3r n = dot(surf.normal, viewDir) < R(0.0) ? -surf.normal : surf.normal;
+    radiance = shadeClassic(ray, hit, surf, materials[surf.material], n, viewDir, rays);
+  }
+#endif
   if (any(isnan(radiance)) || any(isinf(radiance))) {
     radiance = vec3r(0);
     ++nonFinite;

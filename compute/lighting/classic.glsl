@@ -1,10 +1,13 @@
 // The classic illumination model at one surface point:
-//   I = C k_a I_a + sum_l f_att,l vis_l I_l (C k_d max(N.L, 0) + S k_s max(R.V, 0)^n)
-// with C the diffuse colour, S the specular colour, R the mirror direction of L about N. A light
-// contributes only where N.L > 0 (a light behind the surface lights neither term).
+//   I = C k_a I_a + sum_l f_att,l vis_l I_l (C k_d max(N.L, 0) + S W(theta) lobe^n)
+// with C the diffuse colour, S the specular colour, lobe = max(R.V, 0) (Phong, R the mirror
+// direction of L about N) or max(N.H, 0) (Blinn), and W(theta) = k_s or k_s F(theta) at the light's
+// incidence theta (fresnel.glsl). A light contributes only where N.L > 0. vis is 0 or 1 for opaque
+// occluders; transparent occluders pass k_t of the light at each crossing.
 #ifndef VKM_CLASSIC_GLSL
 #define VKM_CLASSIC_GLSL
 #include "../scene/surface.glsl"
+#include "fresnel.glsl"
 #include "lights.glsl"
 
 // Distance to push a secondary ray's origin off the surface: a few ulps of the largest magnitude
@@ -14,13 +17,33 @@ real originOffset(Ray ray, real t, vec3r p) {
   return VKM_REAL_EPSILON * magnitude;
 }
 
-// Adds the shadow rays it traces to `rays`.
-vec3r shadeClassic(Ray ray, Hit hit, inout uint rays) {
-  Surface surf = surfaceAt(ray, hit);
-  Material mat = materials[surf.material];
-  vec3r viewDir = -normalize(ray.direction);
-  // Two-sided: shade the side the ray arrived from (planes, disks, a camera inside a sphere).
-  vec3r n = dot(surf.normal, viewDir) < R(0.0) ? -surf.normal : surf.normal;
+// What reaches a surface point of everything a light sends along the shadow segment (0, tMax).
+vec3r shadowTransmittance(Ray ray, real tMax, inout uint rays) {
+  ++rays;
+#if VKM_HAS_TRANSPARENCY
+  // Cross transparent occluders one by one, multiplying by their k_t; an opaque one ends it.
+  vec3r transmitted = vec3r(1);
+  for (uint crossing = 0u; crossing < 16u; ++crossing) {
+    Hit hit = traceClosest(ray, R(0.0), tMax);
+    if (hit.primitive == VKM_NO_HIT) return transmitted;
+    real kt = real(materials[hit.material].diffuseShine.w);
+    if (kt <= R(0.0)) return vec3r(0);
+    transmitted *= kt;
+    vec3r p = rayAt(ray, hit.t);
+    real step = hit.t + originOffset(ray, hit.t, p);
+    ray.origin = rayAt(ray, step);
+    tMax = tMax == VKM_REAL_MAX ? tMax : tMax - step;
+    if (tMax <= R(0.0)) return transmitted;
+    ++rays;
+  }
+  return vec3r(0);
+#else
+  return traceAny(ray, R(0.0), tMax) ? vec3r(0) : vec3r(1);
+#endif
+}
+
+// The local (direct) term at a hit. `n` faces the viewer; adds the shadow rays it traces to `rays`.
+vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r viewDir, inout uint rays) {
   vec3r color = vec3r(mat.colorAmbient.rgb);
   vec3r specularColor = vec3r(mat.specularKs.rgb);
   real ka = real(mat.colorAmbient.w), ks = real(mat.specularKs.w);
@@ -34,19 +57,27 @@ vec3r shadeClassic(Ray ray, Hit hit, inout uint rays) {
     LightSample ls = sampleLight(light, surf.position, n);
     real nDotL = dot(n, ls.toLight);
     if (nDotL <= R(0.0)) continue;
+    vec3r radiance = ls.radiance;
 #if VKM_HAS_SHADOWS
     if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
-      ++rays;
       // The segment ends at the light; a distant light's segment is unbounded.
       real tMax = ls.distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(vec3r(light.position.xyz) - shadowOrigin);
-      if (traceAny(Ray(shadowOrigin, ls.toLight), R(0.0), tMax)) continue;
+      radiance *= shadowTransmittance(Ray(shadowOrigin, ls.toLight), tMax, rays);
+      if (radiance == vec3r(0)) continue;
     }
 #endif
-    vec3r reflected = R(2.0) * nDotL * n - ls.toLight;
-    real rDotV = dot(reflected, viewDir);
     vec3r term = color * (kd * nDotL);
-    if (rDotV > R(0.0) && ks > R(0.0)) term += specularColor * (ks * powr(min(rDotV, R(1.0)), shininess));
-    result += ls.radiance * term;
+    if (ks > R(0.0)) {
+      real lobe;
+#if VKM_HAS_BLINN
+      if ((mat.flags & VKM_MATERIAL_BLINN) != 0u)
+        lobe = dot(n, normalize(ls.toLight + viewDir));
+      else
+#endif
+        lobe = dot(R(2.0) * nDotL * n - ls.toLight, viewDir);
+      if (lobe > R(0.0)) term += specularColor * specularW(mat, nDotL) * powr(min(lobe, R(1.0)), shininess);
+    }
+    result += radiance * term;
   }
   return result;
 }

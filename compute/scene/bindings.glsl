@@ -14,6 +14,7 @@ layout(constant_id = VKM_SPEC_CYLINDER_COUNT) const uint kCylinderCount = 0u;
 layout(constant_id = VKM_SPEC_CONE_COUNT) const uint kConeCount = 0u;
 layout(constant_id = VKM_SPEC_LIGHT_COUNT) const uint kLightCount = 0u;
 layout(constant_id = VKM_SPEC_SAMPLES) const uint kSamplesPerPixel = 1u;
+layout(constant_id = VKM_SPEC_MAX_DEPTH) const uint kMaxDepth = 0u;
 
 layout(std140, set = 0, binding = VKM_BINDING_HEADER) uniform SceneHeaderBlock { SceneHeader scene; };
 layout(std430, set = 0, binding = VKM_BINDING_PRIMITIVES) readonly buffer PrimitiveBuffer { Primitive primitives[]; };

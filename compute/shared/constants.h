@@ -38,7 +38,11 @@
 #define VKM_SPEC_CONE_COUNT     5
 #define VKM_SPEC_LIGHT_COUNT    6
 #define VKM_SPEC_SAMPLES        7  // samples per pixel of the frame
-#define VKM_SPEC_COUNT          8
+#define VKM_SPEC_MAX_DEPTH      8  // secondary bounces a camera ray may spawn (reflection, refraction)
+#define VKM_SPEC_COUNT          9
+
+// Capacity of the explicit stack of secondary rays; the deepest max_depth is one less.
+#define VKM_RAY_STACK_SIZE 16
 
 // Primitive kinds. Primitives are sorted by kind, so each kind is a contiguous id range.
 #define VKM_PRIM_SPHERE   0u
@@ -49,10 +53,20 @@
 #define VKM_PRIM_CONE     5u
 #define VKM_PRIM_KIND_COUNT 6u
 
-// Light kinds (spot and Warn lights will join these).
+// Light kinds (Warn lights will join these).
 #define VKM_LIGHT_POINT       0u
 #define VKM_LIGHT_DIRECTIONAL 1u
-#define VKM_LIGHT_KIND_COUNT  2u
+#define VKM_LIGHT_SPOT        2u
+#define VKM_LIGHT_KIND_COUNT  3u
+
+// Material flags.
+#define VKM_MATERIAL_BLINN 1u   // specular lobe (N.H)^n instead of Phong's (R.V)^n
+
+// What W(theta) is: the classic constant k_s, or k_s times a Fresnel reflectance.
+#define VKM_FRESNEL_NONE       0u
+#define VKM_FRESNEL_SCHLICK    1u
+#define VKM_FRESNEL_DIELECTRIC 2u
+#define VKM_FRESNEL_CONDUCTOR  3u
 
 // Light flags.
 #define VKM_LIGHT_CASTS_SHADOWS 1u

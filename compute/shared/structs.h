@@ -45,13 +45,20 @@ struct Transform {
   real4 row2;
 };
 
-// The classic model's coefficients. Fields marked "full model" are laid out now and read by the
-// shader once reflection, transparency and W(theta) land.
+// The classic model's coefficients (see scenes/README.md for their meaning).
 struct Material {
-  real4 colorAmbient;    // rgb diffuse colour, w k_a
-  real4 specularKs;      // rgb specular colour (white by default), w k_s
-  real4 diffuseShine;    // x k_d, y shininess n, z k_r (full model), w k_t (full model)
-  real4 optics;          // x index of refraction (full model), yzw unused
+  uint flags;            // VKM_MATERIAL_*
+  uint fresnel;          // VKM_FRESNEL_*: what W(theta) is
+  uint pad0;
+  uint pad1;
+  real4 colorAmbient;    // rgb diffuse colour C, w k_a
+  real4 specularKs;      // rgb specular colour S, w k_s
+  real4 diffuseShine;    // x k_d, y shininess n, z k_r (mirror reflection), w k_t (transparency)
+  real4 optics;          // x index of refraction, yzw unused
+  real4 fresnelF0;       // rgb F0 of Schlick's approximation
+  real4 conductorN;      // rgb real part n of a conductor's complex index of refraction
+  real4 conductorK;      // rgb imaginary part k
+  real4 absorption;      // rgb Beer-Lambert absorption coefficient per unit length inside
 };
 
 struct Light {
@@ -59,10 +66,11 @@ struct Light {
   uint flags;            // VKM_LIGHT_CASTS_SHADOWS
   uint gridX;            // Warn grid (full model)
   uint gridY;
-  real4 position;        // xyz world position (point), w unused
-  real4 direction;       // xyz unit direction the light travels (directional), w unused
+  real4 position;        // xyz world position (point, spot), w unused
+  real4 direction;       // xyz unit direction the light travels (directional; spot axis), w unused
   real4 intensity;       // rgb I_l, w unused
   real4 attenuation;     // a0, a1, a2 of 1/(a0 + a1*d + a2*d^2), w unused
+  real4 cone;            // spot: x cos(theta_l) of the cone half-angle, y exponent a; zw unused
 };
 
 // Everything one frame needs besides the arrays; a uniform block.
@@ -73,6 +81,7 @@ struct SceneHeader {
   real4 cameraForward;   // xyz unit view direction
   real4 background;      // rgb radiance of rays that hit nothing
   real4 ambient;         // rgb I_a
+  real4 quality;         // x minimum contribution of a secondary ray, yzw unused
   uint sphereCount;
   uint planeCount;
   uint boxCount;

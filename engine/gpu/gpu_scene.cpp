@@ -39,6 +39,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.cameraForward = r4<L>(forward);
   h.background = r4<L>(scene.background);
   h.ambient = r4<L>(scene.ambient);
+  h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, 0, 0));
   const auto& c = placed.kindCounts;
   h.sphereCount = c[0];
   h.planeCount = c[1];
@@ -85,24 +86,37 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   }
   for (const MaterialDesc& m : scene.materials) {
     typename L::Material g{};
+    g.flags = m.specularModel == SpecularModel::Blinn ? VKM_MATERIAL_BLINN : 0u;
+    g.fresnel = static_cast<uint32_t>(m.fresnel);  // FresnelMode matches VKM_FRESNEL_*
     g.colorAmbient = r4<L>(m.color, m.ka);
     g.specularKs = r4<L>(m.specularColor, m.ks);
-    g.diffuseShine = r4<L>(glm::dvec3(m.kd, m.shininess, 0), 0);
-    g.optics = r4<L>(glm::dvec3(1, 0, 0));
+    g.diffuseShine = r4<L>(glm::dvec3(m.kd, m.shininess, m.kr), m.kt);
+    g.optics = r4<L>(glm::dvec3(m.ior, 0, 0));
+    g.fresnelF0 = r4<L>(m.f0);
+    g.conductorN = r4<L>(m.conductorN);
+    g.conductorK = r4<L>(m.conductorK);
+    g.absorption = r4<L>(m.absorption);
     append(out.materials, g);
   }
   for (const LightDesc& l : scene.lights) {
     typename L::Light g{};
-    g.kind = l.kind == LightKind::Point ? VKM_LIGHT_POINT : VKM_LIGHT_DIRECTIONAL;
+    g.kind = l.kind == LightKind::Point ? VKM_LIGHT_POINT
+             : l.kind == LightKind::Spot ? VKM_LIGHT_SPOT
+                                         : VKM_LIGHT_DIRECTIONAL;
     g.flags = l.castsShadows ? VKM_LIGHT_CASTS_SHADOWS : 0u;
     g.position = r4<L>(l.position);
     g.direction = r4<L>(l.direction);
     g.intensity = r4<L>(l.intensity);
     g.attenuation = r4<L>(l.attenuation);
+    g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(l.coneAngle)), l.coneExponent, 0));
     append(out.lights, g);
   }
   return out;
 }
+
+static_assert(uint32_t(FresnelMode::Schlick) == VKM_FRESNEL_SCHLICK &&
+              uint32_t(FresnelMode::Dielectric) == VKM_FRESNEL_DIELECTRIC &&
+              uint32_t(FresnelMode::Conductor) == VKM_FRESNEL_CONDUCTOR);
 
 }  // namespace
 

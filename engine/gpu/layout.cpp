@@ -20,25 +20,29 @@ constexpr bool checkLayout() {
   static_assert(sizeof(typename L::Transform) == 3 * r4 && offsetof(typename L::Transform, row1) == r4 &&
                 offsetof(typename L::Transform, row2) == 2 * r4);
   using M = typename L::Material;
-  static_assert(sizeof(M) == 4 * r4 && offsetof(M, specularKs) == r4 && offsetof(M, diffuseShine) == 2 * r4 &&
-                offsetof(M, optics) == 3 * r4);
+  static_assert(offsetof(M, flags) == 0 && offsetof(M, fresnel) == 4);
+  static_assert(offsetof(M, colorAmbient) == r4 && offsetof(M, specularKs) == 2 * r4 &&
+                offsetof(M, diffuseShine) == 3 * r4 && offsetof(M, optics) == 4 * r4 &&
+                offsetof(M, fresnelF0) == 5 * r4 && offsetof(M, conductorN) == 6 * r4 &&
+                offsetof(M, conductorK) == 7 * r4 && offsetof(M, absorption) == 8 * r4 && sizeof(M) == 9 * r4);
   // Light: four uints, then real4s aligned to their own size (16 bytes of padding with doubles).
   using Li = typename L::Light;
   static_assert(offsetof(Li, kind) == 0 && offsetof(Li, flags) == 4 && offsetof(Li, gridX) == 8 &&
                 offsetof(Li, gridY) == 12);
   static_assert(offsetof(Li, position) == r4 && offsetof(Li, direction) == 2 * r4 &&
-                offsetof(Li, intensity) == 3 * r4 && offsetof(Li, attenuation) == 4 * r4 && sizeof(Li) == 5 * r4);
+                offsetof(Li, intensity) == 3 * r4 && offsetof(Li, attenuation) == 4 * r4 &&
+                offsetof(Li, cone) == 5 * r4 && sizeof(Li) == 6 * r4);
   using H = typename L::SceneHeader;
   static_assert(offsetof(H, cameraOrigin) == 0 && offsetof(H, cameraRight) == r4 && offsetof(H, cameraUp) == 2 * r4 &&
                 offsetof(H, cameraForward) == 3 * r4 && offsetof(H, background) == 4 * r4 &&
-                offsetof(H, ambient) == 5 * r4);
-  static_assert(offsetof(H, sphereCount) == 6 * r4 && offsetof(H, planeCount) == 6 * r4 + 4 &&
-                offsetof(H, boxCount) == 6 * r4 + 8 && offsetof(H, diskCount) == 6 * r4 + 12 &&
-                offsetof(H, cylinderCount) == 6 * r4 + 16 && offsetof(H, coneCount) == 6 * r4 + 20 &&
-                offsetof(H, lightCount) == 6 * r4 + 24 && offsetof(H, primitiveCount) == 6 * r4 + 28 &&
-                offsetof(H, imageWidth) == 6 * r4 + 32 && offsetof(H, imageHeight) == 6 * r4 + 36 &&
-                offsetof(H, samplesPerPixel) == 6 * r4 + 40 && offsetof(H, strataX) == 6 * r4 + 44);
-  static_assert(sizeof(H) == 6 * r4 + 48 + (r4 == 32 ? 16 : 0));
+                offsetof(H, ambient) == 5 * r4 && offsetof(H, quality) == 6 * r4);
+  static_assert(offsetof(H, sphereCount) == 7 * r4 && offsetof(H, planeCount) == 7 * r4 + 4 &&
+                offsetof(H, boxCount) == 7 * r4 + 8 && offsetof(H, diskCount) == 7 * r4 + 12 &&
+                offsetof(H, cylinderCount) == 7 * r4 + 16 && offsetof(H, coneCount) == 7 * r4 + 20 &&
+                offsetof(H, lightCount) == 7 * r4 + 24 && offsetof(H, primitiveCount) == 7 * r4 + 28 &&
+                offsetof(H, imageWidth) == 7 * r4 + 32 && offsetof(H, imageHeight) == 7 * r4 + 36 &&
+                offsetof(H, samplesPerPixel) == 7 * r4 + 40 && offsetof(H, strataX) == 7 * r4 + 44);
+  static_assert(sizeof(H) == 7 * r4 + 48 + (r4 == 32 ? 16 : 0));
   using D = typename L::DispatchParams;
   static_assert(sizeof(D) == 32 && offsetof(D, sampleBegin) == 16 && offsetof(D, counterSlot) == 24 &&
                 offsetof(D, firstPass) == 28);

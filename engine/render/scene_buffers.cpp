@@ -27,6 +27,7 @@ std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedSc
   for (size_t k = 0; k < placed.kindCounts.size(); ++k) spec[VKM_SPEC_SPHERE_COUNT + k] = placed.kindCounts[k];
   spec[VKM_SPEC_LIGHT_COUNT] = static_cast<uint32_t>(scene.lights.size());
   spec[VKM_SPEC_SAMPLES] = frame.samplesPerPixel;
+  spec[VKM_SPEC_MAX_DEPTH] = scene.quality.maxDepth;
   return spec;
 }
 

@@ -10,8 +10,22 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     f.primitiveKinds[static_cast<size_t>(p.kind)] = true;
     if (p.objectFromWorld) f.transformedKinds[static_cast<size_t>(p.kind)] = true;
   }
+  for (const MaterialDesc& m : scene.materials) {
+    // Only materials some primitive uses shape the shader (the default material may be unused).
+    bool used = false;
+    for (const PlacedPrimitive& p : placed.primitives) used = used || &scene.materials[p.material] == &m;
+    if (!used) continue;
+    f.blinn = f.blinn || (m.specularModel == SpecularModel::Blinn && m.ks > 0);
+    f.fresnel[static_cast<size_t>(m.fresnel)] = true;
+    bool deep = scene.quality.maxDepth > 0;
+    f.reflection = f.reflection || (deep && m.kr > 0);
+    f.transparency = f.transparency || (m.kt > 0);
+    f.absorption = f.absorption || (m.kt > 0 && (m.absorption.x > 0 || m.absorption.y > 0 || m.absorption.z > 0));
+  }
   for (const LightDesc& l : scene.lights) {
-    (l.kind == LightKind::Point ? f.pointLights : f.directionalLights) = true;
+    if (l.kind == LightKind::Point) f.pointLights = true;
+    if (l.kind == LightKind::Directional) f.directionalLights = true;
+    if (l.kind == LightKind::Spot) f.spotLights = true;
     f.shadows = f.shadows || (l.castsShadows && !placed.primitives.empty());
   }
   f.precision = precision;
@@ -32,7 +46,15 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_TRANSFORMS", flag(anyTransform)});
   d.push_back({"VKM_HAS_POINT_LIGHT", flag(pointLights)});
   d.push_back({"VKM_HAS_DIRECTIONAL_LIGHT", flag(directionalLights)});
+  d.push_back({"VKM_HAS_SPOT_LIGHT", flag(spotLights)});
   d.push_back({"VKM_HAS_SHADOWS", flag(shadows)});
+  d.push_back({"VKM_HAS_BLINN", flag(blinn)});
+  d.push_back({"VKM_HAS_FRESNEL_SCHLICK", flag(fresnel[1])});
+  d.push_back({"VKM_HAS_FRESNEL_DIELECTRIC", flag(fresnel[2])});
+  d.push_back({"VKM_HAS_FRESNEL_CONDUCTOR", flag(fresnel[3])});
+  d.push_back({"VKM_HAS_REFLECTION", flag(reflection)});
+  d.push_back({"VKM_HAS_TRANSPARENCY", flag(transparency)});
+  d.push_back({"VKM_HAS_ABSORPTION", flag(absorption)});
   return d;
 }
 
@@ -45,6 +67,11 @@ std::string FeatureSet::describe() const {
   s += " |";
   if (pointLights) s += " point";
   if (directionalLights) s += " directional";
+  if (spotLights) s += " spot";
+  if (blinn) s += " | blinn";
+  if (fresnel[1] || fresnel[2] || fresnel[3]) s += " | fresnel";
+  if (reflection) s += " | reflection";
+  if (transparency) s += absorption ? " | transparency+absorption" : " | transparency";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   return s;

@@ -19,6 +19,12 @@ struct FeatureSet {
   std::array<bool, 6> transformedKinds{};   // kinds with at least one object-space record
   bool pointLights = false;
   bool directionalLights = false;
+  bool spotLights = false;
+  bool blinn = false;                       // some material uses (N.H)^n
+  std::array<bool, 4> fresnel{};            // W(theta) kinds used, indexed by FresnelMode
+  bool reflection = false;                  // some k_r > 0 (and max_depth > 0)
+  bool transparency = false;                // some k_t > 0
+  bool absorption = false;                  // some transparent material absorbs
   bool shadows = false;                     // some light casts shadows onto some primitive
   Precision precision = Precision::Float;
 

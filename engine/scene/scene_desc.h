@@ -16,11 +16,21 @@ struct CameraDesc {
   double fovY = 45;  // vertical field of view, degrees
 };
 
+enum class SpecularModel : uint32_t { Phong, Blinn };
+enum class FresnelMode : uint32_t { None, Schlick, Dielectric, Conductor };
+
 struct MaterialDesc {
   std::string name;
   glm::dvec3 color{0.8};          // diffuse colour C
   glm::dvec3 specularColor{1.0};  // S
   double ka = 0.1, kd = 0.9, ks = 0.0, shininess = 32;
+  SpecularModel specularModel = SpecularModel::Phong;
+  FresnelMode fresnel = FresnelMode::None;  // W(theta) = k_s, or k_s * F(theta)
+  glm::dvec3 f0{0.04};                      // Schlick
+  glm::dvec3 conductorN{1.0}, conductorK{0.0};
+  double ior = 1.5;                         // dielectric Fresnel and refraction
+  double kr = 0, kt = 0;                    // mirror reflection, transparency
+  glm::dvec3 absorption{0.0};               // Beer-Lambert coefficient inside, per unit length
 };
 
 enum class PrimitiveKind : uint32_t { Sphere, Plane, Box, Disk, Cylinder, Cone };
@@ -42,7 +52,7 @@ struct PrimitiveDesc {
   glm::dmat4 worldFromObject{1.0};
 };
 
-enum class LightKind : uint32_t { Point, Directional };
+enum class LightKind : uint32_t { Point, Directional, Spot };
 
 struct LightDesc {
   LightKind kind = LightKind::Point;
@@ -51,7 +61,14 @@ struct LightDesc {
   glm::dvec3 direction{0, -1, 0};   // unit, the direction the light travels
   glm::dvec3 intensity{1.0};
   glm::dvec3 attenuation{1, 0, 0};  // a0, a1, a2
+  double coneAngle = 30;            // spot: half-angle theta_l, degrees
+  double coneExponent = 1;          // spot: a of cos^a(phi)
   bool castsShadows = true;
+};
+
+struct QualityDesc {
+  uint32_t maxDepth = 5;            // secondary bounces (reflection, refraction) per camera ray
+  double minContribution = 1e-3;    // secondary rays whose weight falls below this are not traced
 };
 
 struct SceneDesc {
@@ -61,6 +78,7 @@ struct SceneDesc {
   uint32_t samplesPerPixel = 1;
   glm::dvec3 background{0.05, 0.05, 0.08};
   glm::dvec3 ambient{1.0};          // I_a
+  QualityDesc quality;
   std::vector<MaterialDesc> materials;
   std::vector<PrimitiveDesc> primitives;
   std::vector<LightDesc> lights;

@@ -8,6 +8,7 @@
 #include "core/embedded_files.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "shared/constants.h"
 
 namespace vkm {
 namespace {
@@ -38,6 +39,22 @@ void parseCamera(const JsonObject& root, SceneDesc& scene) {
   if (!(glm::length(side) > 1e-9)) cam.fail("up", "must not be parallel to the view direction");
 }
 
+template <typename Enum>
+Enum parseChoice(const JsonObject& o, std::string_view key, std::initializer_list<std::pair<const char*, Enum>> choices,
+                 Enum fallback) {
+  if (!o.has(key)) return fallback;
+  std::string value = o.string(key);
+  std::vector<std::string_view> names;
+  for (const auto& [name, e] : choices) {
+    if (value == name) return e;
+    names.push_back(name);
+  }
+  std::string list, hint = nearestWord(value, names);
+  for (std::string_view n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+  o.fail(key, "unknown value '" + value + "' (expected one of: " + list + ")" +
+                  (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+}
+
 MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
   MaterialDesc d;
   d.name = name;
@@ -47,6 +64,25 @@ MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
   d.kd = m.nonNegative("kd", d.kd);
   d.ks = m.nonNegative("ks", d.ks);
   d.shininess = m.nonNegative("shininess", d.shininess);
+  d.specularModel = parseChoice(m, "specular_model", {{"phong", SpecularModel::Phong}, {"blinn", SpecularModel::Blinn}},
+                                d.specularModel);
+  d.fresnel = parseChoice(m, "fresnel",
+                          {{"none", FresnelMode::None},
+                           {"schlick", FresnelMode::Schlick},
+                           {"dielectric", FresnelMode::Dielectric},
+                           {"conductor", FresnelMode::Conductor}},
+                          d.fresnel);
+  d.f0 = m.rgb("f0", d.f0);
+  for (int i = 0; i < 3; ++i)
+    if (d.f0[i] > 1) m.fail("f0", "reflectance at normal incidence must be in [0, 1], got " + formatNumber(d.f0[i]));
+  d.conductorN = m.rgb("conductor_n", d.conductorN);
+  d.conductorK = m.rgb("conductor_k", d.conductorK);
+  if (d.fresnel == FresnelMode::Conductor && !m.has("conductor_n"))
+    m.fail("conductor_n", "a conductor needs its complex index: conductor_n and conductor_k (RGB)");
+  d.ior = m.positive("ior", d.ior);
+  d.kr = m.nonNegative("kr", d.kr);
+  d.kt = m.nonNegative("kt", d.kt);
+  d.absorption = m.rgb("absorption", d.absorption);
   return d;
 }
 
@@ -57,7 +93,8 @@ void parseMaterials(const JsonObject& root, SceneDesc& scene) {
   if (!mats.is_object()) root.fail("materials", "expected an object of named materials, got " + jsonTypeName(mats));
   for (const auto& [name, value] : mats.items()) {
     JsonObject m(value, root.pointer("materials") + "/" + name, root.file(),
-                 {"color", "specular_color", "ka", "kd", "ks", "shininess"});
+                 {"color", "specular_color", "ka", "kd", "ks", "shininess", "specular_model", "fresnel", "f0",
+                  "conductor_n", "conductor_k", "ior", "kr", "kt", "absorption"});
     if (name == "default") scene.materials[0] = parseMaterial(m, name);
     else scene.materials.push_back(parseMaterial(m, name));
   }
@@ -183,6 +220,15 @@ bool attenuationPositive(glm::dvec3 a) {
   return a.z > 0 && a.y * a.y < 4 * a.x * a.z;  // minimum at d = -a1 / (2 a2) stays positive
 }
 
+glm::dvec3 parseAttenuation(const JsonObject& o) {
+  glm::dvec3 a = o.vec3("attenuation", glm::dvec3(1, 0, 0));
+  if (!attenuationPositive(a))
+    o.fail("attenuation", "a0 + a1*d + a2*d^2 must be positive for every distance d >= 0 (needs a0 > 0, a2 >= 0, "
+                          "and a1^2 < 4*a0*a2 when a1 < 0); got [" +
+                              formatNumber(a.x) + ", " + formatNumber(a.y) + ", " + formatNumber(a.z) + "]");
+  return a;
+}
+
 LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDesc& scene) {
   if (!node.is_object()) failAt(scene.file, pointer, "expected an object, got " + jsonTypeName(node));
   std::string type = node.contains("type") && node["type"].is_string() ? node["type"].get<std::string>() : "";
@@ -193,12 +239,7 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
     l.kind = LightKind::Point;
     l.position = o.vec3("position");
     l.intensity = o.rgb("intensity", glm::dvec3(1.0));
-    l.attenuation = o.vec3("attenuation", glm::dvec3(1, 0, 0));
-    if (!attenuationPositive(l.attenuation))
-      o.fail("attenuation", "a0 + a1*d + a2*d^2 must be positive for every distance d >= 0 (needs a0 > 0, a2 >= 0, "
-                            "and a1^2 < 4*a0*a2 when a1 < 0); got [" +
-                                formatNumber(l.attenuation.x) + ", " + formatNumber(l.attenuation.y) + ", " +
-                                formatNumber(l.attenuation.z) + "]");
+    l.attenuation = parseAttenuation(o);
     l.castsShadows = o.boolean("shadows", true);
   } else if (type == "directional") {
     JsonObject o(node, pointer, scene.file, {"type", "direction", "intensity", "shadows"});
@@ -206,13 +247,27 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
     l.direction = o.direction("direction");
     l.intensity = o.rgb("intensity", glm::dvec3(1.0));
     l.castsShadows = o.boolean("shadows", true);
+  } else if (type == "spot") {
+    JsonObject o(node, pointer, scene.file,
+                 {"type", "position", "direction", "intensity", "attenuation", "angle", "exponent", "shadows"});
+    l.kind = LightKind::Spot;
+    l.position = o.vec3("position");
+    l.direction = o.direction("direction");
+    l.intensity = o.rgb("intensity", glm::dvec3(1.0));
+    l.attenuation = parseAttenuation(o);
+    l.coneAngle = o.number("angle", l.coneAngle);
+    if (!(l.coneAngle > 0 && l.coneAngle <= 90))
+      o.fail("angle", "the cone half-angle must be in (0, 90] degrees, got " + formatNumber(l.coneAngle));
+    l.coneExponent = o.nonNegative("exponent", l.coneExponent);
+    l.castsShadows = o.boolean("shadows", true);
   } else {
-    std::vector<std::string_view> names = {"point", "directional"};
-    if (!node.contains("type")) failAt(scene.file, pointer + "/type", "required field is missing (point or directional)");
+    std::vector<std::string_view> names = {"point", "directional", "spot"};
+    if (!node.contains("type"))
+      failAt(scene.file, pointer + "/type", "required field is missing (point, directional or spot)");
     std::string hint = nearestWord(type, names);
     failAt(scene.file, pointer + "/type",
-           "unknown light type '" + (type.empty() ? jsonTypeName(node["type"]) : type) + "' (expected point or directional)" +
-               (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+           "unknown light type '" + (type.empty() ? jsonTypeName(node["type"]) : type) +
+               "' (expected point, directional or spot)" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
   }
   return l;
 }
@@ -242,8 +297,14 @@ const char* primitiveKindName(PrimitiveKind kind) {
 SceneDesc sceneFromJson(const Json& json, const std::string& file) {
   SceneDesc scene;
   scene.file = file;
-  JsonObject root(json, "", scene.file, {"image", "camera", "background", "ambient", "materials", "objects", "lights"});
+  JsonObject root(json, "", scene.file,
+                  {"image", "camera", "background", "ambient", "materials", "objects", "lights", "quality"});
   parseImage(root, scene);
+  if (root.has("quality")) {
+    JsonObject q = root.object("quality", {"max_depth", "min_contribution"});
+    scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
+    scene.quality.minContribution = q.nonNegative("min_contribution", scene.quality.minContribution);
+  }
   parseCamera(root, scene);
   scene.background = root.rgb("background", scene.background);
   scene.ambient = root.rgb("ambient", scene.ambient);

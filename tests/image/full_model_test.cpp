@@ -1,0 +1,233 @@
+// The full illumination model, term by term against closed form: spot lights, W(theta) (Schlick,
+// dielectric and conductor Fresnel), Blinn-Phong, mirror reflection, refraction through a slab,
+// total internal reflection, Beer-Lambert absorption, shadows filtered by transparent occluders.
+#include <cmath>
+#include <complex>
+
+#include "scene/scene_loader.h"
+#include "support/gpu_test.h"
+
+namespace vkm::test {
+namespace {
+
+class FullModelTest : public ValidationGuard {};
+
+std::string vec(glm::dvec3 v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", v.x, v.y, v.z);
+  return buf;
+}
+
+// Where the camera ray through pixel (x, y) meets the plane y = 0.
+glm::dvec3 planePoint(const SceneDesc& scene, uint32_t x, uint32_t y) {
+  Ray3 r = cameraRay(scene, x, y);
+  return r.origin + (-r.origin.y / r.direction.y) * r.direction;
+}
+
+TEST_F(FullModelTest, SpotLightInsideAtTheEdgeAndOutsideTheCone) {
+  const double h = 2.0, angle = 30.0, a = 4.0, kd = 0.8, ka = 0.2, ia = 0.5;
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 61, "height": 61},
+    "camera": {"position": [0, 4, 0.0001], "look_at": [0, 0, 0], "fov": 60},
+    "ambient": 0.5,
+    "materials": {"m": {"color": 1, "ka": 0.2, "kd": 0.8, "ks": 0}},
+    "objects": [{"type": "plane", "material": "m"}],
+    "lights": [{"type": "spot", "position": [0, 2, 0], "direction": [0, -1, 0], "angle": 30, "exponent": 4,
+                "intensity": 1.5, "attenuation": [1, 0, 0]}]
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  int inside = 0, outside = 0;
+  for (uint32_t y = 0; y < 61; y += 3)
+    for (uint32_t x = 0; x < 61; x += 3) {
+      glm::dvec3 p = planePoint(scene, x, y);
+      double phi = std::atan2(std::hypot(p.x, p.z), h);
+      double margin = std::abs(phi - glm::radians(angle));
+      if (margin < 2e-3) continue;  // at the edge itself the cone is inclusive; either side is right
+      double want = ka * ia;
+      if (phi < glm::radians(angle)) {
+        // N.L = cos(phi); attenuation [1, 0, 0] is distance-free; f_ang = cos^a(phi).
+        want += kd * 1.5 * std::pow(std::cos(phi), a) * std::cos(phi);
+        ++inside;
+      } else {
+        ++outside;
+      }
+      EXPECT_NEAR(pixel(image, x, y).x, want, 2e-5) << x << "," << y << " phi " << phi;
+    }
+  EXPECT_GT(inside, 20);
+  EXPECT_GT(outside, 20);
+}
+
+// Independent references for W(theta) (std::complex for the conductor).
+double schlick(double f0, double c) { return f0 + (1 - f0) * std::pow(1 - c, 5); }
+double fresnelDielectric(double c, double eta) {
+  double s2 = 1 - c * c, ct = std::sqrt(1 - s2 / (eta * eta));
+  double rs = (c - eta * ct) / (c + eta * ct), rp = (eta * c - ct) / (eta * c + ct);
+  return 0.5 * (rs * rs + rp * rp);
+}
+double fresnelConductor(double c, double n, double k) {
+  std::complex<double> eta(n, k), s2(1 - c * c, 0);
+  std::complex<double> ct = std::sqrt(1.0 - s2 / (eta * eta));
+  std::complex<double> rs = (c - eta * ct) / (c + eta * ct), rp = (eta * c - ct) / (eta * c + ct);
+  return 0.5 * (std::norm(rs) + std::norm(rp));
+}
+
+// W(theta) seen directly: k_d = k_a = 0, k_s = 1, n = 0 (lobe^0 = 1), a directional light at
+// incidence theta onto a plane; the centre pixel shows I * W(theta).
+TEST_F(FullModelTest, WThetaMatchesFresnelFormulas) {
+  struct Mode {
+    std::string json;
+    std::function<double(double)> w;
+  };
+  const std::vector<Mode> modes = {
+      {R"("fresnel": "schlick", "f0": 0.04)", [](double c) { return schlick(0.04, c); }},
+      {R"("fresnel": "dielectric", "ior": 1.5)", [](double c) { return fresnelDielectric(c, 1.5); }},
+      {R"("fresnel": "conductor", "conductor_n": 0.27, "conductor_k": 2.78)",
+       [](double c) { return fresnelConductor(c, 0.27, 2.78); }},
+      {R"("fresnel": "none")", [](double) { return 1.0; }},
+  };
+  for (const Mode& mode : modes)
+    for (double degrees : {0.0, 45.0, 80.0, 89.9}) {
+      double theta = glm::radians(degrees);
+      glm::dvec3 dir(std::sin(theta), -std::cos(theta), 0);  // travels towards +x: mirror towards the camera
+      SceneDesc scene = parseScene(R"({
+        "image": {"width": 9, "height": 9},
+        "camera": {"position": [4, 3, 0.001], "look_at": [0, 0, 0], "fov": 10},
+        "materials": {"m": {"color": 1, "ka": 0, "kd": 0, "ks": 1, "shininess": 0, )" + mode.json + R"(}},
+        "objects": [{"type": "plane", "material": "m"}],
+        "lights": [{"type": "directional", "direction": )" + vec(dir) + R"(, "intensity": 2}]
+      })", "<test>");
+      for (Precision p : {Precision::Float, Precision::Double}) {
+        RenderedImage image = renderScene(scene, p);
+        double want = 2.0 * mode.w(std::cos(theta));
+        EXPECT_NEAR(pixel(image, 4, 4).x, want, 1e-5 * std::max(1.0, want)) << mode.json << " at " << degrees;
+      }
+    }
+}
+
+TEST_F(FullModelTest, BlinnLobeIsNDotH) {
+  glm::dvec3 dir = glm::normalize(glm::dvec3(0.3, -1, 0.2));
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 9, "height": 9},
+    "camera": {"position": [2, 3, 1], "look_at": [0, 0, 0], "fov": 10},
+    "materials": {"m": {"color": 1, "ka": 0, "kd": 0, "ks": 0.7, "shininess": 12, "specular_model": "blinn"}},
+    "objects": [{"type": "plane", "material": "m"}],
+    "lights": [{"type": "directional", "direction": )" + vec(dir) + R"(}]
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  Ray3 ray = cameraRay(scene, 4, 4);
+  glm::dvec3 v = -ray.direction, l = -dir, h = glm::normalize(l + v);
+  EXPECT_NEAR(pixel(image, 4, 4).x, 0.7 * std::pow(h.y, 12), 1e-5);
+}
+
+TEST_F(FullModelTest, MirrorReflectsTheBackgroundByKr) {
+  std::string json = R"({
+    "image": {"width": 16, "height": 16},
+    "camera": {"position": [0, 2, 3], "look_at": [0, 0, 0], "fov": 30},
+    "background": [0.2, 0.4, 0.6], "ambient": 0,
+    "materials": {"mirror": {"color": 1, "ka": 0, "kd": 0, "ks": 0, "kr": 0.5}},
+    "objects": [{"type": "plane", "material": "mirror"}],
+    "quality": {"max_depth": DEPTH}
+  })";
+  for (int depth : {0, 1}) {
+    std::string text = json;
+    text.replace(text.find("DEPTH"), 5, std::to_string(depth));
+    RenderedImage image = renderScene(parseScene(text, "<test>"));
+    glm::dvec3 want = depth ? 0.5 * glm::dvec3(0.2, 0.4, 0.6) : glm::dvec3(0);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(pixel(image, 8, 8)[k], want[k], 1e-6) << "depth " << depth;
+  }
+}
+
+// A glass slab (k_t = 1, no Fresnel, n = 1.5) in front of a wall whose lit part ends at x = x0:
+// the edge seen through the slab moves by the slab's lateral displacement. Every pixel of the
+// centre row is checked against rays refracted here in closed form.
+TEST_F(FullModelTest, RefractionThroughASlabShiftsTheEdge) {
+  const double n = 1.5, d = 2.0, x0 = 3.0, zFront = -1.0, zWall = -5.0;
+  const glm::dvec3 sigma(0.5, 0.2, 0.0);
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 200, "height": 9},
+    "camera": {"position": [0, 0, 0], "look_at": [0, 0, -1], "fov": 8},
+    "background": 0, "ambient": 1,
+    "materials": {"glass": {"color": 1, "ka": 0, "kd": 0, "ks": 0, "kt": 1, "ior": 1.5, "absorption": [0.5, 0.2, 0]},
+                  "wall": {"color": 1, "ka": 1, "kd": 0}},
+    "objects": [{"type": "box", "center": [0, 0, -2], "size": [100, 100, 2], "material": "glass"},
+                {"type": "box", "center": [-47, 0, -5.05], "size": [100, 100, 0.1], "material": "wall"}]
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  auto seesWall = [&](double px, bool slab, double* pathInGlass) {
+    Ray3 r = cameraRay(scene, px, 4);
+    glm::dvec3 dir = r.direction, p = r.origin;
+    *pathInGlass = 0;
+    if (slab) {
+      p += ((zFront - p.z) / dir.z) * dir;
+      double sinI = std::hypot(dir.x, dir.y), sinT = sinI / n, cosT = std::sqrt(1 - sinT * sinT);
+      glm::dvec3 lateral = sinI > 0 ? glm::dvec3(dir.x, dir.y, 0) / sinI : glm::dvec3(0);
+      glm::dvec3 inside = sinT * lateral + glm::dvec3(0, 0, -cosT);
+      *pathInGlass = d / cosT;
+      p += *pathInGlass * inside;  // the exit ray is parallel to the entry ray
+    }
+    p += ((zWall - p.z) / dir.z) * dir;
+    return p.x < x0;
+  };
+  int checked = 0, shiftedPixels = 0;
+  for (uint32_t x = 1; x + 1 < 200; ++x) {
+    double path, unused;
+    bool left = seesWall(x - 1.0, true, &unused), right = seesWall(x + 1.0, true, &unused);
+    bool here = seesWall(x, true, &path);
+    if (here != left || here != right) continue;  // next to the edge
+    if (here != seesWall(x, false, &unused)) ++shiftedPixels;
+    glm::dvec3 want = here ? glm::exp(-sigma * path) : glm::dvec3(0);
+    glm::dvec3 got = pixel(image, x, 4);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], want[k], 2e-5) << "column " << x;
+    ++checked;
+  }
+  EXPECT_GT(checked, 190);
+  EXPECT_GE(shiftedPixels, 3) << "the slab must visibly shift the edge";
+}
+
+// Inside a glass plate (n = 1.5) looking up: rays steeper than the critical angle leave through
+// the top face and see the background; the others are totally internally reflected between the
+// faces until max_depth and bring back nothing.
+TEST_F(FullModelTest, TotalInternalReflection) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 41, "height": 41},
+    "camera": {"position": [0, 0, 0], "look_at": [0, 1, 0], "up": [0, 0, 1], "fov": 100},
+    "background": 1, "ambient": 0,
+    "materials": {"glass": {"color": 1, "ka": 0, "kd": 0, "ks": 0, "kt": 1, "ior": 1.5}},
+    "objects": [{"type": "box", "center": [0, 0, 0], "size": [2000, 2, 2000], "material": "glass"}],
+    "quality": {"max_depth": 8}
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  const double critical = std::asin(1 / 1.5);
+  int escaped = 0, trapped = 0;
+  for (uint32_t y = 0; y < 41; ++y)
+    for (uint32_t x = 0; x < 41; ++x) {
+      Ray3 r = cameraRay(scene, x, y);
+      double theta = std::acos(r.direction.y);
+      if (std::abs(theta - critical) < 0.01) continue;
+      double want = theta < critical ? 1.0 : 0.0;
+      (theta < critical ? escaped : trapped)++;
+      EXPECT_NEAR(pixel(image, x, y).x, want, 1e-5) << x << "," << y << " theta " << theta;
+    }
+  EXPECT_GT(escaped, 100);
+  EXPECT_GT(trapped, 100);
+}
+
+// A transparent disk between a slanted distant light and the floor passes k_t of the light.
+TEST_F(FullModelTest, ShadowsThroughGlassAreFiltered) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 33, "height": 33},
+    "camera": {"position": [0, 6, 0.0001], "look_at": [0, 0, 0], "fov": 30},
+    "ambient": 0.5,
+    "materials": {"m": {"color": [1, 1, 1], "ka": 0.2, "kd": 0.8, "ks": 0},
+                  "glass": {"color": 1, "ka": 0, "kd": 0, "ks": 0, "kt": 0.6}},
+    "objects": [{"type": "plane", "material": "m"}, {"type": "disk", "center": [0, 1, 0], "radius": 0.5, "material": "glass"}],
+    "lights": [{"type": "directional", "direction": [1, -1, 0], "intensity": 1}],
+    "quality": {"max_depth": 2}
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  EXPECT_NEAR(pixel(image, 26, 16).x, 0.1 + 0.6 * 0.8 * std::sqrt(0.5), 1e-5);  // in the disk's filtered shadow
+  EXPECT_NEAR(pixel(image, 6, 16).x, 0.1 + 0.8 * std::sqrt(0.5), 1e-5);         // in full light
+}
+
+}  // namespace
+}  // namespace vkm::test
