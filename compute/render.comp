@@ -29,7 +29,7 @@ vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
     vec3r viewDir = -normalize(ray.direction);
     // Two-sided: shade the side the ray arrived from (planes, disks, a camera inside a sphere).
     vec3r n = dot(surf.normal, viewDir) < R(0.0) ? -surf.normal : surf.normal;
-    radiance = shadeClassic(ray, hit, surf, materials[surf.material], n, viewDir, rays);
+    radiance = shadeClassic(ray, hit, surf, surfaceMaterial(surf), n, viewDir, rays);
   }
 #endif
   if (any(isnan(radiance)) || any(isinf(radiance))) {

@@ -9,6 +9,16 @@
 #include "../scene/surface.glsl"
 #include "fresnel.glsl"
 #include "lights.glsl"
+#include "texture.glsl"
+
+// The material at a surface point, its texture applied.
+Material surfaceMaterial(Surface surf) {
+  Material mat = materials[surf.material];
+#if VKM_HAS_TEXTURES
+  applyTexture(mat, surf.uv);
+#endif
+  return mat;
+}
 
 // Distance to push a secondary ray's origin off the surface: a few ulps of the largest magnitude
 // that went into computing the point, so it works at tiny and huge scene scales alike.
@@ -42,42 +52,53 @@ vec3r shadowTransmittance(Ray ray, real tMax, inout uint rays) {
 #endif
 }
 
+// One light sample's diffuse and specular contribution, shadowed.
+vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3r viewDir, vec3r shadowOrigin,
+                        inout uint rays) {
+  real nDotL = dot(n, ls.toLight);
+  if (nDotL <= R(0.0) || ls.radiance == vec3r(0)) return vec3r(0);
+  vec3r radiance = ls.radiance;
+#if VKM_HAS_SHADOWS
+  if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
+    // The segment ends at the light; a distant light's segment is unbounded.
+    real tMax = ls.distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(ls.position - shadowOrigin);
+    radiance *= shadowTransmittance(Ray(shadowOrigin, ls.toLight), tMax, rays);
+    if (radiance == vec3r(0)) return vec3r(0);
+  }
+#endif
+  real ks = real(mat.specularKs.w), kd = real(mat.diffuseShine.x), shininess = real(mat.diffuseShine.y);
+  vec3r term = vec3r(mat.colorAmbient.rgb) * (kd * nDotL);
+  if (ks > R(0.0)) {
+    real lobe;
+#if VKM_HAS_BLINN
+    if ((mat.flags & VKM_MATERIAL_BLINN) != 0u)
+      lobe = dot(n, normalize(ls.toLight + viewDir));
+    else
+#endif
+      lobe = dot(R(2.0) * nDotL * n - ls.toLight, viewDir);
+    if (lobe > R(0.0)) term += vec3r(mat.specularKs.rgb) * specularW(mat, nDotL) * powr(min(lobe, R(1.0)), shininess);
+  }
+  return radiance * term;
+}
+
 // The local (direct) term at a hit. `n` faces the viewer; adds the shadow rays it traces to `rays`.
 vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r viewDir, inout uint rays) {
-  vec3r color = vec3r(mat.colorAmbient.rgb);
-  vec3r specularColor = vec3r(mat.specularKs.rgb);
-  real ka = real(mat.colorAmbient.w), ks = real(mat.specularKs.w);
-  real kd = real(mat.diffuseShine.x), shininess = real(mat.diffuseShine.y);
-
-  vec3r result = color * ka * vec3r(scene.ambient.rgb);
+  vec3r result = vec3r(mat.colorAmbient.rgb) * real(mat.colorAmbient.w) * vec3r(scene.ambient.rgb);
   vec3r shadowOrigin = surf.position + originOffset(ray, hit.t, surf.position) * n;
 
   for (uint l = 0u; l < kLightCount; ++l) {
     Light light = lights[l];
-    LightSample ls = sampleLight(light, surf.position, n);
-    real nDotL = dot(n, ls.toLight);
-    if (nDotL <= R(0.0)) continue;
-    vec3r radiance = ls.radiance;
-#if VKM_HAS_SHADOWS
-    if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
-      // The segment ends at the light; a distant light's segment is unbounded.
-      real tMax = ls.distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(vec3r(light.position.xyz) - shadowOrigin);
-      radiance *= shadowTransmittance(Ray(shadowOrigin, ls.toLight), tMax, rays);
-      if (radiance == vec3r(0)) continue;
+#if VKM_HAS_WARN_LIGHT
+    if (light.kind == VKM_LIGHT_WARN) {
+      // Every grid point is a light of its own, with its own shadow ray: soft shadows.
+      for (uint j = 0u; j < light.gridY; ++j)
+        for (uint i = 0u; i < light.gridX; ++i)
+          result += lightContribution(light, sampleWarnPoint(light, i, j, surf.position, n), mat, n, viewDir,
+                                      shadowOrigin, rays);
+      continue;
     }
 #endif
-    vec3r term = color * (kd * nDotL);
-    if (ks > R(0.0)) {
-      real lobe;
-#if VKM_HAS_BLINN
-      if ((mat.flags & VKM_MATERIAL_BLINN) != 0u)
-        lobe = dot(n, normalize(ls.toLight + viewDir));
-      else
-#endif
-        lobe = dot(R(2.0) * nDotL * n - ls.toLight, viewDir);
-      if (lobe > R(0.0)) term += specularColor * specularW(mat, nDotL) * powr(min(lobe, R(1.0)), shininess);
-    }
-    result += radiance * term;
+    result += lightContribution(light, sampleLight(light, surf.position, n), mat, n, viewDir, shadowOrigin, rays);
   }
   return result;
 }

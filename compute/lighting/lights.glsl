@@ -7,20 +7,27 @@ struct LightSample {
   vec3r toLight;     // unit direction from the point towards the light
   real distance;     // to the light along toLight; VKM_REAL_MAX for distant lights
   vec3r radiance;    // I_l times the attenuation
+  vec3r position;    // where the (point) source is: the shadow segment ends there
 };
 
-#if VKM_HAS_POINT_LIGHT || VKM_HAS_SPOT_LIGHT
+#if VKM_HAS_POINT_LIGHT || VKM_HAS_SPOT_LIGHT || VKM_HAS_WARN_LIGHT
 // 1 / (a0 + a1 d + a2 d^2); the scene loader guarantees the polynomial is positive for d >= 0.
 real radialAttenuation(vec4r a, real d) { return R(1.0) / (a.x + d * (a.y + d * a.z)); }
 
-LightSample samplePointLight(Light light, vec3r p, vec3r n) {
+// A point source at q with intensity I, seen from p.
+LightSample samplePointSource(vec3r q, vec3r intensity, vec4r attenuation, vec3r p, vec3r n) {
   LightSample ls;
-  vec3r offset = vec3r(light.position.xyz) - p;
+  ls.position = q;
+  vec3r offset = q - p;
   ls.distance = length(offset);
   // A light touching the surface: the direction is undefined, take the limit along the normal.
   ls.toLight = ls.distance > R(0.0) ? offset / ls.distance : n;
-  ls.radiance = vec3r(light.intensity.xyz) * radialAttenuation(vec4r(light.attenuation), ls.distance);
+  ls.radiance = intensity * radialAttenuation(attenuation, ls.distance);
   return ls;
+}
+
+LightSample samplePointLight(Light light, vec3r p, vec3r n) {
+  return samplePointSource(vec3r(light.position.xyz), vec3r(light.intensity.xyz), vec4r(light.attenuation), p, n);
 }
 #endif
 
@@ -38,7 +45,28 @@ LightSample sampleSpotLight(Light light, vec3r p, vec3r n) {
 
 #if VKM_HAS_DIRECTIONAL_LIGHT
 LightSample sampleDirectionalLight(Light light) {
-  return LightSample(-vec3r(light.direction.xyz), VKM_REAL_MAX, vec3r(light.intensity.xyz));
+  return LightSample(-vec3r(light.direction.xyz), VKM_REAL_MAX, vec3r(light.intensity.xyz), vec3r(0));
+}
+#endif
+
+#if VKM_HAS_WARN_LIGHT
+// Point (i, j) of a Warn light's grid: a point source at the centre of cell (i, j) of the emitter
+// rectangle, with Warn's cos^p(phi) about the emitter axis, the optional cone cut-off, and flaps:
+// the point being lit must lie within [flapMin, flapMax] in the light's frame (x along the
+// emitter's width, y its height, z its axis, origin its centre), else it gets nothing.
+LightSample sampleWarnPoint(Light light, uint i, uint j, vec3r p, vec3r n) {
+  vec3r centre = vec3r(light.position.xyz), axis = vec3r(light.direction.xyz);
+  vec3r u = vec3r(light.extentU.xyz), v = vec3r(light.extentV.xyz);
+  real su = (R(2.0) * real(i) + R(1.0)) / real(light.gridX) - R(1.0);
+  real sv = (R(2.0) * real(j) + R(1.0)) / real(light.gridY) - R(1.0);
+  LightSample ls = samplePointSource(centre + su * u + sv * v, vec3r(light.intensity.xyz), vec4r(light.attenuation), p, n);
+  real cosPhi = dot(axis, -ls.toLight);
+  real falloff = cosPhi > R(0.0) && cosPhi >= real(light.cone.x) ? powr(cosPhi, real(light.cone.y)) : R(0.0);
+  vec3r rel = p - centre;
+  vec3r local = vec3r(dot(rel, normalize(u)), dot(rel, normalize(v)), dot(rel, axis));
+  if (any(lessThan(local, vec3r(light.flapMin.xyz))) || any(greaterThan(local, vec3r(light.flapMax.xyz)))) falloff = R(0.0);
+  ls.radiance *= falloff;
+  return ls;
 }
 #endif
 
@@ -59,7 +87,7 @@ LightSample sampleLight(Light light, vec3r p, vec3r n) {
 #if VKM_HAS_POINT_LIGHT
   return samplePointLight(light, p, n);
 #endif
-  return LightSample(n, R(0.0), vec3r(0));
+  return LightSample(n, R(0.0), vec3r(0), vec3r(0));
 }
 
 #endif

@@ -45,7 +45,7 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
       pr.weight *= beerLambert(vec3r(materials[pr.medium].absorption.rgb), hit.t * length(pr.ray.direction));
 #endif
     Surface surf = surfaceAt(pr.ray, hit);
-    Material mat = materials[surf.material];
+    Material mat = surfaceMaterial(surf);
     vec3r viewDir = -normalize(pr.ray.direction);
     bool entering = dot(surf.normal, viewDir) >= R(0.0);
     vec3r n = entering ? surf.normal : -surf.normal;

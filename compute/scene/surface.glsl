@@ -7,6 +7,7 @@ struct Surface {
   vec3r position;
   vec3r normal;      // unit, world space, outward
   uint material;
+  vec2 uv;           // texture coordinates (0 unless the scene has textures)
 };
 
 // Kind and index in the kind's array of a primitive id: ids are sorted by kind, and the counts are
@@ -52,20 +53,32 @@ vec3r localNormal(uvec2 prim, vec3r p) {
   }
 }
 
+#if VKM_HAS_TEXTURES
+#include "uv.glsl"
+#endif
+
 Surface surfaceAt(Ray ray, Hit hit) {
   uvec2 prim = kindAndIndex(hit.primitive);
   Surface s;
   s.position = rayAt(ray, hit.t);
   s.material = hit.material;
+  s.uv = vec2(0);
 #if VKM_HAS_TRANSFORMS
   uint transform = primitives[hit.primitive].transform;
   if (transform != VKM_NO_TRANSFORM) {
     vec3r local = pointToObject(s.position, transform);
-    s.normal = normalize(normalToWorld(localNormal(prim, local), transform));
+    vec3r localN = localNormal(prim, local);
+    s.normal = normalize(normalToWorld(localN, transform));
+#if VKM_HAS_TEXTURES
+    s.uv = primitiveUV(prim, local, localN);  // textures stick to the object
+#endif
     return s;
   }
 #endif
   s.normal = normalize(localNormal(prim, s.position));
+#if VKM_HAS_TEXTURES
+  s.uv = primitiveUV(prim, s.position, s.normal);
+#endif
   return s;
 }
 

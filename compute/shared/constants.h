@@ -53,14 +53,23 @@
 #define VKM_PRIM_CONE     5u
 #define VKM_PRIM_KIND_COUNT 6u
 
-// Light kinds (Warn lights will join these).
+// Light kinds.
 #define VKM_LIGHT_POINT       0u
 #define VKM_LIGHT_DIRECTIONAL 1u
 #define VKM_LIGHT_SPOT        2u
-#define VKM_LIGHT_KIND_COUNT  3u
+#define VKM_LIGHT_WARN        3u   // rectangular emitter as a grid of point sources
+#define VKM_LIGHT_KIND_COUNT  4u
 
 // Material flags.
 #define VKM_MATERIAL_BLINN 1u   // specular lobe (N.H)^n instead of Phong's (R.V)^n
+
+// Procedural textures and what they drive.
+#define VKM_TEXTURE_NONE    0u
+#define VKM_TEXTURE_CHECKER 1u
+#define VKM_TEXTURE_STRIPES 2u
+#define VKM_TEXTURE_NOISE   3u
+#define VKM_TARGET_DIFFUSE  0u   // C = mix(color, texture color, t)
+#define VKM_TARGET_SPECULAR 1u   // k_s scaled by t
 
 // What W(theta) is: the classic constant k_s, or k_s times a Fresnel reflectance.
 #define VKM_FRESNEL_NONE       0u

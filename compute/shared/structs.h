@@ -49,8 +49,8 @@ struct Transform {
 struct Material {
   uint flags;            // VKM_MATERIAL_*
   uint fresnel;          // VKM_FRESNEL_*: what W(theta) is
-  uint pad0;
-  uint pad1;
+  uint texture;          // VKM_TEXTURE_*: a procedural pattern t(u, v) in [0, 1]
+  uint textureTarget;    // VKM_TARGET_*: what the pattern drives
   real4 colorAmbient;    // rgb diffuse colour C, w k_a
   real4 specularKs;      // rgb specular colour S, w k_s
   real4 diffuseShine;    // x k_d, y shininess n, z k_r (mirror reflection), w k_t (transparency)
@@ -59,18 +59,24 @@ struct Material {
   real4 conductorN;      // rgb real part n of a conductor's complex index of refraction
   real4 conductorK;      // rgb imaginary part k
   real4 absorption;      // rgb Beer-Lambert absorption coefficient per unit length inside
+  real4 textureColor;    // rgb the colour where t = 1 (diffuse target), w unused
+  real4 textureScale;    // xy pattern cells per unit of u and v, zw offset of (u, v)
 };
 
 struct Light {
   uint kind;             // VKM_LIGHT_*
   uint flags;            // VKM_LIGHT_CASTS_SHADOWS
-  uint gridX;            // Warn grid (full model)
+  uint gridX;            // Warn: point sources across x and y
   uint gridY;
   real4 position;        // xyz world position (point, spot), w unused
   real4 direction;       // xyz unit direction the light travels (directional; spot axis), w unused
   real4 intensity;       // rgb I_l, w unused
   real4 attenuation;     // a0, a1, a2 of 1/(a0 + a1*d + a2*d^2), w unused
-  real4 cone;            // spot: x cos(theta_l) of the cone half-angle, y exponent a; zw unused
+  real4 cone;            // spot: x cos(theta_l), y exponent a; Warn: x cos(cut-off), y exponent p
+  real4 extentU;         // Warn: xyz half the emitter's width along its own x axis (unit x times size/2)
+  real4 extentV;         // Warn: xyz half its height along its own y axis
+  real4 flapMin;         // Warn: xyz flap limits in the light's frame (x, y along extentU/V, z the axis)
+  real4 flapMax;
 };
 
 // Everything one frame needs besides the arrays; a uniform block.

@@ -40,7 +40,10 @@ int runBench(const BenchOptions& opt) {
   if (scenes.empty()) scenes.push_back("");  // the built-in default scene
   // Load every scene before touching the device: a bad scene fails fast.
   std::vector<SceneDesc> descs;
-  for (const std::string& s : scenes) descs.push_back(s.empty() ? defaultScene() : loadScene(s));
+  for (const std::string& s : scenes) {
+    descs.push_back(s.empty() ? defaultScene() : loadScene(s));
+    opt.common.applyTo(descs.back());
+  }
 
   Context ctx(opt.common.contextOptions());
   const DeviceInfo& dev = ctx.info();

@@ -7,6 +7,7 @@
 
 #include "render/render_types.h"
 #include "scene/features.h"
+#include "scene/scene_desc.h"
 #include "vulkan/context.h"
 
 namespace vkm::cli {
@@ -17,10 +18,15 @@ struct CommonOptions {
   std::string precision = "float";
   uint32_t width = 0, height = 0, spp = 0;
   uint32_t tile = 256;
+  uint32_t warnGrid = 0;        // 0: each Warn light's own grid
+  int maxDepth = -1;            // -1: the scene's
+  double minContribution = -1;  // < 0: the scene's
 
   void add(CLI::App& app);
   ContextOptions contextOptions() const;
   RenderSettings renderSettings() const;
+  // Applies the quality knobs that live in the scene (Warn grids, secondary-ray limits).
+  void applyTo(SceneDesc& scene) const;
   Precision precisionValue() const { return precision == "double" ? Precision::Double : Precision::Float; }
 };
 

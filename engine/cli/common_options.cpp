@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "shared/constants.h"
 
 namespace vkm::cli {
 
@@ -13,6 +14,12 @@ void CommonOptions::add(CLI::App& app) {
   app.add_option("--tile", tile, "tile edge in pixels: the image is dispatched tile by tile")
       ->check(CLI::Range(8u, 32768u))
       ->capture_default_str();
+  app.add_option("--warn-grid", warnGrid, "N: every Warn light becomes an N x N grid of point sources")
+      ->check(CLI::Range(1u, 64u));
+  app.add_option("--max-depth", maxDepth, "secondary bounces per camera ray (reflection, refraction)")
+      ->check(CLI::Range(0, VKM_RAY_STACK_SIZE - 1));
+  app.add_option("--min-contribution", minContribution, "secondary rays weighing less are not traced")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--precision", precision, "shader arithmetic: float, or double (the reference)")
       ->check(CLI::IsMember({"float", "double"}))
       ->capture_default_str();
@@ -33,6 +40,13 @@ RenderSettings CommonOptions::renderSettings() const {
   settings.precision = precisionValue();
   settings.tileSize = tile;
   return settings;
+}
+
+void CommonOptions::applyTo(SceneDesc& scene) const {
+  for (LightDesc& l : scene.lights)
+    if (warnGrid && l.kind == LightKind::Warn) l.grid = {warnGrid, warnGrid};
+  if (maxDepth >= 0) scene.quality.maxDepth = static_cast<uint32_t>(maxDepth);
+  if (minContribution >= 0) scene.quality.minContribution = minContribution;
 }
 
 int validationExitCode(const Context& ctx) {

@@ -28,6 +28,7 @@ int runRender(const RenderOptions& opt) {
 
   Stopwatch loadWatch;
   SceneDesc scene = opt.scene.empty() ? defaultScene() : loadScene(opt.scene);
+  opt.common.applyTo(scene);
   double loadMs = loadWatch.ms();
 
   Context ctx(opt.common.contextOptions());

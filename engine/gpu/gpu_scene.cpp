@@ -96,24 +96,43 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     g.conductorN = r4<L>(m.conductorN);
     g.conductorK = r4<L>(m.conductorK);
     g.absorption = r4<L>(m.absorption);
+    g.texture = static_cast<uint32_t>(m.texture.kind);  // TextureKind matches VKM_TEXTURE_*
+    g.textureTarget = m.texture.target == TextureTarget::Specular ? VKM_TARGET_SPECULAR : VKM_TARGET_DIFFUSE;
+    g.textureColor = r4<L>(m.texture.color);
+    g.textureScale = {typename L::real(m.texture.scale.x), typename L::real(m.texture.scale.y),
+                      typename L::real(m.texture.offset.x), typename L::real(m.texture.offset.y)};
     append(out.materials, g);
   }
   for (const LightDesc& l : scene.lights) {
     typename L::Light g{};
     g.kind = l.kind == LightKind::Point ? VKM_LIGHT_POINT
              : l.kind == LightKind::Spot ? VKM_LIGHT_SPOT
+             : l.kind == LightKind::Warn ? VKM_LIGHT_WARN
                                          : VKM_LIGHT_DIRECTIONAL;
     g.flags = l.castsShadows ? VKM_LIGHT_CASTS_SHADOWS : 0u;
     g.position = r4<L>(l.position);
     g.direction = r4<L>(l.direction);
     g.intensity = r4<L>(l.intensity);
     g.attenuation = r4<L>(l.attenuation);
-    g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(l.coneAngle)), l.coneExponent, 0));
+    double cone = l.kind == LightKind::Warn ? l.cutoff : l.coneAngle;
+    g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(cone)), l.coneExponent, 0));
+    if (l.kind == LightKind::Warn) {
+      glm::dvec3 lightY = glm::cross(l.direction, l.right);  // the light's own y axis
+      g.gridX = l.grid.x;
+      g.gridY = l.grid.y;
+      g.extentU = r4<L>(l.right * (0.5 * l.size.x));
+      g.extentV = r4<L>(lightY * (0.5 * l.size.y));
+      g.flapMin = r4<L>(glm::clamp(l.flapMin, glm::dvec3(-1e30), glm::dvec3(1e30)));
+      g.flapMax = r4<L>(glm::clamp(l.flapMax, glm::dvec3(-1e30), glm::dvec3(1e30)));
+      // Each of the grid's points carries an equal share of the intensity.
+      g.intensity = r4<L>(l.intensity / double(l.grid.x * l.grid.y));
+    }
     append(out.lights, g);
   }
   return out;
 }
 
+static_assert(uint32_t(TextureKind::Checker) == VKM_TEXTURE_CHECKER && uint32_t(TextureKind::Noise) == VKM_TEXTURE_NOISE);
 static_assert(uint32_t(FresnelMode::Schlick) == VKM_FRESNEL_SCHLICK &&
               uint32_t(FresnelMode::Dielectric) == VKM_FRESNEL_DIELECTRIC &&
               uint32_t(FresnelMode::Conductor) == VKM_FRESNEL_CONDUCTOR);

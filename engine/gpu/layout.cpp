@@ -20,18 +20,22 @@ constexpr bool checkLayout() {
   static_assert(sizeof(typename L::Transform) == 3 * r4 && offsetof(typename L::Transform, row1) == r4 &&
                 offsetof(typename L::Transform, row2) == 2 * r4);
   using M = typename L::Material;
-  static_assert(offsetof(M, flags) == 0 && offsetof(M, fresnel) == 4);
+  static_assert(offsetof(M, flags) == 0 && offsetof(M, fresnel) == 4 && offsetof(M, texture) == 8 &&
+                offsetof(M, textureTarget) == 12);
   static_assert(offsetof(M, colorAmbient) == r4 && offsetof(M, specularKs) == 2 * r4 &&
                 offsetof(M, diffuseShine) == 3 * r4 && offsetof(M, optics) == 4 * r4 &&
                 offsetof(M, fresnelF0) == 5 * r4 && offsetof(M, conductorN) == 6 * r4 &&
-                offsetof(M, conductorK) == 7 * r4 && offsetof(M, absorption) == 8 * r4 && sizeof(M) == 9 * r4);
+                offsetof(M, conductorK) == 7 * r4 && offsetof(M, absorption) == 8 * r4 &&
+                offsetof(M, textureColor) == 9 * r4 && offsetof(M, textureScale) == 10 * r4 && sizeof(M) == 11 * r4);
   // Light: four uints, then real4s aligned to their own size (16 bytes of padding with doubles).
   using Li = typename L::Light;
   static_assert(offsetof(Li, kind) == 0 && offsetof(Li, flags) == 4 && offsetof(Li, gridX) == 8 &&
                 offsetof(Li, gridY) == 12);
   static_assert(offsetof(Li, position) == r4 && offsetof(Li, direction) == 2 * r4 &&
                 offsetof(Li, intensity) == 3 * r4 && offsetof(Li, attenuation) == 4 * r4 &&
-                offsetof(Li, cone) == 5 * r4 && sizeof(Li) == 6 * r4);
+                offsetof(Li, cone) == 5 * r4 && offsetof(Li, extentU) == 6 * r4 &&
+                offsetof(Li, extentV) == 7 * r4 && offsetof(Li, flapMin) == 8 * r4 && offsetof(Li, flapMax) == 9 * r4 &&
+                sizeof(Li) == 10 * r4);
   using H = typename L::SceneHeader;
   static_assert(offsetof(H, cameraOrigin) == 0 && offsetof(H, cameraRight) == r4 && offsetof(H, cameraUp) == 2 * r4 &&
                 offsetof(H, cameraForward) == 3 * r4 && offsetof(H, background) == 4 * r4 &&

@@ -20,12 +20,14 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     bool deep = scene.quality.maxDepth > 0;
     f.reflection = f.reflection || (deep && m.kr > 0);
     f.transparency = f.transparency || (m.kt > 0);
+    f.textures[static_cast<size_t>(m.texture.kind)] = true;
     f.absorption = f.absorption || (m.kt > 0 && (m.absorption.x > 0 || m.absorption.y > 0 || m.absorption.z > 0));
   }
   for (const LightDesc& l : scene.lights) {
     if (l.kind == LightKind::Point) f.pointLights = true;
     if (l.kind == LightKind::Directional) f.directionalLights = true;
     if (l.kind == LightKind::Spot) f.spotLights = true;
+    if (l.kind == LightKind::Warn) f.warnLights = true;
     f.shadows = f.shadows || (l.castsShadows && !placed.primitives.empty());
   }
   f.precision = precision;
@@ -47,6 +49,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_POINT_LIGHT", flag(pointLights)});
   d.push_back({"VKM_HAS_DIRECTIONAL_LIGHT", flag(directionalLights)});
   d.push_back({"VKM_HAS_SPOT_LIGHT", flag(spotLights)});
+  d.push_back({"VKM_HAS_WARN_LIGHT", flag(warnLights)});
   d.push_back({"VKM_HAS_SHADOWS", flag(shadows)});
   d.push_back({"VKM_HAS_BLINN", flag(blinn)});
   d.push_back({"VKM_HAS_FRESNEL_SCHLICK", flag(fresnel[1])});
@@ -55,6 +58,10 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_REFLECTION", flag(reflection)});
   d.push_back({"VKM_HAS_TRANSPARENCY", flag(transparency)});
   d.push_back({"VKM_HAS_ABSORPTION", flag(absorption)});
+  d.push_back({"VKM_HAS_CHECKER", flag(textures[1])});
+  d.push_back({"VKM_HAS_STRIPES", flag(textures[2])});
+  d.push_back({"VKM_HAS_NOISE", flag(textures[3])});
+  d.push_back({"VKM_HAS_TEXTURES", flag(textures[1] || textures[2] || textures[3])});
   return d;
 }
 
@@ -68,10 +75,12 @@ std::string FeatureSet::describe() const {
   if (pointLights) s += " point";
   if (directionalLights) s += " directional";
   if (spotLights) s += " spot";
+  if (warnLights) s += " warn";
   if (blinn) s += " | blinn";
   if (fresnel[1] || fresnel[2] || fresnel[3]) s += " | fresnel";
   if (reflection) s += " | reflection";
   if (transparency) s += absorption ? " | transparency+absorption" : " | transparency";
+  if (textures[1] || textures[2] || textures[3]) s += " | textures";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   return s;

@@ -20,11 +20,13 @@ struct FeatureSet {
   bool pointLights = false;
   bool directionalLights = false;
   bool spotLights = false;
+  bool warnLights = false;
   bool blinn = false;                       // some material uses (N.H)^n
   std::array<bool, 4> fresnel{};            // W(theta) kinds used, indexed by FresnelMode
   bool reflection = false;                  // some k_r > 0 (and max_depth > 0)
   bool transparency = false;                // some k_t > 0
   bool absorption = false;                  // some transparent material absorbs
+  std::array<bool, 4> textures{};           // procedural patterns used, indexed by TextureKind
   bool shadows = false;                     // some light casts shadows onto some primitive
   Precision precision = Precision::Float;
 

@@ -19,6 +19,17 @@ struct CameraDesc {
 enum class SpecularModel : uint32_t { Phong, Blinn };
 enum class FresnelMode : uint32_t { None, Schlick, Dielectric, Conductor };
 
+enum class TextureKind : uint32_t { None, Checker, Stripes, Noise };
+enum class TextureTarget : uint32_t { Diffuse, Specular };
+
+struct TextureDesc {
+  TextureKind kind = TextureKind::None;
+  TextureTarget target = TextureTarget::Diffuse;
+  glm::dvec3 color{0.1};        // where the pattern is 1
+  glm::dvec2 scale{1, 1};       // cells per unit of u, v
+  glm::dvec2 offset{0, 0};
+};
+
 struct MaterialDesc {
   std::string name;
   glm::dvec3 color{0.8};          // diffuse colour C
@@ -31,6 +42,7 @@ struct MaterialDesc {
   double ior = 1.5;                         // dielectric Fresnel and refraction
   double kr = 0, kt = 0;                    // mirror reflection, transparency
   glm::dvec3 absorption{0.0};               // Beer-Lambert coefficient inside, per unit length
+  TextureDesc texture;
 };
 
 enum class PrimitiveKind : uint32_t { Sphere, Plane, Box, Disk, Cylinder, Cone };
@@ -52,7 +64,7 @@ struct PrimitiveDesc {
   glm::dmat4 worldFromObject{1.0};
 };
 
-enum class LightKind : uint32_t { Point, Directional, Spot };
+enum class LightKind : uint32_t { Point, Directional, Spot, Warn };
 
 struct LightDesc {
   LightKind kind = LightKind::Point;
@@ -62,7 +74,13 @@ struct LightDesc {
   glm::dvec3 intensity{1.0};
   glm::dvec3 attenuation{1, 0, 0};  // a0, a1, a2
   double coneAngle = 30;            // spot: half-angle theta_l, degrees
-  double coneExponent = 1;          // spot: a of cos^a(phi)
+  double coneExponent = 1;          // spot: a of cos^a(phi); Warn: p of cos^p(phi)
+  // Warn: a rectangle of `size` centred at `position`, facing `direction`, its own x axis `right`.
+  glm::dvec2 size{1, 1};
+  glm::dvec3 right{1, 0, 0};        // unit, perpendicular to direction
+  glm::uvec2 grid{4, 4};
+  double cutoff = 90;               // cone cut-off half-angle, degrees (90: none)
+  glm::dvec3 flapMin{-1e30}, flapMax{1e30};  // in the light's frame: x along right, z along direction
   bool castsShadows = true;
 };
 

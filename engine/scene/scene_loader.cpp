@@ -83,6 +83,32 @@ MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
   d.kr = m.nonNegative("kr", d.kr);
   d.kt = m.nonNegative("kt", d.kt);
   d.absorption = m.rgb("absorption", d.absorption);
+  if (m.has("texture")) {
+    JsonObject t = m.object("texture", {"type", "target", "color", "scale", "offset"});
+    TextureDesc& tex = d.texture;
+    tex.kind = parseChoice(t, "type",
+                           {{"checker", TextureKind::Checker}, {"stripes", TextureKind::Stripes}, {"noise", TextureKind::Noise}},
+                           TextureKind::None);
+    if (tex.kind == TextureKind::None) t.fail("type", "required: checker, stripes or noise");
+    tex.target = parseChoice(t, "target", {{"diffuse", TextureTarget::Diffuse}, {"specular", TextureTarget::Specular}},
+                             tex.target);
+    tex.color = t.rgb("color", tex.color);
+    auto pair = [&](std::string_view key, glm::dvec2 fallback, bool positive) {
+      if (!t.has(key)) return fallback;
+      if (t.raw(key).is_number()) {
+        double v = positive ? t.positive(key) : t.number(key);
+        return glm::dvec2(v);
+      }
+      const Json& j = t.raw(key);
+      if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
+        t.fail(key, "expected a number or [u, v]");
+      glm::dvec2 v(j[0].get<double>(), j[1].get<double>());
+      if (positive && !(v.x > 0 && v.y > 0)) t.fail(key, "must be greater than 0");
+      return v;
+    };
+    tex.scale = pair("scale", tex.scale, true);
+    tex.offset = pair("offset", tex.offset, false);
+  }
   return d;
 }
 
@@ -94,7 +120,7 @@ void parseMaterials(const JsonObject& root, SceneDesc& scene) {
   for (const auto& [name, value] : mats.items()) {
     JsonObject m(value, root.pointer("materials") + "/" + name, root.file(),
                  {"color", "specular_color", "ka", "kd", "ks", "shininess", "specular_model", "fresnel", "f0",
-                  "conductor_n", "conductor_k", "ior", "kr", "kt", "absorption"});
+                  "conductor_n", "conductor_k", "ior", "kr", "kt", "absorption", "texture"});
     if (name == "default") scene.materials[0] = parseMaterial(m, name);
     else scene.materials.push_back(parseMaterial(m, name));
   }
@@ -260,14 +286,59 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
       o.fail("angle", "the cone half-angle must be in (0, 90] degrees, got " + formatNumber(l.coneAngle));
     l.coneExponent = o.nonNegative("exponent", l.coneExponent);
     l.castsShadows = o.boolean("shadows", true);
+  } else if (type == "warn") {
+    JsonObject o(node, pointer, scene.file,
+                 {"type", "position", "direction", "right", "size", "intensity", "attenuation", "exponent", "cutoff",
+                  "grid", "flaps", "shadows"});
+    l.kind = LightKind::Warn;
+    l.position = o.vec3("position");
+    l.direction = o.direction("direction");
+    glm::dvec3 right = o.vec3("right", std::abs(l.direction.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1));
+    right -= glm::dot(right, l.direction) * l.direction;  // made perpendicular to the axis
+    if (!(glm::length(right) > 1e-9)) o.fail("right", "must not be parallel to direction");
+    l.right = glm::normalize(right);
+    if (o.has("size")) {
+      const Json& sz = o.raw("size");
+      if (!sz.is_array() || sz.size() != 2 || !sz[0].is_number() || !sz[1].is_number())
+        o.fail("size", "expected [width, height]");
+      l.size = {sz[0].get<double>(), sz[1].get<double>()};
+      if (!(l.size.x > 0 && l.size.y > 0 && std::isfinite(l.size.x) && std::isfinite(l.size.y)))
+        o.fail("size", "width and height must be greater than 0");
+    }
+    l.intensity = o.rgb("intensity", glm::dvec3(1.0));
+    l.attenuation = parseAttenuation(o);
+    l.coneExponent = o.nonNegative("exponent", 1.0);
+    l.cutoff = o.number("cutoff", 90.0);
+    if (!(l.cutoff > 0 && l.cutoff <= 90)) o.fail("cutoff", "must be in (0, 90] degrees, got " + formatNumber(l.cutoff));
+    if (o.has("grid")) {
+      const Json& g = o.raw("grid");
+      if (!g.is_array() || g.size() != 2 || !g[0].is_number_unsigned() || !g[1].is_number_unsigned() ||
+          g[0].get<uint32_t>() < 1 || g[1].get<uint32_t>() < 1 || g[0].get<uint32_t>() > 64 || g[1].get<uint32_t>() > 64)
+        o.fail("grid", "expected [nx, ny], each an integer in [1, 64]");
+      l.grid = {g[0].get<uint32_t>(), g[1].get<uint32_t>()};
+    }
+    if (o.has("flaps")) {
+      JsonObject f = o.object("flaps", {"x", "y", "z"});
+      for (int axis = 0; axis < 3; ++axis) {
+        const char* key = axis == 0 ? "x" : axis == 1 ? "y" : "z";
+        if (!f.has(key)) continue;
+        const Json& range = f.raw(key);
+        if (!range.is_array() || range.size() != 2 || !range[0].is_number() || !range[1].is_number())
+          f.fail(key, "expected [min, max] in the light's frame");
+        l.flapMin[axis] = range[0].get<double>();
+        l.flapMax[axis] = range[1].get<double>();
+        if (!(l.flapMin[axis] < l.flapMax[axis])) f.fail(key, "min must be less than max");
+      }
+    }
+    l.castsShadows = o.boolean("shadows", true);
   } else {
-    std::vector<std::string_view> names = {"point", "directional", "spot"};
+    std::vector<std::string_view> names = {"point", "directional", "spot", "warn"};
     if (!node.contains("type"))
-      failAt(scene.file, pointer + "/type", "required field is missing (point, directional or spot)");
+      failAt(scene.file, pointer + "/type", "required field is missing (point, directional, spot or warn)");
     std::string hint = nearestWord(type, names);
     failAt(scene.file, pointer + "/type",
            "unknown light type '" + (type.empty() ? jsonTypeName(node["type"]) : type) +
-               "' (expected point, directional or spot)" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+               "' (expected point, directional, spot or warn)" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
   }
   return l;
 }

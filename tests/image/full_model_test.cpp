@@ -231,3 +231,70 @@ TEST_F(FullModelTest, ShadowsThroughGlassAreFiltered) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// A Warn light's grid converges to the rectangular emitter it samples: with cos^1 falloff and
+// inverse-square attenuation, the irradiance under the centre of a 2a x 2b emitter at height h is
+// (2 I / A) [a/sqrt(a^2+h^2) atan(b/sqrt(a^2+h^2)) + b/sqrt(b^2+h^2) atan(a/sqrt(b^2+h^2))].
+TEST_F(FullModelTest, WarnGridConvergesToTheRectangle) {
+  const double a = 0.5, b = 0.75, h = 1.0, intensity = 3.0;
+  double sa = std::sqrt(a * a + h * h), sb = std::sqrt(b * b + h * h);
+  double want = 2 * intensity / (4 * a * b) * (a / sa * std::atan(b / sa) + b / sb * std::atan(a / sb));
+  double previous = 1e9;
+  for (int n : {1, 2, 4, 8, 16, 32}) {
+    SceneDesc scene = parseScene(R"({
+      "image": {"width": 9, "height": 9},
+      "camera": {"position": [0, 0.5, 0.0001], "look_at": [0, 0, 0], "fov": 1},
+      "ambient": 0,
+      "materials": {"m": {"color": 1, "ka": 0, "kd": 1, "ks": 0}},
+      "objects": [{"type": "plane", "material": "m"}],
+      "lights": [{"type": "warn", "position": [0, 1, 0], "direction": [0, -1, 0], "right": [1, 0, 0],
+                  "size": [1.0, 1.5], "exponent": 1, "intensity": 3, "attenuation": [1e-12, 0, 1],
+                  "grid": [)" + std::to_string(n) + ", " + std::to_string(n) + R"(], "shadows": false}]
+    })", "<test>");
+    double got = pixel(renderScene(scene, Precision::Double), 4, 4).x;
+    double error = std::abs(got - want) / want;
+    EXPECT_LT(error, previous) << n << "x" << n << " grid: the error must shrink";
+    previous = error;
+  }
+  EXPECT_LT(previous, 1e-3) << "32x32 grid";
+}
+
+// Flaps: points beyond a flap get exactly nothing from the light; points within get light.
+TEST_F(FullModelTest, WarnFlapsCutTheLightExactly) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 41, "height": 41},
+    "camera": {"position": [0, 5, 0.0001], "look_at": [0, 0, 0], "fov": 50},
+    "ambient": 1,
+    "materials": {"m": {"color": 1, "ka": 0.25, "kd": 0.8, "ks": 0}},
+    "objects": [{"type": "plane", "material": "m"}],
+    "lights": [{"type": "warn", "position": [0, 1.5, 0], "direction": [0, -1, 0], "right": [1, 0, 0],
+                "size": [0.5, 0.5], "exponent": 2, "grid": [3, 3], "intensity": 2,
+                "flaps": {"x": [-0.75, 1.0], "y": [-0.5, 0.5]}}]
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  int cut = 0, lit = 0;
+  for (uint32_t y = 0; y < 41; y += 2)
+    for (uint32_t x = 0; x < 41; x += 2) {
+      glm::dvec3 p = planePoint(scene, x, y);
+      // The light's frame: x along "right" (world x), y = direction x right = world -z, origin at the light.
+      glm::dvec3 local(p.x, -p.z, 1.5 - p.y);
+      bool inside = local.x >= -0.75 && local.x <= 1.0 && local.y >= -0.5 && local.y <= 0.5;
+      if (std::abs(local.x + 0.75) < 0.02 || std::abs(local.x - 1.0) < 0.02 || std::abs(std::abs(local.y) - 0.5) < 0.02)
+        continue;
+      if (inside) {
+        EXPECT_GT(pixel(image, x, y).x, 0.25 + 1e-3) << x << "," << y;
+        ++lit;
+      } else {
+        EXPECT_EQ(pixel(image, x, y).x, 0.25f) << x << "," << y << ": beyond a flap, exactly ambient";
+        ++cut;
+      }
+    }
+  EXPECT_GT(cut, 50);
+  EXPECT_GT(lit, 20);
+}
+
+}  // namespace
+}  // namespace vkm::test

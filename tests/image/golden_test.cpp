@@ -63,7 +63,8 @@ TEST_P(GoldenTest, MatchesReference) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenTest,
                          ::testing::Values("default", "spheres", "sphere", "plane", "box", "disk", "cylinder", "cone",
-                                           "transforms"),
+                                           "transforms", "spot", "warn", "reflection", "refraction", "fresnel",
+                                           "textures", "whitted"),
                          [](const auto& param) { return param.param; });
 
 }  // namespace

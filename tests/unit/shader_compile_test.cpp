@@ -17,9 +17,10 @@ std::vector<ShaderDefine> allFeatures(Precision precision) {
   FeatureSet f;
   f.primitiveKinds.fill(true);
   f.transformedKinds.fill(true);
-  f.pointLights = f.directionalLights = f.spotLights = f.shadows = true;
+  f.pointLights = f.directionalLights = f.spotLights = f.warnLights = f.shadows = true;
   f.blinn = f.reflection = f.transparency = f.absorption = true;
   f.fresnel.fill(true);
+  f.textures.fill(true);
   f.precision = precision;
   return f.defines();
 }

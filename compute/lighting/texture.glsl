@@ -1,0 +1,45 @@
+// Procedural textures: a pattern t(u, v) in [0, 1] that drives the diffuse colour (mix of the
+// material's colour and the texture colour) or scales k_s. Each pattern compiles only when used.
+#ifndef VKM_TEXTURE_GLSL
+#define VKM_TEXTURE_GLSL
+#include "../common/random.glsl"
+
+#if VKM_HAS_NOISE
+// Gradient (Perlin) noise in 2-D, mapped to [0, 1].
+vec2 gradientAt(ivec2 cell) {
+  float angle = float(pcgHash(uint(cell.x) * 1597334677u ^ uint(cell.y) * 3812015801u)) * (6.2831853 / 4294967296.0);
+  return vec2(cos(angle), sin(angle));
+}
+float gradientNoise(vec2 x) {
+  ivec2 i = ivec2(floor(x));
+  vec2 f = x - floor(x);
+  vec2 w = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);  // quintic fade
+  float a = dot(gradientAt(i), f), b = dot(gradientAt(i + ivec2(1, 0)), f - vec2(1, 0));
+  float c = dot(gradientAt(i + ivec2(0, 1)), f - vec2(0, 1)), d = dot(gradientAt(i + ivec2(1, 1)), f - vec2(1, 1));
+  return clamp(0.5 + 0.7071 * mix(mix(a, b, w.x), mix(c, d, w.x), w.y), 0.0, 1.0);
+}
+#endif
+
+float texturePattern(uint kind, vec2 uv) {
+#if VKM_HAS_CHECKER
+  if (kind == VKM_TEXTURE_CHECKER) return float((int(floor(uv.x)) + int(floor(uv.y))) & 1);
+#endif
+#if VKM_HAS_STRIPES
+  if (kind == VKM_TEXTURE_STRIPES) return fract(uv.x) < 0.5 ? 0.0 : 1.0;
+#endif
+#if VKM_HAS_NOISE
+  if (kind == VKM_TEXTURE_NOISE) return gradientNoise(uv);
+#endif
+  return 0.0;
+}
+
+// Applies a material's texture at uv to the material itself (the shading code reads it as usual).
+void applyTexture(inout Material mat, vec2 uv) {
+  if (mat.texture == VKM_TEXTURE_NONE) return;
+  vec4 s = vec4(mat.textureScale);
+  real t = real(texturePattern(mat.texture, uv * s.xy + s.zw));
+  if (mat.textureTarget == VKM_TARGET_SPECULAR) mat.specularKs.w *= t;
+  else mat.colorAmbient.rgb = mix(mat.colorAmbient.rgb, mat.textureColor.rgb, t);
+}
+
+#endif
