@@ -298,3 +298,94 @@ TEST_F(FullModelTest, WarnFlapsCutTheLightExactly) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+TEST_F(FullModelTest, AmbientOnly) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 8, "height": 8}, "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 20},
+    "ambient": [0.5, 0.25, 1.0],
+    "materials": {"m": {"color": [0.8, 0.6, 0.4], "ka": 0.3, "kd": 0.9, "ks": 0.5}},
+    "objects": [{"type": "sphere", "radius": 1, "material": "m"}]
+  })", "<test>");
+  glm::dvec3 got = pixel(renderScene(scene), 4, 4);
+  EXPECT_NEAR(got.x, 0.8 * 0.3 * 0.5, 1e-7);
+  EXPECT_NEAR(got.y, 0.6 * 0.3 * 0.25, 1e-7);
+  EXPECT_NEAR(got.z, 0.4 * 0.3 * 1.0, 1e-7);
+}
+
+// Phong's peak and falloff: k_s (R.V)^n at pixels around the mirror direction, for several n.
+TEST_F(FullModelTest, SpecularPeakAndFalloffFollowCosN) {
+  glm::dvec3 dir = glm::normalize(glm::dvec3(-1, -1, 0));  // the mirror direction points at the camera
+  for (double n : {1.0, 10.0, 100.0, 1000.0}) {
+    SceneDesc scene = parseScene(R"({
+      "image": {"width": 41, "height": 41},
+      "camera": {"position": [-3, 3, 0], "look_at": [0, 0, 0], "fov": 12},
+      "ambient": 0,
+      "materials": {"m": {"color": 1, "ka": 0, "kd": 0, "ks": 0.8, "shininess": )" + std::to_string(n) + R"(}},
+      "objects": [{"type": "plane", "material": "m"}],
+      "lights": [{"type": "directional", "direction": )" + vec(dir) + R"(, "intensity": 1.5}]
+    })", "<test>");
+    RenderedImage image = renderScene(scene);
+    for (uint32_t y = 0; y < 41; y += 4)
+      for (uint32_t x = 0; x < 41; x += 4) {
+        Ray3 ray = cameraRay(scene, x, y);
+        glm::dvec3 l = -dir, r = 2 * l.y * glm::dvec3(0, 1, 0) - l;
+        double rv = std::max(0.0, glm::dot(r, -ray.direction));
+        double want = 1.5 * 0.8 * std::pow(rv, n);
+        EXPECT_NEAR(pixel(image, x, y).x, want, 3e-5 * std::max(1.0, n / 10)) << "n " << n << " at " << x << "," << y;
+      }
+    EXPECT_NEAR(pixel(image, 20, 20).x, 1.5 * 0.8, 1e-3 * std::max(1.0, n / 100)) << "the peak, n " << n;
+  }
+}
+
+// Texture lookups at known coordinates: a checkered floor (u = x, v = z) and a striped sphere.
+TEST_F(FullModelTest, TextureLookupsAtKnownUVs) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 64, "height": 64},
+    "camera": {"position": [0, 8, 0.0001], "look_at": [0, 0, 0], "fov": 60},
+    "ambient": 1,
+    "materials": {"m": {"color": [1, 1, 1], "ka": 1, "kd": 0,
+                        "texture": {"type": "checker", "color": [0, 0, 0], "scale": 0.5, "offset": [0.25, 0]}}},
+    "objects": [{"type": "plane", "material": "m"}]
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  int checked = 0;
+  for (uint32_t y = 1; y < 64; y += 3)
+    for (uint32_t x = 1; x < 64; x += 3) {
+      glm::dvec3 p = planePoint(scene, x, y);
+      double u = p.x * 0.5 + 0.25, v = p.z * 0.5;
+      if (std::abs(u - std::round(u)) < 0.02 || std::abs(v - std::round(v)) < 0.02) continue;  // on a cell edge
+      bool dark = (int(std::floor(u)) + int(std::floor(v))) & 1;
+      EXPECT_EQ(pixel(image, x, y).x, dark ? 0.0 : 1.0) << x << "," << y << " uv " << u << "," << v;
+      ++checked;
+    }
+  EXPECT_GT(checked, 300);
+
+  // Sphere: u = longitude / 2pi + 1/2 from atan2(z, x); stripes of 4 cells around.
+  SceneDesc sphere = parseScene(R"({
+    "image": {"width": 64, "height": 64},
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 30},
+    "ambient": 1,
+    "materials": {"m": {"color": 1, "ka": 1, "kd": 0, "texture": {"type": "stripes", "color": 0, "scale": [4, 1]}}},
+    "objects": [{"type": "sphere", "radius": 1, "material": "m"}]
+  })", "<test>");
+  RenderedImage s = renderScene(sphere);
+  int onSphere = 0;
+  for (uint32_t x = 2; x < 64; x += 2) {
+    Ray3 ray = cameraRay(sphere, x, 32);
+    double b = glm::dot(ray.origin, ray.direction), c = glm::dot(ray.origin, ray.origin) - 1, disc = b * b - c;
+    if (disc < 0.01) continue;
+    glm::dvec3 p = ray.origin + (-b - std::sqrt(disc)) * ray.direction;
+    double u = (std::atan2(p.z, p.x) / (2 * M_PI) + 0.5) * 4;
+    if (std::abs(u * 2 - std::round(u * 2)) < 0.05) continue;  // a stripe edge
+    bool dark = u - std::floor(u) >= 0.5;
+    EXPECT_EQ(pixel(s, x, 32).x, dark ? 0.0 : 1.0) << "column " << x << " u " << u;
+    ++onSphere;
+  }
+  EXPECT_GT(onSphere, 8);
+}
+
+}  // namespace
+}  // namespace vkm::test
