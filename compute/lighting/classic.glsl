@@ -36,7 +36,11 @@ vec3r shadowTransmittance(Ray ray, real tMax, inout uint rays) {
   for (uint crossing = 0u; crossing < 16u; ++crossing) {
     Hit hit = traceClosest(ray, R(0.0), tMax);
     if (hit.primitive == VKM_NO_HIT) return transmitted;
+#if VKM_HAS_TEXTURES
+    real kt = real(surfaceMaterial(surfaceAt(ray, hit)).diffuseShine.w);  // k_t may be textured
+#else
     real kt = real(materials[hit.material].diffuseShine.w);
+#endif
     if (kt <= R(0.0)) return vec3r(0);
     transmitted *= kt;
     vec3r p = rayAt(ray, hit.t);

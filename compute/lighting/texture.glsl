@@ -1,5 +1,5 @@
 // Procedural textures: a pattern t(u, v) in [0, 1] that drives the diffuse colour (mix of the
-// material's colour and the texture colour) or scales k_s. Each pattern compiles only when used.
+// material's colour and the texture colour), or scales k_s or k_t. Each pattern compiles only when used.
 #ifndef VKM_TEXTURE_GLSL
 #define VKM_TEXTURE_GLSL
 #include "../common/random.glsl"
@@ -39,6 +39,7 @@ void applyTexture(inout Material mat, vec2 uv) {
   vec4 s = vec4(mat.textureScale);
   real t = real(texturePattern(mat.texture, uv * s.xy + s.zw));
   if (mat.textureTarget == VKM_TARGET_SPECULAR) mat.specularKs.w *= t;
+  else if (mat.textureTarget == VKM_TARGET_TRANSPARENCY) mat.diffuseShine.w *= t;
   else mat.colorAmbient.rgb = mix(mat.colorAmbient.rgb, mat.textureColor.rgb, t);
 }
 

@@ -70,6 +70,7 @@
 #define VKM_TEXTURE_NOISE   3u
 #define VKM_TARGET_DIFFUSE  0u   // C = mix(color, texture color, t)
 #define VKM_TARGET_SPECULAR 1u   // k_s scaled by t
+#define VKM_TARGET_TRANSPARENCY 2u  // k_t scaled by t
 
 // What W(theta) is: the classic constant k_s, or k_s times a Fresnel reflectance.
 #define VKM_FRESNEL_NONE       0u

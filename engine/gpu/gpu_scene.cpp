@@ -97,7 +97,9 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     g.conductorK = r4<L>(m.conductorK);
     g.absorption = r4<L>(m.absorption);
     g.texture = static_cast<uint32_t>(m.texture.kind);  // TextureKind matches VKM_TEXTURE_*
-    g.textureTarget = m.texture.target == TextureTarget::Specular ? VKM_TARGET_SPECULAR : VKM_TARGET_DIFFUSE;
+    g.textureTarget = m.texture.target == TextureTarget::Specular       ? VKM_TARGET_SPECULAR
+                      : m.texture.target == TextureTarget::Transparency ? VKM_TARGET_TRANSPARENCY
+                                                                        : VKM_TARGET_DIFFUSE;
     g.textureColor = r4<L>(m.texture.color);
     g.textureScale = {typename L::real(m.texture.scale.x), typename L::real(m.texture.scale.y),
                       typename L::real(m.texture.offset.x), typename L::real(m.texture.offset.y)};

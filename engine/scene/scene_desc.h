@@ -20,7 +20,7 @@ enum class SpecularModel : uint32_t { Phong, Blinn };
 enum class FresnelMode : uint32_t { None, Schlick, Dielectric, Conductor };
 
 enum class TextureKind : uint32_t { None, Checker, Stripes, Noise };
-enum class TextureTarget : uint32_t { Diffuse, Specular };
+enum class TextureTarget : uint32_t { Diffuse, Specular, Transparency };
 
 struct TextureDesc {
   TextureKind kind = TextureKind::None;

@@ -90,7 +90,10 @@ MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
                            {{"checker", TextureKind::Checker}, {"stripes", TextureKind::Stripes}, {"noise", TextureKind::Noise}},
                            TextureKind::None);
     if (tex.kind == TextureKind::None) t.fail("type", "required: checker, stripes or noise");
-    tex.target = parseChoice(t, "target", {{"diffuse", TextureTarget::Diffuse}, {"specular", TextureTarget::Specular}},
+    tex.target = parseChoice(t, "target",
+                             {{"diffuse", TextureTarget::Diffuse},
+                              {"specular", TextureTarget::Specular},
+                              {"transparency", TextureTarget::Transparency}},
                              tex.target);
     tex.color = t.rgb("color", tex.color);
     auto pair = [&](std::string_view key, glm::dvec2 fallback, bool positive) {

@@ -389,3 +389,48 @@ TEST_F(FullModelTest, TextureLookupsAtKnownUVs) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// A transparency texture: a checkered screen (a plane: no thickness, so ior 1) casts a checkered
+// shadow and is seen through per cell. Cells where t = 1 pass
+// k_t of the light, cells where t = 0 are opaque.
+TEST_F(FullModelTest, TexturedTransparencyFiltersShadowsPerCell) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 65, "height": 65},
+    "camera": {"position": [0, 6, 0.0001], "look_at": [0, 0, 0], "fov": 30},
+    "ambient": 0.5,
+    "materials": {"m": {"color": 1, "ka": 0.2, "kd": 0.8, "ks": 0},
+                  "screen": {"color": 1, "ka": 0, "kd": 0, "ks": 0, "kt": 0.5, "ior": 1,
+                             "texture": {"type": "checker", "target": "transparency", "scale": 4}}},
+    "objects": [{"type": "plane", "material": "m"},
+                {"type": "plane", "point": [0, 1, 0], "normal": [0, 1, 0], "material": "screen"}],
+    "lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": 1}],
+    "quality": {"max_depth": 1}
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  int open = 0, closed = 0;
+  for (uint32_t y = 2; y < 65; y += 3)
+    for (uint32_t x = 2; x < 65; x += 3) {
+      // The camera sees the floor through the screen (weight k_t t); the floor's shadow test
+      // crosses the screen straight above the same point (u = x, v = z of the screen plane).
+      glm::dvec3 p = planePoint(scene, x, y);
+      Ray3 ray = cameraRay(scene, x, y);
+      glm::dvec3 q = ray.origin + ((1 - ray.origin.y) / ray.direction.y) * ray.direction;  // on the screen
+      double u = 4 * q.x, v = 4 * q.z, us = 4 * p.x, vs = 4 * p.z;
+      auto nearEdge = [](double a) { return std::abs(a - std::round(a)) < 0.05; };
+      if (nearEdge(u) || nearEdge(v) || nearEdge(us) || nearEdge(vs)) continue;
+      double tView = (int(std::floor(u)) + int(std::floor(v))) & 1;
+      double tShadow = (int(std::floor(us)) + int(std::floor(vs))) & 1;
+      double floor = 0.2 * 0.5 + 0.8 * 0.5 * tShadow;  // ambient + diffuse through k_t t
+      double want = 0.5 * tView * floor;
+      EXPECT_NEAR(pixel(image, x, y).x, want, 1e-5) << x << "," << y;
+      (tView ? open : closed)++;
+    }
+  EXPECT_GE(open, 40);
+  EXPECT_GE(closed, 40);
+}
+
+}  // namespace
+}  // namespace vkm::test
