@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "gpu/layout.h"
+#include "scene/camera_basis.h"
 
 namespace vkm {
 namespace {
@@ -25,18 +26,14 @@ template <typename L>
 GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame) {
   GpuSceneData out;
   // Camera basis: right and up scaled so that ndc in [-1, 1] spans the field of view.
-  const CameraDesc& cam = scene.camera;
-  glm::dvec3 forward = glm::normalize(cam.lookAt - cam.position);
-  glm::dvec3 right = glm::normalize(glm::cross(forward, cam.up));
-  glm::dvec3 up = glm::cross(right, forward);
-  double tanHalf = std::tan(glm::radians(cam.fovY) * 0.5);
+  CameraBasis cam = cameraBasis(scene.camera);
   double aspect = double(frame.width) / double(frame.height);
 
   typename L::SceneHeader h{};
-  h.cameraOrigin = r4<L>(cam.position);
-  h.cameraRight = r4<L>(right * tanHalf * aspect);
-  h.cameraUp = r4<L>(up * tanHalf);
-  h.cameraForward = r4<L>(forward);
+  h.cameraOrigin = r4<L>(scene.camera.position);
+  h.cameraRight = r4<L>(cam.right * cam.tanHalfFov * aspect);
+  h.cameraUp = r4<L>(cam.up * cam.tanHalfFov);
+  h.cameraForward = r4<L>(cam.forward);
   h.background = r4<L>(scene.background);
   h.ambient = r4<L>(scene.ambient);
   h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, 0, 0));

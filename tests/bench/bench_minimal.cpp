@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "render/renderer.h"
+#include "scene/camera_basis.h"
 #include "scene/scene_loader.h"
 #include "shader/compiler.h"
 #include "vulkan/check.h"
@@ -66,16 +67,13 @@ class MinimalRenderer {
       set4(s.kdShininess, glm::dvec3(m.kd, m.shininess, 0));
       spheres.push_back(s);
     }
-    const CameraDesc& cam = scene.camera;
-    glm::dvec3 forward = glm::normalize(cam.lookAt - cam.position);
-    glm::dvec3 right = glm::normalize(glm::cross(forward, cam.up));
-    glm::dvec3 up = glm::cross(right, forward);
-    double tanHalf = std::tan(glm::radians(cam.fovY) * 0.5), aspect = double(width_) / height_;
+    CameraBasis cam = cameraBasis(scene.camera);
+    double aspect = double(width_) / height_;
     MinimalParams params{};
-    set4(params.eye, cam.position, double(spheres.size()));
-    set4(params.right, right * tanHalf * aspect);
-    set4(params.up, up * tanHalf);
-    set4(params.forward, forward);
+    set4(params.eye, scene.camera.position, double(spheres.size()));
+    set4(params.right, cam.right * cam.tanHalfFov * aspect);
+    set4(params.up, cam.up * cam.tanHalfFov);
+    set4(params.forward, cam.forward);
     set4(params.light, scene.lights.at(0).position);
     set4(params.lightColor, scene.lights.at(0).intensity);
     set4(params.ambient, scene.ambient);

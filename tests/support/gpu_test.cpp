@@ -9,6 +9,7 @@
 #include "gpu/gpu_scene.h"
 #include "gpu/layout.h"
 #include "render/scene_buffers.h"
+#include "scene/camera_basis.h"
 #include "scene/placement.h"
 #include "shader/compiler.h"
 #include "vulkan/compute_program.h"
@@ -94,14 +95,11 @@ RenderedImage renderScene(const SceneDesc& scene, Precision precision, uint32_t 
 }
 
 Ray3 cameraRay(const SceneDesc& scene, double x, double y) {
-  const CameraDesc& cam = scene.camera;
-  glm::dvec3 forward = glm::normalize(cam.lookAt - cam.position);
-  glm::dvec3 right = glm::normalize(glm::cross(forward, cam.up));
-  glm::dvec3 up = glm::cross(right, forward);
-  double tanHalf = std::tan(glm::radians(cam.fovY) * 0.5);
+  CameraBasis cam = cameraBasis(scene.camera);
   double aspect = double(scene.width) / double(scene.height);
   double nx = 2.0 * (x + 0.5) / scene.width - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / scene.height;
-  return {cam.position, glm::normalize(forward + nx * tanHalf * aspect * right + ny * tanHalf * up)};
+  return {scene.camera.position,
+          glm::normalize(cam.forward + nx * cam.tanHalfFov * aspect * cam.right + ny * cam.tanHalfFov * cam.up)};
 }
 
 std::string sourcePath(const std::string& relative) { return std::string(VKMARCH_TEST_SOURCE_DIR) + "/" + relative; }
