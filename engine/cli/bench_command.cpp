@@ -75,8 +75,8 @@ int runBench(const BenchOptions& opt) {
     std::printf("  dispatch ms    median %8.2f   min %8.2f   max %8.2f   (GPU timestamps, %u frames)\n", d.median,
                 d.min, d.max, opt.frames);
     std::printf("  frame ms       median %8.2f   min %8.2f   max %8.2f   (incl. readback)\n", w.median, w.min, w.max);
-    std::printf("  Mrays/s        median %8.1f   (%llu primary + %llu shadow rays a frame, counted)\n", r.median,
-                static_cast<unsigned long long>(frame.primaryRays), static_cast<unsigned long long>(frame.shadowRays));
+    std::printf("  Mrays/s        median %8.1f   (%llu primary + %llu secondary: shadow, reflected, refracted; counted)\n", r.median,
+                static_cast<unsigned long long>(frame.primaryRays), static_cast<unsigned long long>(frame.secondaryRays));
     std::printf("  compile ms %.1f, pipeline ms %.1f, upload ms %.1f, first frame ms %.1f\n", setup.compileMs,
                 setup.pipelineMs, setup.uploadMs, firstFrameMs);
     results.push_back({{"scene", scene.file},
@@ -89,7 +89,7 @@ int runBench(const BenchOptions& opt) {
                        {"frame_ms", summaryJson(w)},
                        {"mrays_per_s", summaryJson(r)},
                        {"primary_rays", frame.primaryRays},
-                       {"shadow_rays", frame.shadowRays},
+                       {"secondary_rays", frame.secondaryRays},
                        {"compile_ms", setup.compileMs},
                        {"pipeline_ms", setup.pipelineMs},
                        {"upload_ms", setup.uploadMs},

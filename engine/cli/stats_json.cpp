@@ -32,7 +32,7 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
         {"total", r.totalMs}}},
       {"rays",
        {{"primary", r.frame.primaryRays},
-        {"shadow", r.frame.shadowRays},
+        {"secondary", r.frame.secondaryRays},
         {"total", r.frame.rays()},
         {"mrays_per_s", seconds > 0 ? double(r.frame.rays()) / seconds * 1e-6 : 0.0}}},
       {"non_finite_samples", r.frame.nonFiniteSamples},

@@ -28,11 +28,11 @@ struct FrameStats {
   double readbackMs = 0;      // copy to host and conversion
   double frameMs = 0;         // whole frame: record, submit, dispatch, readback
   uint64_t primaryRays = 0;
-  uint64_t shadowRays = 0;
+  uint64_t secondaryRays = 0;  // shadow, reflected and refracted rays
   uint64_t nonFiniteSamples = 0;
   uint32_t dispatches = 0;
   uint32_t submissions = 0;
-  uint64_t rays() const { return primaryRays + shadowRays; }
+  uint64_t rays() const { return primaryRays + secondaryRays; }
 };
 
 struct SetupStats {

@@ -256,9 +256,9 @@ struct Renderer::Impl {
     const auto* src = static_cast<const float*>(result.mapped());
     const float scale = 1.0f / static_cast<float>(frame.samplesPerPixel);
     uint64_t rays = convertAccumulator(src, image.rgb.data(), pixels, scale);
-    // Every sample traces exactly one camera ray; the rest are shadow rays.
+    // Every sample traces exactly one camera ray; the rest are shadow, reflected and refracted rays.
     stats.primaryRays = uint64_t(pixels) * frame.samplesPerPixel;
-    stats.shadowRays = rays - std::min(rays, stats.primaryRays);
+    stats.secondaryRays = rays - std::min(rays, stats.primaryRays);
     stats.readbackMs = readWatch.ms();
     stats.frameMs = frameWatch.ms();
     return image;

@@ -118,9 +118,9 @@ TEST_F(KnownAnswerTest, SamplesAreCountedAndDeterministic) {
   RenderedImage second = renderScene(scene, Precision::Float, 4, &b);
   EXPECT_EQ(first.rgb, second.rgb);
   EXPECT_EQ(a.primaryRays, 64u * 36u * 4u);
-  EXPECT_EQ(a.shadowRays, b.shadowRays);
-  EXPECT_GT(a.shadowRays, 0u);
-  EXPECT_LE(a.shadowRays, a.primaryRays);  // one light: at most one shadow ray a sample
+  EXPECT_EQ(a.secondaryRays, b.secondaryRays);
+  EXPECT_GT(a.secondaryRays, 0u);
+  EXPECT_LE(a.secondaryRays, a.primaryRays);  // one light: at most one shadow ray a sample
   EXPECT_EQ(a.nonFiniteSamples, 0u);
 }
 
