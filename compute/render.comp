@@ -2,6 +2,9 @@
 // The accumulator keeps the running sum of samples; the engine divides by the sample count.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#if VKM_IMAGE_TEXTURE_COUNT > 0
+#extension GL_EXT_nonuniform_qualifier : require
+#endif
 
 #include "scene/bindings.glsl"
 #include "common/random.glsl"
@@ -29,7 +32,8 @@ vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
     vec3r viewDir = -normalize(ray.direction);
     // Two-sided: shade the side the ray arrived from (planes, disks, a camera inside a sphere).
     vec3r n = dot(surf.normal, viewDir) < R(0.0) ? -surf.normal : surf.normal;
-    radiance = shadeClassic(ray, hit, surf, surfaceMaterial(surf), n, viewDir, rays);
+    Material mat = surfaceMaterial(surf, hit.t * real(scene.quality.y), dot(n, viewDir));
+    radiance = shadeClassic(ray, hit, surf, mat, n, viewDir, rays);
   }
 #endif
   if (any(isnan(radiance)) || any(isinf(radiance))) {

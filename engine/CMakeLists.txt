@@ -22,6 +22,7 @@ add_library(engine STATIC
   scene/features.cpp
   render/dispatch_plan.cpp
   render/scene_buffers.cpp
+  render/texture_set.cpp
   render/renderer.cpp
   io/atomic_file.cpp
   io/image_writer.cpp

@@ -11,11 +11,12 @@
 #include "lights.glsl"
 #include "texture.glsl"
 
-// The material at a surface point, its texture applied.
-Material surfaceMaterial(Surface surf) {
+// The material at a surface point, its texture applied; `footprint` (world units) and `cosView`
+// choose the mip level of trilinear image textures.
+Material surfaceMaterial(Surface surf, real footprint, real cosView) {
   Material mat = materials[surf.material];
 #if VKM_HAS_TEXTURES
-  applyTexture(mat, surf.uv);
+  applyTexture(mat, surf.uv, surf.uvDensity, float(footprint), float(cosView));
 #endif
   return mat;
 }
@@ -37,7 +38,7 @@ vec3r shadowTransmittance(Ray ray, real tMax, inout uint rays) {
     Hit hit = traceClosest(ray, R(0.0), tMax);
     if (hit.primitive == VKM_NO_HIT) return transmitted;
 #if VKM_HAS_TEXTURES
-    real kt = real(surfaceMaterial(surfaceAt(ray, hit)).diffuseShine.w);  // k_t may be textured
+    real kt = real(surfaceMaterial(surfaceAt(ray, hit), R(0.0), R(1.0)).diffuseShine.w);  // k_t may be textured
 #else
     real kt = real(materials[hit.material].diffuseShine.w);
 #endif

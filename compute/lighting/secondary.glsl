@@ -14,6 +14,7 @@
 struct PendingRay {
   Ray ray;
   vec3r weight;
+  real distance; // travelled from the camera to the ray's origin (texture footprints)
   uint depth;
   uint medium;   // material the ray travels in, or VKM_NO_MEDIUM for the surrounding air
 };
@@ -29,7 +30,7 @@ vec3r beerLambert(vec3r sigma, real distance) {
 vec3r traceRadiance(Ray cameraRay, inout uint rays) {
   PendingRay stack[VKM_RAY_STACK_SIZE];
   int top = 0;
-  stack[top++] = PendingRay(cameraRay, vec3r(1), 0u, VKM_NO_MEDIUM);
+  stack[top++] = PendingRay(cameraRay, vec3r(1), R(0.0), 0u, VKM_NO_MEDIUM);
   vec3r radiance = vec3r(0);
   real minContribution = real(scene.quality.x);
   while (top > 0) {
@@ -45,8 +46,9 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
       pr.weight *= beerLambert(vec3r(materials[pr.medium].absorption.rgb), hit.t * length(pr.ray.direction));
 #endif
     Surface surf = surfaceAt(pr.ray, hit);
-    Material mat = surfaceMaterial(surf);
     vec3r viewDir = -normalize(pr.ray.direction);
+    real travelled = pr.distance + hit.t * length(pr.ray.direction);
+    Material mat = surfaceMaterial(surf, travelled * real(scene.quality.y), abs(dot(surf.normal, viewDir)));
     bool entering = dot(surf.normal, viewDir) >= R(0.0);
     vec3r n = entering ? surf.normal : -surf.normal;
     radiance += pr.weight * shadeClassic(pr.ray, hit, surf, mat, n, viewDir, rays);
@@ -67,13 +69,14 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
       if (refracted == vec3r(0)) {
         reflectWeight += transmitWeight;  // total internal reflection
       } else if (top < VKM_RAY_STACK_SIZE) {
-        stack[top++] = PendingRay(Ray(surf.position - offset * n, refracted), transmitWeight, pr.depth + 1u,
+        stack[top++] = PendingRay(Ray(surf.position - offset * n, refracted), transmitWeight, travelled, pr.depth + 1u,
                                   entering ? surf.material : VKM_NO_MEDIUM);
       }
     }
 #endif
     if (maxComponent(reflectWeight) > minContribution && top < VKM_RAY_STACK_SIZE)
-      stack[top++] = PendingRay(Ray(surf.position + offset * n, reflect(d, n)), reflectWeight, pr.depth + 1u, pr.medium);
+      stack[top++] = PendingRay(Ray(surf.position + offset * n, reflect(d, n)), reflectWeight, travelled, pr.depth + 1u,
+                                pr.medium);
   }
   return radiance;
 }

@@ -34,10 +34,28 @@ float texturePattern(uint kind, vec2 uv) {
 }
 
 // Applies a material's texture at uv to the material itself (the shading code reads it as usual).
-void applyTexture(inout Material mat, vec2 uv) {
+// `footprint` is the width of the ray's cone at the point (world units) and `cosView` |N.V|:
+// with trilinear filtering they pick the mip level (ray cones, Akenine-Moller et al. 2019).
+void applyTexture(inout Material mat, vec2 uv, float uvDensity, float footprint, float cosView) {
   if (mat.texture == VKM_TEXTURE_NONE) return;
   vec4 s = vec4(mat.textureScale);
-  real t = real(texturePattern(mat.texture, uv * s.xy + s.zw));
+  vec2 st = uv * s.xy + s.zw;
+#if VKM_IMAGE_TEXTURE_COUNT > 0
+  if (mat.texture == VKM_TEXTURE_IMAGE) {
+    float lod = 0.0;
+    if (mat.trilinear != 0u) {
+      float texels = float(textureSize(imageTextures[nonuniformEXT(mat.image)], 0).x) * max(s.x, s.y) * uvDensity;
+      lod = log2(max(footprint * texels / max(cosView, 0.1), 1e-8));
+    }
+    vec4 texel = textureLod(imageTextures[nonuniformEXT(mat.image)], st, lod);
+    real luminance = real(dot(texel.rgb, vec3(0.2126, 0.7152, 0.0722)));
+    if (mat.textureTarget == VKM_TARGET_SPECULAR) mat.specularKs.w *= luminance;
+    else if (mat.textureTarget == VKM_TARGET_TRANSPARENCY) mat.diffuseShine.w *= luminance;
+    else mat.colorAmbient.rgb *= texel.rgb;
+    return;
+  }
+#endif
+  real t = real(texturePattern(mat.texture, st));
   if (mat.textureTarget == VKM_TARGET_SPECULAR) mat.specularKs.w *= t;
   else if (mat.textureTarget == VKM_TARGET_TRANSPARENCY) mat.diffuseShine.w *= t;
   else mat.colorAmbient.rgb = mix(mat.colorAmbient.rgb, mat.textureColor.rgb, t);

@@ -2,6 +2,9 @@
 // intersection and surface code, and writes the closest hit, its normal and the any-hit answer.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#if VKM_IMAGE_TEXTURE_COUNT > 0
+#extension GL_EXT_nonuniform_qualifier : require
+#endif
 
 #include "../scene/bindings.glsl"
 #include "../scene/surface.glsl"

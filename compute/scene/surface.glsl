@@ -8,6 +8,7 @@ struct Surface {
   vec3r normal;      // unit, world space, outward
   uint material;
   vec2 uv;           // texture coordinates (0 unless the scene has textures)
+  float uvDensity;   // uv units per world unit at the point (mip selection)
 };
 
 // Kind and index in the kind's array of a primitive id: ids are sorted by kind, and the counts are
@@ -63,6 +64,7 @@ Surface surfaceAt(Ray ray, Hit hit) {
   s.position = rayAt(ray, hit.t);
   s.material = hit.material;
   s.uv = vec2(0);
+  s.uvDensity = 1.0;
 #if VKM_HAS_TRANSFORMS
   uint transform = primitives[hit.primitive].transform;
   if (transform != VKM_NO_TRANSFORM) {
@@ -70,14 +72,14 @@ Surface surfaceAt(Ray ray, Hit hit) {
     vec3r localN = localNormal(prim, local);
     s.normal = normalize(normalToWorld(localN, transform));
 #if VKM_HAS_TEXTURES
-    s.uv = primitiveUV(prim, local, localN);  // textures stick to the object
+    s.uv = primitiveUV(prim, local, localN, s.uvDensity);  // textures stick to the object
 #endif
     return s;
   }
 #endif
   s.normal = normalize(localNormal(prim, s.position));
 #if VKM_HAS_TEXTURES
-  s.uv = primitiveUV(prim, s.position, s.normal);
+  s.uv = primitiveUV(prim, s.position, s.normal, s.uvDensity);
 #endif
   return s;
 }

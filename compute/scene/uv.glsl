@@ -25,13 +25,16 @@ vec2 polarUV(vec3 rel, vec3 axis, real height) {
   return vec2(atan(dot(rel, t2), dot(rel, t1)) * kInvTwoPi + 0.5, dot(rel, axis) / float(height));
 }
 
-vec2 primitiveUV(uvec2 prim, vec3r pr, vec3r nr) {
+// Also returns how many uv units one world unit spans (the larger of u and v), for mip selection.
+vec2 primitiveUV(uvec2 prim, vec3r pr, vec3r nr, out float density) {
   vec3 p = vec3(pr), n = vec3(nr);
+  density = 1.0;
   switch (prim.x) {
 #if VKM_HAS_SPHERE
     case VKM_PRIM_SPHERE: {
       vec4 s = vec4(spheres[prim.y].centerRadius);
       vec3 d = (p - s.xyz) / s.w;
+      density = 1.0 / (3.14159265 * s.w);
       return vec2(atan(d.z, d.x) * kInvTwoPi + 0.5, acos(clamp(d.y, -1.0, 1.0)) * (2.0 * kInvTwoPi));
     }
 #endif
@@ -47,6 +50,7 @@ vec2 primitiveUV(uvec2 prim, vec3r pr, vec3r nr) {
       vec4 c = vec4(disks[prim.y].centerRadius);
       vec3 t1, t2;
       tangentFrame(vec3(disks[prim.y].normal.xyz), t1, t2);
+      density = 1.0 / (2.0 * c.w);
       return vec2(dot(p - c.xyz, t1), dot(p - c.xyz, t2)) / (2.0 * c.w) + 0.5;
     }
 #endif
@@ -54,6 +58,7 @@ vec2 primitiveUV(uvec2 prim, vec3r pr, vec3r nr) {
     case VKM_PRIM_BOX: {
       vec3 lo = vec3(boxes[prim.y].boxMin.xyz), hi = vec3(boxes[prim.y].boxMax.xyz);
       vec3 q = (p - lo) / (hi - lo);
+      density = 1.0 / min(hi.x - lo.x, min(hi.y - lo.y, hi.z - lo.z));
       vec3 a = abs(n);
       if (a.x >= a.y && a.x >= a.z) return q.zy;
       if (a.y >= a.z) return q.xz;
@@ -63,12 +68,14 @@ vec2 primitiveUV(uvec2 prim, vec3r pr, vec3r nr) {
 #if VKM_HAS_CYLINDER
     case VKM_PRIM_CYLINDER: {
       Cylinder c = cylinders[prim.y];
+      density = max(kInvTwoPi / float(c.baseRadius.w), 1.0 / float(c.axisHeight.w));
       return polarUV(p - vec3(c.baseRadius.xyz), vec3(c.axisHeight.xyz), real(c.axisHeight.w));
     }
 #endif
 #if VKM_HAS_CONE
     case VKM_PRIM_CONE: {
       Cone c = cones[prim.y];
+      density = max(kInvTwoPi / float(max(c.baseRadius.w, c.topRadius.x)), 1.0 / float(c.axisHeight.w));
       return polarUV(p - vec3(c.baseRadius.xyz), vec3(c.axisHeight.xyz), real(c.axisHeight.w));
     }
 #endif

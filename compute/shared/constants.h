@@ -26,6 +26,8 @@
 // Bindings used only by probe shaders (tests): rays in, results out.
 #define VKM_BINDING_PROBE_INPUT  13
 #define VKM_BINDING_PROBE_OUTPUT 14
+// Image textures: sampler2D[VKM_IMAGE_TEXTURE_COUNT], bound only when the scene has any.
+#define VKM_BINDING_TEXTURES     15
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader
@@ -68,6 +70,7 @@
 #define VKM_TEXTURE_CHECKER 1u
 #define VKM_TEXTURE_STRIPES 2u
 #define VKM_TEXTURE_NOISE   3u
+#define VKM_TEXTURE_IMAGE   4u   // an image file, sampled
 #define VKM_TARGET_DIFFUSE  0u   // C = mix(color, texture color, t)
 #define VKM_TARGET_SPECULAR 1u   // k_s scaled by t
 #define VKM_TARGET_TRANSPARENCY 2u  // k_t scaled by t

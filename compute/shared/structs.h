@@ -51,6 +51,10 @@ struct Material {
   uint fresnel;          // VKM_FRESNEL_*: what W(theta) is
   uint texture;          // VKM_TEXTURE_*: a procedural pattern t(u, v) in [0, 1]
   uint textureTarget;    // VKM_TARGET_*: what the pattern drives
+  uint image;            // image textures: index into the sampler array
+  uint trilinear;        // image textures: 1 to blend mip levels by the ray's footprint, 0 for level 0
+  uint pad0;
+  uint pad1;
   real4 colorAmbient;    // rgb diffuse colour C, w k_a
   real4 specularKs;      // rgb specular colour S, w k_s
   real4 diffuseShine;    // x k_d, y shininess n, z k_r (mirror reflection), w k_t (transparency)
@@ -87,7 +91,7 @@ struct SceneHeader {
   real4 cameraForward;   // xyz unit view direction
   real4 background;      // rgb radiance of rays that hit nothing
   real4 ambient;         // rgb I_a
-  real4 quality;         // x minimum contribution of a secondary ray, yzw unused
+  real4 quality;         // x minimum contribution of a secondary ray, y pixel spread angle (radians), zw unused
   uint sphereCount;
   uint planeCount;
   uint boxCount;

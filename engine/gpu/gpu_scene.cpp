@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "gpu/layout.h"
+#include "render/texture_set.h"
 #include "scene/camera_basis.h"
 
 namespace vkm {
@@ -36,7 +37,9 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.cameraForward = r4<L>(cam.forward);
   h.background = r4<L>(scene.background);
   h.ambient = r4<L>(scene.ambient);
-  h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, 0, 0));
+  // The pixel spread angle sets the footprint of a ray for texture filtering (ray cones).
+  double spread = 2.0 * cam.tanHalfFov / double(frame.height);
+  h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, spread, 0));
   const auto& c = placed.kindCounts;
   h.sphereCount = c[0];
   h.planeCount = c[1];
@@ -94,6 +97,10 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     g.conductorK = r4<L>(m.conductorK);
     g.absorption = r4<L>(m.absorption);
     g.texture = static_cast<uint32_t>(m.texture.kind);  // TextureKind matches VKM_TEXTURE_*
+    if (m.texture.kind == TextureKind::Image) {
+      g.image = imageTextureIndex(scene, m.texture);
+      g.trilinear = m.texture.filter == TextureFilter::Trilinear ? 1u : 0u;
+    }
     g.textureTarget = m.texture.target == TextureTarget::Specular       ? VKM_TARGET_SPECULAR
                       : m.texture.target == TextureTarget::Transparency ? VKM_TARGET_TRANSPARENCY
                                                                         : VKM_TARGET_DIFFUSE;
@@ -131,7 +138,8 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   return out;
 }
 
-static_assert(uint32_t(TextureKind::Checker) == VKM_TEXTURE_CHECKER && uint32_t(TextureKind::Noise) == VKM_TEXTURE_NOISE);
+static_assert(uint32_t(TextureKind::Checker) == VKM_TEXTURE_CHECKER && uint32_t(TextureKind::Noise) == VKM_TEXTURE_NOISE &&
+              uint32_t(TextureKind::Image) == VKM_TEXTURE_IMAGE);
 static_assert(uint32_t(FresnelMode::Schlick) == VKM_FRESNEL_SCHLICK &&
               uint32_t(FresnelMode::Dielectric) == VKM_FRESNEL_DIELECTRIC &&
               uint32_t(FresnelMode::Conductor) == VKM_FRESNEL_CONDUCTOR);

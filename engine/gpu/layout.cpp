@@ -21,12 +21,15 @@ constexpr bool checkLayout() {
                 offsetof(typename L::Transform, row2) == 2 * r4);
   using M = typename L::Material;
   static_assert(offsetof(M, flags) == 0 && offsetof(M, fresnel) == 4 && offsetof(M, texture) == 8 &&
-                offsetof(M, textureTarget) == 12);
-  static_assert(offsetof(M, colorAmbient) == r4 && offsetof(M, specularKs) == 2 * r4 &&
-                offsetof(M, diffuseShine) == 3 * r4 && offsetof(M, optics) == 4 * r4 &&
-                offsetof(M, fresnelF0) == 5 * r4 && offsetof(M, conductorN) == 6 * r4 &&
-                offsetof(M, conductorK) == 7 * r4 && offsetof(M, absorption) == 8 * r4 &&
-                offsetof(M, textureColor) == 9 * r4 && offsetof(M, textureScale) == 10 * r4 && sizeof(M) == 11 * r4);
+                offsetof(M, textureTarget) == 12 && offsetof(M, image) == 16 && offsetof(M, trilinear) == 20);
+  // Eight uints (32 bytes), then real4s: the first at 32 in both precisions.
+  constexpr size_t m0 = 32;
+  static_assert(offsetof(M, colorAmbient) == m0 && offsetof(M, specularKs) == m0 + r4 &&
+                offsetof(M, diffuseShine) == m0 + 2 * r4 && offsetof(M, optics) == m0 + 3 * r4 &&
+                offsetof(M, fresnelF0) == m0 + 4 * r4 && offsetof(M, conductorN) == m0 + 5 * r4 &&
+                offsetof(M, conductorK) == m0 + 6 * r4 && offsetof(M, absorption) == m0 + 7 * r4 &&
+                offsetof(M, textureColor) == m0 + 8 * r4 && offsetof(M, textureScale) == m0 + 9 * r4 &&
+                sizeof(M) == m0 + 10 * r4);
   // Light: four uints, then real4s aligned to their own size (16 bytes of padding with doubles).
   using Li = typename L::Light;
   static_assert(offsetof(Li, kind) == 0 && offsetof(Li, flags) == 4 && offsetof(Li, gridX) == 8 &&

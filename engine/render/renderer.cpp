@@ -117,7 +117,7 @@ struct Renderer::Impl {
     CompiledShader shader = compileShader({"render.comp", features.defines(), ""});
     setup.compileMs = shader.compileMs;
     Stopwatch pipelineWatch;
-    std::vector<BindingSpec> bindings = sceneBindings();
+    std::vector<BindingSpec> bindings = sceneBindings(features.imageTextures);
     bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     bindings.push_back({VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "core/error.h"
 #include "shared/constants.h"
 #include "vulkan/context.h"
 
@@ -16,9 +17,10 @@ constexpr std::array<uint32_t, 10> kArrayBindings = {
 
 }  // namespace
 
-std::vector<BindingSpec> sceneBindings() {
+std::vector<BindingSpec> sceneBindings(uint32_t imageTextures) {
   std::vector<BindingSpec> b = {{VKM_BINDING_HEADER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
   for (uint32_t binding : kArrayBindings) b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+  if (imageTextures) b.push_back({VKM_BINDING_TEXTURES, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, imageTextures});
   return b;
 }
 
@@ -33,6 +35,10 @@ std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedSc
 
 SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, Precision precision,
                            FrameSetup frame) {
+  textures_ = std::make_unique<TextureSet>(ctx, scene);
+  if (textures_->count() && !ctx.info().nonUniformSampledImages)
+    fail(ErrorKind::Device, scene.file + ": image textures need shaderSampledImageArrayNonUniformIndexing, which " +
+                                ctx.info().name + " lacks");
   GpuSceneData data = packScene(scene, placed, precision, frame);
   header_ = Buffer(ctx, data.header.size(), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "scene header");
   header_.write(data.header.data(), data.header.size());
@@ -51,6 +57,7 @@ void SceneBuffers::bind(const ComputeProgram& program) const {
   program.bindBuffer(VKM_BINDING_HEADER, header_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
   for (size_t i = 0; i < arrays_.size(); ++i)
     program.bindBuffer(kArrayBindings[i], arrays_[i].handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  textures_->bind(program);
 }
 
 }  // namespace vkm

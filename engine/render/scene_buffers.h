@@ -4,7 +4,10 @@
 #include <array>
 #include <vector>
 
+#include <memory>
+
 #include "gpu/gpu_scene.h"
+#include "render/texture_set.h"
 #include "vulkan/compute_program.h"
 #include "vulkan/resources.h"
 
@@ -13,7 +16,7 @@ namespace vkm {
 class Context;
 
 // The bindings of compute/scene/bindings.glsl, shared by the render pass and probe passes.
-std::vector<BindingSpec> sceneBindings();
+std::vector<BindingSpec> sceneBindings(uint32_t imageTextures);
 
 // Specialization constants: per-kind counts, light count, samples per pixel.
 std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame);
@@ -23,9 +26,11 @@ class SceneBuffers {
   SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, Precision precision,
                FrameSetup frame);
   void bind(const ComputeProgram& program) const;
+  uint32_t imageTextureCount() const { return textures_->count(); }
 
  private:
   Buffer header_;
+  std::unique_ptr<TextureSet> textures_;
   std::array<Buffer, 10> arrays_;  // primitives .. lights
 };
 

@@ -1,5 +1,6 @@
 #include "scene/features.h"
 
+#include "render/texture_set.h"
 #include "scene/placement.h"
 
 namespace vkm {
@@ -20,9 +21,10 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     bool deep = scene.quality.maxDepth > 0;
     f.reflection = f.reflection || (deep && m.kr > 0);
     f.transparency = f.transparency || (m.kt > 0);
-    f.textures[static_cast<size_t>(m.texture.kind)] = true;
+    if (m.texture.kind != TextureKind::Image) f.textures[static_cast<size_t>(m.texture.kind)] = true;
     f.absorption = f.absorption || (m.kt > 0 && (m.absorption.x > 0 || m.absorption.y > 0 || m.absorption.z > 0));
   }
+  f.imageTextures = static_cast<uint32_t>(imageTextures(scene).size());
   for (const LightDesc& l : scene.lights) {
     if (l.kind == LightKind::Point) f.pointLights = true;
     if (l.kind == LightKind::Directional) f.directionalLights = true;
@@ -61,7 +63,8 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_CHECKER", flag(textures[1])});
   d.push_back({"VKM_HAS_STRIPES", flag(textures[2])});
   d.push_back({"VKM_HAS_NOISE", flag(textures[3])});
-  d.push_back({"VKM_HAS_TEXTURES", flag(textures[1] || textures[2] || textures[3])});
+  d.push_back({"VKM_IMAGE_TEXTURE_COUNT", std::to_string(imageTextures)});
+  d.push_back({"VKM_HAS_TEXTURES", flag(textures[1] || textures[2] || textures[3] || imageTextures > 0)});
   return d;
 }
 
@@ -80,7 +83,7 @@ std::string FeatureSet::describe() const {
   if (fresnel[1] || fresnel[2] || fresnel[3]) s += " | fresnel";
   if (reflection) s += " | reflection";
   if (transparency) s += absorption ? " | transparency+absorption" : " | transparency";
-  if (textures[1] || textures[2] || textures[3]) s += " | textures";
+  if (textures[1] || textures[2] || textures[3] || imageTextures) s += " | textures";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   return s;

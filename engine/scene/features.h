@@ -27,6 +27,7 @@ struct FeatureSet {
   bool transparency = false;                // some k_t > 0
   bool absorption = false;                  // some transparent material absorbs
   std::array<bool, 4> textures{};           // procedural patterns used, indexed by TextureKind
+  uint32_t imageTextures = 0;               // distinct image textures (the sampler array's size)
   bool shadows = false;                     // some light casts shadows onto some primitive
   Precision precision = Precision::Float;
 

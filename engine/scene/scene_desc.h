@@ -19,7 +19,8 @@ struct CameraDesc {
 enum class SpecularModel : uint32_t { Phong, Blinn };
 enum class FresnelMode : uint32_t { None, Schlick, Dielectric, Conductor };
 
-enum class TextureKind : uint32_t { None, Checker, Stripes, Noise };
+enum class TextureKind : uint32_t { None, Checker, Stripes, Noise, Image };
+enum class TextureFilter : uint32_t { Nearest, Bilinear, Trilinear };
 enum class TextureTarget : uint32_t { Diffuse, Specular, Transparency };
 
 struct TextureDesc {
@@ -28,6 +29,11 @@ struct TextureDesc {
   glm::dvec3 color{0.1};        // where the pattern is 1
   glm::dvec2 scale{1, 1};       // cells per unit of u, v
   glm::dvec2 offset{0, 0};
+  // Image textures.
+  std::string file;             // resolved against the scene file's folder
+  std::string where;            // JSON pointer of the texture, for load errors
+  TextureFilter filter = TextureFilter::Trilinear;
+  bool clamp = false;           // wrap (repeat) by default
 };
 
 struct MaterialDesc {

@@ -3,6 +3,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 #include "core/embedded_files.h"
@@ -84,12 +85,29 @@ MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
   d.kt = m.nonNegative("kt", d.kt);
   d.absorption = m.rgb("absorption", d.absorption);
   if (m.has("texture")) {
-    JsonObject t = m.object("texture", {"type", "target", "color", "scale", "offset"});
+    JsonObject t = m.object("texture", {"type", "target", "color", "scale", "offset", "file", "filter", "wrap"});
     TextureDesc& tex = d.texture;
+    tex.where = t.pointer();
     tex.kind = parseChoice(t, "type",
-                           {{"checker", TextureKind::Checker}, {"stripes", TextureKind::Stripes}, {"noise", TextureKind::Noise}},
+                           {{"checker", TextureKind::Checker},
+                            {"stripes", TextureKind::Stripes},
+                            {"noise", TextureKind::Noise},
+                            {"image", TextureKind::Image}},
                            TextureKind::None);
-    if (tex.kind == TextureKind::None) t.fail("type", "required: checker, stripes or noise");
+    if (tex.kind == TextureKind::None) t.fail("type", "required: checker, stripes, noise or image");
+    if (tex.kind == TextureKind::Image) {
+      std::filesystem::path file = t.string("file");
+      if (file.is_relative()) file = std::filesystem::path(t.file()).parent_path() / file;
+      tex.file = file.lexically_normal().string();
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(tex.file, ec)) t.fail("file", "cannot read image '" + tex.file + "'");
+      tex.filter = parseChoice(t, "filter",
+                               {{"nearest", TextureFilter::Nearest},
+                                {"bilinear", TextureFilter::Bilinear},
+                                {"trilinear", TextureFilter::Trilinear}},
+                               tex.filter);
+      tex.clamp = parseChoice(t, "wrap", {{"repeat", false}, {"clamp", true}}, tex.clamp);
+    }
     tex.target = parseChoice(t, "target",
                              {{"diffuse", TextureTarget::Diffuse},
                               {"specular", TextureTarget::Specular},

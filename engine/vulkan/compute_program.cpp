@@ -17,8 +17,8 @@ ComputeProgram::ComputeProgram(const Context& ctx, std::span<const uint32_t> spi
     std::vector<VkDescriptorSetLayoutBinding> layoutBindings;
     std::map<VkDescriptorType, uint32_t> typeCounts;
     for (const BindingSpec& b : bindings) {
-      layoutBindings.push_back({b.binding, b.type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-      ++typeCounts[b.type];
+      layoutBindings.push_back({b.binding, b.type, b.count, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+      typeCounts[b.type] += b.count;
     }
     VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     setInfo.bindingCount = static_cast<uint32_t>(layoutBindings.size());
@@ -107,6 +107,17 @@ void ComputeProgram::bindStorageImage(uint32_t binding, VkImageView view) const 
   write.descriptorCount = 1;
   write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
   write.pImageInfo = &info;
+  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+}
+
+void ComputeProgram::bindSampledImages(uint32_t binding, std::span<const VkDescriptorImageInfo> images) const {
+  if (images.empty()) return;
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = set_;
+  write.dstBinding = binding;
+  write.descriptorCount = static_cast<uint32_t>(images.size());
+  write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  write.pImageInfo = images.data();
   vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
 }
 

@@ -14,6 +14,7 @@ class Context;
 struct BindingSpec {
   uint32_t binding;
   VkDescriptorType type;
+  uint32_t count = 1;  // array elements
 };
 
 class ComputeProgram {
@@ -27,6 +28,8 @@ class ComputeProgram {
 
   void bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type) const;
   void bindStorageImage(uint32_t binding, VkImageView view) const;
+  // Combined image samplers, in SHADER_READ_ONLY_OPTIMAL, as the elements of an array binding.
+  void bindSampledImages(uint32_t binding, std::span<const VkDescriptorImageInfo> images) const;
 
   // Binds pipeline and descriptor set on `cmd`.
   void bind(VkCommandBuffer cmd) const;

@@ -88,6 +88,12 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   vkGetPhysicalDeviceProperties2(device, &props);
   VkPhysicalDeviceFeatures features{};
   vkGetPhysicalDeviceFeatures(device, &features);
+  VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  if (props.properties.apiVersion >= VK_API_VERSION_1_2) {
+    VkPhysicalDeviceFeatures2 features2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    features2.pNext = &features12;
+    vkGetPhysicalDeviceFeatures2(device, &features2);
+  }
 
   DeviceInfo info;
   info.index = index;
@@ -98,6 +104,7 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   info.type = props.properties.deviceType;
   info.apiVersion = props.properties.apiVersion;
   info.shaderFloat64 = features.shaderFloat64;
+  info.nonUniformSampledImages = features12.shaderSampledImageArrayNonUniformIndexing;
   info.subgroupArithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
                             (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
   info.timestampPeriodNs = props.properties.limits.timestampPeriod;
@@ -292,7 +299,10 @@ void Context::createDevice() {
 
   VkPhysicalDeviceFeatures features{};
   features.shaderFloat64 = info_.shaderFloat64 ? VK_TRUE : VK_FALSE;
+  VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  features12.shaderSampledImageArrayNonUniformIndexing = info_.nonUniformSampledImages ? VK_TRUE : VK_FALSE;
   VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+  if (info_.nonUniformSampledImages) info.pNext = &features12;
   info.queueCreateInfoCount = 1;
   info.pQueueCreateInfos = &queueInfo;
   info.pEnabledFeatures = &features;

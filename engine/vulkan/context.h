@@ -38,6 +38,7 @@ struct DeviceInfo {
   bool shaderFloat64 = false;
   bool subgroupArithmetic = false;  // in compute shaders
   bool timestamps = false;          // on the chosen queue family
+  bool nonUniformSampledImages = false;  // shaderSampledImageArrayNonUniformIndexing (image textures)
   double timestampPeriodNs = 1.0;
   uint32_t maxImageDimension2D = 0;
   uint64_t maxStorageBufferRange = 0;

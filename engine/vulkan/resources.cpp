@@ -76,6 +76,10 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 
 void Buffer::write(const void* data, size_t bytes, size_t offset) {
   std::memcpy(static_cast<char*>(mapped_) + offset, data, bytes);
+  flush();
+}
+
+void Buffer::flush() {
   if (!coherent_) {
     VkMappedMemoryRange range{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE};
     range.memory = memory_;

@@ -32,6 +32,8 @@ class Buffer {
   void* mapped() const { return mapped_; }
   // Copies bytes into a mapped buffer and makes them visible to the device.
   void write(const void* data, size_t bytes, size_t offset = 0);
+  // Makes host writes through mapped() visible to the device.
+  void flush();
   // Makes device writes visible to the host before reading mapped().
   void invalidate();
   template <typename T>

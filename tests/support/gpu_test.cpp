@@ -36,7 +36,7 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
   FrameSetup frame{16, 16, 1};
   FeatureSet features = analyseFeatures(scene, placed, precision);
   CompiledShader shader = compileShader({"probe/intersect.comp", features.defines(), ""});
-  std::vector<BindingSpec> bindings = sceneBindings();
+  std::vector<BindingSpec> bindings = sceneBindings(features.imageTextures);
   bindings.push_back({VKM_BINDING_PROBE_INPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
   bindings.push_back({VKM_BINDING_PROBE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
   ComputeProgram program(ctx, shader.spirv, bindings, sizeof(uint32_t), sceneSpecialization(scene, placed, frame),

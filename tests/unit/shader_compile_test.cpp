@@ -21,6 +21,7 @@ std::vector<ShaderDefine> allFeatures(Precision precision) {
   f.blinn = f.reflection = f.transparency = f.absorption = true;
   f.fresnel.fill(true);
   f.textures.fill(true);
+  f.imageTextures = 3;
   f.precision = precision;
   return f.defines();
 }

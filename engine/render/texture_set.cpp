@@ -1,0 +1,207 @@
+#include "render/texture_set.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+#include "shared/constants.h"
+#include "vulkan/check.h"
+#include "vulkan/compute_program.h"
+#include "vulkan/context.h"
+#include "vulkan/resources.h"
+
+namespace vkm {
+namespace {
+
+constexpr VkFormat kFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+// Linear RGBA float pixels of an image file; sRGB-encoded files (PNG, JPEG) are decoded.
+OIIO::ImageBuf loadLinearRgba(const std::string& file, const std::string& where, const std::string& sceneFile) {
+  OIIO::ImageBuf src(file);
+  if (!src.read(0, 0, true, OIIO::TypeDesc::FLOAT))
+    fail(ErrorKind::Input, sceneFile + ": " + where + "/file: cannot read image '" + file + "': " + src.geterror());
+  std::string space = src.spec().get_string_attribute("oiio:ColorSpace", "");
+  bool srgb = space == "sRGB" || (space.empty() && src.spec().format == OIIO::TypeDesc::UINT8);
+  OIIO::ImageBuf linear;
+  if (srgb) {
+    if (!OIIO::ImageBufAlgo::colorconvert(linear, src, "sRGB", "linear"))
+      fail(ErrorKind::Input, sceneFile + ": " + where + "/file: sRGB decoding failed: " + linear.geterror());
+  } else {
+    linear = src;
+  }
+  // Always four channels: grey becomes RGB, a missing alpha becomes 1.
+  int n = linear.nchannels();
+  int order[4] = {0, n >= 3 ? 1 : 0, n >= 3 ? 2 : 0, n == 4 ? 3 : (n == 2 ? 1 : -1)};
+  float fill[4] = {0, 0, 0, 1};
+  OIIO::ImageBuf rgba = OIIO::ImageBufAlgo::channels(linear, 4, order, fill);
+  if (rgba.has_error()) fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + rgba.geterror());
+  return rgba;
+}
+
+void imageBarrier(VkCommandBuffer cmd, VkImage image, uint32_t level, uint32_t levels, VkImageLayout from,
+                  VkImageLayout to, VkAccessFlags srcAccess, VkAccessFlags dstAccess, VkPipelineStageFlags srcStage,
+                  VkPipelineStageFlags dstStage) {
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcAccessMask = srcAccess;
+  b.dstAccessMask = dstAccess;
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, level, levels, 0, 1};
+  vkCmdPipelineBarrier(cmd, srcStage, dstStage, 0, 0, nullptr, 0, nullptr, 1, &b);
+}
+
+}  // namespace
+
+std::vector<TextureKey> imageTextures(const SceneDesc& scene) {
+  std::vector<TextureKey> keys;
+  for (const MaterialDesc& m : scene.materials) {
+    if (m.texture.kind != TextureKind::Image) continue;
+    TextureKey key{m.texture.file, m.texture.filter, m.texture.clamp};
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+  }
+  return keys;
+}
+
+uint32_t imageTextureIndex(const SceneDesc& scene, const TextureDesc& texture) {
+  std::vector<TextureKey> keys = imageTextures(scene);
+  auto it = std::find(keys.begin(), keys.end(), TextureKey{texture.file, texture.filter, texture.clamp});
+  return it == keys.end() ? 0 : static_cast<uint32_t>(it - keys.begin());
+}
+
+TextureSet::TextureSet(const Context& ctx, const SceneDesc& scene) : ctx_(ctx) {
+  try {
+    for (const TextureKey& key : imageTextures(scene)) {
+      std::string where;
+      for (const MaterialDesc& m : scene.materials)
+        if (where.empty() && m.texture.kind == TextureKind::Image && m.texture.file == key.file) where = m.texture.where;
+      load(key, where, scene.file);
+    }
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+TextureSet::~TextureSet() { release(); }
+
+void TextureSet::release() {
+  VkDevice device = ctx_.device();
+  for (Texture& t : textures_) {
+    if (t.sampler) vkDestroySampler(device, t.sampler, nullptr);
+    if (t.view) vkDestroyImageView(device, t.view, nullptr);
+    if (t.image) vkDestroyImage(device, t.image, nullptr);
+    if (t.memory) vkFreeMemory(device, t.memory, nullptr);
+  }
+  textures_.clear();
+}
+
+void TextureSet::load(const TextureKey& key, const std::string& where, const std::string& sceneFile) {
+  OIIO::ImageBuf rgba = loadLinearRgba(key.file, where, sceneFile);
+  const uint32_t width = static_cast<uint32_t>(rgba.spec().width), height = static_cast<uint32_t>(rgba.spec().height);
+  const DeviceInfo& info = ctx_.info();
+  if (width > info.maxImageDimension2D || height > info.maxImageDimension2D)
+    fail(ErrorKind::Device, sceneFile + ": " + where + "/file: image " + std::to_string(width) + "x" +
+                                std::to_string(height) + " exceeds the device's limit of " +
+                                std::to_string(info.maxImageDimension2D));
+  VkFormatProperties formatProps;
+  vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), kFormat, &formatProps);
+  VkFormatFeatureFlags need = VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT |
+                              VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT;
+  if ((formatProps.optimalTilingFeatures & need) != need)
+    fail(ErrorKind::Device, info.name + " cannot filter and blit R16G16B16A16_SFLOAT images (needed for textures)");
+  const uint32_t levels = 1 + static_cast<uint32_t>(std::floor(std::log2(std::max(width, height))));
+
+  // Half-float texels into a staging buffer.
+  size_t bytes = size_t(width) * height * 4 * sizeof(uint16_t);
+  Buffer staging(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload, "texture staging");
+  if (!rgba.get_pixels(rgba.roi(), OIIO::TypeDesc::HALF, staging.mapped()))
+    fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + rgba.geterror());
+  staging.flush();
+
+  textures_.emplace_back();
+  Texture& t = textures_.back();
+  VkImageCreateInfo imageInfo{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  imageInfo.imageType = VK_IMAGE_TYPE_2D;
+  imageInfo.format = kFormat;
+  imageInfo.extent = {width, height, 1};
+  imageInfo.mipLevels = levels;
+  imageInfo.arrayLayers = 1;
+  imageInfo.samples = VK_SAMPLE_COUNT_1_BIT;
+  imageInfo.tiling = VK_IMAGE_TILING_OPTIMAL;
+  imageInfo.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  VKM_CHECK(vkCreateImage(ctx_.device(), &imageInfo, nullptr, &t.image));
+  ctx_.setName(reinterpret_cast<uint64_t>(t.image), VK_OBJECT_TYPE_IMAGE, "texture " + key.file);
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(ctx_.device(), t.image, &req);
+  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  alloc.allocationSize = req.size;
+  alloc.memoryTypeIndex = ctx_.findMemoryType(req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  VKM_CHECK(vkAllocateMemory(ctx_.device(), &alloc, nullptr, &t.memory));
+  VKM_CHECK(vkBindImageMemory(ctx_.device(), t.image, t.memory, 0));
+  bytes_ += req.size;
+
+  // Level 0 from the staging buffer, then each level blitted from the one above.
+  ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+    imageBarrier(cmd, t.image, 0, levels, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+                 VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {width, height, 1};
+    vkCmdCopyBufferToImage(cmd, staging.handle(), t.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    int32_t w = static_cast<int32_t>(width), h = static_cast<int32_t>(height);
+    for (uint32_t level = 1; level < levels; ++level) {
+      imageBarrier(cmd, t.image, level - 1, 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                   VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                   VK_PIPELINE_STAGE_TRANSFER_BIT);
+      VkImageBlit blit{};
+      blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level - 1, 0, 1};
+      blit.srcOffsets[1] = {w, h, 1};
+      w = std::max(1, w / 2);
+      h = std::max(1, h / 2);
+      blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, 0, 1};
+      blit.dstOffsets[1] = {w, h, 1};
+      vkCmdBlitImage(cmd, t.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                     &blit, VK_FILTER_LINEAR);
+    }
+    if (levels > 1)
+      imageBarrier(cmd, t.image, 0, levels - 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_ACCESS_TRANSFER_READ_BIT, VK_ACCESS_SHADER_READ_BIT,
+                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    imageBarrier(cmd, t.image, levels - 1, 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_SHADER_READ_BIT,
+                 VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+  });
+
+  VkImageViewCreateInfo viewInfo{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  viewInfo.image = t.image;
+  viewInfo.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  viewInfo.format = kFormat;
+  viewInfo.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
+  VKM_CHECK(vkCreateImageView(ctx_.device(), &viewInfo, nullptr, &t.view));
+
+  VkFilter filter = key.filter == TextureFilter::Nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+  VkSamplerAddressMode address = key.clamp ? VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE : VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  VkSamplerCreateInfo samplerInfo{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  samplerInfo.magFilter = filter;
+  samplerInfo.minFilter = filter;
+  samplerInfo.mipmapMode =
+      key.filter == TextureFilter::Trilinear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  samplerInfo.addressModeU = samplerInfo.addressModeV = samplerInfo.addressModeW = address;
+  samplerInfo.maxLod = float(levels);
+  VKM_CHECK(vkCreateSampler(ctx_.device(), &samplerInfo, nullptr, &t.sampler));
+}
+
+void TextureSet::bind(const ComputeProgram& program) const {
+  std::vector<VkDescriptorImageInfo> images;
+  for (const Texture& t : textures_) images.push_back({t.sampler, t.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+  program.bindSampledImages(VKM_BINDING_TEXTURES, images);
+}
+
+}  // namespace vkm

@@ -1,0 +1,55 @@
+#pragma once
+// A scene's image textures on the device: loaded with OpenImageIO (sRGB files decoded to linear),
+// uploaded as half-float RGBA, mip-mapped at load by blits, each with its own sampler (filter,
+// wrap). Textures are shared by every material that names the same file with the same sampling.
+#include <vulkan/vulkan.h>
+
+#include <string>
+#include <vector>
+
+#include "scene/scene_desc.h"
+
+namespace vkm {
+
+class Context;
+class ComputeProgram;
+
+struct TextureKey {
+  std::string file;
+  TextureFilter filter;
+  bool clamp;
+  bool operator==(const TextureKey&) const = default;
+};
+
+// The scene's distinct image textures in order of first use; a material's texture index is its
+// position here (gpu_scene.cpp packs it the same way).
+std::vector<TextureKey> imageTextures(const SceneDesc& scene);
+uint32_t imageTextureIndex(const SceneDesc& scene, const TextureDesc& texture);
+
+class TextureSet {
+ public:
+  TextureSet(const Context& ctx, const SceneDesc& scene);
+  ~TextureSet();
+  TextureSet(const TextureSet&) = delete;
+  TextureSet& operator=(const TextureSet&) = delete;
+
+  uint32_t count() const { return static_cast<uint32_t>(textures_.size()); }
+  void bind(const ComputeProgram& program) const;
+  size_t deviceBytes() const { return bytes_; }
+
+ private:
+  struct Texture {
+    VkImage image = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VkImageView view = VK_NULL_HANDLE;
+    VkSampler sampler = VK_NULL_HANDLE;
+  };
+  void load(const TextureKey& key, const std::string& where, const std::string& sceneFile);
+  void release();
+
+  const Context& ctx_;
+  std::vector<Texture> textures_;
+  size_t bytes_ = 0;
+};
+
+}  // namespace vkm
