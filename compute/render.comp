@@ -19,6 +19,7 @@ layout(push_constant) uniform PushBlock { DispatchParams params; };
 
 // Radiance of one camera sample; counts the rays it traced.
 vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
+  gSampleSeed = pcgHash(pixel.x ^ pcgHash(pixel.y ^ pcgHash(s)));
   Ray ray = cameraRay(samplePosition(pixel, s));
   ++rays;
 #if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY

@@ -10,6 +10,7 @@
 #include "fresnel.glsl"
 #include "lights.glsl"
 #include "texture.glsl"
+#include "../common/random.glsl"
 
 // The material at a surface point, its texture applied; `footprint` (world units) and `cosView`
 // choose the mip level of trilinear image textures.
@@ -57,6 +58,9 @@ vec3r shadowTransmittance(Ray ray, real tMax, inout uint rays) {
 #endif
 }
 
+// Per camera sample: picks the Warn grid points a sample shadow-tests when it may not test all.
+uint gSampleSeed = 0u;
+
 // One light sample's diffuse and specular contribution, shadowed.
 vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3r viewDir, vec3r shadowOrigin,
                         inout uint rays) {
@@ -95,11 +99,26 @@ vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r 
     Light light = lights[l];
 #if VKM_HAS_WARN_LIGHT
     if (light.kind == VKM_LIGHT_WARN) {
-      // Every grid point is a light of its own, with its own shadow ray: soft shadows.
-      for (uint j = 0u; j < light.gridY; ++j)
-        for (uint i = 0u; i < light.gridX; ++i)
-          result += lightContribution(light, sampleWarnPoint(light, i, j, surf.position, n), mat, n, viewDir,
-                                      shadowOrigin, rays);
+      // Every grid point is a light of its own, with its own shadow ray: soft shadows. With a
+      // sample budget K < N points, the grid is cut into K strata of consecutive points and one
+      // point of each, chosen per camera sample, stands for its stratum (weight = stratum size):
+      // unbiased, and the full grid again as samples accumulate.
+      uint points = light.gridX * light.gridY;
+      uint budget = uint(light.cone.z);
+      if (budget == 0u || budget >= points) {
+        for (uint j = 0u; j < light.gridY; ++j)
+          for (uint i = 0u; i < light.gridX; ++i)
+            result += lightContribution(light, sampleWarnPoint(light, i, j, surf.position, n), mat, n, viewDir,
+                                        shadowOrigin, rays);
+      } else {
+        for (uint k = 0u; k < budget; ++k) {
+          uint first = k * points / budget, size = (k + 1u) * points / budget - first;
+          uint pick = first + pcgHash(gSampleSeed ^ (k * 2654435761u) ^ (l * 40503u)) % size;
+          result += real(size) * lightContribution(light, sampleWarnPoint(light, pick % light.gridX, pick / light.gridX,
+                                                                          surf.position, n),
+                                                   mat, n, viewDir, shadowOrigin, rays);
+        }
+      }
       continue;
     }
 #endif

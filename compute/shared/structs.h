@@ -76,7 +76,8 @@ struct Light {
   real4 direction;       // xyz unit direction the light travels (directional; spot axis), w unused
   real4 intensity;       // rgb I_l, w unused
   real4 attenuation;     // a0, a1, a2 of 1/(a0 + a1*d + a2*d^2), w unused
-  real4 cone;            // spot: x cos(theta_l), y exponent a; Warn: x cos(cut-off), y exponent p
+  real4 cone;            // spot: x cos(theta_l), y exponent a; Warn: x cos(cut-off), y exponent p,
+                         //   z grid points sampled per camera sample (0: all of them)
   real4 extentU;         // Warn: xyz half the emitter's width along its own x axis (unit x times size/2)
   real4 extentV;         // Warn: xyz half its height along its own y axis
   real4 flapMin;         // Warn: xyz flap limits in the light's frame (x, y along extentU/V, z the axis)

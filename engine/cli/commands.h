@@ -19,6 +19,7 @@ struct CommonOptions {
   uint32_t width = 0, height = 0, spp = 0;
   uint32_t tile = 256;
   uint32_t warnGrid = 0;        // 0: each Warn light's own grid
+  int warnSamples = -1;         // -1: each Warn light's own budget
   int maxDepth = -1;            // -1: the scene's
   double minContribution = -1;  // < 0: the scene's
 

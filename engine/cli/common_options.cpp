@@ -16,6 +16,9 @@ void CommonOptions::add(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--warn-grid", warnGrid, "N: every Warn light becomes an N x N grid of point sources")
       ->check(CLI::Range(1u, 64u));
+  app.add_option("--warn-samples", warnSamples,
+                 "K: each camera sample shadow-tests K stratified points of a Warn grid (0: all)")
+      ->check(CLI::Range(0, 4096));
   app.add_option("--max-depth", maxDepth, "secondary bounces per camera ray (reflection, refraction)")
       ->check(CLI::Range(0, VKM_RAY_STACK_SIZE - 1));
   app.add_option("--min-contribution", minContribution, "secondary rays weighing less are not traced")
@@ -44,7 +47,10 @@ RenderSettings CommonOptions::renderSettings() const {
 
 void CommonOptions::applyTo(SceneDesc& scene) const {
   for (LightDesc& l : scene.lights)
-    if (warnGrid && l.kind == LightKind::Warn) l.grid = {warnGrid, warnGrid};
+    if (l.kind == LightKind::Warn) {
+      if (warnGrid) l.grid = {warnGrid, warnGrid};
+      if (warnSamples >= 0) l.samples = static_cast<uint32_t>(warnSamples);
+    }
   if (maxDepth >= 0) scene.quality.maxDepth = static_cast<uint32_t>(maxDepth);
   if (minContribution >= 0) scene.quality.minContribution = minContribution;
 }

@@ -121,7 +121,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     g.intensity = r4<L>(l.intensity);
     g.attenuation = r4<L>(l.attenuation);
     double cone = l.kind == LightKind::Warn ? l.cutoff : l.coneAngle;
-    g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(cone)), l.coneExponent, 0));
+    g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(cone)), l.coneExponent, double(l.samples)));
     if (l.kind == LightKind::Warn) {
       glm::dvec3 lightY = glm::cross(l.direction, l.right);  // the light's own y axis
       g.gridX = l.grid.x;

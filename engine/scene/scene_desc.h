@@ -85,6 +85,7 @@ struct LightDesc {
   glm::dvec2 size{1, 1};
   glm::dvec3 right{1, 0, 0};        // unit, perpendicular to direction
   glm::uvec2 grid{4, 4};
+  uint32_t samples = 0;             // Warn: grid points shadow-tested per camera sample (0: all)
   double cutoff = 90;               // cone cut-off half-angle, degrees (90: none)
   glm::dvec3 flapMin{-1e30}, flapMax{1e30};  // in the light's frame: x along right, z along direction
   bool castsShadows = true;

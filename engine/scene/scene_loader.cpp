@@ -310,7 +310,7 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
   } else if (type == "warn") {
     JsonObject o(node, pointer, scene.file,
                  {"type", "position", "direction", "right", "size", "intensity", "attenuation", "exponent", "cutoff",
-                  "grid", "flaps", "shadows"});
+                  "grid", "samples", "flaps", "shadows"});
     l.kind = LightKind::Warn;
     l.position = o.vec3("position");
     l.direction = o.direction("direction");
@@ -338,6 +338,7 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
         o.fail("grid", "expected [nx, ny], each an integer in [1, 64]");
       l.grid = {g[0].get<uint32_t>(), g[1].get<uint32_t>()};
     }
+    l.samples = o.integer("samples", 0, 64 * 64, 0);
     if (o.has("flaps")) {
       JsonObject f = o.object("flaps", {"x", "y", "z"});
       for (int axis = 0; axis < 3; ++axis) {

@@ -434,3 +434,45 @@ TEST_F(FullModelTest, TexturedTransparencyFiltersShadowsPerCell) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// A stratified subset of a Warn grid is an unbiased estimate: many samples of 4 of 64 points give
+// the all-points answer, and fewer shadow rays are traced per sample.
+TEST_F(FullModelTest, WarnStratifiedSubsetConvergesToTheFullGrid) {
+  auto render = [](uint32_t samples, uint32_t spp, FrameStats* stats) {
+    SceneDesc scene = parseScene(R"({
+      "image": {"width": 24, "height": 24},
+      "camera": {"position": [0, 4, 0.0001], "look_at": [0, 0, 0], "fov": 50},
+      "ambient": 0,
+      "materials": {"m": {"color": 1, "ka": 0, "kd": 1, "ks": 0}},
+      "objects": [{"type": "plane", "material": "m"}, {"type": "sphere", "center": [0, 0.6, 0], "radius": 0.4, "material": "m"}],
+      "lights": [{"type": "warn", "position": [0, 2, 0], "direction": [0, -1, 0], "size": [1.5, 1.5], "grid": [8, 8],
+                  "samples": )" + std::to_string(samples) + R"(, "intensity": 2}]
+    })", "<test>");
+    return renderScene(scene, Precision::Float, spp, stats);
+  };
+  FrameStats full, subset;
+  // The same 256 stratified camera samples in both, so only the light sampling differs.
+  RenderedImage reference = render(0, 256, &full);
+  RenderedImage estimate = render(4, 256, &subset);
+  double worst = 0, mean = 0, meanError = 0, bias = 0, n = double(reference.rgb.size() / 3);
+  for (size_t i = 0; i < reference.rgb.size(); i += 3) {
+    double e = double(estimate.rgb[i]) - double(reference.rgb[i]);
+    worst = std::max(worst, std::abs(e));
+    meanError += std::abs(e) / n;
+    bias += e / n;
+    mean += double(reference.rgb[i]) / n;
+  }
+  // Noise, not bias: small on average, unbiased over the image, bounded at the worst penumbra pixel.
+  EXPECT_LT(meanError, 0.01 * mean) << "256 samples of 4 points against all 64 points";
+  EXPECT_LT(std::abs(bias), 0.002 * mean);
+  EXPECT_LT(worst, 0.1 * mean);
+  // Shadow rays per camera sample: at most 4 with the subset, up to 64 with the full grid.
+  EXPECT_LE(subset.secondaryRays, 4u * subset.primaryRays);
+  EXPECT_GT(full.secondaryRays, 16u * full.primaryRays);
+}
+
+}  // namespace
+}  // namespace vkm::test
