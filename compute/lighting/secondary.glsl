@@ -3,8 +3,10 @@
 //   reflection   weight * k_r * F   (F = 1 without a Fresnel mode; tinted for conductors)
 //   transmission weight * k_t * (1 - F), refracted by Snell's law; total internal reflection
 //                turns it into reflection.
-// Rays deeper than max_depth or lighter than min_contribution are not traced. Media: a ray that
-// enters a transparent object travels in its material (Beer-Lambert absorption) until it leaves.
+// Rays deeper than max_depth or lighter than min_contribution are not traced. Media: each ray
+// carries the stack of transparent objects it is inside (up to three nested, air outside); Snell's
+// law and the dielectric Fresnel term use the ratio of the indices on both sides, and absorption
+// (Beer-Lambert) that of the innermost medium.
 #ifndef VKM_SECONDARY_GLSL
 #define VKM_SECONDARY_GLSL
 #include "classic.glsl"
@@ -16,8 +18,24 @@ struct PendingRay {
   vec3r weight;
   real distance; // travelled from the camera to the ray's origin (texture footprints)
   uint depth;
-  uint medium;   // material the ray travels in, or VKM_NO_MEDIUM for the surrounding air
+  uvec4 media;   // xyz: materials of the nested media, innermost last; w: how many (0: air)
 };
+
+uint innermost(uvec4 media) { return media.w == 0u ? VKM_NO_MEDIUM : media[media.w - 1u]; }
+real mediumIor(uint medium) { return medium == VKM_NO_MEDIUM ? R(1.0) : real(materials[medium].optics.x); }
+
+// The media after crossing a boundary of `material`: entering pushes it, leaving pops.
+uvec4 crossBoundary(uvec4 media, uint material, bool entering) {
+  if (!entering) {
+    if (media.w > 0u) --media.w;
+  } else if (media.w < 3u) {
+    media[media.w] = material;
+    ++media.w;
+  } else {
+    media.z = material;  // deeper nesting than tracked: the innermost is replaced
+  }
+  return media;
+}
 
 #if VKM_HAS_ABSORPTION
 vec3r beerLambert(vec3r sigma, real distance) {
@@ -30,7 +48,7 @@ vec3r beerLambert(vec3r sigma, real distance) {
 vec3r traceRadiance(Ray cameraRay, inout uint rays) {
   PendingRay stack[VKM_RAY_STACK_SIZE];
   int top = 0;
-  stack[top++] = PendingRay(cameraRay, vec3r(1), R(0.0), 0u, VKM_NO_MEDIUM);
+  stack[top++] = PendingRay(cameraRay, vec3r(1), R(0.0), 0u, uvec4(0));
   vec3r radiance = vec3r(0);
   real minContribution = real(scene.quality.x);
   while (top > 0) {
@@ -42,8 +60,9 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
       continue;
     }
 #if VKM_HAS_ABSORPTION
-    if (pr.medium != VKM_NO_MEDIUM)
-      pr.weight *= beerLambert(vec3r(materials[pr.medium].absorption.rgb), hit.t * length(pr.ray.direction));
+    uint medium = innermost(pr.media);
+    if (medium != VKM_NO_MEDIUM)
+      pr.weight *= beerLambert(vec3r(materials[medium].absorption.rgb), hit.t * length(pr.ray.direction));
 #endif
     Surface surf = surfaceAt(pr.ray, hit);
     vec3r viewDir = -normalize(pr.ray.direction);
@@ -55,8 +74,12 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
     if (pr.depth >= kMaxDepth) continue;
 
     real kr = real(mat.diffuseShine.z), kt = real(mat.diffuseShine.w);
-    real ior = real(mat.optics.x);
-    real eta = entering ? ior : R(1.0) / ior;  // n_transmitted / n_incident
+    // n_transmitted / n_incident: into this material from the current medium, or out of it into the
+    // medium around it.
+    uvec4 beyond = crossBoundary(pr.media, surf.material, entering);
+    real nIncident = entering ? mediumIor(innermost(pr.media)) : real(mat.optics.x);
+    real eta = mediumIor(innermost(beyond)) / nIncident;
+    if (entering) eta = real(mat.optics.x) / nIncident;
     real cosI = dot(n, viewDir);
     vec3r fresnel = mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : fresnelOf(mat, cosI, eta);
     vec3r reflectWeight = pr.weight * kr * fresnel;
@@ -70,13 +93,13 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
         reflectWeight += transmitWeight;  // total internal reflection
       } else if (top < VKM_RAY_STACK_SIZE) {
         stack[top++] = PendingRay(Ray(surf.position - offset * n, refracted), transmitWeight, travelled, pr.depth + 1u,
-                                  entering ? surf.material : VKM_NO_MEDIUM);
+                                  beyond);
       }
     }
 #endif
     if (maxComponent(reflectWeight) > minContribution && top < VKM_RAY_STACK_SIZE)
       stack[top++] = PendingRay(Ray(surf.position + offset * n, reflect(d, n)), reflectWeight, travelled, pr.depth + 1u,
-                                pr.medium);
+                                pr.media);
   }
   return radiance;
 }

@@ -476,3 +476,50 @@ TEST_F(FullModelTest, WarnStratifiedSubsetConvergesToTheFullGrid) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// Nested media: a glass slab (n = 1.5) inside a water slab (n = 1.333). Each boundary refracts by
+// the ratio of the indices on its two sides (1 -> 1.333 -> 1.5 -> 1.333 -> 1), so the ray leaves
+// parallel to how it came, displaced by the water and glass layers together.
+TEST_F(FullModelTest, NestedMediaRefractByTheRatioOfIndices) {
+  const double x0 = 5.0, zWall = -8.0;
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 200, "height": 9},
+    "camera": {"position": [0, 0, 0], "look_at": [0, 0, -1], "fov": 8},
+    "background": 0, "ambient": 1,
+    "materials": {"glass": {"color": 1, "ka": 0, "kd": 0, "ks": 0, "kt": 1, "ior": 1.5},
+                  "water": {"color": 1, "ka": 0, "kd": 0, "ks": 0, "kt": 1, "ior": 1.333},
+                  "wall": {"color": 1, "ka": 1, "kd": 0}},
+    "objects": [{"type": "box", "center": [0, 0, -3], "size": [100, 100, 4], "material": "water"},
+                {"type": "box", "center": [0, 0, -3], "size": [99, 99, 3], "material": "glass"},
+                {"type": "box", "center": [-45, 0, -8.05], "size": [100, 100, 0.1], "material": "wall"}],
+    "quality": {"max_depth": 6}
+  })", "<test>");
+  RenderedImage image = renderScene(scene);
+  // Layers along -z: water [-1, -1.5], glass [-1.5, -4.5], water [-4.5, -5].
+  auto seesWall = [&](double px) {
+    Ray3 r = cameraRay(scene, px, 4);
+    glm::dvec3 p = r.origin + ((-1.0 - r.origin.z) / r.direction.z) * r.direction;
+    double sinI = std::hypot(r.direction.x, r.direction.y);
+    glm::dvec3 lateral = sinI > 0 ? glm::dvec3(r.direction.x, r.direction.y, 0) / sinI : glm::dvec3(0);
+    for (auto [n, thickness] : {std::pair{1.333, 0.5}, {1.5, 3.0}, {1.333, 0.5}}) {  // n sin(theta) is invariant
+      double sinT = sinI / n, cosT = std::sqrt(1 - sinT * sinT);
+      p += (thickness / cosT) * (sinT * lateral + glm::dvec3(0, 0, -cosT));
+    }
+    p += ((zWall - p.z) / r.direction.z) * r.direction;
+    return p.x < x0;
+  };
+  int checked = 0;
+  for (uint32_t x = 1; x + 1 < 200; ++x) {
+    bool here = seesWall(x);
+    if (here != seesWall(x - 1.0) || here != seesWall(x + 1.0)) continue;
+    EXPECT_NEAR(pixel(image, x, 4).x, here ? 1.0 : 0.0, 1e-5) << "column " << x;
+    ++checked;
+  }
+  EXPECT_GT(checked, 190);
+}
+
+}  // namespace
+}  // namespace vkm::test
