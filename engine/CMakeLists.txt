@@ -24,6 +24,8 @@ add_library(engine STATIC
   render/scene_buffers.cpp
   render/texture_set.cpp
   render/renderer.cpp
+  batch/job.cpp
+  batch/batch_runner.cpp
   io/atomic_file.cpp
   io/image_writer.cpp
   io/progress.cpp
@@ -41,7 +43,8 @@ add_library(vkmarch_cli STATIC
   cli/stats_json.cpp
   cli/render_command.cpp
   cli/bench_command.cpp
-  cli/devices_command.cpp)
+  cli/devices_command.cpp
+  cli/batch_command.cpp)
 target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings)
 
 add_executable(vkmarch cli/main.cpp)

@@ -18,8 +18,8 @@ target_link_libraries(gpu_tests PRIVATE vkmarch_test_support GTest::gtest_main P
 gtest_discover_tests(gpu_tests DISCOVERY_TIMEOUT 60)
 
 # The CLI as users run it.
-add_executable(cli_tests robustness/bad_input_test.cpp)
-target_link_libraries(cli_tests PRIVATE GTest::gtest_main vkmarch_warnings)
+add_executable(cli_tests robustness/bad_input_test.cpp robustness/batch_test.cpp)
+target_link_libraries(cli_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 target_compile_definitions(cli_tests PRIVATE VKMARCH_EXE="$<TARGET_FILE:vkmarch>")
 add_dependencies(cli_tests vkmarch)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -36,6 +36,7 @@ using Command = std::function<int()>;
 Command addRenderCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addDevicesCommand(CLI::App& app);
+Command addBatchCommand(CLI::App& app);
 
 // Non-zero when validation was fatal and saw messages (VKMARCH_VALIDATION=fatal).
 int validationExitCode(const Context& ctx);

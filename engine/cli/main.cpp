@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   vkm::cli::Command render = vkm::cli::addRenderCommand(app);
   vkm::cli::Command bench = vkm::cli::addBenchCommand(app);
   vkm::cli::Command devices = vkm::cli::addDevicesCommand(app);
+  vkm::cli::Command batch = vkm::cli::addBatchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("bench")) return bench();
     if (app.got_subcommand("devices")) return devices();
+    if (app.got_subcommand("batch")) return batch();
     if (app.got_subcommand("render")) return render();
     std::printf("%s", app.help().c_str());
     return 0;

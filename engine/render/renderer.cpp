@@ -16,6 +16,7 @@
 #include "io/progress.h"
 #include "render/dispatch_plan.h"
 #include "render/scene_buffers.h"
+#include "render/texture_set.h"
 #include "scene/features.h"
 #include "scene/placement.h"
 #include "shader/compiler.h"
@@ -75,6 +76,10 @@ struct Renderer::Impl {
   Buffer counters, accumulator, readback;  // readback only where the accumulator is not host-visible
   TimestampPool timestamps;
   std::unique_ptr<ComputeProgram> program;
+  FeatureSet features;
+  std::vector<uint32_t> specialization;
+  std::vector<TextureKey> textureKeys;
+  size_t lastUploadBytes = 0;
   VkCommandBuffer cmd = VK_NULL_HANDLE;
   VkFence fence = VK_NULL_HANDLE;
 
@@ -98,7 +103,9 @@ struct Renderer::Impl {
 
   void build() {
     PlacedScene placed = placeScene(scene);
-    FeatureSet features = analyseFeatures(scene, placed, settings.precision);
+    features = analyseFeatures(scene, placed, settings.precision);
+    specialization = sceneSpecialization(scene, placed, frame);
+    textureKeys = imageTextures(scene);
     setup.features = features.describe();
 
     // Plan: an upper bound of the loop iterations one sample costs (primitive loops for the camera
@@ -122,7 +129,7 @@ struct Renderer::Impl {
     bindings.push_back({VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
                                                static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
-                                               sceneSpecialization(scene, placed, frame), "render");
+                                               specialization, "render");
     setup.pipelineMs = pipelineWatch.ms();
 
     Stopwatch uploadWatch;
@@ -276,6 +283,24 @@ Renderer::Renderer(const Context& ctx, const SceneDesc& scene, const RenderSetti
 }
 
 Renderer::~Renderer() = default;
+
+bool Renderer::update(const SceneDesc& next) {
+  Impl& m = *impl_;
+  const RenderSettings& s = m.settings;
+  FrameSetup frame{s.width ? s.width : next.width, s.height ? s.height : next.height,
+                   s.samplesPerPixel ? s.samplesPerPixel : next.samplesPerPixel};
+  if (frame.width != m.frame.width || frame.height != m.frame.height || frame.samplesPerPixel != m.frame.samplesPerPixel)
+    return false;
+  PlacedScene placed = placeScene(next);
+  if (analyseFeatures(next, placed, m.settings.precision) != m.features) return false;
+  if (sceneSpecialization(next, placed, m.frame) != m.specialization) return false;
+  if (imageTextures(next) != m.textureKeys) return false;
+  m.lastUploadBytes = m.sceneBuffers->update(next, placed, m.settings.precision, m.frame);
+  m.scene = next;
+  return true;
+}
+
+size_t Renderer::lastUploadBytes() const { return impl_->lastUploadBytes; }
 
 RenderedImage Renderer::render(FrameStats* stats) {
   FrameStats local;

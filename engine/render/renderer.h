@@ -19,6 +19,12 @@ class Renderer {
 
   RenderedImage render(FrameStats* stats = nullptr);
 
+  // Takes a new version of the scene for the next frames when it has the same shape (features,
+  // counts, size, samples, textures): only changed buffers are uploaded, the pipeline is kept.
+  // Returns false, changing nothing, when it needs a new Renderer.
+  bool update(const SceneDesc& scene);
+  size_t lastUploadBytes() const;
+
   const SetupStats& setupStats() const;
   uint32_t width() const;
   uint32_t height() const;

@@ -40,6 +40,7 @@ SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const Pla
     fail(ErrorKind::Device, scene.file + ": image textures need shaderSampledImageArrayNonUniformIndexing, which " +
                                 ctx.info().name + " lacks");
   GpuSceneData data = packScene(scene, placed, precision, frame);
+  uploaded_ = data;
   header_ = Buffer(ctx, data.header.size(), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "scene header");
   header_.write(data.header.data(), data.header.size());
   const Bytes* sources[] = {&data.primitives, &data.spheres, &data.planes,     &data.boxes,     &data.disks,
@@ -51,6 +52,29 @@ SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const Pla
                         "scene array " + std::to_string(kArrayBindings[i]));
     if (!bytes.empty()) arrays_[i].write(bytes.data(), bytes.size());
   }
+}
+
+size_t SceneBuffers::update(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame) {
+  GpuSceneData data = packScene(scene, placed, precision, frame);
+  size_t bytes = 0;
+  if (data.header != uploaded_.header) {
+    header_.write(data.header.data(), data.header.size());
+    bytes += data.header.size();
+  }
+  const Bytes* next[] = {&data.primitives, &data.spheres, &data.planes,     &data.boxes,     &data.disks,
+                         &data.cylinders,  &data.cones,   &data.transforms, &data.materials, &data.lights};
+  const Bytes* last[] = {&uploaded_.primitives, &uploaded_.spheres,    &uploaded_.planes,    &uploaded_.boxes,
+                         &uploaded_.disks,      &uploaded_.cylinders,  &uploaded_.cones,     &uploaded_.transforms,
+                         &uploaded_.materials,  &uploaded_.lights};
+  for (size_t i = 0; i < arrays_.size(); ++i) {
+    if (*next[i] == *last[i]) continue;
+    if (next[i]->size() != last[i]->size())
+      fail(ErrorKind::Internal, "SceneBuffers::update: the scene changed shape; build new buffers instead");
+    arrays_[i].write(next[i]->data(), next[i]->size());
+    bytes += next[i]->size();
+  }
+  uploaded_ = std::move(data);
+  return bytes;
 }
 
 void SceneBuffers::bind(const ComputeProgram& program) const {

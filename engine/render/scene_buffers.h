@@ -27,11 +27,15 @@ class SceneBuffers {
                FrameSetup frame);
   void bind(const ComputeProgram& program) const;
   uint32_t imageTextureCount() const { return textures_->count(); }
+  // Re-packs a scene of the same shape (same counts and textures) and uploads only the buffers
+  // whose bytes changed; returns the bytes uploaded.
+  size_t update(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame);
 
  private:
   Buffer header_;
   std::unique_ptr<TextureSet> textures_;
   std::array<Buffer, 10> arrays_;  // primitives .. lights
+  GpuSceneData uploaded_;          // what the buffers hold
 };
 
 }  // namespace vkm

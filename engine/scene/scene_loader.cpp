@@ -27,8 +27,12 @@ void parseImage(const JsonObject& root, SceneDesc& scene) {
 
 void parseCamera(const JsonObject& root, SceneDesc& scene) {
   if (!root.has("camera")) return;
-  JsonObject cam = root.object("camera", {"position", "look_at", "up", "fov"});
-  CameraDesc& c = scene.camera;
+  scene.camera = parseCameraFields(root.object("camera", {"position", "look_at", "up", "fov"}), scene.camera);
+}
+
+}  // namespace
+
+CameraDesc parseCameraFields(const JsonObject& cam, CameraDesc c) {
   c.position = cam.vec3("position", c.position);
   c.lookAt = cam.vec3("look_at", c.lookAt);
   c.up = cam.direction("up", c.up);
@@ -38,7 +42,10 @@ void parseCamera(const JsonObject& root, SceneDesc& scene) {
   if (!(glm::length(view) > 0)) cam.fail("look_at", "must differ from the camera position");
   glm::dvec3 side = glm::cross(view / glm::length(view), c.up);
   if (!(glm::length(side) > 1e-9)) cam.fail("up", "must not be parallel to the view direction");
+  return c;
 }
+
+namespace {
 
 template <typename Enum>
 Enum parseChoice(const JsonObject& o, std::string_view key, std::initializer_list<std::pair<const char*, Enum>> choices,

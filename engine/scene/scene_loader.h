@@ -13,5 +13,7 @@ SceneDesc parseScene(const std::string& text, const std::string& file);
 SceneDesc sceneFromJson(const Json& root, const std::string& file);
 // The scene `vkmarch render` draws without arguments (scenes/default.json, embedded).
 SceneDesc defaultScene();
+// Camera fields of `cam` (position, look_at, up, fov) over `base`, validated.
+CameraDesc parseCameraFields(const JsonObject& cam, CameraDesc base);
 
 }  // namespace vkm

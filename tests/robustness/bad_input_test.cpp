@@ -1,31 +1,18 @@
 // Bad input through the CLI, as a user meets it: one clear message, a non-zero exit status, no
 // output file left behind, never a crash.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include "support/cli_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string output;
-};
-
-CliRun run(const std::string& args, const std::string& env = "") {
-  std::string command = "VKMARCH_VALIDATION=fatal " + env + " " + VKMARCH_EXE + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  int raw = pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), output};
-}
+using vkm::test::CliRun;
+CliRun run(const std::string& args, const std::string& env = "") { return vkm::test::runCli(args, env); }
 
 class BadInputTest : public ::testing::Test {
  protected:

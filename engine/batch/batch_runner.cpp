@@ -1,0 +1,271 @@
+#include "batch/batch_runner.h"
+
+#include <OpenImageIO/imagebuf.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "core/error.h"
+#include "core/timer.h"
+#include "io/image_writer.h"
+#include "io/progress.h"
+#include "render/renderer.h"
+
+namespace vkm {
+namespace {
+
+std::optional<long> envNumber(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return std::nullopt;
+  char* end = nullptr;
+  long n = std::strtol(v, &end, 10);
+  if (*end) fail(ErrorKind::Input, std::string(name) + "=" + v + ": expected an integer");
+  return n;
+}
+
+Shard checkedShard(long index, long count, const std::string& source) {
+  if (count < 1 || index < 0 || index >= count)
+    fail(ErrorKind::Input, source + ": shard " + std::to_string(index) + " of " + std::to_string(count) +
+                               " is out of range (need 0 <= i < N)");
+  return {static_cast<uint32_t>(index), static_cast<uint32_t>(count)};
+}
+
+// The watchdog: a frame past its deadline cannot be interrupted on a software device (there is
+// no lost-device report for a runaway shader), so the process reports it and exits. Outputs are
+// atomic: nothing partial is left under a final name.
+class Watchdog {
+ public:
+  explicit Watchdog(double seconds) : seconds_(seconds) {
+    if (seconds_ > 0) thread_ = std::thread([this] { watch(); });
+  }
+  ~Watchdog() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  void start(const std::string& label) {
+    std::lock_guard lock(mutex_);
+    label_ = label;
+    deadline_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds_));
+    armed_ = true;
+    wake_.notify_all();
+  }
+  void finish() {
+    std::lock_guard lock(mutex_);
+    armed_ = false;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void watch() {
+    std::unique_lock lock(mutex_);
+    while (!stop_) {
+      if (armed_ && Clock::now() >= deadline_) {
+        std::fprintf(stderr, "\nvkmarch: error: %s ran past --frame-timeout %.3g s; stopping the batch\n",
+                     label_.c_str(), seconds_);
+        std::fflush(stderr);
+        std::_Exit(6);
+      }
+      wake_.wait_for(lock, std::chrono::milliseconds(50));
+    }
+  }
+  double seconds_;
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false, armed_ = false;
+  std::string label_;
+  Clock::time_point deadline_{};
+};
+
+// Encodes and writes finished frames while the next ones render; at most two wait.
+class Writer {
+ public:
+  Writer() : thread_([this] { run(); }) {}
+  ~Writer() { close(); }
+  void push(const std::string& path, RenderedImage image, size_t record) {
+    std::unique_lock lock(mutex_);
+    room_.wait(lock, [&] { return queue_.size() < 2 || error_; });
+    if (error_) std::rethrow_exception(error_);
+    queue_.push_back({path, std::move(image), record});
+    ready_.notify_all();
+  }
+  // Waits for every write; rethrows the first failure.
+  void close() {
+    {
+      std::lock_guard lock(mutex_);
+      closing_ = true;
+    }
+    ready_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    if (error_) {
+      auto e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+  std::vector<std::pair<size_t, std::string>> checksums() {
+    std::lock_guard lock(mutex_);
+    return checksums_;
+  }
+
+ private:
+  struct Item {
+    std::string path;
+    RenderedImage image;
+    size_t record;
+  };
+  void run() {
+    for (;;) {
+      Item item;
+      {
+        std::unique_lock lock(mutex_);
+        ready_.wait(lock, [&] { return !queue_.empty() || closing_; });
+        if (queue_.empty()) return;
+        item = std::move(queue_.front());
+        queue_.pop_front();
+        room_.notify_all();
+      }
+      try {
+        std::filesystem::create_directories(std::filesystem::path(item.path).parent_path().empty()
+                                                ? std::filesystem::path(".")
+                                                : std::filesystem::path(item.path).parent_path());
+        writeImage(item.path, item.image);
+        std::string sum = fileChecksum(item.path);
+        std::lock_guard lock(mutex_);
+        checksums_.push_back({item.record, sum});
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+        room_.notify_all();
+        return;
+      }
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable ready_, room_;
+  std::deque<Item> queue_;
+  bool closing_ = false;
+  std::exception_ptr error_;
+  std::vector<std::pair<size_t, std::string>> checksums_;
+  std::thread thread_;
+};
+
+}  // namespace
+
+Shard shardFromEnvironment(const std::string& flag) {
+  if (!flag.empty()) {
+    long i = 0, n = 0;
+    char tail = 0;
+    if (std::sscanf(flag.c_str(), "%ld/%ld%c", &i, &n, &tail) != 2)
+      fail(ErrorKind::Input, "--shard " + flag + ": expected i/N, e.g. 0/4");
+    return checkedShard(i, n, "--shard " + flag);
+  }
+  if (auto id = envNumber("SLURM_ARRAY_TASK_ID")) {
+    auto count = envNumber("SLURM_ARRAY_TASK_COUNT");
+    if (!count) fail(ErrorKind::Input, "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not");
+    long min = envNumber("SLURM_ARRAY_TASK_MIN").value_or(0);
+    return checkedShard(*id - min, *count, "SLURM_ARRAY_TASK_ID");
+  }
+  if (auto index = envNumber("JOB_COMPLETION_INDEX")) {
+    auto count = envNumber("VKMARCH_SHARD_COUNT");
+    if (!count)
+      fail(ErrorKind::Input, "JOB_COMPLETION_INDEX is set: set VKMARCH_SHARD_COUNT to the Job's completions too");
+    return checkedShard(*index, *count, "JOB_COMPLETION_INDEX");
+  }
+  return {};
+}
+
+bool outputComplete(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  OIIO::ImageBuf image(path);
+  return image.read(0, 0, true, OIIO::TypeDesc::FLOAT) && image.spec().width > 0;
+}
+
+std::string fileChecksum(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  uint64_t hash = 1469598103934665603ull;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) hash = (hash ^ static_cast<unsigned char>(buffer[i])) * 1099511628211ull;
+    if (!in) break;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
+  Stopwatch total;
+  BatchResult result;
+  std::vector<const FrameTask*> mine;
+  for (const FrameTask& t : job.frames)
+    if (t.index % options.shard.count == options.shard.index) mine.push_back(&t);
+  // Check every output path before any work.
+  for (const FrameTask* t : mine) {
+    std::filesystem::path parent = std::filesystem::path(t->output).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    checkOutputPath(t->output);
+  }
+
+  Context ctx(options.context);
+  Watchdog watchdog(options.frameTimeoutSeconds);
+  Writer writer;
+  Progress progress("batch", mine.size(), options.progress);
+  bool bar = options.progress && Progress::stderrIsTerminal();
+  std::unique_ptr<Renderer> renderer;
+  std::string rendererSource;
+  RenderSettings settings;
+  settings.progress = false;
+  size_t done = 0;
+  for (const FrameTask* t : mine) {
+    FrameRecord record{t->index, t->output, t->label, false, 0, 0, ""};
+    if (options.resume && outputComplete(t->output)) {
+      record.skipped = true;
+      record.checksum = fileChecksum(t->output);
+      ++result.skipped;
+    } else {
+      watchdog.start(t->label + " (" + t->output + ")");
+      Stopwatch watch;
+      // Reuse the renderer when the scene keeps its shape; only what changed is uploaded.
+      if (!renderer || rendererSource != t->source || !renderer->update(t->scene)) {
+        renderer = std::make_unique<Renderer>(ctx, t->scene, settings);
+        rendererSource = t->source;
+        ++result.renderers;
+      }
+      FrameStats stats;
+      RenderedImage image = renderer->render(&stats);
+      watchdog.finish();
+      record.ms = watch.ms();
+      record.rays = stats.rays();
+      writer.push(t->output, std::move(image), result.frames.size());
+      ++result.rendered;
+      if (!bar)
+        std::fprintf(stderr, "vkmarch: %s -> %s (%.0f ms)\n", t->label.c_str(), t->output.c_str(), record.ms);
+    }
+    result.frames.push_back(record);
+    progress.update(++done);
+  }
+  writer.close();
+  progress.finish();
+  for (auto [i, sum] : writer.checksums()) result.frames[i].checksum = sum;
+  result.seconds = total.ms() * 1e-3;
+  return result;
+}
+
+}  // namespace vkm

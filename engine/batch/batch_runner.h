@@ -1,0 +1,54 @@
+#pragma once
+// Runs a job's frames on one device: one renderer per scene shape, reused across frames (only
+// changed buffers are uploaded, the pipeline is kept); frame k is encoded and written on a writer
+// thread while frame k+1 renders; outputs are written atomically, so an interrupted batch loses
+// at most the frames in flight and `resume` skips every frame whose output is complete.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "batch/job.h"
+#include "vulkan/context.h"
+
+namespace vkm {
+
+struct Shard {
+  uint32_t index = 0, count = 1;  // frames whose index % count == index
+};
+
+// --shard i/N, else SLURM_ARRAY_TASK_ID (minus SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT,
+// else JOB_COMPLETION_INDEX of VKMARCH_SHARD_COUNT (Kubernetes Indexed Jobs), else 0/1.
+Shard shardFromEnvironment(const std::string& flag);
+
+struct BatchOptions {
+  Shard shard;
+  bool resume = false;
+  double frameTimeoutSeconds = 0;  // 0: none
+  std::string summaryPath;         // per-frame summary JSON; empty: none
+  bool progress = true;
+  ContextOptions context;
+};
+
+struct FrameRecord {
+  uint32_t index;
+  std::string output;
+  std::string label;
+  bool skipped;                    // resumed: the output was already complete
+  double ms;                       // render + readback
+  uint64_t rays;
+  std::string checksum;            // FNV-1a 64 of the file's bytes, hex
+};
+
+struct BatchResult {
+  std::vector<FrameRecord> frames;
+  uint32_t rendered = 0, skipped = 0, renderers = 0;
+  double seconds = 0;
+};
+
+BatchResult runBatch(const JobDesc& job, const BatchOptions& options);
+
+// True when `path` holds a complete image that OpenImageIO reads to the end.
+bool outputComplete(const std::string& path);
+std::string fileChecksum(const std::string& path);
+
+}  // namespace vkm

@@ -1,0 +1,210 @@
+#include "batch/job.h"
+
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "batch/keyframes.h"
+#include "core/error.h"
+#include "scene/json_reader.h"
+#include "scene/scene_loader.h"
+
+namespace vkm {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string resolve(const std::string& jobFile, const std::string& path) {
+  fs::path p(path);
+  if (p.is_relative()) p = fs::path(jobFile).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+// Scenes are loaded once per file; errors in them name the scene file itself.
+const SceneDesc& sceneFile(std::map<std::string, SceneDesc>& cache, const std::string& path) {
+  auto it = cache.find(path);
+  if (it == cache.end()) it = cache.emplace(path, loadScene(path)).first;
+  return it->second;
+}
+
+// width, height, samples overrides shared by renders and animations.
+void applyImageOverrides(const JsonObject& o, SceneDesc& scene) {
+  scene.width = o.integer("width", 1, 1u << 15, scene.width);
+  scene.height = o.integer("height", 1, 1u << 15, scene.height);
+  scene.samplesPerPixel = o.integer("samples", 1, 1u << 16, scene.samplesPerPixel);
+}
+
+const Json& arrayField(const JsonObject& o, std::string_view key) {
+  const Json& a = o.raw(key);
+  if (!a.is_array() || a.empty()) o.fail(key, "expected a non-empty array");
+  return a;
+}
+
+// Keys of one value: [{"frame": f, NAME: value}, ...] in increasing frame order.
+template <typename T, typename Read>
+std::vector<Key<T>> readKeys(const std::vector<JsonObject>& keys, std::string_view name, Read read) {
+  std::vector<Key<T>> out;
+  for (const JsonObject& k : keys)
+    if (k.has(name)) {
+      double frame = k.number("frame");
+      if (!out.empty() && frame <= out.back().frame) k.fail("frame", "keyframes must be in increasing frame order");
+      out.push_back({frame, read(k, name)});
+    }
+  return out;
+}
+
+std::vector<JsonObject> keyObjects(const JsonObject& o, std::string_view key,
+                                   std::initializer_list<std::string_view> allowed) {
+  std::vector<JsonObject> keys;
+  const Json& a = arrayField(o, key);
+  for (size_t i = 0; i < a.size(); ++i) keys.emplace_back(a[i], o.pointer(key) + "/" + std::to_string(i), o.file(), allowed);
+  return keys;
+}
+
+void expandAnimation(const JsonObject& a, const std::string& label, JobDesc& job,
+                     std::map<std::string, SceneDesc>& scenes) {
+  std::string scenePath = resolve(job.file, a.string("scene"));
+  SceneDesc base = sceneFile(scenes, scenePath);
+  applyImageOverrides(a, base);
+  const Json& range = a.raw("frames");
+  if (!range.is_array() || range.size() != 2 || !range[0].is_number_integer() || !range[1].is_number_integer() ||
+      range[0].get<int64_t>() > range[1].get<int64_t>())
+    a.fail("frames", "expected [first, last] integers with first <= last");
+  int64_t first = range[0].get<int64_t>(), last = range[1].get<int64_t>();
+  if (last - first >= 1000000) a.fail("frames", "more than a million frames");
+  std::string pattern = a.string("output");
+  if (first != last) formatFramePath(pattern, first, job.file, a.pointer("output"));  // checks the pattern
+
+  // Camera keys: position, look_at, fov (up stays the scene's).
+  std::vector<Key<glm::dvec3>> positions, targets;
+  std::vector<Key<double>> fovs;
+  if (a.has("camera")) {
+    auto keys = keyObjects(a, "camera", {"frame", "position", "look_at", "fov"});
+    auto vec = [](const JsonObject& k, std::string_view n) { return k.vec3(n); };
+    positions = readKeys<glm::dvec3>(keys, "position", vec);
+    targets = readKeys<glm::dvec3>(keys, "look_at", vec);
+    fovs = readKeys<double>(keys, "fov", [](const JsonObject& k, std::string_view n) {
+      double f = k.number(n);
+      if (!(f > 0 && f < 180)) k.fail(n, "must be in (0, 180) degrees, got " + formatNumber(f));
+      return f;
+    });
+  }
+  // Light keys: position and intensity of light `light`.
+  struct LightTrack {
+    size_t light;
+    std::vector<Key<glm::dvec3>> positions, intensities;
+  };
+  std::vector<LightTrack> lightTracks;
+  if (a.has("lights")) {
+    const Json& tracks = arrayField(a, "lights");
+    for (size_t t = 0; t < tracks.size(); ++t) {
+      JsonObject track(tracks[t], a.pointer("lights") + "/" + std::to_string(t), a.file(), {"light", "keys"});
+      uint32_t index = track.integer("light", 0, 1u << 20);
+      if (index >= base.lights.size())
+        track.fail("light", "the scene has " + std::to_string(base.lights.size()) + " lights");
+      auto keys = keyObjects(track, "keys", {"frame", "position", "intensity"});
+      lightTracks.push_back({index, readKeys<glm::dvec3>(keys, "position", [](const JsonObject& k, std::string_view n) { return k.vec3(n); }),
+                             readKeys<glm::dvec3>(keys, "intensity", [](const JsonObject& k, std::string_view n) { return k.rgb(n); })});
+    }
+  }
+  // Object keys: the centre (sphere, box, disk) or base (cylinder, cone) of object `object`.
+  struct ObjectTrack {
+    size_t object;
+    std::vector<Key<glm::dvec3>> centers;
+  };
+  std::vector<ObjectTrack> objectTracks;
+  if (a.has("objects")) {
+    const Json& tracks = arrayField(a, "objects");
+    for (size_t t = 0; t < tracks.size(); ++t) {
+      JsonObject track(tracks[t], a.pointer("objects") + "/" + std::to_string(t), a.file(), {"object", "keys"});
+      uint32_t index = track.integer("object", 0, 1u << 24);
+      if (index >= base.primitives.size())
+        track.fail("object", "the scene has " + std::to_string(base.primitives.size()) + " objects");
+      auto keys = keyObjects(track, "keys", {"frame", "center"});
+      objectTracks.push_back({index, readKeys<glm::dvec3>(keys, "center", [](const JsonObject& k, std::string_view n) { return k.vec3(n); })});
+    }
+  }
+
+  for (int64_t f = first; f <= last; ++f) {
+    FrameTask task{static_cast<uint32_t>(job.frames.size()), "", label + " frame " + std::to_string(f), scenePath, base};
+    double x = double(f);
+    CameraDesc& cam = task.scene.camera;
+    if (!positions.empty()) cam.position = interpolate(positions, x);
+    if (!targets.empty()) cam.lookAt = interpolate(targets, x);
+    if (!fovs.empty()) cam.fovY = interpolate(fovs, x);
+    if (!(glm::length(cam.lookAt - cam.position) > 0))
+      a.fail("camera", "at frame " + std::to_string(f) + " the camera position meets look_at");
+    for (const LightTrack& t : lightTracks) {
+      LightDesc& l = task.scene.lights[t.light];
+      if (!t.positions.empty()) l.position = interpolate(t.positions, x);
+      if (!t.intensities.empty()) l.intensity = glm::max(interpolate(t.intensities, x), glm::dvec3(0));
+    }
+    for (const ObjectTrack& t : objectTracks)
+      if (!t.centers.empty()) task.scene.primitives[t.object].center = interpolate(t.centers, x);
+    task.output = resolve(job.file, first == last ? pattern : formatFramePath(pattern, f, job.file, a.pointer("output")));
+    job.frames.push_back(std::move(task));
+  }
+}
+
+}  // namespace
+
+std::string formatFramePath(const std::string& pattern, int64_t frame, const std::string& file, const std::string& where) {
+  size_t at = pattern.find('%');
+  if (at != std::string::npos) {
+    size_t end = at + 1;
+    int width = 0;
+    bool zero = end < pattern.size() && pattern[end] == '0';
+    while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end])))
+      width = width * 10 + (pattern[end++] - '0');
+    if (end < pattern.size() && pattern[end] == 'd' && width <= 12 && pattern.find('%', end) == std::string::npos) {
+      std::string number = std::to_string(frame);
+      if (int(number.size()) < width) number.insert(0, size_t(width) - number.size(), zero ? '0' : ' ');
+      return pattern.substr(0, at) + number + pattern.substr(end + 1);
+    }
+  }
+  failAt(file, where, "an animation's output needs one frame number such as %04d, got '" + pattern + "'");
+}
+
+JobDesc jobFromJson(const Json& json, const std::string& file) {
+  JobDesc job;
+  job.file = file;
+  JsonObject root(json, "", job.file, {"renders", "animations"});
+  if (!root.has("renders") && !root.has("animations")) root.failHere("a job needs renders or animations");
+  std::map<std::string, SceneDesc> scenes;
+  if (root.has("renders")) {
+    const Json& renders = arrayField(root, "renders");
+    for (size_t i = 0; i < renders.size(); ++i) {
+      std::string label = "/renders/" + std::to_string(i);
+      JsonObject r(renders[i], label, job.file, {"scene", "output", "width", "height", "samples", "camera"});
+      std::string scenePath = resolve(job.file, r.string("scene"));
+      FrameTask task{static_cast<uint32_t>(job.frames.size()), resolve(job.file, r.string("output")), label, scenePath,
+                     sceneFile(scenes, scenePath)};
+      applyImageOverrides(r, task.scene);
+      if (r.has("camera"))
+        task.scene.camera = parseCameraFields(r.object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
+      job.frames.push_back(std::move(task));
+    }
+  }
+  if (root.has("animations")) {
+    const Json& animations = arrayField(root, "animations");
+    for (size_t i = 0; i < animations.size(); ++i) {
+      std::string label = "/animations/" + std::to_string(i);
+      JsonObject a(animations[i], label, job.file,
+                   {"scene", "output", "frames", "width", "height", "samples", "camera", "lights", "objects"});
+      expandAnimation(a, label, job, scenes);
+    }
+  }
+  // Two frames writing one file would lose one of them.
+  std::map<std::string, std::string> outputs;
+  for (const FrameTask& t : job.frames)
+    if (auto [it, fresh] = outputs.emplace(t.output, t.label); !fresh)
+      failAt(job.file, t.label, "writes " + t.output + ", which " + it->second + " writes too");
+  return job;
+}
+
+JobDesc parseJob(const std::string& text, const std::string& file) { return jobFromJson(parseJson(text, file), file); }
+
+JobDesc loadJob(const std::string& path) { return jobFromJson(readJsonFile(path), path); }
+
+}  // namespace vkm

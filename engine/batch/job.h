@@ -1,0 +1,34 @@
+#pragma once
+// Batch jobs: a JSON file of renders (a scene, overrides, an output) and animations (a scene, a
+// frame range, an output pattern such as frames/shot_%04d.exr, keyframes for the camera, lights
+// and objects). A job expands to a flat list of frames, each a complete scene description.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene/scene_desc.h"
+
+namespace vkm {
+
+struct FrameTask {
+  uint32_t index;       // position in the job's frame list (shards pick by it)
+  std::string output;   // resolved path
+  std::string label;    // e.g. "renders/2" or "animations/0 frame 17"
+  std::string source;   // the scene file it came from (renderers are reused per source)
+  SceneDesc scene;      // with the job's overrides and this frame's interpolated values
+};
+
+struct JobDesc {
+  std::string file;
+  std::vector<FrameTask> frames;
+};
+
+// Parses, validates and expands a job file; errors name the job file and the JSON path.
+JobDesc loadJob(const std::string& path);
+JobDesc parseJob(const std::string& text, const std::string& file);
+
+// "frames/shot_%04d.exr" with 7 -> "frames/shot_0007.exr"; throws on a pattern without a
+// frame number (reported at `where`).
+std::string formatFramePath(const std::string& pattern, int64_t frame, const std::string& file, const std::string& where);
+
+}  // namespace vkm

@@ -1,0 +1,67 @@
+// `vkmarch batch JOB.json`: every render and animation frame of a job on one device.
+#include <cstdio>
+#include <memory>
+
+#include "batch/batch_runner.h"
+#include "cli/commands.h"
+#include "cli/stats_json.h"
+#include "io/atomic_file.h"
+
+namespace vkm::cli {
+namespace {
+
+struct BatchCliOptions {
+  std::string job;
+  std::string shard;
+  bool resume = false;
+  double frameTimeout = 0;
+  std::string summary;
+  std::string device = "auto";
+};
+
+int runBatchCommand(const BatchCliOptions& opt) {
+  JobDesc job = loadJob(opt.job);
+  BatchOptions options;
+  options.shard = shardFromEnvironment(opt.shard);
+  options.resume = opt.resume;
+  options.frameTimeoutSeconds = opt.frameTimeout;
+  options.context.device = opt.device;
+  options.context.validation = validationFromEnvironment();
+  if (!opt.summary.empty()) checkWritablePath(opt.summary);
+  BatchResult result = runBatch(job, options);
+  std::printf("batch %s: shard %u/%u, %u frames rendered, %u already complete (resume), %u renderer(s), %.2f s\n",
+              opt.job.c_str(), options.shard.index, options.shard.count, result.rendered, result.skipped,
+              result.renderers, result.seconds);
+  if (!opt.summary.empty()) {
+    nlohmann::json frames = nlohmann::json::array();
+    for (const FrameRecord& f : result.frames)
+      frames.push_back({{"index", f.index}, {"output", f.output}, {"label", f.label}, {"skipped", f.skipped},
+                        {"ms", f.ms}, {"rays", f.rays}, {"checksum", f.checksum}});
+    writeStatsJson(opt.summary, {{"job", opt.job},
+                                 {"shard", {{"index", options.shard.index}, {"count", options.shard.count}}},
+                                 {"rendered", result.rendered},
+                                 {"skipped", result.skipped},
+                                 {"seconds", result.seconds},
+                                 {"frames", frames}});
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addBatchCommand(CLI::App& app) {
+  auto opt = std::make_shared<BatchCliOptions>();
+  CLI::App* sub = app.add_subcommand("batch", "render a job file: many scenes, views and animation frames");
+  sub->add_option("job", opt->job, "job JSON file (see README.md, Batch rendering)")->required();
+  sub->add_option("--shard", opt->shard,
+                  "i/N: render every N-th frame from i (default: from SLURM_ARRAY_TASK_ID/COUNT or "
+                  "JOB_COMPLETION_INDEX/VKMARCH_SHARD_COUNT, else all)");
+  sub->add_flag("--resume", opt->resume, "skip frames whose output file is already complete");
+  sub->add_option("--frame-timeout", opt->frameTimeout, "seconds a frame may take before the batch stops")
+      ->check(CLI::Range(0.0, 1e9));
+  sub->add_option("--summary", opt->summary, "write a JSON summary (per frame: output, ms, rays, checksum)");
+  sub->add_option("--device", opt->device, "auto, cpu or a device index");
+  return [opt] { return runBatchCommand(*opt); };
+}
+
+}  // namespace vkm::cli

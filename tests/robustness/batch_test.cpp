@@ -1,0 +1,177 @@
+// Batch rendering through the CLI: animation frames equal single renders with the interpolated
+// camera, shards partition the frames, resume skips complete frames and redoes broken ones, the
+// summary matches the files, the watchdog stops a runaway frame; and job errors name the path.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "batch/batch_runner.h"
+#include "batch/job.h"
+#include "batch/keyframes.h"
+#include "core/error.h"
+#include "support/cli_run.h"
+
+namespace vkm::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+class BatchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("vkmarch-batch-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string file(const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+  std::string scenes = std::string(VKMARCH_TEST_SOURCE_DIR) + "/../scenes/";
+  fs::path dir;
+};
+
+std::string animationJob(const std::string& scenes, int frames, const std::string& ext = "exr") {
+  return R"({"animations": [{"scene": ")" + scenes + R"(spheres.json", "output": "frames/f_%03d.)" + ext + R"(",
+    "frames": [0, )" + std::to_string(frames - 1) + R"(], "width": 48, "height": 32,
+    "camera": [{"frame": 0, "position": [0, 2.2, 7.5], "fov": 40}, {"frame": )" + std::to_string(frames - 1) +
+         R"(, "position": [4, 3, 5], "fov": 30}]}]})";
+}
+
+bool sameImage(const std::string& a, const std::string& b) {
+  OIIO::ImageBuf x(a), y(b);
+  auto r = OIIO::ImageBufAlgo::compare(x, y, 0.0f, 0.0f);
+  return !x.has_error() && !y.has_error() && r.nfail == 0 && r.nwarn == 0 && x.spec().width == y.spec().width;
+}
+
+// With two keys the spline's tangents are the chord, so the camera moves linearly: frame f of a
+// 10-frame animation must equal a single render with position and fov at f/9 of the way.
+TEST_F(BatchTest, AnimationFramesFollowTheKeyframes) {
+  std::string job = file("job.json", animationJob(scenes, 10));
+  CliRun r = runCli("batch " + job);
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (int f = 0; f < 10; ++f) {
+    double s = f / 9.0;
+    glm::dvec3 p = glm::dvec3(0, 2.2, 7.5) + s * (glm::dvec3(4, 3, 5) - glm::dvec3(0, 2.2, 7.5));
+    double fov = 40 + s * (30 - 40);
+    char name[32];
+    std::snprintf(name, sizeof name, "f_%03d.exr", f);
+    std::string single = (dir / ("single_" + std::string(name))).string();
+    // The same frame as a one-off render of a scene file with that camera.
+    std::ifstream in(scenes + "spheres.json");
+    nlohmann::json scene = nlohmann::json::parse(in);
+    scene["camera"]["position"] = {p.x, p.y, p.z};
+    scene["camera"]["fov"] = fov;
+    scene["image"]["width"] = 48;
+    scene["image"]["height"] = 32;
+    std::string sceneFile = file("frame.json", scene.dump());
+    CliRun one = runCli("render " + sceneFile + " -o " + single);
+    ASSERT_EQ(one.status, 0) << one.output;
+    EXPECT_TRUE(sameImage((dir / "frames" / name).string(), single)) << "frame " << f;
+  }
+}
+
+TEST_F(BatchTest, ShardsAreDisjointAndCoverTheJob) {
+  std::string job = file("job.json", animationJob(scenes, 10, "png"));
+  std::set<std::string> seen;
+  for (int i = 0; i < 3; ++i) {
+    fs::remove_all(dir / "frames");
+    CliRun r = runCli("batch " + job + " --shard " + std::to_string(i) + "/3");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const auto& e : fs::directory_iterator(dir / "frames")) {
+      EXPECT_TRUE(seen.insert(e.path().filename().string()).second) << "rendered twice: " << e.path();
+      int frame = std::stoi(e.path().stem().string().substr(2));
+      EXPECT_EQ(frame % 3, i);
+    }
+  }
+  EXPECT_EQ(seen.size(), 10u);
+  // The schedulers' variables select the same shards.
+  fs::remove_all(dir / "frames");
+  ASSERT_EQ(runCli("batch " + job, "SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=3").status, 0);
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir / "frames")) n += std::stoi(e.path().stem().string().substr(2)) % 3 == 1;
+  EXPECT_EQ(n, 3u);
+  EXPECT_NE(runCli("batch " + job, "JOB_COMPLETION_INDEX=0").status, 0);  // needs VKMARCH_SHARD_COUNT
+}
+
+TEST_F(BatchTest, ResumeSkipsCompleteFramesAndRedoesBrokenOnes) {
+  std::string job = file("job.json", animationJob(scenes, 6, "png"));
+  ASSERT_EQ(runCli("batch " + job).status, 0);
+  fs::path truncated = dir / "frames" / "f_002.png", missing = dir / "frames" / "f_004.png";
+  fs::resize_file(truncated, fs::file_size(truncated) / 2);  // as if copied half-way
+  fs::remove(missing);
+  std::string summary = (dir / "summary.json").string();
+  CliRun r = runCli("batch " + job + " --resume --summary " + summary);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(summary);
+  nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["rendered"], 2);
+  EXPECT_EQ(s["skipped"], 4);
+  for (const auto& f : s["frames"]) {
+    std::string out = f["output"];
+    bool redone = out.ends_with("f_002.png") || out.ends_with("f_004.png");
+    EXPECT_EQ(f["skipped"].get<bool>(), !redone) << out;
+    // The summary matches the files on disk.
+    EXPECT_EQ(f["checksum"].get<std::string>(), fileChecksum(out)) << out;
+    EXPECT_TRUE(outputComplete(out)) << out;
+  }
+}
+
+TEST_F(BatchTest, WatchdogStopsARunawayFrame) {
+  std::string job = file("job.json", R"({"renders": [{"scene": ")" + scenes +
+                                         R"(whitted.json", "output": "slow.exr", "width": 4096, "height": 4096, "samples": 4096}]})");
+  CliRun r = runCli("batch " + job + " --frame-timeout 0.5");
+  EXPECT_EQ(r.status, 6) << r.output;
+  EXPECT_NE(r.output.find("ran past --frame-timeout 0.5 s"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "slow.exr"));
+}
+
+TEST(JobParsing, ErrorsNameTheJsonPath) {
+  auto errorOf = [](const std::string& text) {
+    try {
+      parseJob(text, "job.json");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  std::string scene = std::string(VKMARCH_TEST_SOURCE_DIR) + "/../scenes/sphere.json";
+  EXPECT_EQ(errorOf(R"({"renders": [{"scene": ")" + scene + R"(", "outptu": "a.png"}]})"),
+            "job.json: /renders/0/outptu: unknown field; did you mean 'output'?");
+  EXPECT_EQ(errorOf(R"({"animations": [{"scene": ")" + scene + R"(", "output": "a.png", "frames": [0, 3]}]})"),
+            "job.json: /animations/0/output: an animation's output needs one frame number such as %04d, got 'a.png'");
+  EXPECT_EQ(errorOf(R"({"animations": [{"scene": ")" + scene + R"(", "output": "a%d.png", "frames": [0, 3],
+                        "camera": [{"frame": 2, "fov": 30}, {"frame": 1, "fov": 40}]}]})"),
+            "job.json: /animations/0/camera/1/frame: keyframes must be in increasing frame order");
+  EXPECT_EQ(errorOf(R"({"renders": [{"scene": ")" + scene + R"(", "output": "a.png", "width": 0}]})"),
+            "job.json: /renders/0/width: must be in [1, 32768], got 0");
+  EXPECT_NE(errorOf(R"({"renders": [{"scene": "nope.json", "output": "a.png"}]})").find("nope.json: cannot read file"),
+            std::string::npos);
+  EXPECT_EQ(errorOf("{}"), "job.json: /: a job needs renders or animations");
+}
+
+TEST(Keyframes, SplinePassesThroughKeysAndIsSmooth) {
+  std::vector<Key<double>> keys = {{0, 0.0}, {10, 5.0}, {30, -5.0}};
+  EXPECT_DOUBLE_EQ(interpolate(keys, 0), 0.0);
+  EXPECT_DOUBLE_EQ(interpolate(keys, 10), 5.0);
+  EXPECT_DOUBLE_EQ(interpolate(keys, 30), -5.0);
+  EXPECT_DOUBLE_EQ(interpolate(keys, -5), 0.0);
+  EXPECT_DOUBLE_EQ(interpolate(keys, 40), -5.0);
+  // C1 at the middle key: one-sided slopes agree.
+  double h = 1e-5;
+  double left = (interpolate(keys, 10) - interpolate(keys, 10 - h)) / h;
+  double right = (interpolate(keys, 10 + h) - interpolate(keys, 10)) / h;
+  EXPECT_NEAR(left, right, 1e-3);
+  EXPECT_NEAR(left, (-5.0 - 0.0) / 30.0, 1e-3);  // the Catmull-Rom tangent
+}
+
+}  // namespace
+}  // namespace vkm::test
