@@ -11,6 +11,7 @@ packages=(
   libglm-dev libglfw3-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libtinyobjloader-dev libtinygltf-dev
   xvfb x11-apps
+  slurm-wlm munge
 )
 
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi

@@ -23,3 +23,10 @@ target_link_libraries(cli_tests PRIVATE vkmarch_test_support GTest::gtest_main P
 target_compile_definitions(cli_tests PRIVATE VKMARCH_EXE="$<TARGET_FILE:vkmarch>")
 add_dependencies(cli_tests vkmarch)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+# A real single-node Slurm running a job array of `vkmarch batch` (root; skipped otherwise).
+add_test(NAME slurm_job_array
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/robustness/slurm_test.sh" "$<TARGET_FILE:vkmarch>"
+                 "${PROJECT_SOURCE_DIR}/scenes")
+set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 180
+                     ENVIRONMENT "VKMARCH_VALIDATION=0")
