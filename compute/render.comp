@@ -48,6 +48,15 @@ void main() {
   uvec2 local = gl_GlobalInvocationID.xy;
   if (local.x >= params.tileWidth || local.y >= params.tileHeight) return;
   uvec2 pixel = uvec2(params.tileX, params.tileY) + local;
+  uint index = pixel.y * scene.imageWidth + pixel.x;
+#if VKM_MULTI_VIEW
+  // Grid cells past the views of this frame stay black and trace nothing.
+  uvec2 cell = pixel / uvec2(scene.viewWidth, scene.viewHeight);
+  if (cell.y * scene.viewsX + cell.x >= uint(views[0].origin.w)) {
+    accumulator[index] = vec4(0);
+    return;
+  }
+#endif
   uint rays = 0u, nonFinite = 0u;
   vec3r sum = vec3r(0);
   if (kSamplesPerPixel == 1u) {
@@ -55,7 +64,6 @@ void main() {
   } else {
     for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) sum += traceSample(pixel, s, rays, nonFinite);
   }
-  uint index = pixel.y * scene.imageWidth + pixel.x;
   vec4 previous = params.firstPass != 0u ? vec4(0) : accumulator[index];
   accumulator[index] = previous + vec4(vec3(sum), float(rays));
   if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);

@@ -38,6 +38,9 @@ layout(std430, set = 0, binding = VKM_BINDING_CYLINDERS) readonly buffer Cylinde
 #if VKM_HAS_CONE
 layout(std430, set = 0, binding = VKM_BINDING_CONES) readonly buffer ConeBuffer { Cone cones[]; };
 #endif
+#if VKM_MULTI_VIEW
+layout(std430, set = 0, binding = VKM_BINDING_VIEWS) readonly buffer ViewBuffer { View views[]; };
+#endif
 #if VKM_IMAGE_TEXTURE_COUNT > 0
 layout(set = 0, binding = VKM_BINDING_TEXTURES) uniform sampler2D imageTextures[VKM_IMAGE_TEXTURE_COUNT];
 #endif

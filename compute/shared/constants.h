@@ -28,6 +28,8 @@
 #define VKM_BINDING_PROBE_OUTPUT 14
 // Image textures: sampler2D[VKM_IMAGE_TEXTURE_COUNT], bound only when the scene has any.
 #define VKM_BINDING_TEXTURES     15
+// Multi-view renders (many small views of one scene as tiles of one image): View[].
+#define VKM_BINDING_VIEWS        16
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader

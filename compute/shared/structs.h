@@ -105,6 +105,18 @@ struct SceneHeader {
   uint imageHeight;
   uint samplesPerPixel;  // total samples of the frame
   uint strataX;          // samples are stratified on a strataX x ceil(spp / strataX) grid
+  uint viewWidth;        // multi-view: each view's size; views tile the image row by row
+  uint viewHeight;
+  uint viewsX;           // views per row
+  uint viewCount;
+};
+
+// One camera of a multi-view render, in the header's camera convention.
+struct View {
+  real4 origin;          // xyz, w how many views this frame renders (the rest of the grid is idle)
+  real4 right;           // scaled by tan(fov/2) * aspect
+  real4 up;              // scaled by tan(fov/2)
+  real4 forward;
 };
 
 // Push constants of one dispatch: the tile and the sample range it covers.

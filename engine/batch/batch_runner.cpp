@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -91,14 +92,18 @@ class Watchdog {
   Clock::time_point deadline_{};
 };
 
-// Encodes and writes finished frames while the next ones render; at most two wait.
+// Encodes and writes finished frames on a few threads while the next ones render; a bounded
+// number of images wait.
 class Writer {
  public:
-  Writer() : thread_([this] { run(); }) {}
+  Writer() {
+    unsigned n = std::clamp(std::thread::hardware_concurrency(), 1u, 4u);
+    for (unsigned i = 0; i < n; ++i) threads_.emplace_back([this] { run(); });
+  }
   ~Writer() { close(); }
   void push(const std::string& path, RenderedImage image, size_t record) {
     std::unique_lock lock(mutex_);
-    room_.wait(lock, [&] { return queue_.size() < 2 || error_; });
+    room_.wait(lock, [&] { return queue_.size() < kMaxWaiting || error_; });
     if (error_) std::rethrow_exception(error_);
     queue_.push_back({path, std::move(image), record});
     ready_.notify_all();
@@ -110,7 +115,8 @@ class Writer {
       closing_ = true;
     }
     ready_.notify_all();
-    if (thread_.joinable()) thread_.join();
+    for (std::thread& t : threads_)
+      if (t.joinable()) t.join();
     if (error_) {
       auto e = error_;
       error_ = nullptr;
@@ -161,7 +167,8 @@ class Writer {
   bool closing_ = false;
   std::exception_ptr error_;
   std::vector<std::pair<size_t, std::string>> checksums_;
-  std::thread thread_;
+  static constexpr size_t kMaxWaiting = 64;
+  std::vector<std::thread> threads_;
 };
 
 }  // namespace
@@ -228,13 +235,55 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
   Writer writer;
   Progress progress("batch", mine.size(), options.progress);
   bool bar = options.progress && Progress::stderrIsTerminal();
-  std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<Renderer> renderer, viewRenderer;
   std::string rendererSource;
+  int viewGroup = -1;
+  uint32_t viewCapacity = 0;
   RenderSettings settings;
   settings.progress = false;
   size_t done = 0;
-  for (const FrameTask* t : mine) {
+  for (size_t ti = 0; ti < mine.size(); ++ti) {
+    const FrameTask* t = mine[ti];
     FrameRecord record{t->index, t->output, t->label, false, 0, 0, ""};
+    // Small frames of one camera-only animation: up to a megapixel of views in one frame.
+    uint64_t pixels = uint64_t(t->scene.width) * t->scene.height;
+    uint32_t capacity = static_cast<uint32_t>(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(pixels, 1), 1, 256));
+    if (options.viewBatching && t->views >= 0 && pixels <= 256 * 256 && capacity > 1 &&
+        !(options.resume && outputComplete(t->output))) {
+      std::vector<const FrameTask*> group{t};
+      while (group.size() < capacity && ti + 1 < mine.size() && mine[ti + 1]->views == t->views &&
+             !(options.resume && outputComplete(mine[ti + 1]->output)))
+        group.push_back(mine[++ti]);
+      watchdog.start(t->label + " and " + std::to_string(group.size() - 1) + " more views");
+      Stopwatch watch;
+      if (!viewRenderer || viewGroup != t->views || viewCapacity != capacity || !viewRenderer->update(t->scene)) {
+        RenderSettings multi = settings;
+        multi.views = capacity;
+        viewRenderer = std::make_unique<Renderer>(ctx, t->scene, multi);
+        viewGroup = t->views;
+        viewCapacity = capacity;
+        ++result.renderers;
+      }
+      std::vector<CameraDesc> cameras;
+      for (const FrameTask* g : group) cameras.push_back(g->scene.camera);
+      FrameStats stats;
+      std::vector<RenderedImage> images = viewRenderer->renderViews(cameras, &stats);
+      watchdog.finish();
+      double ms = watch.ms() / double(group.size());
+      for (size_t g = 0; g < group.size(); ++g) {
+        result.frames.push_back({group[g]->index, group[g]->output, group[g]->label, false, ms,
+                                 stats.rays() / group.size(), ""});
+        writer.push(group[g]->output, std::move(images[g]), result.frames.size() - 1);
+        ++result.rendered;
+      }
+      ++result.batchedDispatches;
+      done += group.size();
+      if (!bar)
+        std::fprintf(stderr, "vkmarch: %s .. %s: %zu views in one frame (%.0f ms)\n", group.front()->label.c_str(),
+                     group.back()->label.c_str(), group.size(), watch.ms());
+      progress.update(done);
+      continue;
+    }
     if (options.resume && outputComplete(t->output)) {
       record.skipped = true;
       record.checksum = fileChecksum(t->output);

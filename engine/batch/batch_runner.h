@@ -26,6 +26,7 @@ struct BatchOptions {
   double frameTimeoutSeconds = 0;  // 0: none
   std::string summaryPath;         // per-frame summary JSON; empty: none
   bool progress = true;
+  bool viewBatching = true;        // small camera-only frames go many to a dispatch
   ContextOptions context;
 };
 
@@ -42,6 +43,7 @@ struct FrameRecord {
 struct BatchResult {
   std::vector<FrameRecord> frames;
   uint32_t rendered = 0, skipped = 0, renderers = 0;
+  uint32_t batchedDispatches = 0;  // multi-view frames
   double seconds = 0;
 };
 

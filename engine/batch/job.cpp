@@ -62,7 +62,7 @@ std::vector<JsonObject> keyObjects(const JsonObject& o, std::string_view key,
   return keys;
 }
 
-void expandAnimation(const JsonObject& a, const std::string& label, JobDesc& job,
+void expandAnimation(const JsonObject& a, const std::string& label, int animation, JobDesc& job,
                      std::map<std::string, SceneDesc>& scenes) {
   std::string scenePath = resolve(job.file, a.string("scene"));
   SceneDesc base = sceneFile(scenes, scenePath);
@@ -142,6 +142,7 @@ void expandAnimation(const JsonObject& a, const std::string& label, JobDesc& job
     }
     for (const ObjectTrack& t : objectTracks)
       if (!t.centers.empty()) task.scene.primitives[t.object].center = interpolate(t.centers, x);
+    if (lightTracks.empty() && objectTracks.empty()) task.views = animation;  // only the camera moves
     task.output = resolve(job.file, first == last ? pattern : formatFramePath(pattern, f, job.file, a.pointer("output")));
     job.frames.push_back(std::move(task));
   }
@@ -192,7 +193,7 @@ JobDesc jobFromJson(const Json& json, const std::string& file) {
       std::string label = "/animations/" + std::to_string(i);
       JsonObject a(animations[i], label, job.file,
                    {"scene", "output", "frames", "width", "height", "samples", "camera", "lights", "objects"});
-      expandAnimation(a, label, job, scenes);
+      expandAnimation(a, label, static_cast<int>(i), job, scenes);
     }
   }
   // Two frames writing one file would lose one of them.

@@ -16,6 +16,7 @@ struct FrameTask {
   std::string label;    // e.g. "renders/2" or "animations/0 frame 17"
   std::string source;   // the scene file it came from (renderers are reused per source)
   SceneDesc scene;      // with the job's overrides and this frame's interpolated values
+  int views = -1;       // >= 0: frames of this group differ only in the camera (multi-view batches)
 };
 
 struct JobDesc {

@@ -17,6 +17,7 @@ struct BatchCliOptions {
   double frameTimeout = 0;
   std::string summary;
   std::string device = "auto";
+  bool noViewBatching = false;
 };
 
 int runBatchCommand(const BatchCliOptions& opt) {
@@ -24,14 +25,21 @@ int runBatchCommand(const BatchCliOptions& opt) {
   BatchOptions options;
   options.shard = shardFromEnvironment(opt.shard);
   options.resume = opt.resume;
+  options.viewBatching = !opt.noViewBatching;
   options.frameTimeoutSeconds = opt.frameTimeout;
   options.context.device = opt.device;
   options.context.validation = validationFromEnvironment();
   if (!opt.summary.empty()) checkWritablePath(opt.summary);
   BatchResult result = runBatch(job, options);
-  std::printf("batch %s: shard %u/%u, %u frames rendered, %u already complete (resume), %u renderer(s), %.2f s\n",
+  double renderSeconds = 0;
+  for (const FrameRecord& f : result.frames) renderSeconds += f.ms * 1e-3;
+  std::printf("batch %s: shard %u/%u, %u frames rendered, %u already complete (resume), %u renderer(s), "
+              "%u multi-view frame(s), %.2f s\n",
               opt.job.c_str(), options.shard.index, options.shard.count, result.rendered, result.skipped,
-              result.renderers, result.seconds);
+              result.renderers, result.batchedDispatches, result.seconds);
+  std::printf("  %.1f images/s overall (encoding and writing included), %.1f images/s rendering alone\n",
+              result.seconds > 0 ? result.rendered / result.seconds : 0.0,
+              renderSeconds > 0 ? result.rendered / renderSeconds : 0.0);
   if (!opt.summary.empty()) {
     nlohmann::json frames = nlohmann::json::array();
     for (const FrameRecord& f : result.frames)
@@ -61,6 +69,8 @@ Command addBatchCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e9));
   sub->add_option("--summary", opt->summary, "write a JSON summary (per frame: output, ms, rays, checksum)");
   sub->add_option("--device", opt->device, "auto, cpu or a device index");
+  sub->add_flag("--no-view-batching", opt->noViewBatching,
+                "render small camera-only animation frames one dispatch each (for comparison)");
   return [opt] { return runBatchCommand(*opt); };
 }
 

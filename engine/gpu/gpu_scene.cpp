@@ -1,6 +1,7 @@
 #include "gpu/gpu_scene.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 
 #include "gpu/layout.h"
@@ -28,7 +29,9 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   GpuSceneData out;
   // Camera basis: right and up scaled so that ndc in [-1, 1] spans the field of view.
   CameraBasis cam = cameraBasis(scene.camera);
-  double aspect = double(frame.width) / double(frame.height);
+  bool multi = frame.viewCount > 1;
+  uint32_t viewHeight = multi ? frame.viewHeight : frame.height;
+  double aspect = multi ? double(frame.viewWidth) / double(frame.viewHeight) : double(frame.width) / double(frame.height);
 
   typename L::SceneHeader h{};
   h.cameraOrigin = r4<L>(scene.camera.position);
@@ -38,7 +41,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.background = r4<L>(scene.background);
   h.ambient = r4<L>(scene.ambient);
   // The pixel spread angle sets the footprint of a ray for texture filtering (ray cones).
-  double spread = 2.0 * cam.tanHalfFov / double(frame.height);
+  double spread = 2.0 * cam.tanHalfFov / double(viewHeight);
   h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, spread, 0));
   const auto& c = placed.kindCounts;
   h.sphereCount = c[0];
@@ -53,6 +56,10 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.imageHeight = frame.height;
   h.samplesPerPixel = frame.samplesPerPixel;
   h.strataX = strataColumns(frame.samplesPerPixel);
+  h.viewWidth = multi ? frame.viewWidth : frame.width;
+  h.viewHeight = viewHeight;
+  h.viewsX = multi ? frame.viewsX : 1;
+  h.viewCount = multi ? frame.viewCount : 1;
   append(out.header, h);
 
   std::array<uint32_t, 6> next{};
@@ -144,7 +151,25 @@ static_assert(uint32_t(FresnelMode::Schlick) == VKM_FRESNEL_SCHLICK &&
               uint32_t(FresnelMode::Dielectric) == VKM_FRESNEL_DIELECTRIC &&
               uint32_t(FresnelMode::Conductor) == VKM_FRESNEL_CONDUCTOR);
 
+template <typename L>
+Bytes packViewsAs(std::span<const CameraDesc> cameras, FrameSetup frame) {
+  Bytes out;
+  double aspect = double(frame.viewWidth) / double(frame.viewHeight);
+  for (uint32_t v = 0; v < frame.viewCount; ++v) {
+    const CameraDesc& c = cameras[std::min<size_t>(v, cameras.size() - 1)];  // unused views repeat the last
+    CameraBasis b = cameraBasis(c);
+    append(out, typename L::View{r4<L>(c.position, double(cameras.size())), r4<L>(b.right * b.tanHalfFov * aspect), r4<L>(b.up * b.tanHalfFov),
+                                 r4<L>(b.forward)});
+  }
+  return out;
+}
+
 }  // namespace
+
+Bytes packViews(std::span<const CameraDesc> cameras, Precision precision, FrameSetup frame) {
+  return precision == Precision::Double ? packViewsAs<gpu::LayoutD>(cameras, frame)
+                                        : packViewsAs<gpu::LayoutF>(cameras, frame);
+}
 
 uint32_t strataColumns(uint32_t spp) {
   uint32_t best = 1;

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "scene/features.h"
@@ -15,6 +16,9 @@ using Bytes = std::vector<std::byte>;
 
 struct FrameSetup {
   uint32_t width = 0, height = 0, samplesPerPixel = 1;
+  // Multi-view: viewCount > 1 views of viewWidth x viewHeight tile the width x height image.
+  uint32_t viewWidth = 0, viewHeight = 0, viewsX = 1, viewCount = 1;
+  bool operator==(const FrameSetup&) const = default;
 };
 
 // Buffers in binding order of compute/shared/constants.h (header first, then the arrays).
@@ -24,6 +28,9 @@ struct GpuSceneData {
 };
 
 GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame);
+
+// The cameras of a multi-view frame, one View each (camera conventions as in the header).
+Bytes packViews(std::span<const CameraDesc> cameras, Precision precision, FrameSetup frame);
 
 // Columns of the stratification grid: the largest divisor of spp not above sqrt(spp).
 uint32_t strataColumns(uint32_t samplesPerPixel);

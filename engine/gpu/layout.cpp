@@ -49,7 +49,11 @@ constexpr bool checkLayout() {
                 offsetof(H, lightCount) == 7 * r4 + 24 && offsetof(H, primitiveCount) == 7 * r4 + 28 &&
                 offsetof(H, imageWidth) == 7 * r4 + 32 && offsetof(H, imageHeight) == 7 * r4 + 36 &&
                 offsetof(H, samplesPerPixel) == 7 * r4 + 40 && offsetof(H, strataX) == 7 * r4 + 44);
-  static_assert(sizeof(H) == 7 * r4 + 48 + (r4 == 32 ? 16 : 0));
+  static_assert(offsetof(H, viewWidth) == 7 * r4 + 48 && offsetof(H, viewCount) == 7 * r4 + 60);
+  static_assert(sizeof(H) == 7 * r4 + 64);
+  using V = typename L::View;
+  static_assert(sizeof(V) == 4 * r4 && offsetof(V, right) == r4 && offsetof(V, up) == 2 * r4 &&
+                offsetof(V, forward) == 3 * r4);
   using D = typename L::DispatchParams;
   static_assert(sizeof(D) == 32 && offsetof(D, sampleBegin) == 16 && offsetof(D, counterSlot) == 24 &&
                 offsetof(D, firstPass) == 28);

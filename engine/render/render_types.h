@@ -14,6 +14,9 @@ struct RenderSettings {
   uint32_t tileSize = 256;          // pixels per tile edge (256 measured fastest on lavapipe)
   double submitBudgetMs = 100;      // aim for submissions about this long
   bool progress = true;             // progress bar on a terminal for renders over a second
+  // Multi-view: this many views of width x height, each with its own camera, rendered as tiles of
+  // one image in one frame (renderViews); 1 renders one view.
+  uint32_t views = 1;
 };
 
 // Linear RGB, row-major from the top-left, 3 floats a pixel.
@@ -29,6 +32,7 @@ struct FrameStats {
   double frameMs = 0;         // whole frame: record, submit, dispatch, readback
   uint64_t primaryRays = 0;
   uint64_t secondaryRays = 0;  // shadow, reflected and refracted rays
+  uint64_t tracedRays = 0;     // every ray the shader counted
   uint64_t nonFiniteSamples = 0;
   uint32_t dispatches = 0;
   uint32_t submissions = 0;

@@ -74,6 +74,7 @@ struct Renderer::Impl {
   DispatchPlan plan;
   std::unique_ptr<SceneBuffers> sceneBuffers;
   Buffer counters, accumulator, readback;  // readback only where the accumulator is not host-visible
+  Buffer views;                            // multi-view cameras
   TimestampPool timestamps;
   std::unique_ptr<ComputeProgram> program;
   FeatureSet features;
@@ -104,6 +105,7 @@ struct Renderer::Impl {
   void build() {
     PlacedScene placed = placeScene(scene);
     features = analyseFeatures(scene, placed, settings.precision);
+    features.multiView = frame.viewCount > 1;
     specialization = sceneSpecialization(scene, placed, frame);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
@@ -127,6 +129,7 @@ struct Renderer::Impl {
     std::vector<BindingSpec> bindings = sceneBindings(features.imageTextures);
     bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     bindings.push_back({VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    if (features.multiView) bindings.push_back({VKM_BINDING_VIEWS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
                                                static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
                                                specialization, "render");
@@ -135,6 +138,12 @@ struct Renderer::Impl {
     Stopwatch uploadWatch;
     sceneBuffers = std::make_unique<SceneBuffers>(ctx, scene, placed, settings.precision, frame);
     sceneBuffers->bind(*program);
+    if (features.multiView) {
+      Bytes initial = packViews(std::span<const CameraDesc>(&scene.camera, 1), settings.precision, frame);
+      views = Buffer(ctx, initial.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "views");
+      views.write(initial.data(), initial.size());
+      program->bindBuffer(VKM_BINDING_VIEWS, views.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    }
 
     size_t counterBytes = plan.dispatches.size() * VKM_COUNTER_COUNT * sizeof(uint32_t);
     counters = Buffer(ctx, counterBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -264,6 +273,7 @@ struct Renderer::Impl {
     const float scale = 1.0f / static_cast<float>(frame.samplesPerPixel);
     uint64_t rays = convertAccumulator(src, image.rgb.data(), pixels, scale);
     // Every sample traces exactly one camera ray; the rest are shadow, reflected and refracted rays.
+    stats.tracedRays = rays;
     stats.primaryRays = uint64_t(pixels) * frame.samplesPerPixel;
     stats.secondaryRays = rays - std::min(rays, stats.primaryRays);
     stats.readbackMs = readWatch.ms();
@@ -278,6 +288,16 @@ Renderer::Renderer(const Context& ctx, const SceneDesc& scene, const RenderSetti
   m.frame.width = settings.width ? settings.width : scene.width;
   m.frame.height = settings.height ? settings.height : scene.height;
   m.frame.samplesPerPixel = settings.samplesPerPixel ? settings.samplesPerPixel : scene.samplesPerPixel;
+  if (settings.views > 1) {
+    // A near-square grid of views: the whole image is their tiles, row by row.
+    FrameSetup& f = m.frame;
+    f.viewWidth = f.width;
+    f.viewHeight = f.height;
+    f.viewCount = settings.views;
+    f.viewsX = static_cast<uint32_t>(std::ceil(std::sqrt(double(settings.views))));
+    f.width = f.viewWidth * f.viewsX;
+    f.height = f.viewHeight * ((settings.views + f.viewsX - 1) / f.viewsX);
+  }
   m.checkLimits();
   m.build();
 }
@@ -287,12 +307,16 @@ Renderer::~Renderer() = default;
 bool Renderer::update(const SceneDesc& next) {
   Impl& m = *impl_;
   const RenderSettings& s = m.settings;
-  FrameSetup frame{s.width ? s.width : next.width, s.height ? s.height : next.height,
-                   s.samplesPerPixel ? s.samplesPerPixel : next.samplesPerPixel};
-  if (frame.width != m.frame.width || frame.height != m.frame.height || frame.samplesPerPixel != m.frame.samplesPerPixel)
+  uint32_t width = s.width ? s.width : next.width, height = s.height ? s.height : next.height;
+  uint32_t spp = s.samplesPerPixel ? s.samplesPerPixel : next.samplesPerPixel;
+  bool multi = m.frame.viewCount > 1;
+  if ((multi ? m.frame.viewWidth : m.frame.width) != width || (multi ? m.frame.viewHeight : m.frame.height) != height ||
+      spp != m.frame.samplesPerPixel)
     return false;
   PlacedScene placed = placeScene(next);
-  if (analyseFeatures(next, placed, m.settings.precision) != m.features) return false;
+  FeatureSet features = analyseFeatures(next, placed, m.settings.precision);
+  features.multiView = multi;
+  if (features != m.features) return false;
   if (sceneSpecialization(next, placed, m.frame) != m.specialization) return false;
   if (imageTextures(next) != m.textureKeys) return false;
   m.lastUploadBytes = m.sceneBuffers->update(next, placed, m.settings.precision, m.frame);
@@ -301,6 +325,32 @@ bool Renderer::update(const SceneDesc& next) {
 }
 
 size_t Renderer::lastUploadBytes() const { return impl_->lastUploadBytes; }
+
+std::vector<RenderedImage> Renderer::renderViews(std::span<const CameraDesc> cameras, FrameStats* stats) {
+  Impl& m = *impl_;
+  const FrameSetup& f = m.frame;
+  if (f.viewCount <= 1 || cameras.empty() || cameras.size() > f.viewCount)
+    fail(ErrorKind::Internal, "renderViews: this renderer takes 1 to " + std::to_string(f.viewCount) + " views");
+  Bytes bytes = packViews(cameras, m.settings.precision, f);
+  m.views.write(bytes.data(), bytes.size());
+  RenderedImage atlas = render(stats);
+  std::vector<RenderedImage> images(cameras.size());
+  for (size_t v = 0; v < cameras.size(); ++v) {
+    RenderedImage& image = images[v];
+    image.width = f.viewWidth;
+    image.height = f.viewHeight;
+    image.rgb.resize(size_t(f.viewWidth) * f.viewHeight * 3);
+    size_t x0 = (v % f.viewsX) * f.viewWidth, y0 = (v / f.viewsX) * f.viewHeight;
+    for (uint32_t y = 0; y < f.viewHeight; ++y)
+      std::copy_n(&atlas.rgb[((y0 + y) * atlas.width + x0) * 3], size_t(f.viewWidth) * 3, &image.rgb[size_t(y) * f.viewWidth * 3]);
+  }
+  if (stats) {  // render() took every grid cell for a camera ray; only the active views traced
+    uint64_t primary = uint64_t(f.viewWidth) * f.viewHeight * f.samplesPerPixel * cameras.size();
+    stats->primaryRays = primary;
+    stats->secondaryRays = stats->tracedRays - std::min(stats->tracedRays, primary);
+  }
+  return images;
+}
 
 RenderedImage Renderer::render(FrameStats* stats) {
   FrameStats local;

@@ -2,6 +2,8 @@
 // Renders a scene on a Context: specialises and compiles the shader for the scene's features,
 // uploads the scene, then renders frames tile by tile and reads them back.
 #include <memory>
+#include <span>
+#include <vector>
 
 #include "render/render_types.h"
 #include "scene/scene_desc.h"
@@ -23,6 +25,10 @@ class Renderer {
   // counts, size, samples, textures): only changed buffers are uploaded, the pipeline is kept.
   // Returns false, changing nothing, when it needs a new Renderer.
   bool update(const SceneDesc& scene);
+
+  // Multi-view renderers (RenderSettings::views > 1): one frame of up to `views` cameras, returned
+  // as one image each. Views share the scene, size and samples.
+  std::vector<RenderedImage> renderViews(std::span<const CameraDesc> cameras, FrameStats* stats = nullptr);
   size_t lastUploadBytes() const;
 
   const SetupStats& setupStats() const;

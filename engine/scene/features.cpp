@@ -50,6 +50,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_TRANSFORMS", flag(anyTransform)});
   d.push_back({"VKM_HAS_POINT_LIGHT", flag(pointLights)});
   d.push_back({"VKM_HAS_DIRECTIONAL_LIGHT", flag(directionalLights)});
+  d.push_back({"VKM_MULTI_VIEW", flag(multiView)});
   d.push_back({"VKM_HAS_SPOT_LIGHT", flag(spotLights)});
   d.push_back({"VKM_HAS_WARN_LIGHT", flag(warnLights)});
   d.push_back({"VKM_HAS_SHADOWS", flag(shadows)});

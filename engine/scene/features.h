@@ -30,6 +30,7 @@ struct FeatureSet {
   uint32_t imageTextures = 0;               // distinct image textures (the sampler array's size)
   bool shadows = false;                     // some light casts shadows onto some primitive
   Precision precision = Precision::Float;
+  bool multiView = false;                   // views tile the image (set by the renderer)
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"

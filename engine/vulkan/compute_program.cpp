@@ -50,7 +50,7 @@ ComputeProgram::ComputeProgram(const Context& ctx, std::span<const uint32_t> spi
     pipelineInfo.stage.pName = "main";
     pipelineInfo.stage.pSpecializationInfo = specialization.empty() ? nullptr : &specInfo;
     pipelineInfo.layout = layout_;
-    VKM_CHECK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipelineInfo, nullptr, &pipeline_));
+    VKM_CHECK(vkCreateComputePipelines(device, ctx.pipelineCache(), 1, &pipelineInfo, nullptr, &pipeline_));
     vkDestroyShaderModule(device, module, nullptr);
     module = VK_NULL_HANDLE;
     ctx.setName(reinterpret_cast<uint64_t>(pipeline_), VK_OBJECT_TYPE_PIPELINE, name);

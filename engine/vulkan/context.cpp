@@ -196,6 +196,7 @@ void Context::release() {
     if (VkResult r = vkDeviceWaitIdle(device_); r != VK_SUCCESS)
       std::fprintf(stderr, "vkmarch: vkDeviceWaitIdle failed: %s\n", vkResultName(r));
     if (commandPool_) vkDestroyCommandPool(device_, commandPool_, nullptr);
+    if (pipelineCache_) vkDestroyPipelineCache(device_, pipelineCache_, nullptr);
     vkDestroyDevice(device_, nullptr);
   }
   if (messenger_) {
@@ -206,6 +207,7 @@ void Context::release() {
   if (instance_) vkDestroyInstance(instance_, nullptr);
   device_ = VK_NULL_HANDLE;
   commandPool_ = VK_NULL_HANDLE;
+  pipelineCache_ = VK_NULL_HANDLE;
   messenger_ = VK_NULL_HANDLE;
   instance_ = VK_NULL_HANDLE;
 }
@@ -313,6 +315,8 @@ void Context::createDevice() {
   poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   poolInfo.queueFamilyIndex = queueFamily_;
   VKM_CHECK(vkCreateCommandPool(device_, &poolInfo, nullptr, &commandPool_));
+  VkPipelineCacheCreateInfo cacheInfo{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
+  VKM_CHECK(vkCreatePipelineCache(device_, &cacheInfo, nullptr, &pipelineCache_));
 }
 
 uint32_t Context::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags required,

@@ -64,6 +64,9 @@ class Context {
   VkQueue queue() const { return queue_; }
   uint32_t queueFamily() const { return queueFamily_; }
   VkCommandPool commandPool() const { return commandPool_; }
+  // One pipeline cache for the process: renderers rebuilt for scenes of the same shape reuse the
+  // driver's compiled code.
+  VkPipelineCache pipelineCache() const { return pipelineCache_; }
   const DeviceInfo& info() const { return info_; }
 
   uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred) const;
@@ -99,6 +102,7 @@ class Context {
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;
   VkCommandPool commandPool_ = VK_NULL_HANDLE;
+  VkPipelineCache pipelineCache_ = VK_NULL_HANDLE;
   PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;
 };
 
