@@ -231,6 +231,7 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
   }
 
   Context ctx(options.context);
+  bool batchViews = options.viewBatching == "on" || (options.viewBatching == "auto" && !ctx.info().isCpu());
   Watchdog watchdog(options.frameTimeoutSeconds);
   Writer writer;
   Progress progress("batch", mine.size(), options.progress);
@@ -248,7 +249,7 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
     // Small frames of one camera-only animation: up to a megapixel of views in one frame.
     uint64_t pixels = uint64_t(t->scene.width) * t->scene.height;
     uint32_t capacity = static_cast<uint32_t>(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(pixels, 1), 1, 256));
-    if (options.viewBatching && t->views >= 0 && pixels <= 256 * 256 && capacity > 1 &&
+    if (batchViews && t->views >= 0 && pixels <= 256 * 256 && capacity > 1 &&
         !(options.resume && outputComplete(t->output))) {
       std::vector<const FrameTask*> group{t};
       while (group.size() < capacity && ti + 1 < mine.size() && mine[ti + 1]->views == t->views &&

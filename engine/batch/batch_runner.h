@@ -26,7 +26,9 @@ struct BatchOptions {
   double frameTimeoutSeconds = 0;  // 0: none
   std::string summaryPath;         // per-frame summary JSON; empty: none
   bool progress = true;
-  bool viewBatching = true;        // small camera-only frames go many to a dispatch
+  // Small camera-only frames many to a frame (tiles of one image): "on", "off", or "auto": on for
+  // GPUs, off for CPU devices, where encoding dominates and one dispatch a frame measured faster.
+  std::string viewBatching = "auto";
   ContextOptions context;
 };
 

@@ -17,7 +17,7 @@ struct BatchCliOptions {
   double frameTimeout = 0;
   std::string summary;
   std::string device = "auto";
-  bool noViewBatching = false;
+  std::string viewBatching = "auto";
 };
 
 int runBatchCommand(const BatchCliOptions& opt) {
@@ -25,7 +25,7 @@ int runBatchCommand(const BatchCliOptions& opt) {
   BatchOptions options;
   options.shard = shardFromEnvironment(opt.shard);
   options.resume = opt.resume;
-  options.viewBatching = !opt.noViewBatching;
+  options.viewBatching = opt.viewBatching;
   options.frameTimeoutSeconds = opt.frameTimeout;
   options.context.device = opt.device;
   options.context.validation = validationFromEnvironment();
@@ -69,8 +69,10 @@ Command addBatchCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e9));
   sub->add_option("--summary", opt->summary, "write a JSON summary (per frame: output, ms, rays, checksum)");
   sub->add_option("--device", opt->device, "auto, cpu or a device index");
-  sub->add_flag("--no-view-batching", opt->noViewBatching,
-                "render small camera-only animation frames one dispatch each (for comparison)");
+  sub->add_option("--view-batching", opt->viewBatching,
+                  "small camera-only frames many to a frame: on, off, auto (on for GPUs, off for CPU devices)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   return [opt] { return runBatchCommand(*opt); };
 }
 

@@ -182,11 +182,11 @@ namespace {
 // Small camera-only frames go many views to a frame; the images are the same as one by one.
 TEST_F(BatchTest, ManyViewsInOneFrameEqualOneByOne) {
   std::string job = file("job.json", animationJob(scenes, 20, "exr"));
-  CliRun batched = runCli("batch " + job);
+  CliRun batched = runCli("batch " + job + " --view-batching on");
   ASSERT_EQ(batched.status, 0) << batched.output;
   EXPECT_NE(batched.output.find("1 multi-view frame(s)"), std::string::npos) << batched.output;
   fs::rename(dir / "frames", dir / "batched");
-  CliRun single = runCli("batch " + job + " --no-view-batching");
+  CliRun single = runCli("batch " + job + " --view-batching off");
   ASSERT_EQ(single.status, 0) << single.output;
   EXPECT_NE(single.output.find("0 multi-view frame(s)"), std::string::npos) << single.output;
   for (const auto& e : fs::directory_iterator(dir / "frames"))
