@@ -169,7 +169,7 @@ struct Renderer::Impl {
   }
 
   // Records dispatches [first, last) into one submission; the first also clears, the last reads back.
-  void record(size_t first, size_t last, uint32_t submission) {
+  void record(const std::vector<DispatchRegion>& dispatches, size_t first, size_t last, uint32_t submission) {
     VKM_CHECK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -185,10 +185,10 @@ struct Renderer::Impl {
     }
     program->bind(cmd);
     for (size_t i = first; i < last; ++i) {
-      const DispatchRegion& r = plan.dispatches[i];
+      const DispatchRegion& r = dispatches[i];
       // A later pass over the same pixels reads what the previous pass wrote.
-      if (!r.firstPass && (i == first || plan.dispatches[i - 1].firstPass != r.firstPass ||
-                           plan.dispatches[i - 1].sampleBegin != r.sampleBegin))
+      if (!r.firstPass && (i == first || dispatches[i - 1].firstPass != r.firstPass ||
+                           dispatches[i - 1].sampleBegin != r.sampleBegin))
         memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
       gpu::LayoutF::DispatchParams params{r.x, r.y, r.width, r.height, r.sampleBegin, r.sampleEnd,
@@ -229,15 +229,16 @@ struct Renderer::Impl {
     VKM_CHECK(vkWaitForFences(ctx.device(), 1, &fence, VK_TRUE, UINT64_MAX));
   }
 
-  RenderedImage render(FrameStats& stats) {
+  // Runs `dispatches` and reads back the accumulator divided by `accumulated` samples.
+  RenderedImage render(const std::vector<DispatchRegion>& dispatches, uint32_t accumulated, FrameStats& stats) {
     Stopwatch frameWatch;
     stats = {};
-    Progress progress("render", plan.dispatches.size(), settings.progress);
+    Progress progress("render", dispatches.size(), settings.progress);
     size_t done = 0, batch = 1;
     uint32_t submission = 0;
-    while (done < plan.dispatches.size()) {
-      size_t last = std::min(plan.dispatches.size(), done + batch);
-      record(done, last, submission);
+    while (done < dispatches.size()) {
+      size_t last = std::min(dispatches.size(), done + batch);
+      record(dispatches, done, last, submission);
       Stopwatch submitWatch;
       submitAndWait();
       double ms = submitWatch.ms();
@@ -252,7 +253,7 @@ struct Renderer::Impl {
     }
     progress.finish();
     stats.submissions = submission;
-    stats.dispatches = static_cast<uint32_t>(plan.dispatches.size());
+    stats.dispatches = static_cast<uint32_t>(dispatches.size());
     if (!timestamps.valid()) stats.dispatchGpuMs = stats.dispatchWallMs;
 
     Stopwatch readWatch;
@@ -260,7 +261,7 @@ struct Renderer::Impl {
     submitAndWait();
     counters.invalidate();
     const auto* c = static_cast<const uint32_t*>(counters.mapped());
-    for (size_t i = 0; i < plan.dispatches.size(); ++i)
+    for (size_t i = 0; i < dispatches.size(); ++i)
       stats.nonFiniteSamples += c[i * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE];
     Buffer& result = readback.handle() ? readback : accumulator;
     result.invalidate();
@@ -270,11 +271,14 @@ struct Renderer::Impl {
     size_t pixels = size_t(frame.width) * frame.height;
     image.rgb.resize(pixels * 3);
     const auto* src = static_cast<const float*>(result.mapped());
-    const float scale = 1.0f / static_cast<float>(frame.samplesPerPixel);
+    const float scale = 1.0f / static_cast<float>(accumulated);
     uint64_t rays = convertAccumulator(src, image.rgb.data(), pixels, scale);
     // Every sample traces exactly one camera ray; the rest are shadow, reflected and refracted rays.
     stats.tracedRays = rays;
-    stats.primaryRays = uint64_t(pixels) * frame.samplesPerPixel;
+    uint32_t traced = 0;  // samples this call traced
+    for (const DispatchRegion& r : dispatches)
+      if (r.x == 0 && r.y == 0) traced += r.sampleEnd - r.sampleBegin;
+    stats.primaryRays = uint64_t(pixels) * traced;
     stats.secondaryRays = rays - std::min(rays, stats.primaryRays);
     stats.readbackMs = readWatch.ms();
     stats.frameMs = frameWatch.ms();
@@ -354,7 +358,19 @@ std::vector<RenderedImage> Renderer::renderViews(std::span<const CameraDesc> cam
 
 RenderedImage Renderer::render(FrameStats* stats) {
   FrameStats local;
-  return impl_->render(stats ? *stats : local);
+  return impl_->render(impl_->plan.dispatches, impl_->frame.samplesPerPixel, stats ? *stats : local);
+}
+
+RenderedImage Renderer::renderSamples(uint32_t begin, uint32_t end, FrameStats* stats) {
+  Impl& m = *impl_;
+  if (!(begin < end && end <= m.frame.samplesPerPixel))
+    fail(ErrorKind::Internal, "renderSamples: samples [" + std::to_string(begin) + ", " + std::to_string(end) +
+                                  ") outside the frame's " + std::to_string(m.frame.samplesPerPixel));
+  std::vector<DispatchRegion> dispatches;
+  for (const DispatchRegion& r : m.plan.dispatches)
+    if (r.firstPass) dispatches.push_back({r.x, r.y, r.width, r.height, begin, end, begin == 0});
+  FrameStats local;
+  return m.render(dispatches, end, stats ? *stats : local);
 }
 
 const SetupStats& Renderer::setupStats() const { return impl_->setup; }

@@ -21,6 +21,11 @@ class Renderer {
 
   RenderedImage render(FrameStats* stats = nullptr);
 
+  // Progressive rendering: adds samples [begin, end) of the frame's samples to those already
+  // accumulated (begin = 0 starts afresh) and returns the mean of samples [0, end). After the last
+  // samples the image equals render()'s: the same stratified samples in the same places.
+  RenderedImage renderSamples(uint32_t begin, uint32_t end, FrameStats* stats = nullptr);
+
   // Takes a new version of the scene for the next frames when it has the same shape (features,
   // counts, size, samples, textures): only changed buffers are uploaded, the pipeline is kept.
   // Returns false, changing nothing, when it needs a new Renderer.

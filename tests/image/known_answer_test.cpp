@@ -126,3 +126,31 @@ TEST_F(KnownAnswerTest, SamplesAreCountedAndDeterministic) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// Progressive accumulation (the preview's) ends exactly where a batch render of all samples does.
+TEST_F(KnownAnswerTest, ProgressiveSamplesEqualTheOneShotRender) {
+  SceneDesc scene = loadScene(sourcePath("../scenes/default.json"));
+  scene.width = 80;
+  scene.height = 45;
+  scene.samplesPerPixel = 6;
+  RenderSettings settings;
+  settings.progress = false;
+  Renderer renderer(gpu(), scene, settings);
+  RenderedImage oneShot = renderer.render();
+  // One sample a pass adds in the one-shot loop's order: bit for bit.
+  RenderedImage progressive;
+  for (uint32_t s = 0; s < 6; ++s) progressive = renderer.renderSamples(s, s + 1);
+  EXPECT_EQ(progressive.rgb, oneShot.rgb);
+  // Two a pass groups the float sums differently: equal to rounding.
+  for (uint32_t s = 0; s < 6; s += 2) progressive = renderer.renderSamples(s, s + 2);
+  for (size_t i = 0; i < oneShot.rgb.size(); ++i)
+    ASSERT_NEAR(progressive.rgb[i], oneShot.rgb[i], 1e-6f * std::max(1.0f, oneShot.rgb[i])) << i;
+  RenderedImage partial = renderer.renderSamples(0, 1);
+  EXPECT_NE(partial.rgb, oneShot.rgb);  // one sample is not yet the converged image
+}
+
+}  // namespace
+}  // namespace vkm::test
