@@ -44,8 +44,12 @@ add_library(vkmarch_cli STATIC
   cli/render_command.cpp
   cli/bench_command.cpp
   cli/devices_command.cpp
-  cli/batch_command.cpp)
-target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings)
+  cli/batch_command.cpp
+  cli/preview_command.cpp
+  preview/swapchain.cpp
+  preview/camera_controller.cpp
+  preview/preview_app.cpp)
+target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings glfw PkgConfig::OIIO)
 
 add_executable(vkmarch cli/main.cpp)
 target_link_libraries(vkmarch PRIVATE vkmarch_cli vkmarch_warnings)

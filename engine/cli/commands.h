@@ -37,6 +37,7 @@ Command addRenderCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addDevicesCommand(CLI::App& app);
 Command addBatchCommand(CLI::App& app);
+Command addPreviewCommand(CLI::App& app);
 
 // Non-zero when validation was fatal and saw messages (VKMARCH_VALIDATION=fatal).
 int validationExitCode(const Context& ctx);

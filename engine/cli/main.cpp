@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   vkm::cli::Command bench = vkm::cli::addBenchCommand(app);
   vkm::cli::Command devices = vkm::cli::addDevicesCommand(app);
   vkm::cli::Command batch = vkm::cli::addBatchCommand(app);
+  vkm::cli::Command preview = vkm::cli::addPreviewCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("bench")) return bench();
     if (app.got_subcommand("devices")) return devices();
     if (app.got_subcommand("batch")) return batch();
+    if (app.got_subcommand("preview")) return preview();
     if (app.got_subcommand("render")) return render();
     std::printf("%s", app.help().c_str());
     return 0;

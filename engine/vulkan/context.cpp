@@ -177,7 +177,8 @@ std::vector<DeviceInfo> listDevices() {
   return infos;
 }
 
-Context::Context(const ContextOptions& options) : validation_(options.validation) {
+Context::Context(const ContextOptions& options)
+    : validation_(options.validation), deviceExtensions_(options.deviceExtensions) {
   try {
     createInstance(options);
     pickDevice(options);
@@ -308,6 +309,8 @@ void Context::createDevice() {
   info.queueCreateInfoCount = 1;
   info.pQueueCreateInfos = &queueInfo;
   info.pEnabledFeatures = &features;
+  info.enabledExtensionCount = static_cast<uint32_t>(deviceExtensions_.size());
+  info.ppEnabledExtensionNames = deviceExtensions_.data();
   VKM_CHECK(vkCreateDevice(physical_, &info, nullptr, &device_));
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
 

@@ -19,6 +19,8 @@ struct ContextOptions {
   Validation validation = Validation::Off;
   // Instance extensions a window system needs (the preview's surface).
   std::vector<const char*> instanceExtensions;
+  // Device extensions required (the preview's VK_KHR_swapchain).
+  std::vector<const char*> deviceExtensions;
   // Where set, the queue family must also be able to present (the preview passes its surface test).
   std::function<bool(VkInstance, VkPhysicalDevice, uint32_t family)> queueFamilyFilter;
 };
@@ -92,6 +94,7 @@ class Context {
   void release();
 
   Validation validation_ = Validation::Off;
+  std::vector<const char*> deviceExtensions_;
   std::atomic<uint64_t> validationMessages_{0};
   bool debugUtils_ = false;
   VkInstance instance_ = VK_NULL_HANDLE;

@@ -1,0 +1,28 @@
+#include <memory>
+
+#include "cli/commands.h"
+#include "preview/preview_app.h"
+
+namespace vkm::cli {
+
+Command addPreviewCommand(CLI::App& app) {
+  auto opt = std::make_shared<PreviewOptions>();
+  CLI::App* sub = app.add_subcommand("preview", "open a window on a scene: interactive camera, progressive, hot reload");
+  sub->add_option("scene", opt->scene, "scene JSON file (the built-in default scene without one)");
+  sub->add_option("--width", opt->width, "window width")->check(CLI::Range(16u, 8192u));
+  sub->add_option("--height", opt->height, "window height")->check(CLI::Range(16u, 8192u));
+  sub->add_option("--device", opt->device, "auto, cpu or a device index")->capture_default_str();
+  sub->add_option("--quality", opt->quality, "1 draft, 2 sixteen samples, 3 the scene's, 4 four times the scene's")
+      ->check(CLI::Range(1, 4))
+      ->capture_default_str();
+  sub->add_option("--frames", opt->frames, "render this many frames, then exit (scripted runs)");
+  sub->add_option("--screenshot", opt->screenshot, "with --frames: write what the window shows (PNG)");
+  sub->add_option("--orbit", opt->orbitDegrees, "scripted: orbit this many degrees a frame ...");
+  sub->add_option("--orbit-frames", opt->orbitFrames, "... during the first N frames");
+  sub->add_option("--resize-at", opt->resizeAtFrame, "scripted: resize the window at this frame ...");
+  sub->add_option("--resize-width", opt->resizeWidth, "... to this width");
+  sub->add_option("--resize-height", opt->resizeHeight, "... and height");
+  return [opt] { return runPreview(*opt); };
+}
+
+}  // namespace vkm::cli

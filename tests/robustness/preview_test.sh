@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The preview window under Xvfb, as a user runs it: a converged preview shows what `vkmarch render`
+# writes for the same view; a scripted resize recreates the swapchain; a broken then fixed scene
+# file reloads without a crash, keeping the last good scene meanwhile; no validation message.
+# Usage: preview_test.sh VKMARCH_EXE SCENES_DIR
+set -euo pipefail
+vkmarch=$1
+scenes=$2
+command -v xvfb-run >/dev/null || { echo "preview_test: xvfb-run missing (cmake/setup.sh installs xvfb)"; exit 1; }
+work=$(mktemp -d /tmp/vkmarch-preview.XXXXXX)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
+export VKMARCH_VALIDATION=fatal   # any validation message makes vkmarch exit non-zero
+run() { xvfb-run -a -s "-screen 0 1280x800x24" "$vkmarch" "$@"; }
+
+# 1. Converged preview == batch render of the same view (8-bit: within one sRGB level).
+run preview "$scenes/spheres.json" --width 320 --height 180 --frames 6 --screenshot "$work/preview.png" 2> "$work/1.log" ||
+  { echo "preview_test: preview failed"; cat "$work/1.log"; exit 1; }
+"$vkmarch" render "$scenes/spheres.json" --width 320 --height 180 -o "$work/render.png" >/dev/null
+oiiotool "$work/preview.png" "$work/render.png" --fail 0.0040 --warn 0.0040 --diff > "$work/diff.log" ||
+  { echo "preview_test: the converged preview differs from the render"; cat "$work/diff.log"; exit 1; }
+echo "preview_test: converged preview equals vkmarch render within one 8-bit level"
+
+# 2. A scripted resize recreates the swapchain and the renderers at the new size.
+run preview "$scenes/sphere.json" --width 320 --height 180 --frames 8 --resize-at 3 --resize-width 400 --resize-height 300 \
+  --screenshot "$work/resized.png" 2> "$work/2.log" || { echo "preview_test: resize run failed"; cat "$work/2.log"; exit 1; }
+grep -q "swapchain recreated at 400x300" "$work/2.log" || { echo "preview_test: no swapchain recreation"; cat "$work/2.log"; exit 1; }
+oiiotool --info "$work/resized.png" | grep -q "400 x  300" || { echo "preview_test: screenshot not 400x300"; oiiotool --info "$work/resized.png"; exit 1; }
+echo "preview_test: resize recreated the swapchain at 400x300"
+
+# 3. Hot reload: broken, then fixed; the window stays up throughout.
+cp "$scenes/sphere.json" "$work/scene.json"
+run preview "$work/scene.json" --width 320 --height 180 > "$work/3.out" 2> "$work/3.log" &
+pid=$!
+for _ in $(seq 1 100); do grep -q "keys:" "$work/3.log" 2>/dev/null && break; sleep 0.1; done
+sleep 1
+echo '{ "objects": [ { "type": "sphere", "radius": -1 } ] }' > "$work/scene.json"
+for _ in $(seq 1 30); do grep -q "reload failed" "$work/3.log" && break; sleep 0.1; done
+grep -q "reload failed, keeping the last good scene: .*scene.json: /objects/0/radius: must be greater than 0" "$work/3.log" ||
+  { echo "preview_test: the broken scene was not reported"; cat "$work/3.log"; exit 1; }
+sed 's/"radius": 1/"radius": 0.8/' "$scenes/sphere.json" > "$work/scene.json"
+for _ in $(seq 1 30); do grep -q "reloaded" "$work/3.log" && break; sleep 0.1; done
+grep -q "reloaded" "$work/3.log" || { echo "preview_test: the fixed scene was not reloaded"; cat "$work/3.log"; exit 1; }
+kill -0 $pid 2>/dev/null || { echo "preview_test: the preview died"; cat "$work/3.log"; exit 1; }
+kill $pid; wait $pid 2>/dev/null || true
+if grep -q "validation" "$work/3.log"; then echo "preview_test: validation messages"; cat "$work/3.log"; exit 1; fi
+echo "preview_test: hot reload reported the broken scene within a second and took the fixed one"
