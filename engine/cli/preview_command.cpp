@@ -15,6 +15,8 @@ Command addPreviewCommand(CLI::App& app) {
   sub->add_option("--quality", opt->quality, "1 draft, 2 sixteen samples, 3 the scene's, 4 four times the scene's")
       ->check(CLI::Range(1, 4))
       ->capture_default_str();
+  sub->add_option("--snapshot", opt->snapshot, "where P writes the accumulated image (.png, .exr, ...)")
+      ->capture_default_str();
   sub->add_option("--frames", opt->frames, "render this many frames, then exit (scripted runs)");
   sub->add_option("--screenshot", opt->screenshot, "with --frames: write what the window shows (PNG)");
   sub->add_option("--orbit", opt->orbitDegrees, "scripted: orbit this many degrees a frame ...");

@@ -105,6 +105,8 @@ uint32_t targetSamples(int quality, const SceneDesc& scene) {
 
 int runPreview(const PreviewOptions& options) {
   SceneDesc scene = options.scene.empty() ? defaultScene() : loadScene(options.scene);
+  checkOutputPath(options.snapshot);
+  if (!options.screenshot.empty()) checkOutputPath(options.screenshot);
   if (!glfwInit())
     fail(ErrorKind::Device, "vkmarch preview needs a display (set DISPLAY or WAYLAND_DISPLAY, or run under "
                             "xvfb-run); for headless work use vkmarch render or vkmarch batch");
@@ -284,9 +286,12 @@ int runPreview(const PreviewOptions& options) {
         needRebuild = true;
       }
     if (pressed(GLFW_KEY_P) && !shown.rgb.empty()) {
-      std::string path = "vkmarch-preview.png";
-      writeImage(path, shown);
-      std::fprintf(stderr, "vkmarch preview: wrote %s (%u samples)\n", path.c_str(), accumulated);
+      try {
+        writeImage(options.snapshot, shown);
+        std::fprintf(stderr, "vkmarch preview: wrote %s (%u samples)\n", options.snapshot.c_str(), accumulated);
+      } catch (const Error& e) {
+        std::fprintf(stderr, "vkmarch preview: %s\n", e.what());
+      }
     }
 
     // Hot reload: the file is checked four times a second; a broken file keeps the last good scene.

@@ -15,6 +15,7 @@ struct PreviewOptions {
   // Scripted runs: render `frames` frames then exit, writing what the window shows to `screenshot`.
   uint32_t frames = 0;
   std::string screenshot;
+  std::string snapshot = "vkmarch-preview.png";  // where P writes the accumulated image (.png .exr ...)
   double orbitDegrees = 0;        // per frame, during the first `orbitFrames` frames
   uint32_t orbitFrames = 0;
   uint32_t resizeAtFrame = 0;     // resize the window to resizeWidth x resizeHeight at that frame
