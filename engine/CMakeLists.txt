@@ -20,6 +20,7 @@ add_library(engine STATIC
   scene/scene_loader.cpp
   scene/placement.cpp
   scene/features.cpp
+  scene/sdf.cpp
   render/dispatch_plan.cpp
   render/scene_buffers.cpp
   render/texture_set.cpp

@@ -62,5 +62,6 @@ real powr(real x, real n) {
 }
 
 real maxComponent(vec3r v) { return max(v.x, max(v.y, v.z)); }
+real minComponent(vec3r v) { return min(v.x, min(v.y, v.z)); }
 
 #endif

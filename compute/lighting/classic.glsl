@@ -29,6 +29,17 @@ real originOffset(Ray ray, real t, vec3r p) {
   return VKM_REAL_EPSILON * magnitude;
 }
 
+// How far secondary rays start off a hit: originOffset, or for a marched (SDF) surface, which is
+// only known to the hit threshold, a few thresholds.
+real surfaceOffset(Ray ray, Hit hit, vec3r p) {
+  real offset = originOffset(ray, hit.t, p);
+#if VKM_HAS_SDF
+  if (hit.primitive >= kSphereCount + kPlaneCount + kBoxCount + kDiskCount + kCylinderCount + kConeCount)
+    offset = max(offset, R(4.0) * sdfThreshold(hit.t * length(ray.direction)));
+#endif
+  return offset;
+}
+
 // What reaches a surface point of everything a light sends along the shadow segment (0, tMax).
 vec3r shadowTransmittance(Ray ray, real tMax, inout uint rays) {
   ++rays;
@@ -93,7 +104,7 @@ vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3
 // The local (direct) term at a hit. `n` faces the viewer; adds the shadow rays it traces to `rays`.
 vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r viewDir, inout uint rays) {
   vec3r result = vec3r(mat.colorAmbient.rgb) * real(mat.colorAmbient.w) * vec3r(scene.ambient.rgb);
-  vec3r shadowOrigin = surf.position + originOffset(ray, hit.t, surf.position) * n;
+  vec3r shadowOrigin = surf.position + surfaceOffset(ray, hit, surf.position) * n;
 
   for (uint l = 0u; l < kLightCount; ++l) {
     Light light = lights[l];

@@ -84,7 +84,7 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
     vec3r fresnel = mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : fresnelOf(mat, cosI, eta);
     vec3r reflectWeight = pr.weight * kr * fresnel;
     vec3r transmitWeight = pr.weight * kt * (mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : vec3r(1) - fresnel);
-    real offset = originOffset(pr.ray, hit.t, surf.position);
+    real offset = surfaceOffset(pr.ray, hit, surf.position);
     vec3r d = -viewDir;
 #if VKM_HAS_TRANSPARENCY
     if (maxComponent(transmitWeight) > minContribution) {

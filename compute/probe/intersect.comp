@@ -12,7 +12,7 @@
 layout(local_size_x = VKM_WORKGROUP_LINEAR) in;
 layout(std430, set = 0, binding = VKM_BINDING_PROBE_INPUT) readonly buffer ProbeInput { ProbeRay probeRays[]; };
 layout(std430, set = 0, binding = VKM_BINDING_PROBE_OUTPUT) writeonly buffer ProbeOutput { ProbeHit probeHits[]; };
-layout(push_constant) uniform ProbePush { uint probeCount; };
+layout(push_constant) uniform ProbePush { uint probeCount; uint probeObject; };
 
 void main() {
   uint i = gl_GlobalInvocationID.x;

@@ -15,6 +15,8 @@ layout(constant_id = VKM_SPEC_CONE_COUNT) const uint kConeCount = 0u;
 layout(constant_id = VKM_SPEC_LIGHT_COUNT) const uint kLightCount = 0u;
 layout(constant_id = VKM_SPEC_SAMPLES) const uint kSamplesPerPixel = 1u;
 layout(constant_id = VKM_SPEC_MAX_DEPTH) const uint kMaxDepth = 0u;
+layout(constant_id = VKM_SPEC_SDF_COUNT) const uint kSdfCount = 0u;
+layout(constant_id = VKM_SPEC_SDF_MAX_STEPS) const uint kSdfMaxSteps = 128u;
 
 layout(std140, set = 0, binding = VKM_BINDING_HEADER) uniform SceneHeaderBlock { SceneHeader scene; };
 layout(std430, set = 0, binding = VKM_BINDING_PRIMITIVES) readonly buffer PrimitiveBuffer { Primitive primitives[]; };
@@ -37,6 +39,9 @@ layout(std430, set = 0, binding = VKM_BINDING_CYLINDERS) readonly buffer Cylinde
 #endif
 #if VKM_HAS_CONE
 layout(std430, set = 0, binding = VKM_BINDING_CONES) readonly buffer ConeBuffer { Cone cones[]; };
+#endif
+#if VKM_HAS_SDF
+layout(std430, set = 0, binding = VKM_BINDING_SDF_OBJECTS) readonly buffer SdfBuffer { SdfObject sdfObjects[]; };
 #endif
 #if VKM_MULTI_VIEW
 layout(std430, set = 0, binding = VKM_BINDING_VIEWS) readonly buffer ViewBuffer { View views[]; };

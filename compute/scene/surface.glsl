@@ -25,7 +25,9 @@ uvec2 kindAndIndex(uint id) {
   base += kDiskCount;
   if (id < base + kCylinderCount) return uvec2(VKM_PRIM_CYLINDER, id - base);
   base += kCylinderCount;
-  return uvec2(VKM_PRIM_CONE, id - base);
+  if (id < base + kConeCount) return uvec2(VKM_PRIM_CONE, id - base);
+  base += kConeCount;
+  return uvec2(VKM_PRIM_SDF, id - base);
 }
 
 // Outward normal of a primitive at a point given in the record's own space.
@@ -65,6 +67,13 @@ Surface surfaceAt(Ray ray, Hit hit) {
   s.material = hit.material;
   s.uv = vec2(0);
   s.uvDensity = 1.0;
+#if VKM_HAS_SDF
+  if (prim.x == VKM_PRIM_SDF) {
+    // Central to the march's own threshold at this distance (the pixel footprint).
+    s.normal = sdfNormal(prim.y, s.position, R(0.5) * sdfThreshold(hit.t * length(ray.direction)));
+    return s;
+  }
+#endif
 #if VKM_HAS_TRANSFORMS
   uint transform = primitives[hit.primitive].transform;
   if (transform != VKM_NO_TRANSFORM) {

@@ -11,6 +11,7 @@
 #include "../geometry/disk.glsl"
 #include "../geometry/cylinder.glsl"
 #include "../geometry/cone.glsl"
+#include "../sdf/march.glsl"
 
 // Per kind: `hitKIND(i, base, ray, tMin, tMax)` intersects record i, moving the ray to object
 // space first when that kind has transformed records (VKM_XFORM_KIND).
@@ -82,6 +83,13 @@ Hit traceClosest(Ray ray, real tMin, real tMax) {
 #if VKM_HAS_CONE
   VKM_CLOSEST_LOOP(hitCone, kConeCount)
 #endif
+#if VKM_HAS_SDF
+  base += kConeCount;
+  for (uint i = 0u; i < kSdfCount; ++i) {
+    real t = marchSdf(i, ray, tMin, hit.t);
+    if (t < hit.t) { hit.t = t; hit.primitive = base + i; hit.material = sdfObjects[i].material; }
+  }
+#endif
   return hit;
 }
 
@@ -110,6 +118,10 @@ bool traceAny(Ray ray, real tMin, real tMax) {
   base += kCylinderCount;
 #if VKM_HAS_CONE
   VKM_ANY_LOOP(hitCone, kConeCount)
+#endif
+#if VKM_HAS_SDF
+  for (uint i = 0u; i < kSdfCount; ++i)
+    if (marchSdf(i, ray, tMin, tMax) < tMax) return true;
 #endif
   return false;
 }

@@ -30,6 +30,8 @@
 #define VKM_BINDING_TEXTURES     15
 // Multi-view renders (many small views of one scene as tiles of one image): View[].
 #define VKM_BINDING_VIEWS        16
+// Signed-distance objects: SdfObject[] (their code is generated per scene).
+#define VKM_BINDING_SDF_OBJECTS  17
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader
@@ -43,7 +45,9 @@
 #define VKM_SPEC_LIGHT_COUNT    6
 #define VKM_SPEC_SAMPLES        7  // samples per pixel of the frame
 #define VKM_SPEC_MAX_DEPTH      8  // secondary bounces a camera ray may spawn (reflection, refraction)
-#define VKM_SPEC_COUNT          9
+#define VKM_SPEC_SDF_COUNT      9  // signed-distance objects
+#define VKM_SPEC_SDF_MAX_STEPS  10 // sphere-tracing steps per ray and object
+#define VKM_SPEC_COUNT          11
 
 // Capacity of the explicit stack of secondary rays; the deepest max_depth is one less.
 #define VKM_RAY_STACK_SIZE 16
@@ -55,7 +59,8 @@
 #define VKM_PRIM_DISK     3u
 #define VKM_PRIM_CYLINDER 4u
 #define VKM_PRIM_CONE     5u
-#define VKM_PRIM_KIND_COUNT 6u
+#define VKM_PRIM_KIND_COUNT 6u   // analytic kinds; signed-distance objects come after them
+#define VKM_PRIM_SDF        6u
 
 // Light kinds.
 #define VKM_LIGHT_POINT       0u

@@ -92,7 +92,8 @@ struct SceneHeader {
   real4 cameraForward;   // xyz unit view direction
   real4 background;      // rgb radiance of rays that hit nothing
   real4 ambient;         // rgb I_a
-  real4 quality;         // x minimum contribution of a secondary ray, y pixel spread angle (radians), zw unused
+  real4 quality;         // x minimum contribution of a secondary ray, y pixel spread angle (radians),
+                         // z SDF hit threshold relative to t, w SDF maximum march distance
   uint sphereCount;
   uint planeCount;
   uint boxCount;
@@ -117,6 +118,16 @@ struct View {
   real4 right;           // scaled by tan(fov/2) * aspect
   real4 up;              // scaled by tan(fov/2)
   real4 forward;
+};
+
+// A signed-distance object: its code is generated (generated/scene.glsl); this is its data.
+struct SdfObject {
+  uint material;
+  uint pad0;
+  uint pad1;
+  uint pad2;
+  real4 bound;           // xyz centre, w radius of a sphere holding the surface; w < 0: unbounded
+  real4 params;          // x step scale (1 for Lipschitz-1 distances, less for ones that overestimate)
 };
 
 // Push constants of one dispatch: the tile and the sample range it covers.

@@ -42,7 +42,8 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.ambient = r4<L>(scene.ambient);
   // The pixel spread angle sets the footprint of a ray for texture filtering (ray cones).
   double spread = 2.0 * cam.tanHalfFov / double(viewHeight);
-  h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, spread, 0));
+  h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, spread, scene.quality.sdfThreshold),
+                    scene.quality.sdfMaxDistance);
   const auto& c = placed.kindCounts;
   h.sphereCount = c[0];
   h.planeCount = c[1];
@@ -90,6 +91,14 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
                                            r4<L>(glm::dvec3(p.topRadius, 0, 0))});
         break;
     }
+  }
+  for (const SdfObjectDesc& o : scene.sdfObjects) {
+    BoundingSphere b = sdfBound(o.root);
+    typename L::SdfObject g{};
+    g.material = o.material;
+    g.bound = r4<L>(b.center, b.radius);
+    g.params = r4<L>(glm::dvec3(o.stepScale, 0, 0));
+    append(out.sdfObjects, g);
   }
   for (const MaterialDesc& m : scene.materials) {
     typename L::Material g{};

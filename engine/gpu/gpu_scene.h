@@ -24,7 +24,7 @@ struct FrameSetup {
 // Buffers in binding order of compute/shared/constants.h (header first, then the arrays).
 struct GpuSceneData {
   Bytes header;
-  Bytes primitives, spheres, planes, boxes, disks, cylinders, cones, transforms, materials, lights;
+  Bytes primitives, spheres, planes, boxes, disks, cylinders, cones, transforms, materials, lights, sdfObjects;
 };
 
 GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame);

@@ -57,6 +57,9 @@ constexpr bool checkLayout() {
   using D = typename L::DispatchParams;
   static_assert(sizeof(D) == 32 && offsetof(D, sampleBegin) == 16 && offsetof(D, counterSlot) == 24 &&
                 offsetof(D, firstPass) == 28);
+  using SO = typename L::SdfObject;
+  static_assert(offsetof(SO, material) == 0 && offsetof(SO, bound) == r4 && offsetof(SO, params) == 2 * r4 &&
+                sizeof(SO) == 3 * r4);
   using PR = typename L::ProbeRay;
   static_assert(sizeof(PR) == 2 * r4 && offsetof(PR, direction) == r4);
   using PH = typename L::ProbeHit;

@@ -123,7 +123,7 @@ struct Renderer::Impl {
                    ctx.info().driverInfo.c_str(), static_cast<unsigned long long>(cap), plan.samplesPerPass,
                    plan.passes);
 
-    CompiledShader shader = compileShader({"render.comp", features.defines(), ""});
+    CompiledShader shader = compileShader({"render.comp", features.defines(), features.sdfCode});
     setup.compileMs = shader.compileMs;
     Stopwatch pipelineWatch;
     std::vector<BindingSpec> bindings = sceneBindings(features.imageTextures);

@@ -10,10 +10,10 @@
 namespace vkm {
 namespace {
 
-constexpr std::array<uint32_t, 10> kArrayBindings = {
+constexpr std::array<uint32_t, 11> kArrayBindings = {
     VKM_BINDING_PRIMITIVES, VKM_BINDING_SPHERES,    VKM_BINDING_PLANES,    VKM_BINDING_BOXES,
     VKM_BINDING_DISKS,      VKM_BINDING_CYLINDERS,  VKM_BINDING_CONES,     VKM_BINDING_TRANSFORMS,
-    VKM_BINDING_MATERIALS,  VKM_BINDING_LIGHTS};
+    VKM_BINDING_MATERIALS,  VKM_BINDING_LIGHTS,     VKM_BINDING_SDF_OBJECTS};
 
 }  // namespace
 
@@ -30,6 +30,8 @@ std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedSc
   spec[VKM_SPEC_LIGHT_COUNT] = static_cast<uint32_t>(scene.lights.size());
   spec[VKM_SPEC_SAMPLES] = frame.samplesPerPixel;
   spec[VKM_SPEC_MAX_DEPTH] = scene.quality.maxDepth;
+  spec[VKM_SPEC_SDF_COUNT] = static_cast<uint32_t>(scene.sdfObjects.size());
+  spec[VKM_SPEC_SDF_MAX_STEPS] = scene.quality.sdfMaxSteps;
   return spec;
 }
 
@@ -43,8 +45,9 @@ SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const Pla
   uploaded_ = data;
   header_ = Buffer(ctx, data.header.size(), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "scene header");
   header_.write(data.header.data(), data.header.size());
-  const Bytes* sources[] = {&data.primitives, &data.spheres, &data.planes,     &data.boxes,     &data.disks,
-                            &data.cylinders,  &data.cones,   &data.transforms, &data.materials, &data.lights};
+  const Bytes* sources[] = {&data.primitives, &data.spheres,    &data.planes,    &data.boxes,
+                            &data.disks,      &data.cylinders,  &data.cones,     &data.transforms,
+                            &data.materials,  &data.lights,     &data.sdfObjects};
   for (size_t i = 0; i < arrays_.size(); ++i) {
     const Bytes& bytes = *sources[i];
     // Empty arrays still need a buffer to bind.
@@ -61,11 +64,12 @@ size_t SceneBuffers::update(const SceneDesc& scene, const PlacedScene& placed, P
     header_.write(data.header.data(), data.header.size());
     bytes += data.header.size();
   }
-  const Bytes* next[] = {&data.primitives, &data.spheres, &data.planes,     &data.boxes,     &data.disks,
-                         &data.cylinders,  &data.cones,   &data.transforms, &data.materials, &data.lights};
+  const Bytes* next[] = {&data.primitives, &data.spheres,   &data.planes, &data.boxes,     &data.disks,
+                         &data.cylinders,  &data.cones,     &data.transforms, &data.materials, &data.lights,
+                         &data.sdfObjects};
   const Bytes* last[] = {&uploaded_.primitives, &uploaded_.spheres,    &uploaded_.planes,    &uploaded_.boxes,
                          &uploaded_.disks,      &uploaded_.cylinders,  &uploaded_.cones,     &uploaded_.transforms,
-                         &uploaded_.materials,  &uploaded_.lights};
+                         &uploaded_.materials,  &uploaded_.lights,     &uploaded_.sdfObjects};
   for (size_t i = 0; i < arrays_.size(); ++i) {
     if (*next[i] == *last[i]) continue;
     if (next[i]->size() != last[i]->size())

@@ -34,7 +34,7 @@ class SceneBuffers {
  private:
   Buffer header_;
   std::unique_ptr<TextureSet> textures_;
-  std::array<Buffer, 10> arrays_;  // primitives .. lights
+  std::array<Buffer, 11> arrays_;  // primitives .. lights, SDF objects
   GpuSceneData uploaded_;          // what the buffers hold
 };
 

@@ -12,9 +12,10 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     if (p.objectFromWorld) f.transformedKinds[static_cast<size_t>(p.kind)] = true;
   }
   for (const MaterialDesc& m : scene.materials) {
-    // Only materials some primitive uses shape the shader (the default material may be unused).
+    // Only materials some object uses shape the shader (the default material may be unused).
     bool used = false;
     for (const PlacedPrimitive& p : placed.primitives) used = used || &scene.materials[p.material] == &m;
+    for (const SdfObjectDesc& o : scene.sdfObjects) used = used || &scene.materials[o.material] == &m;
     if (!used) continue;
     f.blinn = f.blinn || (m.specularModel == SpecularModel::Blinn && m.ks > 0);
     f.fresnel[static_cast<size_t>(m.fresnel)] = true;
@@ -25,12 +26,13 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     f.absorption = f.absorption || (m.kt > 0 && (m.absorption.x > 0 || m.absorption.y > 0 || m.absorption.z > 0));
   }
   f.imageTextures = static_cast<uint32_t>(imageTextures(scene).size());
+  if (!scene.sdfObjects.empty()) f.sdfCode = generateSdfCode(scene.sdfObjects);
   for (const LightDesc& l : scene.lights) {
     if (l.kind == LightKind::Point) f.pointLights = true;
     if (l.kind == LightKind::Directional) f.directionalLights = true;
     if (l.kind == LightKind::Spot) f.spotLights = true;
     if (l.kind == LightKind::Warn) f.warnLights = true;
-    f.shadows = f.shadows || (l.castsShadows && !placed.primitives.empty());
+    f.shadows = f.shadows || (l.castsShadows && (!placed.primitives.empty() || !scene.sdfObjects.empty()));
   }
   f.precision = precision;
   return f;
@@ -51,6 +53,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_POINT_LIGHT", flag(pointLights)});
   d.push_back({"VKM_HAS_DIRECTIONAL_LIGHT", flag(directionalLights)});
   d.push_back({"VKM_MULTI_VIEW", flag(multiView)});
+  d.push_back({"VKM_HAS_SDF", flag(!sdfCode.empty())});
   d.push_back({"VKM_HAS_SPOT_LIGHT", flag(spotLights)});
   d.push_back({"VKM_HAS_WARN_LIGHT", flag(warnLights)});
   d.push_back({"VKM_HAS_SHADOWS", flag(shadows)});
@@ -85,6 +88,7 @@ std::string FeatureSet::describe() const {
   if (reflection) s += " | reflection";
   if (transparency) s += absorption ? " | transparency+absorption" : " | transparency";
   if (textures[1] || textures[2] || textures[3] || imageTextures) s += " | textures";
+  if (!sdfCode.empty()) s += " | sdf";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   return s;

@@ -31,6 +31,7 @@ struct FeatureSet {
   bool shadows = false;                     // some light casts shadows onto some primitive
   Precision precision = Precision::Float;
   bool multiView = false;                   // views tile the image (set by the renderer)
+  std::string sdfCode;                      // generated GLSL of the scene's SDF objects (empty: none)
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"

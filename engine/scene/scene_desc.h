@@ -3,6 +3,8 @@
 // remembers where it came from (file and JSON pointer) so later stages can report errors too.
 #include <glm/glm.hpp>
 
+#include "scene/sdf.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -94,6 +96,9 @@ struct LightDesc {
 struct QualityDesc {
   uint32_t maxDepth = 5;            // secondary bounces (reflection, refraction) per camera ray
   double minContribution = 1e-3;    // secondary rays whose weight falls below this are not traced
+  uint32_t sdfMaxSteps = 128;       // sphere-tracing steps per ray and SDF object
+  double sdfThreshold = 1e-4;       // hit when the distance is below this times t (pixel footprint)
+  double sdfMaxDistance = 1e4;      // marching stops this far along a ray
 };
 
 struct SceneDesc {
@@ -106,6 +111,7 @@ struct SceneDesc {
   QualityDesc quality;
   std::vector<MaterialDesc> materials;
   std::vector<PrimitiveDesc> primitives;
+  std::vector<SdfObjectDesc> sdfObjects;  // ids after every analytic primitive
   std::vector<LightDesc> lights;
 };
 

@@ -401,15 +401,38 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
                   {"image", "camera", "background", "ambient", "materials", "objects", "lights", "quality"});
   parseImage(root, scene);
   if (root.has("quality")) {
-    JsonObject q = root.object("quality", {"max_depth", "min_contribution"});
+    JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold",
+                                           "sdf_max_distance"});
     scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
     scene.quality.minContribution = q.nonNegative("min_contribution", scene.quality.minContribution);
+    scene.quality.sdfMaxSteps = q.integer("sdf_max_steps", 1, 1u << 20, scene.quality.sdfMaxSteps);
+    scene.quality.sdfThreshold = q.positive("sdf_threshold", scene.quality.sdfThreshold);
+    scene.quality.sdfMaxDistance = q.positive("sdf_max_distance", scene.quality.sdfMaxDistance);
   }
   parseCamera(root, scene);
   scene.background = root.rgb("background", scene.background);
   scene.ambient = root.rgb("ambient", scene.ambient);
   parseMaterials(root, scene);
-  parseArray(root, "objects", scene, parseObject, scene.primitives);
+  if (root.has("objects")) {
+    const Json& objects = root.raw("objects");
+    if (!objects.is_array()) root.fail("objects", "expected an array, got " + jsonTypeName(objects));
+    for (size_t i = 0; i < objects.size(); ++i) {
+      std::string pointer = root.pointer("objects") + "/" + std::to_string(i);
+      const Json& o = objects[i];
+      if (o.is_object() && o.contains("type") && o["type"] == "sdf") {
+        JsonObject sdf(o, pointer, scene.file, {"type", "material", "shape", "step_scale"});
+        SdfObjectDesc d;
+        d.where = pointer;
+        d.material = materialIndex(sdf, scene);
+        d.root = parseSdfNode(sdf.raw("shape"), sdf.pointer("shape"), scene.file);
+        d.stepScale = sdf.positive("step_scale", 1.0);
+        if (d.stepScale > 1) sdf.fail("step_scale", "must be in (0, 1]: larger steps would overshoot, got " + formatNumber(d.stepScale));
+        scene.sdfObjects.push_back(std::move(d));
+      } else {
+        scene.primitives.push_back(parseObject(o, pointer, scene));
+      }
+    }
+  }
   parseArray(root, "lights", scene, parseLight, scene.lights);
   return scene;
 }

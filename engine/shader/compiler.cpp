@@ -35,8 +35,11 @@ std::optional<std::string> readSource(const std::string& path) {
 // "a/b/../c.glsl" -> "a/c.glsl"; keeps paths relative to compute/.
 std::string normalize(const std::filesystem::path& p) { return p.lexically_normal().generic_string(); }
 
+constexpr const char* kGeneratedFile = "generated/scene.glsl";
+
 class Includer : public glslang::TShader::Includer {
  public:
+  explicit Includer(const std::string& generated) : generated_(generated) {}
   IncludeResult* includeLocal(const char* headerName, const char* includerName, size_t) override {
     std::filesystem::path base = std::filesystem::path(includerName).parent_path();
     return load(normalize(base / headerName));
@@ -52,11 +55,12 @@ class Includer : public glslang::TShader::Includer {
 
  private:
   IncludeResult* load(const std::string& path) {
-    auto text = readSource(path);
+    auto text = path == kGeneratedFile ? std::optional<std::string>(generated_) : readSource(path);
     if (!text) return nullptr;  // glslang reports the missing include with file and line
     auto* owned = new std::string(std::move(*text));
     return new IncludeResult(path, owned->data(), owned->size(), owned);
   }
+  const std::string& generated_;
 };
 
 struct GlslangProcess {
@@ -71,7 +75,7 @@ bool cacheable() {
 }
 
 std::string cacheKey(const ShaderProgramSource& source) {
-  return source.entry + "\n" + shaderPreamble(source) + "\n" + source.text;
+  return source.entry + "\n" + shaderPreamble(source) + "\n" + source.text + "\n" + source.generated;
 }
 
 }  // namespace
@@ -79,7 +83,6 @@ std::string cacheKey(const ShaderProgramSource& source) {
 std::string shaderPreamble(const ShaderProgramSource& source) {
   std::string text;
   for (const ShaderDefine& d : source.defines) text += "#define " + d.name + " " + d.value + "\n";
-  text += source.extraPreamble;
   return text;
 }
 
@@ -112,7 +115,7 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
   shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
   shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_2);
   shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_5);
-  Includer includer;
+  Includer includer(source.generated);
   auto messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
   if (!shader.parse(GetDefaultResources(), 460, false, messages, includer))
     fail(ErrorKind::Internal, "shader compilation failed (" + source.entry + "):\n" + shader.getInfoLog());

@@ -17,7 +17,7 @@ struct ShaderDefine {
 struct ShaderProgramSource {
   std::string entry;                  // path under compute/, e.g. "render.comp"
   std::vector<ShaderDefine> defines;  // become the preamble, in this order
-  std::string extraPreamble;          // generated code placed after the defines
+  std::string generated;              // scene-generated GLSL, served as #include "generated/scene.glsl"
   std::string text;                   // when set, the entry's source (a shader outside compute/)
 };
 

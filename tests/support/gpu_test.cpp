@@ -30,16 +30,17 @@ Context& gpu() {
 namespace {
 
 template <typename L>
-std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision) {
+std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision,
+                                  const char* entry = "probe/intersect.comp", uint32_t object = 0) {
   Context& ctx = gpu();
   PlacedScene placed = placeScene(scene);
   FrameSetup frame{16, 16, 1};
   FeatureSet features = analyseFeatures(scene, placed, precision);
-  CompiledShader shader = compileShader({"probe/intersect.comp", features.defines(), ""});
+  CompiledShader shader = compileShader({entry, features.defines(), features.sdfCode});
   std::vector<BindingSpec> bindings = sceneBindings(features.imageTextures);
   bindings.push_back({VKM_BINDING_PROBE_INPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
   bindings.push_back({VKM_BINDING_PROBE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-  ComputeProgram program(ctx, shader.spirv, bindings, sizeof(uint32_t), sceneSpecialization(scene, placed, frame),
+  ComputeProgram program(ctx, shader.spirv, bindings, 2 * sizeof(uint32_t), sceneSpecialization(scene, placed, frame),
                          "probe");
   SceneBuffers buffers(ctx, scene, placed, precision, frame);
   buffers.bind(program);
@@ -55,10 +56,11 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
              "probe hits");
   program.bindBuffer(VKM_BINDING_PROBE_INPUT, in.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
   program.bindBuffer(VKM_BINDING_PROBE_OUTPUT, out.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-  uint32_t count = static_cast<uint32_t>(rays.size());
+  uint32_t push[2] = {static_cast<uint32_t>(rays.size()), object};
+  uint32_t count = push[0];
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
     program.bind(cmd);
-    program.pushConstants(cmd, &count, sizeof(count));
+    program.pushConstants(cmd, push, sizeof(push));
     vkCmdDispatch(cmd, (count + VKM_WORKGROUP_LINEAR - 1) / VKM_WORKGROUP_LINEAR, 1, 1);
     VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
@@ -82,6 +84,18 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
 std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision) {
   return precision == Precision::Double ? runProbe<gpu::LayoutD>(scene, rays, precision)
                                         : runProbe<gpu::LayoutF>(scene, rays, precision);
+}
+
+std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std::vector<glm::dvec3>& points,
+                             Precision precision) {
+  std::vector<Ray3> rays;
+  for (glm::dvec3 p : points) rays.push_back({p, glm::dvec3(0, 0, 1)});
+  std::vector<ProbeResult> r = precision == Precision::Double
+                                   ? runProbe<gpu::LayoutD>(scene, rays, precision, "probe/sdf_distance.comp", object)
+                                   : runProbe<gpu::LayoutF>(scene, rays, precision, "probe/sdf_distance.comp", object);
+  std::vector<double> d;
+  for (const ProbeResult& x : r) d.push_back(x.t);
+  return d;
 }
 
 RenderedImage renderScene(const SceneDesc& scene, Precision precision, uint32_t spp, FrameStats* stats) {

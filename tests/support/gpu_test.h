@@ -40,6 +40,10 @@ struct Ray3 {
 // Traces rays through the scene with the shaders' intersection code (compute/probe/intersect.comp).
 std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision);
 
+// Distances of SDF object `object` at `points`, by the scene's generated code (probe/sdf_distance.comp).
+std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std::vector<glm::dvec3>& points,
+                             Precision precision);
+
 // Renders a scene in-process at its own settings.
 RenderedImage renderScene(const SceneDesc& scene, Precision precision = Precision::Float, uint32_t spp = 0,
                           FrameStats* stats = nullptr);

@@ -8,12 +8,13 @@
 
 #include "core/error.h"
 #include "scene/features.h"
+#include "scene/scene_loader.h"
 #include "shader/compiler.h"
 
 namespace vkm {
 namespace {
 
-std::vector<ShaderDefine> allFeatures(Precision precision) {
+FeatureSet allFeatures(Precision precision) {
   FeatureSet f;
   f.primitiveKinds.fill(true);
   f.transformedKinds.fill(true);
@@ -22,8 +23,20 @@ std::vector<ShaderDefine> allFeatures(Precision precision) {
   f.fresnel.fill(true);
   f.textures.fill(true);
   f.imageTextures = 3;
+  // Every SDF node kind, generated as for a scene.
+  SceneDesc scene = parseScene(R"({"objects": [{"type": "sdf", "shape": {"type": "smooth_union", "k": 0.2, "children": [
+      {"type": "sphere"}, {"type": "box"}, {"type": "round_box", "size": 1, "radius": 0.1}, {"type": "torus"},
+      {"type": "capsule"}, {"type": "cylinder"}, {"type": "cone"}, {"type": "ellipsoid"}, {"type": "plane"},
+      {"type": "hex_prism", "transform": {"rotate": [10, 20, 30], "scale": 2}, "onion": 0.1, "round": 0.05},
+      {"type": "union", "children": [{"type": "sphere"}, {"type": "sphere"}]},
+      {"type": "intersection", "children": [{"type": "sphere"}, {"type": "box"}]},
+      {"type": "subtraction", "children": [{"type": "box"}, {"type": "sphere"}]},
+      {"type": "smooth_intersection", "k": 0.1, "children": [{"type": "sphere"}, {"type": "box"}]},
+      {"type": "smooth_subtraction", "k": 0.1, "children": [{"type": "box"}, {"type": "sphere"}]}]}}]})",
+                               "<test>");
+  f.sdfCode = generateSdfCode(scene.sdfObjects);
   f.precision = precision;
-  return f.defines();
+  return f;
 }
 
 TEST(ShaderCompile, EveryEntryInBothPrecisions) {
@@ -32,7 +45,8 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
     if (!file.ends_with(".comp")) continue;
     ++entries;
     for (Precision p : {Precision::Float, Precision::Double}) {
-      CompiledShader s = compileShader({file, allFeatures(p), ""});
+      FeatureSet f = allFeatures(p);
+      CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
       EXPECT_GT(s.spirv.size(), 100u) << file;
       EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";
     }
@@ -61,7 +75,8 @@ TEST(ShaderCompile, ErrorsNameFileAndLine) {
   }
   setenv("VKMARCH_SHADER_DIR", dir.c_str(), 1);
   try {
-    compileShader({"render.comp", allFeatures(Precision::Float), ""});
+    FeatureSet f = allFeatures(Precision::Float);
+    compileShader({"render.comp", f.defines(), f.sdfCode});
     ADD_FAILURE() << "a broken shader compiled";
   } catch (const Error& e) {
     std::string message = e.what();
