@@ -1,6 +1,10 @@
 // Sphere tracing of the scene's signed-distance objects: the march starts where the ray enters
 // the object's bounding sphere and stops at a hit (distance below a threshold relative to t: the
 // pixel footprint), past the bound or the maximum distance, or at the step limit (a miss).
+// Over-relaxation (enhanced sphere tracing, Keinert et al. 2014): steps of omega times the
+// distance; when the unbounding spheres of two steps stop overlapping the step overshot, so the
+// march steps back and continues with omega = 1. The result is plain sphere tracing's, in fewer
+// steps.
 #ifndef VKM_SDF_MARCH_GLSL
 #define VKM_SDF_MARCH_GLSL
 #if VKM_HAS_SDF
@@ -25,12 +29,29 @@ real marchSdf(uint i, Ray ray, real tMin, real tMax) {
     t1 = min(t1, -b + s);
   }
   real stepScale = real(object.params.x);
-  real t = t0;
+  real omega = real(object.params.y);
+  real t = t0, stepLength = R(0.0), previousRadius = R(0.0);
   for (uint step = 0u; step < kSdfMaxSteps; ++step) {
-    if (t > t1) return tMax;
-    real d = sdfDistance(i, rayAt(ray, t));
-    if (abs(d) < sdfThreshold(t)) return t > tMin ? t : tMax;
-    t += abs(d) * stepScale;
+    if (t > t1) {
+      // A relaxed step may have jumped over a thin feature and out of the bound at once: redo it
+      // unrelaxed before giving up.
+      if (omega <= R(1.0) || stepLength <= R(0.0)) return tMax;
+      t -= stepLength - stepLength / omega;
+      stepLength /= omega;
+      omega = R(1.0);
+      if (t > t1) return tMax;
+    }
+    real radius = abs(sdfDistance(i, rayAt(ray, t)));
+    bool overshot = omega > R(1.0) && radius + previousRadius < stepLength;
+    if (overshot) {
+      stepLength -= omega * stepLength;  // back inside the last safe sphere
+      omega = R(1.0);
+    } else {
+      if (radius < sdfThreshold(t)) return t > tMin ? t : tMax;
+      stepLength = radius * stepScale * omega;
+    }
+    previousRadius = radius;
+    t += stepLength;
   }
   return tMax;  // the step limit: no hit
 }

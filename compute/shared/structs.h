@@ -127,7 +127,8 @@ struct SdfObject {
   uint pad1;
   uint pad2;
   real4 bound;           // xyz centre, w radius of a sphere holding the surface; w < 0: unbounded
-  real4 params;          // x step scale (1 for Lipschitz-1 distances, less for ones that overestimate)
+  real4 params;          // x step scale (1 for Lipschitz-1 distances, less for ones that overestimate),
+                         // y over-relaxation factor omega in [1, 2) (1: plain sphere tracing)
 };
 
 // Push constants of one dispatch: the tile and the sample range it covers.

@@ -97,7 +97,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     typename L::SdfObject g{};
     g.material = o.material;
     g.bound = r4<L>(b.center, b.radius);
-    g.params = r4<L>(glm::dvec3(o.stepScale, 0, 0));
+    g.params = r4<L>(glm::dvec3(o.stepScale, scene.quality.sdfRelaxation, 0));
     append(out.sdfObjects, g);
   }
   for (const MaterialDesc& m : scene.materials) {

@@ -99,6 +99,7 @@ struct QualityDesc {
   uint32_t sdfMaxSteps = 128;       // sphere-tracing steps per ray and SDF object
   double sdfThreshold = 1e-4;       // hit when the distance is below this times t (pixel footprint)
   double sdfMaxDistance = 1e4;      // marching stops this far along a ray
+  double sdfRelaxation = 1.5;       // over-relaxation omega of enhanced sphere tracing (1: plain)
 };
 
 struct SceneDesc {

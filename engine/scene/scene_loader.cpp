@@ -402,12 +402,15 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
   parseImage(root, scene);
   if (root.has("quality")) {
     JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold",
-                                           "sdf_max_distance"});
+                                           "sdf_max_distance", "sdf_relaxation"});
     scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
     scene.quality.minContribution = q.nonNegative("min_contribution", scene.quality.minContribution);
     scene.quality.sdfMaxSteps = q.integer("sdf_max_steps", 1, 1u << 20, scene.quality.sdfMaxSteps);
     scene.quality.sdfThreshold = q.positive("sdf_threshold", scene.quality.sdfThreshold);
     scene.quality.sdfMaxDistance = q.positive("sdf_max_distance", scene.quality.sdfMaxDistance);
+    scene.quality.sdfRelaxation = q.number("sdf_relaxation", scene.quality.sdfRelaxation);
+    if (!(scene.quality.sdfRelaxation >= 1 && scene.quality.sdfRelaxation < 2))
+      q.fail("sdf_relaxation", "must be in [1, 2), got " + formatNumber(scene.quality.sdfRelaxation));
   }
   parseCamera(root, scene);
   scene.background = root.rgb("background", scene.background);

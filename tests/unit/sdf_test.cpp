@@ -144,3 +144,39 @@ TEST_F(SdfTest, StepLimitIsGraceful) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// Over-relaxed tracing finds what plain tracing finds, thin features included.
+TEST_F(SdfTest, OverRelaxationMissesNoThinFeature) {
+  std::string scene = R"({
+    "image": {"width": 96, "height": 64},
+    "camera": {"position": [0, 1.2, 4], "look_at": [0, 0.3, 0], "fov": 40},
+    "ambient": 1, "background": 0,
+    "materials": {"m": {"color": 1, "ka": 1, "kd": 0}},
+    "objects": [
+      {"type": "sdf", "material": "m", "shape": {"type": "torus", "major": 1.0, "minor": 0.015, "transform": {"rotate": [80, 0, 0]}}},
+      {"type": "sdf", "material": "m", "shape": {"type": "box", "size": [2, 0.01, 0.8], "transform": {"translate": [0, -0.4, 0], "rotate": [0, 0, 3]}}},
+      {"type": "sdf", "material": "m", "shape": {"type": "capsule", "a": [-1.5, 1, -1], "b": [1.5, 1.1, -1], "radius": 0.008}}],
+    "quality": {"sdf_relaxation": OMEGA, "sdf_max_steps": 512}
+  })";
+  auto render = [&](const std::string& omega) {
+    std::string text = scene;
+    text.replace(text.find("OMEGA"), 5, omega);
+    return renderScene(parseScene(text, "<test>"));
+  };
+  RenderedImage plain = render("1.0"), relaxed = render("1.8");
+  size_t lit = 0, differ = 0;
+  for (size_t i = 0; i < plain.rgb.size(); i += 3) {
+    lit += plain.rgb[i] > 0.5f;
+    differ += (plain.rgb[i] > 0.5f) != (relaxed.rgb[i] > 0.5f);
+  }
+  EXPECT_GT(lit, 60u) << "the thin features must be visible at all";
+  size_t missed = 0;
+  for (size_t i = 0; i < plain.rgb.size(); i += 3) missed += plain.rgb[i] > 0.5f && relaxed.rgb[i] <= 0.5f;
+  EXPECT_EQ(differ, 0u) << "pixels where over-relaxation missed (" << missed << ") or invented geometry, of " << lit;
+}
+
+}  // namespace
+}  // namespace vkm::test
