@@ -79,7 +79,6 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
     uvec4 beyond = crossBoundary(pr.media, surf.material, entering);
     real nIncident = entering ? mediumIor(innermost(pr.media)) : real(mat.optics.x);
     real eta = mediumIor(innermost(beyond)) / nIncident;
-    if (entering) eta = real(mat.optics.x) / nIncident;
     real cosI = dot(n, viewDir);
     vec3r fresnel = mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : fresnelOf(mat, cosI, eta);
     vec3r reflectWeight = pr.weight * kr * fresnel;

@@ -146,9 +146,6 @@ class Writer {
         room_.notify_all();
       }
       try {
-        std::filesystem::create_directories(std::filesystem::path(item.path).parent_path().empty()
-                                                ? std::filesystem::path(".")
-                                                : std::filesystem::path(item.path).parent_path());
         writeImage(item.path, item.image);
         std::string sum = fileChecksum(item.path);
         std::lock_guard lock(mutex_);

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/timer.h"
+#include "io/atomic_file.h"
 #include "io/image_writer.h"
 #include "preview/camera_controller.h"
 #include "preview/swapchain.h"
@@ -77,9 +78,9 @@ void writeScreenshot(const std::string& path, const std::vector<uint8_t>& pixels
   OIIO::ImageSpec spec(int(w), int(h), 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
   OIIO::ImageBuf buf(spec, rgb.data());
-  std::string temp = path + ".tmp.png";
+  std::string temp = temporaryPathFor(path);
   if (!buf.write(temp)) fail(ErrorKind::Input, path + ": cannot write screenshot: " + buf.geterror());
-  if (std::rename(temp.c_str(), path.c_str()) != 0) fail(ErrorKind::Input, path + ": cannot move the screenshot into place");
+  commitTemporary(temp, path);
 }
 
 double modificationTime(const std::string& path) {
@@ -91,6 +92,14 @@ double modificationTime(const std::string& path) {
 struct Input {
   double wheel = 0;
 };
+
+// The scene as the draft renders it while the camera moves: one bounce, small Warn grids.
+SceneDesc draftScene(SceneDesc scene) {
+  scene.quality.maxDepth = std::min(scene.quality.maxDepth, 1u);
+  for (LightDesc& l : scene.lights)
+    if (l.kind == LightKind::Warn) l.grid = glm::min(l.grid, glm::uvec2(2));
+  return scene;
+}
 
 uint32_t targetSamples(int quality, const SceneDesc& scene) {
   switch (quality) {
@@ -193,10 +202,7 @@ int runPreview(const PreviewOptions& options) {
     fullSettings.progress = false;
     full = std::make_unique<Renderer>(ctx, scene, fullSettings);
     // The draft: a quarter of the pixels, one sample, one bounce, small Warn grids.
-    SceneDesc quick = scene;
-    quick.quality.maxDepth = std::min(quick.quality.maxDepth, 1u);
-    for (LightDesc& l : quick.lights)
-      if (l.kind == LightKind::Warn) l.grid = glm::min(l.grid, glm::uvec2(2));
+    SceneDesc quick = draftScene(scene);
     RenderSettings draftSettings = fullSettings;
     draftSettings.width = std::max(1, fbw / 2);
     draftSettings.height = std::max(1, fbh / 2);
@@ -308,7 +314,6 @@ int runPreview(const PreviewOptions& options) {
           scene = next;
           fileCamera = next.camera;
           controller.reset(cameraEdited ? next.camera : keep, sceneBounds(scene));
-          if (!cameraEdited) controller.reset(keep, sceneBounds(scene));
           target = targetSamples(quality, scene);
           needRebuild = true;
           status.clear();
@@ -345,11 +350,7 @@ int runPreview(const PreviewOptions& options) {
     view.camera = controller.camera();
     bool drafting = moved && sinceMove.ms() < 150;
     if (drafting || (moved && accumulated == 0)) {
-      SceneDesc quick = view;
-      quick.quality.maxDepth = std::min(quick.quality.maxDepth, 1u);
-      for (LightDesc& l : quick.lights)
-        if (l.kind == LightKind::Warn) l.grid = glm::min(l.grid, glm::uvec2(2));
-      if (!draft->update(quick) || !full->update(view)) rebuild();
+      if (!draft->update(draftScene(view)) || !full->update(view)) rebuild();
       shown = draft->render();
       accumulated = 0;
       moved = drafting;

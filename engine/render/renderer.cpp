@@ -229,8 +229,10 @@ struct Renderer::Impl {
     VKM_CHECK(vkWaitForFences(ctx.device(), 1, &fence, VK_TRUE, UINT64_MAX));
   }
 
-  // Runs `dispatches` and reads back the accumulator divided by `accumulated` samples.
-  RenderedImage render(const std::vector<DispatchRegion>& dispatches, uint32_t accumulated, FrameStats& stats) {
+  // Runs `dispatches` (which trace `traced` samples a pixel) and reads back the accumulator
+  // divided by `accumulated` samples.
+  RenderedImage render(const std::vector<DispatchRegion>& dispatches, uint32_t traced, uint32_t accumulated,
+                       FrameStats& stats) {
     Stopwatch frameWatch;
     stats = {};
     Progress progress("render", dispatches.size(), settings.progress);
@@ -275,9 +277,6 @@ struct Renderer::Impl {
     uint64_t rays = convertAccumulator(src, image.rgb.data(), pixels, scale);
     // Every sample traces exactly one camera ray; the rest are shadow, reflected and refracted rays.
     stats.tracedRays = rays;
-    uint32_t traced = 0;  // samples this call traced
-    for (const DispatchRegion& r : dispatches)
-      if (r.x == 0 && r.y == 0) traced += r.sampleEnd - r.sampleBegin;
     stats.primaryRays = uint64_t(pixels) * traced;
     stats.secondaryRays = rays - std::min(rays, stats.primaryRays);
     stats.readbackMs = readWatch.ms();
@@ -358,7 +357,8 @@ std::vector<RenderedImage> Renderer::renderViews(std::span<const CameraDesc> cam
 
 RenderedImage Renderer::render(FrameStats* stats) {
   FrameStats local;
-  return impl_->render(impl_->plan.dispatches, impl_->frame.samplesPerPixel, stats ? *stats : local);
+  uint32_t spp = impl_->frame.samplesPerPixel;
+  return impl_->render(impl_->plan.dispatches, spp, spp, stats ? *stats : local);
 }
 
 RenderedImage Renderer::renderSamples(uint32_t begin, uint32_t end, FrameStats* stats) {
@@ -370,7 +370,7 @@ RenderedImage Renderer::renderSamples(uint32_t begin, uint32_t end, FrameStats* 
   for (const DispatchRegion& r : m.plan.dispatches)
     if (r.firstPass) dispatches.push_back({r.x, r.y, r.width, r.height, begin, end, begin == 0});
   FrameStats local;
-  return m.render(dispatches, end, stats ? *stats : local);
+  return m.render(dispatches, end - begin, end, stats ? *stats : local);
 }
 
 const SetupStats& Renderer::setupStats() const { return impl_->setup; }

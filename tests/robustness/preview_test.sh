@@ -7,7 +7,7 @@ set -euo pipefail
 vkmarch=$1
 scenes=$2
 command -v xvfb-run >/dev/null || { echo "preview_test: xvfb-run missing (cmake/setup.sh installs xvfb)"; exit 1; }
-work=$(mktemp -d /tmp/vkmarch-preview.XXXXXX)
+work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 export VKMARCH_VALIDATION=fatal   # any validation message makes vkmarch exit non-zero
 run() { xvfb-run -a -s "-screen 0 1280x800x24" "$vkmarch" "$@"; }

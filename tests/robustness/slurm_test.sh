@@ -11,7 +11,7 @@ for tool in slurmctld slurmd sbatch munged; do
   command -v "$tool" >/dev/null || { echo "slurm_test: $tool missing (cmake/setup.sh installs slurm-wlm and munge)"; exit 1; }
 done
 
-work=$(mktemp -d /tmp/vkmarch-slurm.XXXXXX)
+work=$(mktemp -d)
 host=$(hostname -s)
 cleanup() {
   for pid in "$work"/slurmd.pid "$work"/slurmctld.pid; do
