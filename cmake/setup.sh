@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libvulkan-dev vulkan-validationlayers vulkan-tools glslang-dev glslang-tools
   libglm-dev libglfw3-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
-  libgtest-dev libbenchmark-dev libtinyobjloader-dev libtinygltf-dev
+  libgtest-dev libbenchmark-dev libassimp-dev libembree-dev fonts-dejavu-core
   xvfb x11-apps
   slurm-wlm munge
 )

@@ -16,6 +16,9 @@ layout(local_size_x = VKM_WORKGROUP_X, local_size_y = VKM_WORKGROUP_Y) in;
 layout(std430, set = 0, binding = VKM_BINDING_OUTPUT) buffer AccumulatorBuffer { vec4 accumulator[]; };
 layout(std430, set = 0, binding = VKM_BINDING_COUNTERS) buffer CounterBuffer { uint counters[]; };
 layout(push_constant) uniform PushBlock { DispatchParams params; };
+#if VKM_SDF_STATS
+layout(std430, set = 0, binding = VKM_BINDING_SDF_STATS) buffer SdfStatsBuffer { uvec4 sdfStats[]; };
+#endif
 
 // Radiance of one camera sample; counts the rays it traced.
 vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
@@ -66,5 +69,10 @@ void main() {
   }
   vec4 previous = params.firstPass != 0u ? vec4(0) : accumulator[index];
   accumulator[index] = previous + vec4(vec3(sum), float(rays));
+#if VKM_SDF_STATS
+  uvec4 counted = params.firstPass != 0u ? uvec4(0) : sdfStats[index];
+  sdfStats[index] = uvec4(counted.x + gSdfSteps, counted.y + gSdfMarches, counted.z + gSdfLimitHits,
+                          max(counted.w, gSdfMaxSteps));
+#endif
   if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);
 }

@@ -29,6 +29,7 @@ add_library(engine STATIC
   batch/batch_runner.cpp
   io/atomic_file.cpp
   io/image_writer.cpp
+  io/step_heat_map.cpp
   io/progress.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp")

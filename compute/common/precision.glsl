@@ -50,9 +50,32 @@ double exp2r(double y) {
   for (int k = 1; k <= 18; ++k) { term *= x / double(k); sum += term; }
   return ldexp(sum, int(n));
 }
+// (cos a, sin a) for double (GLSL's cos and sin are float only): a reduced to [-pi, pi], the
+// series at a / 8, then three double-angle steps.
+dvec2 cossinr(double a) {
+  const double twoPi = 6.283185307179586477LF;
+  double x = (a - twoPi * floor(a / twoPi + 0.5LF)) * 0.125LF;
+  double x2 = x * x, s = x, c = 1.0LF, term = x;
+  for (int k = 1; k <= 8; ++k) {
+    term *= -x2 / double((2 * k) * (2 * k + 1));
+    s += term;
+  }
+  term = 1.0LF;
+  for (int k = 1; k <= 8; ++k) {
+    term *= -x2 / double((2 * k - 1) * (2 * k));
+    c += term;
+  }
+  for (int k = 0; k < 3; ++k) {
+    double s2 = 2.0LF * s * c;
+    c = (c - s) * (c + s);
+    s = s2;
+  }
+  return dvec2(c, s);
+}
 #else
 float log2r(float x) { return log2(x); }
 float exp2r(float y) { return exp2(y); }
+vec2 cossinr(float a) { return vec2(cos(a), sin(a)); }
 #endif
 
 // x^n for x >= 0 (n >= 0): stable for huge n (the result underflows to 0 cleanly) and x = 0.

@@ -40,14 +40,15 @@ real surfaceOffset(Ray ray, Hit hit, vec3r p) {
   return offset;
 }
 
-// What reaches a surface point of everything a light sends along the shadow segment (0, tMax).
-vec3r shadowTransmittance(Ray ray, real tMax, inout uint rays) {
+// What reaches a surface point of everything a light sends along the shadow segment (0, tMax);
+// `sdf` false leaves the SDF objects to the soft shadows.
+vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, inout uint rays) {
   ++rays;
 #if VKM_HAS_TRANSPARENCY
   // Cross transparent occluders one by one, multiplying by their k_t; an opaque one ends it.
   vec3r transmitted = vec3r(1);
   for (uint crossing = 0u; crossing < 16u; ++crossing) {
-    Hit hit = traceClosest(ray, R(0.0), tMax);
+    Hit hit = traceClosestOf(ray, R(0.0), tMax, sdf);
     if (hit.primitive == VKM_NO_HIT) return transmitted;
 #if VKM_HAS_TEXTURES
     real kt = real(surfaceMaterial(surfaceAt(ray, hit), R(0.0), R(1.0)).diffuseShine.w);  // k_t may be textured
@@ -65,7 +66,7 @@ vec3r shadowTransmittance(Ray ray, real tMax, inout uint rays) {
   }
   return vec3r(0);
 #else
-  return traceAny(ray, R(0.0), tMax) ? vec3r(0) : vec3r(1);
+  return traceAnyOf(ray, R(0.0), tMax, sdf) ? vec3r(0) : vec3r(1);
 #endif
 }
 
@@ -82,7 +83,16 @@ vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3
   if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
     // The segment ends at the light; a distant light's segment is unbounded.
     real tMax = ls.distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(ls.position - shadowOrigin);
-    radiance *= shadowTransmittance(Ray(shadowOrigin, ls.toLight), tMax, rays);
+    Ray shadowRay = Ray(shadowOrigin, ls.toLight);
+#if VKM_HAS_SOFT_SHADOWS
+    // Soft shadows: SDF objects darken by how closely the shadow ray passes them (opaque).
+    real penumbra = real(light.position.w);
+    radiance *= shadowTransmittance(shadowRay, tMax, penumbra <= R(0.0), rays);
+    for (uint i = 0u; penumbra > R(0.0) && i < kSdfCount && radiance != vec3r(0); ++i)
+      radiance *= sdfSoftVisibility(i, shadowRay, R(0.0), tMax, penumbra);
+#else
+    radiance *= shadowTransmittance(shadowRay, tMax, true, rays);
+#endif
     if (radiance == vec3r(0)) return vec3r(0);
   }
 #endif

@@ -21,8 +21,12 @@ void main() {
   Hit hit = traceClosest(ray, R(0.0), VKM_REAL_MAX);
   ProbeHit result;
   result.primitive = hit.primitive;
+#if VKM_HAS_SDF && VKM_SDF_STATS
+  result.steps = gSdfSteps;
+#else
+  result.steps = 0u;
+#endif
   result.anyHit = traceAny(ray, R(0.0), VKM_REAL_MAX) ? 1u : 0u;
-  result.pad0 = 0u;
   result.pad1 = 0u;
   result.normalT = vec4r(0, 0, 0, hit.t);
   if (hit.primitive != VKM_NO_HIT) result.normalT.xyz = surfaceAt(ray, hit).normal;

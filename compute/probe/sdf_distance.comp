@@ -17,7 +17,7 @@ void main() {
   ProbeHit result;
   result.primitive = probeObject;
   result.anyHit = 0u;
-  result.pad0 = 0u;
+  result.steps = 0u;
   result.pad1 = 0u;
   result.normalT = vec4r(0, 0, 0, sdfDistance(probeObject, vec3r(probePoints[i].origin.xyz)));
   probeDistances[i] = result;

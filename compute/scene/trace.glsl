@@ -57,7 +57,8 @@ VKM_DEFINE_HIT(hitCone, intersectCone, cones, VKM_XFORM_CONE)
     if (HIT(i, base, ray, tMin, tMax) < tMax) return true; \
   }
 
-Hit traceClosest(Ray ray, real tMin, real tMax) {
+// `sdf` false leaves the SDF objects out (soft shadows march them on their own).
+Hit traceClosestOf(Ray ray, real tMin, real tMax, bool sdf) {
   Hit hit = Hit(tMax, VKM_NO_HIT, 0u);
   uint base = 0u;
 #if VKM_HAS_SPHERE
@@ -85,16 +86,17 @@ Hit traceClosest(Ray ray, real tMin, real tMax) {
 #endif
 #if VKM_HAS_SDF
   base += kConeCount;
-  for (uint i = 0u; i < kSdfCount; ++i) {
+  for (uint i = 0u; sdf && i < kSdfCount; ++i) {
     real t = marchSdf(i, ray, tMin, hit.t);
     if (t < hit.t) { hit.t = t; hit.primitive = base + i; hit.material = sdfObjects[i].material; }
   }
 #endif
   return hit;
 }
+Hit traceClosest(Ray ray, real tMin, real tMax) { return traceClosestOf(ray, tMin, tMax, true); }
 
 // True when anything lies on the open segment (tMin, tMax) of the ray.
-bool traceAny(Ray ray, real tMin, real tMax) {
+bool traceAnyOf(Ray ray, real tMin, real tMax, bool sdf) {
   uint base = 0u;
 #if VKM_HAS_SPHERE
   VKM_ANY_LOOP(hitSphere, kSphereCount)
@@ -120,10 +122,11 @@ bool traceAny(Ray ray, real tMin, real tMax) {
   VKM_ANY_LOOP(hitCone, kConeCount)
 #endif
 #if VKM_HAS_SDF
-  for (uint i = 0u; i < kSdfCount; ++i)
+  for (uint i = 0u; sdf && i < kSdfCount; ++i)
     if (marchSdf(i, ray, tMin, tMax) < tMax) return true;
 #endif
   return false;
 }
+bool traceAny(Ray ray, real tMin, real tMax) { return traceAnyOf(ray, tMin, tMax, true); }
 
 #endif

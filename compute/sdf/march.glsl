@@ -12,55 +12,130 @@
 #include "primitives.glsl"
 #include "../generated/scene.glsl"
 
-real sdfThreshold(real t) { return max(real(scene.quality.z) * t, R(1e-7)); }
+#if VKM_SDF_STATS
+// Per invocation: what its marches cost (written to the per-pixel statistics by the pass).
+uint gSdfSteps = 0u, gSdfMarches = 0u, gSdfLimitHits = 0u, gSdfMaxSteps = 0u;
+void recordMarch(uint steps, bool limit) {
+  gSdfSteps += steps;
+  ++gSdfMarches;
+  gSdfLimitHits += limit ? 1u : 0u;
+  gSdfMaxSteps = max(gSdfMaxSteps, steps);
+}
+#define VKM_RECORD_MARCH(steps, limit) recordMarch(steps, limit)
+#else
+#define VKM_RECORD_MARCH(steps, limit)
+#endif
 
+// Hit threshold at distance t along a unit ray: relative to t (the pixel footprint), never below
+// the absolute floor.
+real sdfThreshold(real t) { return max(real(scene.quality.z) * t, max(real(scene.sdfQuality.x), R(1e-7))); }
+
+// The part [t0, t1] of [tMin, min(tMax, max distance)] inside object i's bounding sphere, grown
+// by `margin`; false when the ray misses it.
+bool sdfSegment(uint i, Ray ray, real tMin, real tMax, real margin, out real t0, out real t1) {
+  vec4r bound = vec4r(sdfObjects[i].bound);
+  t0 = tMin;
+  t1 = min(tMax, real(scene.quality.w));
+  if (bound.w < R(0.0)) return t0 <= t1;
+  vec3r f = ray.origin - bound.xyz;
+  real radius = bound.w + margin;
+  real b = dot(f, ray.direction);
+  real c = dot(f, f) - radius * radius;
+  real disc = b * b - c;
+  if (disc < R(0.0)) return false;
+  real s = sqrt(disc);
+  t0 = max(t0, -b - s);
+  t1 = min(t1, -b + s);
+  return t0 <= t1;
+}
+
+// The first hit of object i on (tMin, tMax) of a unit-direction ray, or tMax.
 real marchSdf(uint i, Ray ray, real tMin, real tMax) {
-  SdfObject object = sdfObjects[i];
-  real t0 = tMin, t1 = min(tMax, real(scene.quality.w));
-  if (real(object.bound.w) >= R(0.0)) {
-    // Ray (unit direction) against the bounding sphere.
-    vec3r f = ray.origin - vec3r(object.bound.xyz);
-    real b = dot(f, ray.direction);
-    real c = dot(f, f) - real(object.bound.w) * real(object.bound.w);
-    real disc = b * b - c;
-    if (disc < R(0.0)) return tMax;
-    real s = sqrt(disc);
-    t0 = max(t0, -b - s);
-    t1 = min(t1, -b + s);
-  }
-  real stepScale = real(object.params.x);
-  real omega = real(object.params.y);
-  real t = t0, stepLength = R(0.0), previousRadius = R(0.0);
-  for (uint step = 0u; step < kSdfMaxSteps; ++step) {
+  real t0, t1;
+  if (!sdfSegment(i, ray, tMin, tMax, R(0.0), t0, t1)) return tMax;
+  real stepScale = real(sdfObjects[i].params.x);
+  real omega = real(sdfObjects[i].params.y);
+  real t = t0, stepLength = R(0.0), previousRadius = R(0.0), result = tMax;
+  uint step = 0u, evaluations = 0u;
+  for (; step < kSdfMaxSteps; ++step) {
     if (t > t1) {
       // A relaxed step may have jumped over a thin feature and out of the bound at once: redo it
       // unrelaxed before giving up.
-      if (omega <= R(1.0) || stepLength <= R(0.0)) return tMax;
+      if (omega <= R(1.0) || stepLength <= R(0.0)) break;
       t -= stepLength - stepLength / omega;
       stepLength /= omega;
       omega = R(1.0);
-      if (t > t1) return tMax;
+      if (t > t1) break;
     }
     real radius = abs(sdfDistance(i, rayAt(ray, t)));
+    ++evaluations;
     bool overshot = omega > R(1.0) && radius + previousRadius < stepLength;
     if (overshot) {
       stepLength -= omega * stepLength;  // back inside the last safe sphere
       omega = R(1.0);
     } else {
-      if (radius < sdfThreshold(t)) return t > tMin ? t : tMax;
+      if (radius < sdfThreshold(t)) {
+        if (t > tMin) result = t;
+        break;
+      }
       stepLength = radius * stepScale * omega;
     }
     previousRadius = radius;
     t += stepLength;
   }
-  return tMax;  // the step limit: no hit
+  VKM_RECORD_MARCH(evaluations, step == kSdfMaxSteps);
+  return result;  // at the step limit: no hit
 }
 
-// Outward normal by the tetrahedron technique (4 evaluations), epsilon from the hit threshold.
+// Soft shadow of object i over the shadow segment (tMin, tMax): 0 where the segment hits it, and
+// in the penumbra the distance-ratio estimate min k d / t (Quilez; with Aaltonen's refinement, d
+// the closest approach between two steps), smoothed. k is the light's penumbra factor: larger is
+// harder. No over-relaxation: every sample near the surface counts. Its bound grows by what the
+// penumbra can reach, so the shadow does not end at the bounding sphere.
+real sdfSoftVisibility(uint i, Ray ray, real tMin, real tMax, real k) {
+  vec4r bound = vec4r(sdfObjects[i].bound);
+  real margin = bound.w < R(0.0) ? R(0.0) : (length(ray.origin - bound.xyz) + bound.w) / k;
+  real t0, t1;
+  if (!sdfSegment(i, ray, tMin, tMax, margin, t0, t1)) return R(1.0);
+  real stepScale = real(sdfObjects[i].params.x);
+  real visibility = R(1.0), previous = VKM_REAL_MAX, t = t0;
+  uint step = 0u, evaluations = 0u;
+  for (; step < kSdfMaxSteps && t <= t1; ++step) {
+    real h = sdfDistance(i, rayAt(ray, t));
+    ++evaluations;
+    if (h < sdfThreshold(t)) {
+      visibility = R(0.0);
+      break;
+    }
+    real y = previous == VKM_REAL_MAX ? R(0.0) : h * h / (R(2.0) * previous);
+    real d = sqrt(max(h * h - y * y, R(0.0)));
+    visibility = min(visibility, k * d / max(t - y, R(1e-30)));
+    previous = h;
+    t += h * stepScale;
+  }
+  VKM_RECORD_MARCH(evaluations, step == kSdfMaxSteps);
+  visibility = clamp(visibility, R(0.0), R(1.0));
+  return visibility * visibility * (R(3.0) - R(2.0) * visibility);
+}
+
+// Outward normal of object i at p, epsilon `eps` (from the hit threshold, so it scales with the
+// distance): central differences (6 evaluations) or the tetrahedron technique (4).
 vec3r sdfNormal(uint i, vec3r p, real eps) {
-  const vec2r k = vec2r(R(1.0), R(-1.0));
-  return normalize(k.xyy * sdfDistance(i, p + k.xyy * eps) + k.yyx * sdfDistance(i, p + k.yyx * eps) +
-                   k.yxy * sdfDistance(i, p + k.yxy * eps) + k.xxx * sdfDistance(i, p + k.xxx * eps));
+  // One evaluation site in a loop, not 4 or 6 inlined copies of the scene's SDF code.
+  vec3r n = vec3r(0);
+#if VKM_SDF_CENTRAL_NORMALS
+  for (int k = 0; k < 6; ++k) {
+    vec3r axis = vec3r(k >> 1 == 0 ? R(1.0) : R(0.0), k >> 1 == 1 ? R(1.0) : R(0.0), k >> 1 == 2 ? R(1.0) : R(0.0));
+    vec3r d = (k & 1) == 0 ? axis : -axis;
+    n += d * sdfDistance(i, p + d * eps);
+  }
+#else
+  for (int k = 0; k < 4; ++k) {
+    vec3r d = vec3r(k == 0 || k == 3 ? R(1.0) : R(-1.0), k >= 2 ? R(1.0) : R(-1.0), k == 1 || k == 3 ? R(1.0) : R(-1.0));
+    n += d * sdfDistance(i, p + d * eps);
+  }
+#endif
+  return normalize(n);
 }
 #endif
 #endif

@@ -3,6 +3,7 @@
 // combines them per object.
 #ifndef VKM_SDF_PRIMITIVES_GLSL
 #define VKM_SDF_PRIMITIVES_GLSL
+#include "noise.glsl"
 
 real sdSphere(vec3r p, real r) { return length(p) - r; }
 
@@ -69,5 +70,16 @@ real opSmoothUnion(real a, real b, real k) {
 }
 real opSmoothIntersection(real a, real b, real k) { return -opSmoothUnion(-a, -b, k); }
 real opSmoothSubtraction(real a, real b, real k) { return -opSmoothUnion(-a, b, k); }
+
+// Domain deformations: rotate about y by rate * y (twist) or about z by rate * x (bend). Neither
+// keeps distances: the engine scales the march's steps by 1 / |J| inside the object's bound.
+vec3r opTwist(vec3r p, real rate) {
+  vec2r cs = cossinr(rate * p.y);
+  return vec3r(cs.x * p.x - cs.y * p.z, p.y, cs.y * p.x + cs.x * p.z);
+}
+vec3r opBend(vec3r p, real rate) {
+  vec2r cs = cossinr(rate * p.x);
+  return vec3r(cs.x * p.x - cs.y * p.y, cs.y * p.x + cs.x * p.y, p.z);
+}
 
 #endif

@@ -32,6 +32,9 @@
 #define VKM_BINDING_VIEWS        16
 // Signed-distance objects: SdfObject[] (their code is generated per scene).
 #define VKM_BINDING_SDF_OBJECTS  17
+// uvec4[] per pixel (VKM_SDF_STATS builds): x sphere-tracing steps, y marches, z marches that
+// ended at the step limit, w the most steps of one march
+#define VKM_BINDING_SDF_STATS    18
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader

@@ -72,7 +72,7 @@ struct Light {
   uint flags;            // VKM_LIGHT_CASTS_SHADOWS
   uint gridX;            // Warn: point sources across x and y
   uint gridY;
-  real4 position;        // xyz world position (point, spot), w unused
+  real4 position;        // xyz world position (point, spot), w penumbra factor k of soft SDF shadows (0: hard)
   real4 direction;       // xyz unit direction the light travels (directional; spot axis), w unused
   real4 intensity;       // rgb I_l, w unused
   real4 attenuation;     // a0, a1, a2 of 1/(a0 + a1*d + a2*d^2), w unused
@@ -110,6 +110,7 @@ struct SceneHeader {
   uint viewHeight;
   uint viewsX;           // views per row
   uint viewCount;
+  real4 sdfQuality;      // x SDF hit threshold floor (world units), yzw unused
 };
 
 // One camera of a multi-view render, in the header's camera convention.
@@ -151,7 +152,7 @@ struct ProbeRay {
 struct ProbeHit {
   uint primitive;   // VKM_NO_HIT for a miss
   uint anyHit;      // traceAny over (0, inf) found something
-  uint pad0;
+  uint steps;       // sphere-tracing steps of the closest-hit query (VKM_SDF_STATS builds)
   uint pad1;
   real4 normalT;    // xyz unit world normal at the hit, w t
 };

@@ -18,6 +18,7 @@ struct BenchOptions {
   uint32_t frames = 10;
   uint32_t warmup = 2;
   std::string json;
+  bool sdfCompare = false;  // also time SDF scenes with plain sphere tracing and without bounds
   CommonOptions common;
 };
 
@@ -33,6 +34,60 @@ Summary summarize(std::vector<double> v) {
 }
 
 nlohmann::json summaryJson(const Summary& s) { return {{"median", s.median}, {"min", s.min}, {"max", s.max}}; }
+
+// Median dispatch ms of `frames` renders of each renderer, interleaved frame by frame so both see
+// the same machine load.
+std::vector<double> interleavedMedians(std::vector<Renderer*> renderers, uint32_t frames) {
+  std::vector<std::vector<double>> ms(renderers.size());
+  for (uint32_t i = 0; i < frames; ++i)
+    for (size_t r = 0; r < renderers.size(); ++r) {
+      FrameStats f;
+      renderers[r]->render(&f);
+      ms[r].push_back(f.dispatchGpuMs);
+    }
+  std::vector<double> medians;
+  for (auto& v : ms) medians.push_back(summarize(v).median);
+  return medians;
+}
+
+// SDF scenes: the steps a frame takes (one counted frame: a shader variant of its own), steps per
+// second at the timed median, and with --sdf-compare what over-relaxation and bounds save.
+nlohmann::json benchSdf(const Context& ctx, const SceneDesc& scene, RenderSettings settings, double medianMs,
+                        const BenchOptions& opt) {
+  settings.sdfStats = true;
+  FrameStats counted;
+  Renderer(ctx, scene, settings).render(&counted);
+  const SdfStats& s = counted.sdf;
+  double stepsPerS = double(s.steps) / (medianMs * 1e-3);
+  std::printf("  SDF steps      %.2f M a frame, %.1f per march (max %u), %llu of %llu marches at the step limit; "
+              "%.1f M steps/s\n",
+              double(s.steps) * 1e-6, s.meanSteps(), s.maxSteps, static_cast<unsigned long long>(s.stepLimitHits),
+              static_cast<unsigned long long>(s.marches), stepsPerS * 1e-6);
+  nlohmann::json j = sdfStatsJson(s, medianMs);
+  if (!opt.sdfCompare) return j;
+
+  settings.sdfStats = false;
+  SceneDesc plain = scene, unbounded = scene;
+  plain.quality.sdfRelaxation = 1;
+  unbounded.quality.sdfBounds = false;
+  Renderer relaxedR(ctx, scene, settings), plainR(ctx, plain, settings), unboundedR(ctx, unbounded, settings);
+  for (Renderer* r : {&relaxedR, &plainR, &unboundedR}) r->render();  // JIT
+  std::vector<double> m = interleavedMedians({&relaxedR, &plainR, &unboundedR}, opt.frames);
+  settings.sdfStats = true;
+  FrameStats plainCounted;
+  Renderer(ctx, plain, settings).render(&plainCounted);
+  std::printf("  SDF compare    dispatch ms median: omega %.2f %.2f, plain (omega 1) %.2f, no bounds %.2f "
+              "(interleaved, %u frames each)\n",
+              scene.quality.sdfRelaxation, m[0], m[1], m[2], opt.frames);
+  std::printf("                 over-relaxation: %.2fx faster, %.1f%% fewer steps (%.1f vs %.1f per march); "
+              "bounds: %.2fx faster\n",
+              m[1] / m[0], 100.0 * (1.0 - double(s.steps) / double(std::max<uint64_t>(plainCounted.sdf.steps, 1))),
+              s.meanSteps(), plainCounted.sdf.meanSteps(), m[2] / m[0]);
+  j["compare"] = {{"relaxation", scene.quality.sdfRelaxation}, {"relaxed_ms", m[0]},          {"plain_ms", m[1]},
+                  {"unbounded_ms", m[2]},                      {"plain_steps", plainCounted.sdf.steps},
+                  {"relaxation_speedup", m[1] / m[0]},         {"bounds_speedup", m[2] / m[0]}};
+  return j;
+}
 
 int runBench(const BenchOptions& opt) {
   if (!opt.json.empty() && opt.json != "-") checkStatsPath(opt.json);
@@ -79,7 +134,10 @@ int runBench(const BenchOptions& opt) {
                 static_cast<unsigned long long>(frame.primaryRays), static_cast<unsigned long long>(frame.secondaryRays));
     std::printf("  compile ms %.1f, pipeline ms %.1f, upload ms %.1f, first frame ms %.1f\n", setup.compileMs,
                 setup.pipelineMs, setup.uploadMs, firstFrameMs);
-    results.push_back({{"scene", scene.file},
+    nlohmann::json sdfJson;
+    if (!scene.sdfObjects.empty()) sdfJson = benchSdf(ctx, scene, settings, d.median, opt);
+    results.push_back({{"sdf", sdfJson},
+                       {"scene", scene.file},
                        {"width", renderer.width()},
                        {"height", renderer.height()},
                        {"samples_per_pixel", renderer.samplesPerPixel()},
@@ -110,6 +168,8 @@ Command addBenchCommand(CLI::App& app) {
       ->check(CLI::Range(1u, 1000u))
       ->capture_default_str();
   sub->add_option("--json", opt->json, "also write the results as JSON (- for stdout)");
+  sub->add_flag("--sdf-compare", opt->sdfCompare,
+                "SDF scenes: also time plain sphere tracing (omega 1) and marching without bounds, interleaved");
   opt->common.add(*sub);
   return [opt] { return runBench(*opt); };
 }

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "render/render_types.h"
@@ -22,6 +23,10 @@ struct CommonOptions {
   int warnSamples = -1;         // -1: each Warn light's own budget
   int maxDepth = -1;            // -1: the scene's
   double minContribution = -1;  // < 0: the scene's
+  // SDF quality knobs (unset: the scene's quality block).
+  std::optional<uint32_t> sdfMaxSteps;
+  std::optional<double> sdfThreshold, sdfThresholdAbsolute, sdfMaxDistance, sdfRelaxation, penumbra;
+  std::string sdfNormals, sdfBounds;
 
   void add(CLI::App& app);
   ContextOptions contextOptions() const;

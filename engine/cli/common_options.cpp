@@ -23,6 +23,22 @@ void CommonOptions::add(CLI::App& app) {
       ->check(CLI::Range(0, VKM_RAY_STACK_SIZE - 1));
   app.add_option("--min-contribution", minContribution, "secondary rays weighing less are not traced")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--sdf-max-steps", sdfMaxSteps, "sphere-tracing steps per ray and SDF object")
+      ->check(CLI::Range(1u, 1u << 20));
+  app.add_option("--sdf-threshold", sdfThreshold, "SDF hit threshold relative to the distance t (pixel footprint)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--sdf-threshold-absolute", sdfThresholdAbsolute, "SDF hit threshold floor in world units")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--sdf-max-distance", sdfMaxDistance, "sphere tracing stops this far along a ray")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--sdf-relaxation", sdfRelaxation, "over-relaxation omega of enhanced sphere tracing, [1, 2) (1: plain)")
+      ->check(CLI::Range(1.0, 1.999));
+  app.add_option("--sdf-normals", sdfNormals, "SDF normals: tetrahedron (4 evaluations) or central (6)")
+      ->check(CLI::IsMember({"tetrahedron", "central"}));
+  app.add_option("--sdf-bounds", sdfBounds, "march only inside each SDF object's bounding sphere: on or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--penumbra", penumbra, "K: every light casts soft SDF shadows with penumbra factor K (0: hard)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--precision", precision, "shader arithmetic: float, or double (the reference)")
       ->check(CLI::IsMember({"float", "double"}))
       ->capture_default_str();
@@ -53,6 +69,16 @@ void CommonOptions::applyTo(SceneDesc& scene) const {
     }
   if (maxDepth >= 0) scene.quality.maxDepth = static_cast<uint32_t>(maxDepth);
   if (minContribution >= 0) scene.quality.minContribution = minContribution;
+  QualityDesc& q = scene.quality;
+  if (sdfMaxSteps) q.sdfMaxSteps = *sdfMaxSteps;
+  if (sdfThreshold) q.sdfThreshold = *sdfThreshold;
+  if (sdfThresholdAbsolute) q.sdfThresholdAbsolute = *sdfThresholdAbsolute;
+  if (sdfMaxDistance) q.sdfMaxDistance = *sdfMaxDistance;
+  if (sdfRelaxation) q.sdfRelaxation = *sdfRelaxation;
+  if (!sdfNormals.empty()) q.sdfNormals = sdfNormals == "central" ? SdfNormals::Central : SdfNormals::Tetrahedron;
+  if (!sdfBounds.empty()) q.sdfBounds = sdfBounds == "on";
+  if (penumbra)
+    for (LightDesc& l : scene.lights) l.penumbra = *penumbra;
 }
 
 int validationExitCode(const Context& ctx) {

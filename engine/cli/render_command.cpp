@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 
@@ -7,6 +8,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "io/image_writer.h"
+#include "io/step_heat_map.h"
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
 
@@ -17,22 +19,35 @@ struct RenderOptions {
   std::string scene;
   std::string output = "vkmarch.png";
   std::string stats;
+  std::string aov;        // "steps": also write the sphere-tracing steps per pixel
+  std::string aovOutput;  // default: OUTPUT's name with _steps.png
   CommonOptions common;
 };
+
+std::string stepImagePath(const RenderOptions& opt) {
+  if (!opt.aovOutput.empty()) return opt.aovOutput;
+  std::filesystem::path out(opt.output);
+  return (out.parent_path() / (out.stem().string() + "_steps.png")).string();
+}
 
 int runRender(const RenderOptions& opt) {
   Stopwatch total;
   // Everything that can be checked before any work is checked first: no file is left behind.
   checkOutputPath(opt.output);
   if (!opt.stats.empty() && opt.stats != "-") checkStatsPath(opt.stats);
+  if (!opt.aov.empty()) checkOutputPath(stepImagePath(opt));
 
   Stopwatch loadWatch;
   SceneDesc scene = opt.scene.empty() ? defaultScene() : loadScene(opt.scene);
   opt.common.applyTo(scene);
   double loadMs = loadWatch.ms();
+  if (!opt.aov.empty() && scene.sdfObjects.empty())
+    fail(ErrorKind::Input, scene.file + ": --aov steps: the scene has no SDF objects, so nothing is sphere-traced");
 
   Context ctx(opt.common.contextOptions());
   RenderSettings settings = opt.common.renderSettings();
+  // Step counts are a shader variant of their own: only when asked for.
+  settings.sdfStats = !scene.sdfObjects.empty() && (!opt.stats.empty() || !opt.aov.empty());
   Renderer renderer(ctx, scene, settings);
   FrameStats frame;
   RenderedImage image = renderer.render(&frame);
@@ -40,6 +55,20 @@ int runRender(const RenderOptions& opt) {
   Stopwatch encodeWatch;
   writeImage(opt.output, image);
   double encodeMs = encodeWatch.ms();
+  if (!opt.aov.empty()) {
+    std::string path = stepImagePath(opt);
+    bool labelled = false;
+    float top = writeStepImage(path, image, &labelled);
+    if (top > 0)
+      std::printf("wrote %s: sphere-tracing steps per pixel, colour bar 0 to %g%s\n", path.c_str(), double(top),
+                  labelled ? "" : " (no font found for the bar's numbers)");
+    else
+      std::printf("wrote %s: sphere-tracing steps per pixel (raw counts)\n", path.c_str());
+  }
+  if (settings.sdfStats)
+    std::printf("sdf: %.1f steps per march (max %u), %llu marches, %llu at the step limit\n", frame.sdf.meanSteps(),
+                frame.sdf.maxSteps, static_cast<unsigned long long>(frame.sdf.marches),
+                static_cast<unsigned long long>(frame.sdf.stepLimitHits));
   if (frame.nonFiniteSamples)
     std::fprintf(stderr, "vkmarch: warning: %llu sample(s) were NaN or Inf and were written as 0\n",
                  static_cast<unsigned long long>(frame.nonFiniteSamples));
@@ -63,6 +92,10 @@ Command addRenderCommand(CLI::App& app) {
   sub->add_option("-o,--output", opt->output, "output image: .exr .hdr .pfm (linear float) or .png .jpg (sRGB)")
       ->capture_default_str();
   sub->add_option("--stats", opt->stats, "write timings and ray counts as JSON to this file (- for stdout)");
+  sub->add_option("--aov", opt->aov, "steps: also write the sphere-tracing steps per pixel (a heat map with a colour bar)")
+      ->check(CLI::IsMember({"steps"}));
+  sub->add_option("--aov-output", opt->aovOutput,
+                  "where --aov writes (default OUTPUT_steps.png; .exr/.hdr/.pfm: the raw counts)");
   opt->common.add(*sub);
   return [opt] { return runRender(*opt); };
 }

@@ -11,9 +11,18 @@ nlohmann::json deviceJson(const DeviceInfo& d) {
           {"driver_info", d.driverInfo}, {"vulkan", d.apiVersionString()}};
 }
 
+nlohmann::json sdfStatsJson(const SdfStats& s, double dispatchMs) {
+  return {{"steps", s.steps},
+          {"marches", s.marches},
+          {"mean_steps_per_march", s.meanSteps()},
+          {"max_steps", s.maxSteps},
+          {"step_limit_hits", s.stepLimitHits},
+          {"steps_per_s", dispatchMs > 0 ? double(s.steps) / (dispatchMs * 1e-3) : 0.0}};
+}
+
 nlohmann::json renderStatsJson(const RenderReport& r) {
   double seconds = r.frame.dispatchGpuMs * 1e-3;
-  return {
+  nlohmann::json j = {
       {"scene", r.scene},
       {"device", deviceJson(r.device)},
       {"width", r.width},
@@ -39,6 +48,8 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
       {"dispatches", r.frame.dispatches},
       {"submissions", r.frame.submissions},
   };
+  if (r.frame.sdf.marches) j["sdf"] = sdfStatsJson(r.frame.sdf, r.frame.dispatchGpuMs);
+  return j;
 }
 
 void writeStatsJson(const std::string& path, const nlohmann::json& j) {

@@ -44,6 +44,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   double spread = 2.0 * cam.tanHalfFov / double(viewHeight);
   h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, spread, scene.quality.sdfThreshold),
                     scene.quality.sdfMaxDistance);
+  h.sdfQuality = r4<L>(glm::dvec3(scene.quality.sdfThresholdAbsolute, 0, 0));
   const auto& c = placed.kindCounts;
   h.sphereCount = c[0];
   h.planeCount = c[1];
@@ -96,8 +97,9 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     BoundingSphere b = sdfBound(o.root);
     typename L::SdfObject g{};
     g.material = o.material;
+    if (!scene.quality.sdfBounds) b.radius = -1;  // march the whole ray (to measure what the bounds save)
     g.bound = r4<L>(b.center, b.radius);
-    g.params = r4<L>(glm::dvec3(o.stepScale, scene.quality.sdfRelaxation, 0));
+    g.params = r4<L>(glm::dvec3(sdfStepScale(o, scene.file), scene.quality.sdfRelaxation, 0));
     append(out.sdfObjects, g);
   }
   for (const MaterialDesc& m : scene.materials) {
@@ -132,7 +134,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
              : l.kind == LightKind::Warn ? VKM_LIGHT_WARN
                                          : VKM_LIGHT_DIRECTIONAL;
     g.flags = l.castsShadows ? VKM_LIGHT_CASTS_SHADOWS : 0u;
-    g.position = r4<L>(l.position);
+    g.position = r4<L>(l.position, l.penumbra);
     g.direction = r4<L>(l.direction);
     g.intensity = r4<L>(l.intensity);
     g.attenuation = r4<L>(l.attenuation);

@@ -17,12 +17,25 @@ struct RenderSettings {
   // Multi-view: this many views of width x height, each with its own camera, rendered as tiles of
   // one image in one frame (renderViews); 1 renders one view.
   uint32_t views = 1;
+  // Count sphere-tracing steps per pixel (FrameStats::sdf, RenderedImage::sdfSteps): a shader
+  // variant of its own, so renders without it pay nothing.
+  bool sdfStats = false;
 };
 
 // Linear RGB, row-major from the top-left, 3 floats a pixel.
 struct RenderedImage {
   uint32_t width = 0, height = 0;
   std::vector<float> rgb;
+  std::vector<float> sdfSteps;  // RenderSettings::sdfStats: sphere-tracing steps per pixel and sample
+};
+
+// Sphere-tracing cost of a frame (RenderSettings::sdfStats).
+struct SdfStats {
+  uint64_t steps = 0;          // distance evaluations of every march (camera, shadow, secondary rays)
+  uint64_t marches = 0;        // marches of one ray through one object's bound
+  uint64_t stepLimitHits = 0;  // marches that ended at the step limit
+  uint32_t maxSteps = 0;       // the most steps of one march
+  double meanSteps() const { return marches ? double(steps) / double(marches) : 0.0; }
 };
 
 struct FrameStats {
@@ -36,6 +49,7 @@ struct FrameStats {
   uint64_t nonFiniteSamples = 0;
   uint32_t dispatches = 0;
   uint32_t submissions = 0;
+  SdfStats sdf;
   uint64_t rays() const { return primaryRays + secondaryRays; }
 };
 

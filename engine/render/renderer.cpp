@@ -75,6 +75,7 @@ struct Renderer::Impl {
   std::unique_ptr<SceneBuffers> sceneBuffers;
   Buffer counters, accumulator, readback;  // readback only where the accumulator is not host-visible
   Buffer views;                            // multi-view cameras
+  Buffer sdfStats;                         // per-pixel sphere-tracing counts (settings.sdfStats)
   TimestampPool timestamps;
   std::unique_ptr<ComputeProgram> program;
   FeatureSet features;
@@ -106,6 +107,7 @@ struct Renderer::Impl {
     PlacedScene placed = placeScene(scene);
     features = analyseFeatures(scene, placed, settings.precision);
     features.multiView = frame.viewCount > 1;
+    features.sdfStats = settings.sdfStats;
     specialization = sceneSpecialization(scene, placed, frame);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
@@ -115,6 +117,7 @@ struct Renderer::Impl {
     uint64_t prims = placed.primitives.size();
     uint64_t lights = scene.lights.size();
     uint64_t perSample = (prims * 3 + 1) * (1 + lights) + lights * 48 + 16;
+    perSample += uint64_t(scene.sdfObjects.size()) * scene.quality.sdfMaxSteps * (1 + lights);
     uint64_t cap = driverLoopIterationCap(ctx.info().driverId, ctx.info().driverInfo);
     plan = planDispatches({frame.width, frame.height, frame.samplesPerPixel, settings.tileSize, perSample, cap});
     if (cap && plan.passes > 1)
@@ -130,6 +133,8 @@ struct Renderer::Impl {
     bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     bindings.push_back({VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     if (features.multiView) bindings.push_back({VKM_BINDING_VIEWS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    bool countSteps = features.sdfStats && !features.sdfCode.empty();
+    if (countSteps) bindings.push_back({VKM_BINDING_SDF_STATS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
                                                static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
                                                specialization, "render");
@@ -153,6 +158,11 @@ struct Renderer::Impl {
     accumulator = Buffer(ctx, imageBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                          MemoryUse::Device, "accumulator");
     program->bindBuffer(VKM_BINDING_OUTPUT, accumulator.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    if (countSteps) {
+      sdfStats = Buffer(ctx, VkDeviceSize(frame.width) * frame.height * 4 * sizeof(uint32_t),
+                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "SDF step counts");
+      program->bindBuffer(VKM_BINDING_SDF_STATS, sdfStats.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    }
     // CPU devices and unified memory: read the accumulator in place; otherwise copy it out.
     if (!accumulator.mapped())
       readback = Buffer(ctx, imageBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback, "readback");
@@ -275,6 +285,19 @@ struct Renderer::Impl {
     const auto* src = static_cast<const float*>(result.mapped());
     const float scale = 1.0f / static_cast<float>(accumulated);
     uint64_t rays = convertAccumulator(src, image.rgb.data(), pixels, scale);
+    if (sdfStats.handle()) {
+      sdfStats.invalidate();
+      const auto* counts = static_cast<const uint32_t*>(sdfStats.mapped());
+      image.sdfSteps.resize(pixels);
+      for (size_t p = 0; p < pixels; ++p) {
+        const uint32_t* n = counts + 4 * p;
+        stats.sdf.steps += n[0];
+        stats.sdf.marches += n[1];
+        stats.sdf.stepLimitHits += n[2];
+        stats.sdf.maxSteps = std::max(stats.sdf.maxSteps, n[3]);
+        image.sdfSteps[p] = float(n[0]) * scale;
+      }
+    }
     // Every sample traces exactly one camera ray; the rest are shadow, reflected and refracted rays.
     stats.tracedRays = rays;
     stats.primaryRays = uint64_t(pixels) * traced;
@@ -319,6 +342,7 @@ bool Renderer::update(const SceneDesc& next) {
   PlacedScene placed = placeScene(next);
   FeatureSet features = analyseFeatures(next, placed, m.settings.precision);
   features.multiView = multi;
+  features.sdfStats = m.settings.sdfStats;
   if (features != m.features) return false;
   if (sceneSpecialization(next, placed, m.frame) != m.specialization) return false;
   if (imageTextures(next) != m.textureKeys) return false;

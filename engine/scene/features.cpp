@@ -26,13 +26,17 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     f.absorption = f.absorption || (m.kt > 0 && (m.absorption.x > 0 || m.absorption.y > 0 || m.absorption.z > 0));
   }
   f.imageTextures = static_cast<uint32_t>(imageTextures(scene).size());
-  if (!scene.sdfObjects.empty()) f.sdfCode = generateSdfCode(scene.sdfObjects);
+  if (!scene.sdfObjects.empty()) {
+    f.sdfCode = generateSdfCode(scene.sdfObjects);
+    f.sdfCentralNormals = scene.quality.sdfNormals == SdfNormals::Central;
+  }
   for (const LightDesc& l : scene.lights) {
     if (l.kind == LightKind::Point) f.pointLights = true;
     if (l.kind == LightKind::Directional) f.directionalLights = true;
     if (l.kind == LightKind::Spot) f.spotLights = true;
     if (l.kind == LightKind::Warn) f.warnLights = true;
     f.shadows = f.shadows || (l.castsShadows && (!placed.primitives.empty() || !scene.sdfObjects.empty()));
+    f.softShadows = f.softShadows || (l.castsShadows && l.penumbra > 0 && !scene.sdfObjects.empty());
   }
   f.precision = precision;
   return f;
@@ -54,6 +58,9 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_DIRECTIONAL_LIGHT", flag(directionalLights)});
   d.push_back({"VKM_MULTI_VIEW", flag(multiView)});
   d.push_back({"VKM_HAS_SDF", flag(!sdfCode.empty())});
+  d.push_back({"VKM_HAS_SOFT_SHADOWS", flag(softShadows)});
+  d.push_back({"VKM_SDF_CENTRAL_NORMALS", flag(sdfCentralNormals)});
+  d.push_back({"VKM_SDF_STATS", flag(sdfStats && !sdfCode.empty())});
   d.push_back({"VKM_HAS_SPOT_LIGHT", flag(spotLights)});
   d.push_back({"VKM_HAS_WARN_LIGHT", flag(warnLights)});
   d.push_back({"VKM_HAS_SHADOWS", flag(shadows)});
@@ -88,7 +95,8 @@ std::string FeatureSet::describe() const {
   if (reflection) s += " | reflection";
   if (transparency) s += absorption ? " | transparency+absorption" : " | transparency";
   if (textures[1] || textures[2] || textures[3] || imageTextures) s += " | textures";
-  if (!sdfCode.empty()) s += " | sdf";
+  if (!sdfCode.empty()) s += std::string(" | sdf") + (sdfCentralNormals ? "(central)" : "") + (sdfStats ? "(stats)" : "");
+  if (softShadows) s += " | soft shadows";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   return s;

@@ -32,6 +32,9 @@ struct FeatureSet {
   Precision precision = Precision::Float;
   bool multiView = false;                   // views tile the image (set by the renderer)
   std::string sdfCode;                      // generated GLSL of the scene's SDF objects (empty: none)
+  bool softShadows = false;                 // some light has a penumbra and the scene SDF objects
+  bool sdfCentralNormals = false;           // SDF normals by central differences (else tetrahedron)
+  bool sdfStats = false;                    // count sphere-tracing steps per pixel (set by the renderer)
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"

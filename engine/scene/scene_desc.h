@@ -91,7 +91,10 @@ struct LightDesc {
   double cutoff = 90;               // cone cut-off half-angle, degrees (90: none)
   glm::dvec3 flapMin{-1e30}, flapMax{1e30};  // in the light's frame: x along right, z along direction
   bool castsShadows = true;
+  double penumbra = 0;              // > 0: soft shadows from SDF occluders, penumbra factor k (larger: harder)
 };
+
+enum class SdfNormals : uint32_t { Tetrahedron, Central };
 
 struct QualityDesc {
   uint32_t maxDepth = 5;            // secondary bounces (reflection, refraction) per camera ray
@@ -100,6 +103,9 @@ struct QualityDesc {
   double sdfThreshold = 1e-4;       // hit when the distance is below this times t (pixel footprint)
   double sdfMaxDistance = 1e4;      // marching stops this far along a ray
   double sdfRelaxation = 1.5;       // over-relaxation omega of enhanced sphere tracing (1: plain)
+  double sdfThresholdAbsolute = 0;  // and never below this (world units)
+  SdfNormals sdfNormals = SdfNormals::Tetrahedron;  // 4 evaluations, or central differences (6)
+  bool sdfBounds = true;            // march only inside each object's bounding volume
 };
 
 struct SceneDesc {

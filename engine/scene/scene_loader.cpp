@@ -289,21 +289,23 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
   LightDesc l;
   l.where = pointer;
   if (type == "point") {
-    JsonObject o(node, pointer, scene.file, {"type", "position", "intensity", "attenuation", "shadows"});
+    JsonObject o(node, pointer, scene.file, {"type", "position", "intensity", "attenuation", "shadows", "penumbra"});
     l.kind = LightKind::Point;
     l.position = o.vec3("position");
     l.intensity = o.rgb("intensity", glm::dvec3(1.0));
     l.attenuation = parseAttenuation(o);
     l.castsShadows = o.boolean("shadows", true);
+    l.penumbra = o.nonNegative("penumbra", 0.0);
   } else if (type == "directional") {
-    JsonObject o(node, pointer, scene.file, {"type", "direction", "intensity", "shadows"});
+    JsonObject o(node, pointer, scene.file, {"type", "direction", "intensity", "shadows", "penumbra"});
     l.kind = LightKind::Directional;
     l.direction = o.direction("direction");
     l.intensity = o.rgb("intensity", glm::dvec3(1.0));
     l.castsShadows = o.boolean("shadows", true);
+    l.penumbra = o.nonNegative("penumbra", 0.0);
   } else if (type == "spot") {
     JsonObject o(node, pointer, scene.file,
-                 {"type", "position", "direction", "intensity", "attenuation", "angle", "exponent", "shadows"});
+                 {"type", "position", "direction", "intensity", "attenuation", "angle", "exponent", "shadows", "penumbra"});
     l.kind = LightKind::Spot;
     l.position = o.vec3("position");
     l.direction = o.direction("direction");
@@ -314,10 +316,11 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
       o.fail("angle", "the cone half-angle must be in (0, 90] degrees, got " + formatNumber(l.coneAngle));
     l.coneExponent = o.nonNegative("exponent", l.coneExponent);
     l.castsShadows = o.boolean("shadows", true);
+    l.penumbra = o.nonNegative("penumbra", 0.0);
   } else if (type == "warn") {
     JsonObject o(node, pointer, scene.file,
                  {"type", "position", "direction", "right", "size", "intensity", "attenuation", "exponent", "cutoff",
-                  "grid", "samples", "flaps", "shadows"});
+                  "grid", "samples", "flaps", "shadows", "penumbra"});
     l.kind = LightKind::Warn;
     l.position = o.vec3("position");
     l.direction = o.direction("direction");
@@ -360,6 +363,7 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
       }
     }
     l.castsShadows = o.boolean("shadows", true);
+    l.penumbra = o.nonNegative("penumbra", 0.0);
   } else {
     std::vector<std::string_view> names = {"point", "directional", "spot", "warn"};
     if (!node.contains("type"))
@@ -402,7 +406,8 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
   parseImage(root, scene);
   if (root.has("quality")) {
     JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold",
-                                           "sdf_max_distance", "sdf_relaxation"});
+                                           "sdf_threshold_absolute", "sdf_max_distance", "sdf_relaxation",
+                                           "sdf_normals", "sdf_bounds"});
     scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
     scene.quality.minContribution = q.nonNegative("min_contribution", scene.quality.minContribution);
     scene.quality.sdfMaxSteps = q.integer("sdf_max_steps", 1, 1u << 20, scene.quality.sdfMaxSteps);
@@ -411,6 +416,11 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
     scene.quality.sdfRelaxation = q.number("sdf_relaxation", scene.quality.sdfRelaxation);
     if (!(scene.quality.sdfRelaxation >= 1 && scene.quality.sdfRelaxation < 2))
       q.fail("sdf_relaxation", "must be in [1, 2), got " + formatNumber(scene.quality.sdfRelaxation));
+    scene.quality.sdfThresholdAbsolute = q.nonNegative("sdf_threshold_absolute", scene.quality.sdfThresholdAbsolute);
+    scene.quality.sdfNormals = parseChoice(q, "sdf_normals", {std::pair{"tetrahedron", SdfNormals::Tetrahedron},
+                                                              std::pair{"central", SdfNormals::Central}},
+                                           scene.quality.sdfNormals);
+    scene.quality.sdfBounds = q.boolean("sdf_bounds", scene.quality.sdfBounds);
   }
   parseCamera(root, scene);
   scene.background = root.rgb("background", scene.background);
@@ -430,6 +440,7 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
         d.root = parseSdfNode(sdf.raw("shape"), sdf.pointer("shape"), scene.file);
         d.stepScale = sdf.positive("step_scale", 1.0);
         if (d.stepScale > 1) sdf.fail("step_scale", "must be in (0, 1]: larger steps would overshoot, got " + formatNumber(d.stepScale));
+        d.stepScale = sdfStepScale(d, scene.file);  // with what its deformations and displacements need
         scene.sdfObjects.push_back(std::move(d));
       } else {
         scene.primitives.push_back(parseObject(o, pointer, scene));

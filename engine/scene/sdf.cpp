@@ -22,7 +22,9 @@ const std::map<std::string, SdfOp, std::less<>>& opNames() {
       {"plane", SdfOp::Plane},         {"hex_prism", SdfOp::HexPrism},
       {"union", SdfOp::Union},         {"intersection", SdfOp::Intersection},
       {"subtraction", SdfOp::Subtraction}, {"smooth_union", SdfOp::SmoothUnion},
-      {"smooth_intersection", SdfOp::SmoothIntersection}, {"smooth_subtraction", SdfOp::SmoothSubtraction}};
+      {"smooth_intersection", SdfOp::SmoothIntersection}, {"smooth_subtraction", SdfOp::SmoothSubtraction},
+      {"displace", SdfOp::Displace},   {"repeat", SdfOp::Repeat},
+      {"twist", SdfOp::Twist},         {"bend", SdfOp::Bend}};
   return names;
 }
 
@@ -39,6 +41,74 @@ glm::dmat4 parseNodeTransform(const JsonObject& o) {
 }
 
 double uniformScale(const glm::dmat4& m) { return glm::length(glm::dvec3(m[0])); }
+
+bool isSmooth(SdfOp op) { return op >= SdfOp::SmoothUnion && op <= SdfOp::SmoothSubtraction; }
+
+// The repeat node's domain map (compute: Emitter::emitUnary).
+glm::dvec3 repeatDomain(const SdfNode& n, glm::dvec3 p) {
+  for (int a = 0; a < 3; ++a) {
+    if (n.period[a] <= 0) continue;
+    double cell = std::floor(p[a] / n.period[a] + 0.5 * (n.count[a] ? n.count[a] - 1 : 0) + 0.5);
+    if (n.count[a]) cell = std::clamp(cell, 0.0, double(n.count[a] - 1)) - 0.5 * (n.count[a] - 1);
+    p[a] -= n.period[a] * cell;
+  }
+  return p;
+}
+
+glm::dvec3 rotateDomain(const SdfNode& n, glm::dvec3 p) {
+  if (n.op == SdfOp::Twist) {
+    double c = std::cos(n.rate * p.y), s = std::sin(n.rate * p.y);
+    return {c * p.x - s * p.z, p.y, s * p.x + c * p.z};
+  }
+  double c = std::cos(n.rate * p.x), s = std::sin(n.rate * p.x);
+  return {c * p.x - s * p.y, s * p.x + c * p.y, p.z};
+}
+
+// The Lipschitz constant of node n over `region` (a sphere in n's parent frame; radius < 0:
+// everywhere). Primitives and the CSG operations keep 1; deformations multiply by the norm of
+// their Jacobian over the region, displacement adds the noise's slope.
+double lipschitz(const SdfNode& n, BoundingSphere region, const std::string& file) {
+  if (n.stepScale > 0) return 1 / n.stepScale;
+  if (region.radius >= 0) {
+    region.center = glm::dvec3(glm::inverse(n.worldFromLocal) * glm::dvec4(region.center, 1.0));
+    region.radius /= uniformScale(n.worldFromLocal);
+  }
+  switch (n.op) {
+    case SdfOp::Displace:
+      return lipschitz(n.children[0], region, file) + std::abs(n.amplitude) * n.frequency * kNoiseLipschitz * n.octaves;
+    case SdfOp::Repeat: {
+      // The child sees |q| <= period / 2 along infinitely repeated axes, and at most max(period / 2,
+      // |p|) along the others: a box around the origin, held in a sphere.
+      glm::dvec3 extent(0);
+      bool bounded = true;
+      for (int a = 0; a < 3; ++a) {
+        double cell = n.period[a] > 0 ? 0.5 * n.period[a] : 0;
+        if (n.period[a] > 0 && n.count[a] == 0) extent[a] = cell;
+        else if (region.radius >= 0) extent[a] = std::max(cell, std::abs(region.center[a]) + region.radius);
+        else bounded = false;
+      }
+      return lipschitz(n.children[0], {glm::dvec3(0), bounded ? glm::length(extent) : -1.0}, file);
+    }
+    case SdfOp::Twist:
+    case SdfOp::Bend: {
+      bool twist = n.op == SdfOp::Twist;
+      if (region.radius < 0)
+        failAt(file, n.where + "/step_scale",
+               std::string("a ") + (twist ? "twist" : "bend") +
+                   " in an unbounded object needs a declared step_scale (its distortion grows without bound)");
+      const glm::dvec3& c = region.center;
+      double radial = (twist ? std::hypot(c.x, c.z) : std::hypot(c.x, c.y)) + region.radius;
+      double half = 0.5 * std::abs(n.rate) * radial;  // |J| = k rho / 2 + sqrt(1 + (k rho / 2)^2)
+      BoundingSphere child{twist ? glm::dvec3(0, c.y, 0) : glm::dvec3(0, 0, c.z), std::hypot(radial, region.radius)};
+      return (half + std::sqrt(1 + half * half)) * lipschitz(n.children[0], child, file);
+    }
+    default: {
+      double l = 1;
+      for (const SdfNode& child : n.children) l = std::max(l, lipschitz(child, region, file));
+      return l;
+    }
+  }
+}
 
 std::string num(double v) {
   std::ostringstream s;
@@ -79,6 +149,15 @@ class Emitter {
       case SdfOp::Ellipsoid: code_ << "sdEllipsoid(" << q << ", " << vec(n.radii) << ")"; break;
       case SdfOp::Plane: code_ << "sdPlane(" << q << ", " << vec(glm::normalize(n.normal)) << ", " << num(n.offset) << ")"; break;
       case SdfOp::HexPrism: code_ << "sdHexPrism(" << q << ", " << num(n.radius) << ", " << num(n.height) << ")"; break;
+      case SdfOp::Displace:
+      case SdfOp::Repeat:
+      case SdfOp::Twist:
+      case SdfOp::Bend: {
+        code_ << "R(0.0);\n";
+        std::string c = emitUnary(n, q);
+        code_ << "  " << d << " = " << c;
+        break;
+      }
       default: {
         code_ << "R(0.0);\n";
         std::string acc;
@@ -115,6 +194,39 @@ class Emitter {
   std::string take() { return code_.str(); }
 
  private:
+  // The child of a unary node: its domain deformed first (repeat, twist, bend), or its distance
+  // displaced after.
+  std::string emitUnary(const SdfNode& n, const std::string& q) {
+    if (n.op == SdfOp::Displace) {
+      std::string c = emit(n.children[0], q);
+      double amplitude = n.amplitude, frequency = n.frequency;
+      for (uint32_t i = 0; i < n.octaves; ++i, amplitude *= 0.5, frequency *= 2)
+        code_ << "  " << c << " += " << num(amplitude) << " * sdfNoise(" << q << " * " << num(frequency) << ");\n";
+      return c;
+    }
+    std::string r = fresh("p");
+    switch (n.op) {
+      case SdfOp::Twist: code_ << "  vec3r " << r << " = opTwist(" << q << ", " << num(n.rate) << ");\n"; break;
+      case SdfOp::Bend: code_ << "  vec3r " << r << " = opBend(" << q << ", " << num(n.rate) << ");\n"; break;
+      default: {  // repeat: to the nearest copy's cell, axis by axis (clamped to the copies that exist)
+        code_ << "  vec3r " << r << " = " << q << ";\n";
+        static const char* axes[] = {"x", "y", "z"};
+        for (int a = 0; a < 3; ++a) {
+          if (n.period[a] <= 0) continue;
+          std::string c = r + "." + axes[a], period = num(n.period[a]);
+          if (n.count[a] == 0) {
+            code_ << "  " << c << " -= " << period << " * floor(" << c << " / " << period << " + R(0.5));\n";
+          } else {
+            std::string half = num(0.5 * (n.count[a] - 1));
+            code_ << "  " << c << " -= " << period << " * (clamp(floor(" << c << " / " << period << " + " << half
+                  << " + R(0.5)), R(0.0), " << num(n.count[a] - 1) << ") - " << half << ");\n";
+          }
+        }
+      }
+    }
+    return emit(n.children[0], r);
+  }
+
   std::string fresh(const char* prefix) { return prefix + std::to_string(counter_++); }
   std::ostringstream code_;
   int counter_ = 0;
@@ -146,7 +258,7 @@ SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::st
   SdfNode n;
   n.op = it->second;
   n.where = pointer;
-  std::initializer_list<std::string_view> common = {"type", "transform", "round", "onion"};
+  std::initializer_list<std::string_view> common = {"type", "transform", "round", "onion", "step_scale"};
   auto fields = [&](std::initializer_list<std::string_view> extra) {
     std::vector<std::string_view> all(common);
     all.insert(all.end(), extra.begin(), extra.end());
@@ -167,6 +279,10 @@ SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::st
     case SdfOp::Union:
     case SdfOp::Intersection:
     case SdfOp::Subtraction: allowed = fields({"children"}); break;
+    case SdfOp::Displace: allowed = fields({"child", "amplitude", "frequency", "octaves"}); break;
+    case SdfOp::Repeat: allowed = fields({"child", "period", "count"}); break;
+    case SdfOp::Twist:
+    case SdfOp::Bend: allowed = fields({"child", "rate"}); break;
     default: allowed = fields({"children", "k"}); break;
   }
   // JsonObject takes an initializer list; check the keys here against `allowed`.
@@ -177,10 +293,19 @@ SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::st
   }
   JsonObject o(node, pointer, file,
                {"type", "transform", "round", "onion", "radius", "size", "major", "minor", "a", "b", "height", "radii",
-                "normal", "offset", "children", "k"});
+                "normal", "offset", "children", "k", "child", "amplitude", "frequency", "octaves", "period", "count",
+                "rate", "step_scale"});
   n.worldFromLocal = parseNodeTransform(o);
   n.round = o.nonNegative("round", 0.0);
   n.onion = o.nonNegative("onion", 0.0);
+  if (o.has("step_scale")) {
+    n.stepScale = o.positive("step_scale");
+    if (n.stepScale > 1) o.fail("step_scale", "must be in (0, 1]: larger steps would overshoot, got " + formatNumber(n.stepScale));
+  }
+  if (n.isUnary()) {
+    if (!o.has("child")) o.fail("child", "required: the node this one deforms or displaces");
+    n.children.push_back(parseSdfNode(o.raw("child"), o.pointer("child"), file));
+  }
   switch (n.op) {
     case SdfOp::Sphere: n.radius = o.positive("radius", 1.0); break;
     case SdfOp::Box: n.size = o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1)); break;
@@ -213,8 +338,35 @@ SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::st
       n.normal = o.direction("normal", glm::dvec3(0, 1, 0));
       n.offset = o.number("offset", 0.0);
       break;
+    case SdfOp::Displace:
+      n.amplitude = o.number("amplitude", 0.1);
+      n.frequency = o.positive("frequency", 1.0);
+      n.octaves = o.integer("octaves", 1, 8, 1u);
+      break;
+    case SdfOp::Repeat: {
+      if (!o.has("period")) o.fail("period", "required: the spacing of the copies per axis (0: not repeated)");
+      n.period = o.raw("period").is_number() ? glm::dvec3(o.positive("period")) : o.vec3("period");
+      for (int a = 0; a < 3; ++a)
+        if (!(n.period[a] >= 0)) o.fail("period", "every component must be 0 (not repeated) or greater");
+      if (n.period == glm::dvec3(0)) o.fail("period", "repeats along no axis: give some period greater than 0");
+      if (o.has("count")) {
+        const Json& c = o.raw("count");
+        auto axis = [&](const Json& v) {
+          if (!v.is_number_unsigned() || v.get<uint64_t>() < 1 || v.get<uint64_t>() > 65536)
+            o.fail("count", "copies per axis: an integer from 1 to 65536 (leave \"count\" out for infinite repetition)");
+          return v.get<uint32_t>();
+        };
+        if (c.is_array() && c.size() == 3) n.count = {axis(c[0]), axis(c[1]), axis(c[2])};
+        else n.count = glm::uvec3(axis(c));
+      }
+      break;
+    }
+    case SdfOp::Twist:
+    case SdfOp::Bend:
+      n.rate = o.number("rate", 0.5);
+      break;
     default: {
-      if (n.op >= SdfOp::SmoothUnion) n.k = o.positive("k", 0.1);
+      if (isSmooth(n.op)) n.k = o.positive("k", 0.1);
       const Json& children = o.raw("children");
       if (!children.is_array() || children.size() < 2) o.fail("children", "an operation needs at least two children");
       for (size_t i = 0; i < children.size(); ++i)
@@ -237,6 +389,34 @@ BoundingSphere sdfBound(const SdfNode& n) {
     case SdfOp::HexPrism: b = {glm::dvec3(0), std::hypot(n.radius * 1.1547005383792515, 0.5 * n.height)}; break;
     case SdfOp::Ellipsoid: b = {glm::dvec3(0), std::max({n.radii.x, n.radii.y, n.radii.z})}; break;
     case SdfOp::Plane: return {};  // unbounded
+    case SdfOp::Displace: {
+      b = sdfBound(n.children[0]);
+      if (b.radius < 0) return {};
+      b.radius += std::abs(n.amplitude) * kNoiseMax * (2 - std::ldexp(1.0, 1 - int(n.octaves)));
+      break;
+    }
+    case SdfOp::Repeat: {
+      b = sdfBound(n.children[0]);
+      if (b.radius < 0) return {};
+      glm::dvec3 halfExtent(0);
+      for (int a = 0; a < 3; ++a) {
+        if (n.period[a] <= 0) continue;
+        if (n.count[a] == 0) return {};  // infinite
+        halfExtent[a] = 0.5 * n.period[a] * (n.count[a] - 1);
+      }
+      b.radius += glm::length(halfExtent);
+      break;
+    }
+    case SdfOp::Twist:
+    case SdfOp::Bend: {  // both rotate about an axis through the origin: distances to it stay
+      b = sdfBound(n.children[0]);
+      if (b.radius < 0) return {};
+      bool twist = n.op == SdfOp::Twist;
+      double axial = twist ? b.center.y : b.center.z;
+      double radial = (twist ? glm::length(glm::dvec2(b.center.x, b.center.z)) : glm::length(glm::dvec2(b.center))) + b.radius;
+      b = {twist ? glm::dvec3(0, axial, 0) : glm::dvec3(0, 0, axial), std::hypot(radial, b.radius)};
+      break;
+    }
     case SdfOp::Intersection:
     case SdfOp::SmoothIntersection: {  // inside every child: the smallest bounded child bounds it
       for (const SdfNode& c : n.children) {
@@ -261,7 +441,7 @@ BoundingSphere sdfBound(const SdfNode& n) {
       b = {center, r};
     }
   }
-  if (n.op >= SdfOp::SmoothUnion) b.radius += n.k;  // smooth blends bulge by at most k/4
+  if (isSmooth(n.op)) b.radius += n.k;  // smooth blends bulge by at most k/4
   b.radius += n.round + n.onion;
   b.center = glm::dvec3(n.worldFromLocal * glm::dvec4(b.center, 1.0));
   b.radius *= uniformScale(n.worldFromLocal);
@@ -306,6 +486,15 @@ double evaluateSdf(const SdfNode& n, glm::dvec3 world) {
     case SdfOp::Cone:
     case SdfOp::HexPrism:
       fail(ErrorKind::Internal, "evaluateSdf: no CPU reference for this node");
+    case SdfOp::Displace: {
+      d = evaluateSdf(n.children[0], p);
+      double amplitude = n.amplitude, frequency = n.frequency;
+      for (uint32_t i = 0; i < n.octaves; ++i, amplitude *= 0.5, frequency *= 2) d += amplitude * noise3(p * frequency);
+      break;
+    }
+    case SdfOp::Repeat: d = evaluateSdf(n.children[0], repeatDomain(n, p)); break;
+    case SdfOp::Twist:
+    case SdfOp::Bend: d = evaluateSdf(n.children[0], rotateDomain(n, p)); break;
     default: {
       d = evaluateSdf(n.children[0], p);
       for (size_t i = 1; i < n.children.size(); ++i) {
@@ -324,6 +513,39 @@ double evaluateSdf(const SdfNode& n, glm::dvec3 world) {
   d *= uniformScale(n.worldFromLocal);
   if (n.onion > 0) d = std::abs(d) - n.onion;
   return d - n.round;
+}
+
+double sdfStepScale(const SdfObjectDesc& object, const std::string& file) {
+  return std::min(object.stepScale, 1 / lipschitz(object.root, sdfBound(object.root), file));
+}
+
+namespace {
+uint32_t pcgHash(uint32_t v) {
+  uint32_t state = v * 747796405u + 2891336453u;
+  uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+  return (word >> 22u) ^ word;
+}
+double noiseGradient(uint32_t h, glm::dvec3 d) {
+  h &= 15u;
+  double u = h < 8u ? d.x : d.y;
+  double v = h < 4u ? d.y : (h == 12u || h == 14u ? d.x : d.z);
+  return ((h & 1u) == 0u ? u : -u) + ((h & 2u) == 0u ? v : -v);
+}
+}  // namespace
+
+double noise3(glm::dvec3 p) {
+  glm::dvec3 cell = glm::floor(p), f = p - cell;
+  glm::ivec3 i(cell);
+  glm::dvec3 u = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
+  double n[8];
+  for (int k = 0; k < 8; ++k) {
+    glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    glm::ivec3 c = i + o;
+    uint32_t h = pcgHash((uint32_t(c.x) * 73856093u) ^ (uint32_t(c.y) * 19349663u) ^ (uint32_t(c.z) * 83492791u));
+    n[k] = noiseGradient(h, f - glm::dvec3(o));
+  }
+  auto mix = [](double a, double b, double t) { return a + (b - a) * t; };
+  return mix(mix(mix(n[0], n[1], u.x), mix(n[2], n[3], u.x), u.y), mix(mix(n[4], n[5], u.x), mix(n[6], n[7], u.x), u.y), u.z);
 }
 
 }  // namespace vkm

@@ -15,7 +15,15 @@ namespace vkm {
 enum class SdfOp {
   Sphere, Box, RoundBox, Torus, Capsule, Cylinder, Cone, Ellipsoid, Plane, HexPrism,
   Union, Intersection, Subtraction, SmoothUnion, SmoothIntersection, SmoothSubtraction,
+  // Unary nodes with one child: displacement by noise, and domain deformations.
+  Displace, Repeat, Twist, Bend,
 };
+
+// Bounds of the gradient noise that `displace` adds (compute/sdf/noise.glsl, noise3 below):
+// |noise| <= 1 and |grad noise| <= kNoiseLipschitz (measured 2.95 over 2e7 random points and
+// directions; the margin is deliberate).
+inline constexpr double kNoiseMax = 1.0;
+inline constexpr double kNoiseLipschitz = 3.5;
 
 struct SdfNode {
   SdfOp op = SdfOp::Sphere;
@@ -26,8 +34,17 @@ struct SdfNode {
   double k = 0.1;                  // smooth operations' blend radius
   double round = 0, onion = 0;     // rounding (inflate) and shell thickness, applied to the node
   glm::dmat4 worldFromLocal{1.0};  // the node's transform
-  std::vector<SdfNode> children;   // operations
+  std::vector<SdfNode> children;   // operations; the unary nodes have exactly one
+  // displace: amplitude * sum over octaves of 2^-i noise(2^i frequency p)
+  double amplitude = 0.1, frequency = 1;
+  uint32_t octaves = 1;
+  // repeat: the period per axis (0: not repeated along it) and copies per axis (0: infinite)
+  glm::dvec3 period{0};
+  glm::uvec3 count{0};
+  double rate = 0;                 // twist: radians per unit of y; bend: radians per unit of x
+  double stepScale = 0;            // declared 1 / Lipschitz constant of the node (0: derived)
   bool isPrimitive() const { return op < SdfOp::Union; }
+  bool isUnary() const { return op >= SdfOp::Displace; }
 };
 
 struct SdfObjectDesc {
@@ -36,6 +53,11 @@ struct SdfObjectDesc {
   SdfNode root;
   double stepScale = 1;            // < 1 when the distance may overestimate (declared by the user)
 };
+
+// The factor every sphere-tracing step of the object is scaled by: the object's declared
+// step_scale, and 1 / L for the Lipschitz constant L its deformations and displacements give it
+// inside its bound (a node's own step_scale overrides what is derived for it).
+double sdfStepScale(const SdfObjectDesc& object, const std::string& file);
 
 struct BoundingSphere {
   glm::dvec3 center{0};
@@ -53,5 +75,8 @@ std::string generateSdfCode(const std::vector<SdfObjectDesc>& objects);
 // The exact distance of an SDF tree at p, evaluated on the CPU with the same formulas (tests and
 // tools); a bound where the GPU code is a bound.
 double evaluateSdf(const SdfNode& node, glm::dvec3 p);
+
+// The gradient noise of compute/sdf/noise.glsl, in double.
+double noise3(glm::dvec3 p);
 
 }  // namespace vkm

@@ -36,6 +36,7 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
   PlacedScene placed = placeScene(scene);
   FrameSetup frame{16, 16, 1};
   FeatureSet features = analyseFeatures(scene, placed, precision);
+  features.sdfStats = true;  // the probe reports the steps of each closest-hit march
   CompiledShader shader = compileShader({entry, features.defines(), features.sdfCode});
   std::vector<BindingSpec> bindings = sceneBindings(features.imageTextures);
   bindings.push_back({VKM_BINDING_PROBE_INPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
@@ -74,7 +75,7 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
   for (uint32_t i = 0; i < count; ++i) {
     const auto& h = hits[i];
     results.push_back({h.primitive != VKM_NO_HIT, h.primitive, h.anyHit != 0, double(h.normalT.w),
-                       glm::dvec3(h.normalT.x, h.normalT.y, h.normalT.z)});
+                       glm::dvec3(h.normalT.x, h.normalT.y, h.normalT.z), h.steps});
   }
   return results;
 }
@@ -98,8 +99,10 @@ std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std:
   return d;
 }
 
-RenderedImage renderScene(const SceneDesc& scene, Precision precision, uint32_t spp, FrameStats* stats) {
+RenderedImage renderScene(const SceneDesc& scene, Precision precision, uint32_t spp, FrameStats* stats,
+                          bool sdfStats) {
   RenderSettings settings;
+  settings.sdfStats = sdfStats;
   settings.precision = precision;
   settings.samplesPerPixel = spp;
   settings.progress = false;

@@ -31,6 +31,7 @@ struct ProbeResult {
   bool anyHit;
   double t;
   glm::dvec3 normal;
+  uint32_t steps;  // sphere-tracing steps of the closest-hit query
 };
 
 struct Ray3 {
@@ -45,8 +46,9 @@ std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std:
                              Precision precision);
 
 // Renders a scene in-process at its own settings.
+// sdfStats: count sphere-tracing steps (FrameStats::sdf, RenderedImage::sdfSteps).
 RenderedImage renderScene(const SceneDesc& scene, Precision precision = Precision::Float, uint32_t spp = 0,
-                          FrameStats* stats = nullptr);
+                          FrameStats* stats = nullptr, bool sdfStats = false);
 
 // Camera ray through the centre of pixel (x, y), exactly as the shader builds it (in double).
 Ray3 cameraRay(const SceneDesc& scene, double x, double y);

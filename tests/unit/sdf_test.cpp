@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/error.h"
 #include "scene/scene_loader.h"
 #include "scene/sdf.h"
 #include "support/gpu_test.h"
@@ -176,6 +177,245 @@ TEST_F(SdfTest, OverRelaxationMissesNoThinFeature) {
   size_t missed = 0;
   for (size_t i = 0; i < plain.rgb.size(); i += 3) missed += plain.rgb[i] > 0.5f && relaxed.rgb[i] <= 0.5f;
   EXPECT_EQ(differ, 0u) << "pixels where over-relaxation missed (" << missed << ") or invented geometry, of " << lit;
+}
+
+}  // namespace
+}  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// Deformations, displacement and repetition: the generated GLSL computes what the CPU twin does.
+const std::vector<std::pair<std::string, std::string>>& deformedShapes() {
+  static const std::vector<std::pair<std::string, std::string>> shapes = {
+      {"twist", R"({"type": "twist", "rate": 1.3, "child": {"type": "box", "size": [0.6, 1.6, 0.4]}})"},
+      {"bend", R"({"type": "bend", "rate": 0.8, "child": {"type": "box", "size": [1.6, 0.3, 0.4]}, "transform": {"translate": [0.1, 0.2, 0]}})"},
+      {"displace", R"({"type": "displace", "amplitude": 0.1, "frequency": 3, "octaves": 3, "child": {"type": "sphere", "radius": 0.8}})"},
+      {"repeat", R"({"type": "repeat", "period": [0.9, 0, 1.1], "child": {"type": "sphere", "radius": 0.3}})"},
+      {"repeat_finite", R"({"type": "repeat", "period": 0.7, "count": [3, 2, 1], "child": {"type": "sphere", "radius": 0.2}})"},
+  };
+  return shapes;
+}
+
+TEST_F(SdfTest, DeformedNodesMatchTheirCpuTwin) {
+  for (const auto& [name, shape] : deformedShapes()) {
+    SceneDesc scene = sdfScene(shape);
+    std::vector<glm::dvec3> points = randomPoints(17, 500, 2.0);
+    for (Precision p : {Precision::Float, Precision::Double}) {
+      std::vector<double> got = probeSdf(scene, 0, points, p);
+      double tolerance = p == Precision::Double ? 1e-10 : 2e-5;
+      for (size_t i = 0; i < points.size(); ++i)
+        ASSERT_NEAR(got[i], evaluateSdf(scene.sdfObjects[0].root, points[i]), tolerance) << name << " point " << i;
+    }
+  }
+}
+
+// Repetition of a sphere is exact: the distance to the nearest copy of the lattice (clamped to
+// the copies that exist when finite).
+TEST_F(SdfTest, RepetitionIsTheDistanceToTheNearestCopy) {
+  SceneDesc infinite = sdfScene(R"({"type": "repeat", "period": [1.5, 0, 2], "child": {"type": "sphere", "radius": 0.4}})");
+  SceneDesc finite = sdfScene(R"({"type": "repeat", "period": 1, "count": [4, 1, 3], "child": {"type": "sphere", "radius": 0.3}})");
+  std::vector<glm::dvec3> points = randomPoints(29, 400, 6.0);
+  std::vector<double> gotInfinite = probeSdf(infinite, 0, points, Precision::Double);
+  std::vector<double> gotFinite = probeSdf(finite, 0, points, Precision::Double);
+  for (size_t i = 0; i < points.size(); ++i) {
+    glm::dvec3 p = points[i];
+    double nearest = 1e30;
+    for (int a = -6; a <= 6; ++a)
+      for (int c = -6; c <= 6; ++c) nearest = std::min(nearest, glm::length(p - glm::dvec3(1.5 * a, 0, 2 * c)) - 0.4);
+    EXPECT_NEAR(gotInfinite[i], nearest, 1e-12) << i;
+    nearest = 1e30;
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 3; ++c) nearest = std::min(nearest, glm::length(p - glm::dvec3(a - 1.5, 0, c - 1.0)) - 0.3);
+    EXPECT_NEAR(gotFinite[i], nearest, 1e-12) << i;
+  }
+}
+
+// Twist, bend and displacement overestimate distances; each node's derived step scale restores
+// |f(a) - f(b)| <= L |a - b| with L = 1 / step scale, on pairs inside the object's bound.
+TEST_F(SdfTest, DeformedNodesKeepTheirDeclaredLipschitzBound) {
+  for (const auto& [name, shape] : deformedShapes()) {
+    SceneDesc scene = sdfScene(shape);
+    const SdfObjectDesc& object = scene.sdfObjects[0];
+    double lipschitz = 1 / object.stepScale;
+    if (name == "twist" || name == "bend" || name == "displace") {
+      EXPECT_GT(lipschitz, 1.2) << name;
+    }
+    BoundingSphere bound = sdfBound(object.root);
+    double extent = bound.radius > 0 ? bound.radius : 3.0;
+    std::vector<glm::dvec3> a = randomPoints(31, 2000, extent * 0.577), b = a;
+    std::mt19937 rng(37);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);
+    for (size_t i = 0; i < a.size(); ++i) {
+      a[i] += bound.radius > 0 ? bound.center : glm::dvec3(0);
+      b[i] = a[i] + glm::dvec3(u(rng), u(rng), u(rng));
+    }
+    std::vector<double> fa = probeSdf(scene, 0, a, Precision::Double), fb = probeSdf(scene, 0, b, Precision::Double);
+    double worst = 0;
+    for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(fa[i] - fb[i]) / glm::length(a[i] - b[i]));
+    EXPECT_LE(worst, lipschitz * (1 + 1e-9)) << name;
+    // And the bound is not wildly loose: the steepest pair is within a factor of 3 of it.
+    EXPECT_GT(worst * 3, lipschitz) << name << ": step scale " << object.stepScale << " wastes steps";
+  }
+}
+
+TEST(SdfNoise, StaysWithinItsDeclaredBounds) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(-40, 40), d(-1, 1);
+  double largest = 0, steepest = 0;
+  for (int i = 0; i < 200000; ++i) {
+    glm::dvec3 p(u(rng), u(rng), u(rng)), dir = glm::normalize(glm::dvec3(d(rng), d(rng), d(rng)));
+    double n = noise3(p);
+    largest = std::max(largest, std::abs(n));
+    steepest = std::max(steepest, std::abs(noise3(p + 1e-4 * dir) - n) / 1e-4);
+  }
+  EXPECT_LE(largest, kNoiseMax);
+  EXPECT_LE(steepest, kNoiseLipschitz);
+  EXPECT_GT(largest, 0.5);  // and it is noise at all
+  EXPECT_GT(steepest, 1.5);
+}
+
+TEST(SdfParse, TwistInAnUnboundedObjectNeedsAStepScale) {
+  try {
+    sdfScene(R"({"type": "twist", "rate": 1, "child": {"type": "plane"}})");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/objects/0/shape/step_scale"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(sdfScene(R"({"type": "twist", "rate": 1, "step_scale": 0.5, "child": {"type": "plane"}})"));
+  EXPECT_THROW(sdfScene(R"({"type": "repeat", "child": {"type": "sphere"}})"), Error);
+  EXPECT_THROW(sdfScene(R"({"type": "repeat", "period": 1, "count": 0, "child": {"type": "sphere"}})"), Error);
+  EXPECT_THROW(sdfScene(R"({"type": "displace", "amplitude": 0.1})"), Error);
+}
+
+// One ray marches over 100,000 steps: parallel to a plane at height h, toward a wall D away, it
+// advances h a step. Mesa 22.3 would end the loop at 65,535 iterations (a miss); Mesa 25 reaches
+// the wall at the analytic distance.
+TEST_F(SdfTest, OneRayMarchesMoreThanOneHundredThousandSteps) {
+  const double h = 1e-4, wall = 12.0;
+  SceneDesc scene = sdfScene(R"({"type": "union", "children": [{"type": "plane", "offset": -0.0001},
+      {"type": "box", "size": [1, 10, 10], "transform": {"translate": [12.5, 0, 0]}}]})",
+                             R"(, "quality": {"sdf_max_steps": 400000, "sdf_threshold": 1e-9, "sdf_relaxation": 1})");
+  std::vector<ProbeResult> got = probe(scene, {{glm::dvec3(0, 0, 0), glm::dvec3(1, 0, 0)}}, Precision::Double);
+  ASSERT_TRUE(got[0].hit);
+  EXPECT_NEAR(got[0].t, wall, 1e-6);
+  EXPECT_GT(got[0].steps, 100000u);
+  EXPECT_NEAR(double(got[0].steps), wall / h, 0.01 * wall / h);
+}
+
+// The frame's step statistics: every pixel's count adds up to the total, the step limit is
+// counted, and the step image is what the counts say.
+TEST_F(SdfTest, StepStatisticsAddUp) {
+  SceneDesc scene = loadScene(sourcePath("../scenes/sdf.json"));
+  scene.width = 96;
+  scene.height = 54;
+  FrameStats stats;
+  RenderedImage image = renderScene(scene, Precision::Float, 2, &stats, true);
+  ASSERT_EQ(image.sdfSteps.size(), size_t(96) * 54);
+  double sum = 0;
+  for (float s : image.sdfSteps) sum += double(s);
+  EXPECT_NEAR(sum * 2, double(stats.sdf.steps), 1e-6 * double(stats.sdf.steps));  // per sample, 2 samples
+  EXPECT_GT(stats.sdf.marches, uint64_t(96 * 54));
+  EXPECT_LE(stats.sdf.maxSteps, scene.quality.sdfMaxSteps);
+  EXPECT_GT(stats.sdf.meanSteps(), 1.0);
+  EXPECT_LT(stats.sdf.meanSteps(), double(scene.quality.sdfMaxSteps));
+
+  scene.quality.sdfMaxSteps = 3;
+  FrameStats limited;
+  renderScene(scene, Precision::Float, 1, &limited, true);
+  EXPECT_GT(limited.sdf.stepLimitHits, uint64_t(96 * 54) / 10);
+  EXPECT_EQ(limited.sdf.maxSteps, 3u);
+  EXPECT_EQ(limited.nonFiniteSamples, 0u);
+}
+
+// Bounding spheres only skip empty space; the normals' two techniques agree.
+TEST_F(SdfTest, BoundsAndNormalTechniquesDoNotChangeTheImage) {
+  SceneDesc scene = loadScene(sourcePath("../scenes/sdf_showcase.json"));
+  scene.width = 128;
+  scene.height = 72;
+  RenderedImage bounded = renderScene(scene);
+  scene.quality.sdfBounds = false;
+  RenderedImage unbounded = renderScene(scene);
+  scene.quality.sdfBounds = true;
+  scene.quality.sdfNormals = SdfNormals::Central;
+  RenderedImage central = renderScene(scene);
+  size_t differ = 0, differNormals = 0;
+  for (size_t i = 0; i < bounded.rgb.size(); ++i) {
+    differ += std::abs(bounded.rgb[i] - unbounded.rgb[i]) > 2e-2f;
+    differNormals += std::abs(bounded.rgb[i] - central.rgb[i]) > 2e-2f;
+  }
+  EXPECT_LT(differ, bounded.rgb.size() / 500) << "values that changed without bounds";
+  EXPECT_LT(differNormals, bounded.rgb.size() / 500) << "values that changed with central differences";
+}
+
+}  // namespace
+}  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// Soft shadows of an SDF sphere on an analytic floor under a directional light at 45 degrees,
+// seen from straight above the shadow: black in the umbra, the unshadowed Lambert value
+// (cos 45) far from it, and a monotonic penumbra across the geometric shadow's edge, where hard
+// shadows jump.
+TEST_F(SdfTest, SoftShadowsHaveAPenumbraAcrossTheShadowEdge) {
+  std::string text = R"({
+    "image": {"width": 9, "height": 129},
+    "camera": {"position": [1.5, 8, 0], "look_at": [1.5, 0, 0], "up": [0, 0, 1], "fov": 14},
+    "ambient": 0, "background": 0,
+    "materials": {"floor": {"color": 1, "ka": 0, "kd": 1}},
+    "objects": [{"type": "plane", "material": "floor"},
+                {"type": "sdf", "shape": {"type": "sphere", "radius": 0.5, "transform": {"translate": [0, 1.5, 0]}}}],
+    "lights": [{"type": "directional", "direction": [1, -1, 0], "intensity": 1, "penumbra": PENUMBRA}]
+  })";
+  auto render = [&](const char* penumbra) {
+    std::string t = text;
+    t.replace(t.find("PENUMBRA"), 8, penumbra);
+    SceneDesc scene = parseScene(t, "<test>");
+    return std::pair{scene, renderScene(scene)};
+  };
+  auto [scene, soft] = render("6");
+  RenderedImage hard = render("0").second;
+  const double lit = std::sqrt(0.5);
+  // The image column through the shadow's centre, from the centre (z = 0) outward.
+  std::vector<double> softRow, hardRow, z;
+  for (uint32_t y = 64; y < 129; ++y) {
+    Ray3 ray = cameraRay(scene, 4, y);
+    double t = -ray.origin.y / ray.direction.y;
+    z.push_back(std::abs(ray.origin.z + t * ray.direction.z));
+    softRow.push_back(pixel(soft, 4, y).x);
+    hardRow.push_back(pixel(hard, 4, y).x);
+  }
+  EXPECT_EQ(softRow.front(), 0.0);
+  EXPECT_NEAR(softRow.back(), lit, 1e-5);
+  size_t inPenumbra = 0;
+  for (size_t i = 0; i < z.size(); ++i) {
+    if (i > 0) {
+      EXPECT_GE(softRow[i], softRow[i - 1] - 1e-6) << "z " << z[i];
+    }
+    EXPECT_LE(softRow[i], hardRow[i] + 1e-6) << "soft shadows only darken: z " << z[i];
+    EXPECT_NEAR(hardRow[i], z[i] < 0.5 - 0.01 ? 0.0 : (z[i] > 0.5 + 0.01 ? lit : hardRow[i]), 1e-5) << "z " << z[i];
+    inPenumbra += softRow[i] > 0.05 * lit && softRow[i] < 0.95 * lit;
+  }
+  EXPECT_GE(inPenumbra, 4u) << "a penumbra several pixels wide";
+}
+
+// SDF normals, either technique, against the analytic sphere's at hits.
+TEST_F(SdfTest, NormalsOfBothTechniquesMatchTheSphere) {
+  for (const char* technique : {"tetrahedron", "central"}) {
+    SceneDesc scene = sdfScene(R"({"type": "sphere", "radius": 1})",
+                               std::string(R"(, "quality": {"sdf_normals": ")") + technique + "\"}");
+    std::mt19937 rng(43);
+    std::uniform_real_distribution<double> u(-0.7, 0.7);
+    std::vector<Ray3> rays;
+    for (int i = 0; i < 200; ++i) rays.push_back({glm::dvec3(u(rng), u(rng), 4), glm::dvec3(0, 0, -1)});
+    std::vector<ProbeResult> got = probe(scene, rays, Precision::Double);
+    for (size_t i = 0; i < rays.size(); ++i) {
+      ASSERT_TRUE(got[i].hit) << technique << " " << i;
+      glm::dvec3 exact = glm::normalize(rays[i].origin + got[i].t * rays[i].direction);
+      EXPECT_GT(glm::dot(got[i].normal, exact), 1 - 1e-6) << technique << " " << i;
+    }
+  }
 }
 
 }  // namespace

@@ -32,9 +32,15 @@ FeatureSet allFeatures(Precision precision) {
       {"type": "intersection", "children": [{"type": "sphere"}, {"type": "box"}]},
       {"type": "subtraction", "children": [{"type": "box"}, {"type": "sphere"}]},
       {"type": "smooth_intersection", "k": 0.1, "children": [{"type": "sphere"}, {"type": "box"}]},
-      {"type": "smooth_subtraction", "k": 0.1, "children": [{"type": "box"}, {"type": "sphere"}]}]}}]})",
+      {"type": "smooth_subtraction", "k": 0.1, "children": [{"type": "box"}, {"type": "sphere"}]},
+      {"type": "displace", "amplitude": 0.05, "frequency": 4, "octaves": 3, "child": {"type": "sphere"}},
+      {"type": "repeat", "period": [2, 0, 2], "child": {"type": "sphere"}},
+      {"type": "repeat", "period": 3, "count": [2, 1, 3], "child": {"type": "box"}},
+      {"type": "twist", "rate": 1, "step_scale": 0.5, "child": {"type": "box"}},
+      {"type": "bend", "rate": 0.5, "step_scale": 0.5, "child": {"type": "box"}}]}}]})",
                                "<test>");
   f.sdfCode = generateSdfCode(scene.sdfObjects);
+  f.softShadows = f.sdfCentralNormals = f.sdfStats = true;  // the tetrahedron normals: every other render
   f.precision = precision;
   return f;
 }
