@@ -21,6 +21,12 @@ add_library(engine STATIC
   scene/placement.cpp
   scene/features.cpp
   scene/sdf.cpp
+  mesh/mesh_loader.cpp
+  mesh/mesh_generator.cpp
+  mesh/bvh.cpp
+  gpu/mesh_packing.cpp
+  render/mesh_buffers.cpp
+  render/ray_query_scene.cpp
   render/dispatch_plan.cpp
   render/scene_buffers.cpp
   render/texture_set.cpp
@@ -37,7 +43,7 @@ target_include_directories(engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${VKMARC
 target_link_libraries(engine
   PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
   PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV
-          glslang::glslang-default-resource-limits PkgConfig::OIIO)
+          glslang::glslang-default-resource-limits PkgConfig::OIIO assimp::assimp)
 target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)
 
 add_library(vkmarch_cli STATIC

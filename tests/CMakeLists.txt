@@ -1,19 +1,21 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-add_library(vkmarch_test_support STATIC support/gpu_test.cpp)
+add_library(vkmarch_test_support STATIC support/gpu_test.cpp support/mesh_files.cpp)
 target_include_directories(vkmarch_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(vkmarch_test_support PUBLIC engine GTest::gtest PRIVATE vkmarch_warnings)
+target_link_libraries(vkmarch_test_support PUBLIC engine GTest::gtest PRIVATE vkmarch_warnings assimp::assimp)
 target_compile_definitions(vkmarch_test_support PUBLIC VKMARCH_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # CPU-only tests: parsing, placement, planning, shader compilation.
-add_executable(unit_tests unit/scene_parser_test.cpp unit/shader_compile_test.cpp)
+add_executable(unit_tests unit/scene_parser_test.cpp unit/shader_compile_test.cpp unit/bvh_test.cpp
+  unit/mesh_loader_test.cpp)
 target_link_libraries(unit_tests PRIVATE vkmarch_test_support GTest::gtest_main PRIVATE vkmarch_warnings)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
 # GPU tests on lavapipe with validation: intersections, known answers, golden images.
 add_executable(gpu_tests unit/intersection_test.cpp image/known_answer_test.cpp image/golden_test.cpp
-  image/full_model_test.cpp image/image_texture_test.cpp robustness/extremes_test.cpp unit/sdf_test.cpp)
+  image/full_model_test.cpp image/image_texture_test.cpp robustness/extremes_test.cpp unit/sdf_test.cpp
+  unit/mesh_test.cpp)
 target_link_libraries(gpu_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 gtest_discover_tests(gpu_tests DISCOVERY_TIMEOUT 60)
 

@@ -4,6 +4,8 @@
 #ifndef VKM_PRECISION_GLSL
 #define VKM_PRECISION_GLSL
 
+#define f32x4 vec4  // float storage in either precision (mesh data)
+
 #if VKM_DOUBLE
 #extension GL_ARB_gpu_shader_fp64 : require
 #define real double

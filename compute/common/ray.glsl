@@ -14,7 +14,17 @@ struct Hit {
   real t;
   uint primitive;
   uint material;
+#if VKM_HAS_MESH
+  uint triangle;       // mesh hits: the triangle's id (MeshTriangleInfo[])
+  vec2r barycentric;   // mesh hits: weights of the triangle's second and third vertices
+#endif
 };
+
+#if VKM_HAS_MESH
+#define VKM_MISS(tMax) Hit(tMax, VKM_NO_HIT, 0u, 0u, vec2r(0))
+#else
+#define VKM_MISS(tMax) Hit(tMax, VKM_NO_HIT, 0u)
+#endif
 
 vec3r rayAt(Ray ray, real t) { return ray.origin + t * ray.direction; }
 

@@ -27,7 +27,11 @@ void main() {
   result.steps = 0u;
 #endif
   result.anyHit = traceAny(ray, R(0.0), VKM_REAL_MAX) ? 1u : 0u;
-  result.pad1 = 0u;
+#if VKM_HAS_MESH
+  result.triangle = hit.primitive != VKM_NO_HIT ? hit.triangle : 0u;
+#else
+  result.triangle = 0u;
+#endif
   result.normalT = vec4r(0, 0, 0, hit.t);
   if (hit.primitive != VKM_NO_HIT) result.normalT.xyz = surfaceAt(ray, hit).normal;
   probeHits[i] = result;

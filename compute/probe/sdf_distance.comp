@@ -18,7 +18,7 @@ void main() {
   result.primitive = probeObject;
   result.anyHit = 0u;
   result.steps = 0u;
-  result.pad1 = 0u;
+  result.triangle = 0u;
   result.normalT = vec4r(0, 0, 0, sdfDistance(probeObject, vec3r(probePoints[i].origin.xyz)));
   probeDistances[i] = result;
 }

@@ -27,8 +27,33 @@ uvec2 kindAndIndex(uint id) {
   base += kCylinderCount;
   if (id < base + kConeCount) return uvec2(VKM_PRIM_CONE, id - base);
   base += kConeCount;
-  return uvec2(VKM_PRIM_SDF, id - base);
+  if (id < base + kSdfCount) return uvec2(VKM_PRIM_SDF, id - base);
+  base += kSdfCount;
+  return uvec2(VKM_PRIM_MESH, id - base);
 }
+
+#if VKM_HAS_MESH
+// A mesh hit's surface: the interpolated vertex normal (the face normal where the mesh has none),
+// interpolated UVs, all from object space through the instance's transform.
+void meshSurface(Ray ray, Hit hit, uint instanceId, inout Surface s) {
+  MeshInstance inst = meshInstances[instanceId];
+  MeshTriangleInfo info = VKM_MESH_INFO(hit.triangle);
+  MeshVertex a = VKM_MESH_VERTEX(info.v0), b = VKM_MESH_VERTEX(info.v1), c = VKM_MESH_VERTEX(info.v2);
+  real w1 = hit.barycentric.x, w2 = hit.barycentric.y, w0 = R(1.0) - w1 - w2;
+  vec3r pa = vec3r(a.positionU.xyz), pb = vec3r(b.positionU.xyz), pc = vec3r(c.positionU.xyz);
+  vec3r face = cross(pb - pa, pc - pa);
+  vec3r n = w0 * vec3r(a.normalV.xyz) + w1 * vec3r(b.normalV.xyz) + w2 * vec3r(c.normalV.xyz);
+  if ((info.material & VKM_MESH_FLAT) != 0u || dot(n, n) < R(1e-12)) n = face;
+  s.normal = normalize(instanceNormal(inst, n));
+#if VKM_HAS_TEXTURES
+  vec2 ua = vec2(a.positionU.w, a.normalV.w), ub = vec2(b.positionU.w, b.normalV.w), uc = vec2(c.positionU.w, c.normalV.w);
+  s.uv = float(w0) * ua + float(w1) * ub + float(w2) * uc;
+  // uv units per object-space unit: sqrt of the uv area over the triangle's area.
+  float uvArea = abs((ub.x - ua.x) * (uc.y - ua.y) - (uc.x - ua.x) * (ub.y - ua.y));
+  s.uvDensity = sqrt(uvArea / max(float(length(face)), 1e-30));
+#endif
+}
+#endif
 
 // Outward normal of a primitive at a point given in the record's own space.
 vec3r localNormal(uvec2 prim, vec3r p) {
@@ -67,6 +92,12 @@ Surface surfaceAt(Ray ray, Hit hit) {
   s.material = hit.material;
   s.uv = vec2(0);
   s.uvDensity = 1.0;
+#if VKM_HAS_MESH
+  if (prim.x == VKM_PRIM_MESH) {
+    meshSurface(ray, hit, prim.y, s);
+    return s;
+  }
+#endif
 #if VKM_HAS_SDF
   if (prim.x == VKM_PRIM_SDF) {
     // Central to the march's own threshold at this distance (the pixel footprint).

@@ -12,6 +12,7 @@
 #include "../geometry/cylinder.glsl"
 #include "../geometry/cone.glsl"
 #include "../sdf/march.glsl"
+#include "../mesh/traverse.glsl"
 
 // Per kind: `hitKIND(i, base, ray, tMin, tMax)` intersects record i, moving the ray to object
 // space first when that kind has transformed records (VKM_XFORM_KIND).
@@ -59,7 +60,7 @@ VKM_DEFINE_HIT(hitCone, intersectCone, cones, VKM_XFORM_CONE)
 
 // `sdf` false leaves the SDF objects out (soft shadows march them on their own).
 Hit traceClosestOf(Ray ray, real tMin, real tMax, bool sdf) {
-  Hit hit = Hit(tMax, VKM_NO_HIT, 0u);
+  Hit hit = VKM_MISS(tMax);
   uint base = 0u;
 #if VKM_HAS_SPHERE
   VKM_CLOSEST_LOOP(hitSphere, kSphereCount)
@@ -90,6 +91,9 @@ Hit traceClosestOf(Ray ray, real tMin, real tMax, bool sdf) {
     real t = marchSdf(i, ray, tMin, hit.t);
     if (t < hit.t) { hit.t = t; hit.primitive = base + i; hit.material = sdfObjects[i].material; }
   }
+#endif
+#if VKM_HAS_MESH
+  traceMeshesOf(ray, tMin, false, hit);
 #endif
   return hit;
 }
@@ -124,6 +128,10 @@ bool traceAnyOf(Ray ray, real tMin, real tMax, bool sdf) {
 #if VKM_HAS_SDF
   for (uint i = 0u; sdf && i < kSdfCount; ++i)
     if (marchSdf(i, ray, tMin, tMax) < tMax) return true;
+#endif
+#if VKM_HAS_MESH
+  Hit meshHit = VKM_MISS(tMax);
+  if (traceMeshesOf(ray, tMin, true, meshHit)) return true;
 #endif
   return false;
 }

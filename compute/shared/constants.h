@@ -35,6 +35,9 @@
 // uvec4[] per pixel (VKM_SDF_STATS builds): x sphere-tracing steps, y marches, z marches that
 // ended at the step limit, w the most steps of one march
 #define VKM_BINDING_SDF_STATS    18
+#define VKM_BINDING_MESH_INSTANCES 19  // MeshInstance[]
+#define VKM_BINDING_MESH_TLAS      20  // BvhNode[]: the top level, over instances
+#define VKM_BINDING_MESH_AS        21  // accelerationStructureEXT (the ray-query mesh backend)
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader
@@ -64,6 +67,19 @@
 #define VKM_PRIM_CONE     5u
 #define VKM_PRIM_KIND_COUNT 6u   // analytic kinds; signed-distance objects come after them
 #define VKM_PRIM_SDF        6u
+#define VKM_PRIM_MESH       7u   // mesh instances come after the SDF objects
+
+// BVH child references (BvhNode): an interior node's index, or a leaf of 1..16 consecutive
+// triangles (instances, at the top level), or nothing.
+#define VKM_BVH_LEAF        0x80000000u
+#define VKM_BVH_EMPTY       0xffffffffu
+#define VKM_BVH_COUNT_SHIFT 27u          // bits 27..30: count - 1
+#define VKM_BVH_FIRST_MASK  0x07ffffffu  // bits 0..26: the first triangle
+#define VKM_BVH_STACK_SIZE  64
+// MeshTriangleInfo.material: bit 31 set where the triangle has no vertex normals (flat).
+#define VKM_MESH_FLAT       0x80000000u
+// MeshInstance.material: the triangles' own materials.
+#define VKM_NO_MATERIAL     0xffffffffu
 
 // Light kinds.
 #define VKM_LIGHT_POINT       0u
@@ -74,6 +90,7 @@
 
 // Material flags.
 #define VKM_MATERIAL_BLINN 1u   // specular lobe (N.H)^n instead of Phong's (R.V)^n
+#define VKM_MATERIAL_CULL_BACKFACES 2u  // mesh triangles seen from behind are not hit
 
 // Procedural textures and what they drive.
 #define VKM_TEXTURE_NONE    0u

@@ -1,5 +1,6 @@
 // GPU data layout, std430 (and std140-compatible for SceneHeader), shared by C++ and GLSL.
-// Written against two aliases: `real4` (vec4 or dvec4, chosen by the precision build) and `uint`.
+// Written against three aliases: `real4` (vec4 or dvec4, chosen by the precision build), `f32x4`
+// (vec4 in both: mesh data stays float) and `uint`.
 // Rules that keep the two languages in step: members are real4 or groups of four uints; no vec3,
 // mat3, bool or arrays of scalars. The C++ side checks every size and offset (engine/gpu/layout.cpp).
 // This file has no include guard on purpose: C++ includes it once per precision.
@@ -111,6 +112,23 @@ struct SceneHeader {
   uint viewsX;           // views per row
   uint viewCount;
   real4 sdfQuality;      // x SDF hit threshold floor (world units), yzw unused
+  // Device addresses (low, high 32 bits) of the mesh arrays, which may exceed maxStorageBufferRange.
+  uint meshNodesLo;      // BvhNode[] of every mesh's bottom level
+  uint meshNodesHi;
+  uint meshTrianglesLo;  // MeshTriangle[] in leaf order
+  uint meshTrianglesHi;
+  uint meshInfosLo;      // MeshTriangleInfo[] by triangle id
+  uint meshInfosHi;
+  uint meshVerticesLo;   // MeshVertex[]
+  uint meshVerticesHi;
+  uint meshInstanceCount;
+  uint meshPad0;          // to a multiple of 32 bytes (dvec4 alignment in double builds)
+  uint meshPad1;
+  uint meshPad2;
+  uint meshPad3;
+  uint meshPad4;
+  uint meshPad5;
+  uint meshPad6;
 };
 
 // One camera of a multi-view render, in the header's camera convention.
@@ -130,6 +148,39 @@ struct SdfObject {
   real4 bound;           // xyz centre, w radius of a sphere holding the surface; w < 0: unbounded
   real4 params;          // x step scale (1 for Lipschitz-1 distances, less for ones that overestimate),
                          // y over-relaxation factor omega in [1, 2) (1: plain sphere tracing)
+};
+
+// Meshes: a two-level BVH, instances over per-mesh trees, with nodes that hold both children's
+// boxes (one node read tests two boxes). Child references: see VKM_BVH_* in constants.h.
+struct BvhNode {
+  f32x4 leftMin;         // xyz, w the left child's reference (uint bits)
+  f32x4 leftMax;         // xyz, w the right child's reference (uint bits)
+  f32x4 rightMin;        // xyz, w unused
+  f32x4 rightMax;        // xyz, w unused
+};
+struct MeshTriangle {    // object space, in leaf order
+  f32x4 v0;              // xyz, w the triangle's id (uint bits) into MeshTriangleInfo[]
+  f32x4 v1;
+  f32x4 v2;
+};
+struct MeshTriangleInfo {
+  uint v0;               // vertex ids into MeshVertex[]
+  uint v1;
+  uint v2;
+  uint material;         // into Material[]; VKM_MESH_FLAT set: shade with the face normal
+};
+struct MeshVertex {
+  f32x4 positionU;       // xyz object-space position, w texture u
+  f32x4 normalV;         // xyz object-space normal (0: none), w texture v
+};
+struct MeshInstance {
+  uint root;             // the mesh's root in the node array
+  uint material;         // an override for every triangle, or VKM_NO_MATERIAL
+  uint firstTriangle;    // the mesh's first triangle id (ray-query hits: plus the primitive index)
+  uint id;               // the instance's index in the scene (hits report it)
+  real4 row0;            // rows of objectFromWorld (affine 3x4); normals go back with its transpose
+  real4 row1;
+  real4 row2;
 };
 
 // Push constants of one dispatch: the tile and the sample range it covers.
@@ -153,6 +204,6 @@ struct ProbeHit {
   uint primitive;   // VKM_NO_HIT for a miss
   uint anyHit;      // traceAny over (0, inf) found something
   uint steps;       // sphere-tracing steps of the closest-hit query (VKM_SDF_STATS builds)
-  uint pad1;
+  uint triangle;    // mesh hits: the triangle's id
   real4 normalT;    // xyz unit world normal at the hit, w t
 };

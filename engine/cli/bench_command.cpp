@@ -134,6 +134,12 @@ int runBench(const BenchOptions& opt) {
                 static_cast<unsigned long long>(frame.primaryRays), static_cast<unsigned long long>(frame.secondaryRays));
     std::printf("  compile ms %.1f, pipeline ms %.1f, upload ms %.1f, first frame ms %.1f\n", setup.compileMs,
                 setup.pipelineMs, setup.uploadMs, firstFrameMs);
+    if (setup.meshInstances)
+      std::printf("  meshes         %llu triangles in %llu instances (%s): BVH build %.1f ms%s, %.1f MiB on the device\n",
+                  static_cast<unsigned long long>(setup.meshTriangles), static_cast<unsigned long long>(setup.meshInstances),
+                  setup.meshBackend.c_str(), setup.bvhBuildMs,
+                  setup.accelBuildMs > 0 ? (", driver structures " + std::to_string(setup.accelBuildMs) + " ms").c_str() : "",
+                  double(setup.meshGpuBytes) / double(1 << 20));
     nlohmann::json sdfJson;
     if (!scene.sdfObjects.empty()) sdfJson = benchSdf(ctx, scene, settings, d.median, opt);
     results.push_back({{"sdf", sdfJson},
@@ -151,7 +157,8 @@ int runBench(const BenchOptions& opt) {
                        {"compile_ms", setup.compileMs},
                        {"pipeline_ms", setup.pipelineMs},
                        {"upload_ms", setup.uploadMs},
-                       {"first_frame_ms", firstFrameMs}});
+                       {"first_frame_ms", firstFrameMs},
+                       {"mesh", setup.meshInstances ? meshStatsJson(setup) : nlohmann::json()}});
   }
   if (!opt.json.empty()) writeStatsJson(opt.json, {{"device", deviceJson(dev)}, {"scenes", results}});
   return validationExitCode(ctx);

@@ -27,6 +27,8 @@ struct CommonOptions {
   std::optional<uint32_t> sdfMaxSteps;
   std::optional<double> sdfThreshold, sdfThresholdAbsolute, sdfMaxDistance, sdfRelaxation, penumbra;
   std::string sdfNormals, sdfBounds;
+  std::string meshBackend = "auto";  // auto | bvh | rayquery
+  std::string bvhQuality;            // fast | balanced | high (unset: the scene's)
 
   void add(CLI::App& app);
   ContextOptions contextOptions() const;

@@ -39,6 +39,12 @@ void CommonOptions::add(CLI::App& app) {
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--penumbra", penumbra, "K: every light casts soft SDF shadows with penumbra factor K (0: hard)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--mesh-backend", meshBackend,
+                 "mesh traversal: bvh (the project's), rayquery (the driver's acceleration structures), auto")
+      ->check(CLI::IsMember({"auto", "bvh", "rayquery"}))
+      ->capture_default_str();
+  app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast, balanced or high (slower build, faster traversal)")
+      ->check(CLI::IsMember({"fast", "balanced", "high"}));
   app.add_option("--precision", precision, "shader arithmetic: float, or double (the reference)")
       ->check(CLI::IsMember({"float", "double"}))
       ->capture_default_str();
@@ -58,6 +64,7 @@ RenderSettings CommonOptions::renderSettings() const {
   settings.samplesPerPixel = spp;
   settings.precision = precisionValue();
   settings.tileSize = tile;
+  settings.meshBackend = meshBackend == "bvh" ? MeshBackend::Bvh : meshBackend == "rayquery" ? MeshBackend::RayQuery : MeshBackend::Auto;
   return settings;
 }
 
@@ -79,6 +86,8 @@ void CommonOptions::applyTo(SceneDesc& scene) const {
   if (!sdfBounds.empty()) q.sdfBounds = sdfBounds == "on";
   if (penumbra)
     for (LightDesc& l : scene.lights) l.penumbra = *penumbra;
+  if (!bvhQuality.empty())
+    q.bvhQuality = bvhQuality == "fast" ? BvhBuildQuality::Fast : bvhQuality == "high" ? BvhBuildQuality::High : BvhBuildQuality::Balanced;
 }
 
 int validationExitCode(const Context& ctx) {

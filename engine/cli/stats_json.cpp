@@ -20,6 +20,12 @@ nlohmann::json sdfStatsJson(const SdfStats& s, double dispatchMs) {
           {"steps_per_s", dispatchMs > 0 ? double(s.steps) / (dispatchMs * 1e-3) : 0.0}};
 }
 
+nlohmann::json meshStatsJson(const SetupStats& s) {
+  return {{"backend", s.meshBackend},      {"triangles", s.meshTriangles},   {"instances", s.meshInstances},
+          {"bvh_nodes", s.meshNodes},      {"bvh_build_ms", s.bvhBuildMs},   {"accel_build_ms", s.accelBuildMs},
+          {"gpu_bytes", s.meshGpuBytes}};
+}
+
 nlohmann::json renderStatsJson(const RenderReport& r) {
   double seconds = r.frame.dispatchGpuMs * 1e-3;
   nlohmann::json j = {
@@ -49,6 +55,7 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
       {"submissions", r.frame.submissions},
   };
   if (r.frame.sdf.marches) j["sdf"] = sdfStatsJson(r.frame.sdf, r.frame.dispatchGpuMs);
+  if (r.setup.meshInstances) j["mesh"] = meshStatsJson(r.setup);
   return j;
 }
 

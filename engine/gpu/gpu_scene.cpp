@@ -25,7 +25,7 @@ typename L::real4 r4(glm::dvec3 v, double w = 0) {
 }
 
 template <typename L>
-GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame) {
+GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame, const MeshAddresses& meshes) {
   GpuSceneData out;
   // Camera basis: right and up scaled so that ndc in [-1, 1] spans the field of view.
   CameraBasis cam = cameraBasis(scene.camera);
@@ -45,6 +45,15 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, spread, scene.quality.sdfThreshold),
                     scene.quality.sdfMaxDistance);
   h.sdfQuality = r4<L>(glm::dvec3(scene.quality.sdfThresholdAbsolute, 0, 0));
+  auto split = [](uint64_t address, uint32_t& lo, uint32_t& hi) {
+    lo = static_cast<uint32_t>(address);
+    hi = static_cast<uint32_t>(address >> 32);
+  };
+  split(meshes.nodes, h.meshNodesLo, h.meshNodesHi);
+  split(meshes.triangles, h.meshTrianglesLo, h.meshTrianglesHi);
+  split(meshes.infos, h.meshInfosLo, h.meshInfosHi);
+  split(meshes.vertices, h.meshVerticesLo, h.meshVerticesHi);
+  h.meshInstanceCount = meshes.instanceCount;
   const auto& c = placed.kindCounts;
   h.sphereCount = c[0];
   h.planeCount = c[1];
@@ -104,7 +113,8 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   }
   for (const MaterialDesc& m : scene.materials) {
     typename L::Material g{};
-    g.flags = m.specularModel == SpecularModel::Blinn ? VKM_MATERIAL_BLINN : 0u;
+    g.flags = (m.specularModel == SpecularModel::Blinn ? VKM_MATERIAL_BLINN : 0u) |
+              (m.cullBackFaces ? VKM_MATERIAL_CULL_BACKFACES : 0u);
     g.fresnel = static_cast<uint32_t>(m.fresnel);  // FresnelMode matches VKM_FRESNEL_*
     g.colorAmbient = r4<L>(m.color, m.ka);
     g.specularKs = r4<L>(m.specularColor, m.ks);
@@ -189,9 +199,10 @@ uint32_t strataColumns(uint32_t spp) {
   return best;
 }
 
-GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame) {
-  return precision == Precision::Double ? pack<gpu::LayoutD>(scene, placed, frame)
-                                        : pack<gpu::LayoutF>(scene, placed, frame);
+GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame,
+                       const MeshAddresses& meshes) {
+  return precision == Precision::Double ? pack<gpu::LayoutD>(scene, placed, frame, meshes)
+                                        : pack<gpu::LayoutF>(scene, placed, frame, meshes);
 }
 
 }  // namespace vkm

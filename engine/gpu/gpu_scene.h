@@ -27,7 +27,14 @@ struct GpuSceneData {
   Bytes primitives, spheres, planes, boxes, disks, cylinders, cones, transforms, materials, lights, sdfObjects;
 };
 
-GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame);
+// Where the mesh arrays live on the device (buffer device addresses), for the header.
+struct MeshAddresses {
+  uint64_t nodes = 0, triangles = 0, infos = 0, vertices = 0;
+  uint32_t instanceCount = 0;
+};
+
+GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame,
+                       const MeshAddresses& meshes = {});
 
 // The cameras of a multi-view frame, one View each (camera conventions as in the header).
 Bytes packViews(std::span<const CameraDesc> cameras, Precision precision, FrameSetup frame);

@@ -19,6 +19,7 @@ struct Layout {
   using real = Real;
   using real4 = Real4<Real>;
   using uint = std::uint32_t;
+  using f32x4 = Real4<float>;
 #include "shared/structs.h"
 };
 

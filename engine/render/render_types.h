@@ -7,6 +7,8 @@
 
 namespace vkm {
 
+enum class MeshBackend { Auto, Bvh, RayQuery };
+
 struct RenderSettings {
   uint32_t width = 0, height = 0;   // 0: the scene's
   uint32_t samplesPerPixel = 0;     // 0: the scene's
@@ -20,6 +22,10 @@ struct RenderSettings {
   // Count sphere-tracing steps per pixel (FrameStats::sdf, RenderedImage::sdfSteps): a shader
   // variant of its own, so renders without it pay nothing.
   bool sdfStats = false;
+  // How meshes are traversed: the project's BVH, the driver's acceleration structures through
+  // ray queries, or auto (ray queries on GPUs that have them, the BVH on CPU devices: measured
+  // faster on lavapipe).
+  MeshBackend meshBackend = MeshBackend::Auto;
 };
 
 // Linear RGB, row-major from the top-left, 3 floats a pixel.
@@ -58,6 +64,12 @@ struct SetupStats {
   double pipelineMs = 0;     // vkCreateComputePipelines and layouts
   double uploadMs = 0;       // scene buffers
   std::string features;      // FeatureSet::describe()
+  // Meshes (when the scene has some).
+  uint64_t meshTriangles = 0, meshInstances = 0, meshNodes = 0;
+  double bvhBuildMs = 0;      // the project's bottom-level BVHs, on the CPU
+  double accelBuildMs = 0;    // the driver's acceleration structures (ray-query backend)
+  uint64_t meshGpuBytes = 0;  // device memory of the mesh data
+  std::string meshBackend;    // "bvh" or "rayquery"
 };
 
 }  // namespace vkm

@@ -92,6 +92,19 @@ struct Renderer::Impl {
     if (cmd) vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd);
   }
 
+  bool useRayQuery() const {
+    if (scene.meshInstances.empty()) return false;
+    switch (settings.meshBackend) {
+      case MeshBackend::Bvh: return false;
+      case MeshBackend::RayQuery:
+        if (!ctx.info().rayQuery)
+          fail(ErrorKind::Device, "--mesh-backend rayquery: " + ctx.info().name +
+                                      " lacks VK_KHR_ray_query / VK_KHR_acceleration_structure");
+        return true;
+      default: return ctx.info().rayQuery && !ctx.info().isCpu();
+    }
+  }
+
   void checkLimits() const {
     const DeviceInfo& info = ctx.info();
     uint32_t limit = info.maxImageDimension2D;
@@ -108,6 +121,7 @@ struct Renderer::Impl {
     features = analyseFeatures(scene, placed, settings.precision);
     features.multiView = frame.viewCount > 1;
     features.sdfStats = settings.sdfStats;
+    features.meshRayQuery = useRayQuery();
     specialization = sceneSpecialization(scene, placed, frame);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
@@ -118,6 +132,7 @@ struct Renderer::Impl {
     uint64_t lights = scene.lights.size();
     uint64_t perSample = (prims * 3 + 1) * (1 + lights) + lights * 48 + 16;
     perSample += uint64_t(scene.sdfObjects.size()) * scene.quality.sdfMaxSteps * (1 + lights);
+    perSample += uint64_t(scene.meshInstances.size()) * 512 * (1 + lights);  // BVH nodes and triangles a ray visits
     uint64_t cap = driverLoopIterationCap(ctx.info().driverId, ctx.info().driverInfo);
     plan = planDispatches({frame.width, frame.height, frame.samplesPerPixel, settings.tileSize, perSample, cap});
     if (cap && plan.passes > 1)
@@ -129,7 +144,7 @@ struct Renderer::Impl {
     CompiledShader shader = compileShader({"render.comp", features.defines(), features.sdfCode});
     setup.compileMs = shader.compileMs;
     Stopwatch pipelineWatch;
-    std::vector<BindingSpec> bindings = sceneBindings(features.imageTextures);
+    std::vector<BindingSpec> bindings = sceneBindings(features);
     bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     bindings.push_back({VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     if (features.multiView) bindings.push_back({VKM_BINDING_VIEWS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
@@ -141,8 +156,17 @@ struct Renderer::Impl {
     setup.pipelineMs = pipelineWatch.ms();
 
     Stopwatch uploadWatch;
-    sceneBuffers = std::make_unique<SceneBuffers>(ctx, scene, placed, settings.precision, frame);
+    sceneBuffers = std::make_unique<SceneBuffers>(ctx, scene, placed, features, frame);
     sceneBuffers->bind(*program);
+    if (const MeshStats* m = sceneBuffers->meshStats()) {
+      setup.meshTriangles = m->triangles;
+      setup.meshInstances = m->instances;
+      setup.meshNodes = m->nodes;
+      setup.bvhBuildMs = m->buildMs;
+      setup.accelBuildMs = m->accelBuildMs;
+      setup.meshGpuBytes = m->gpuBytes;
+      setup.meshBackend = features.meshRayQuery ? "rayquery" : "bvh";
+    }
     if (features.multiView) {
       Bytes initial = packViews(std::span<const CameraDesc>(&scene.camera, 1), settings.precision, frame);
       views = Buffer(ctx, initial.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "views");
@@ -343,6 +367,15 @@ bool Renderer::update(const SceneDesc& next) {
   FeatureSet features = analyseFeatures(next, placed, m.settings.precision);
   features.multiView = multi;
   features.sdfStats = m.settings.sdfStats;
+  features.meshRayQuery = m.features.meshRayQuery;
+  // Meshes are built once per renderer: moved or changed instances need a new one.
+  if (next.meshes.size() != m.scene.meshes.size() || next.meshInstances.size() != m.scene.meshInstances.size())
+    return false;
+  for (size_t i = 0; i < next.meshInstances.size(); ++i)
+    if (next.meshInstances[i].worldFromObject != m.scene.meshInstances[i].worldFromObject ||
+        next.meshInstances[i].material != m.scene.meshInstances[i].material ||
+        next.meshes[next.meshInstances[i].mesh].mesh != m.scene.meshes[m.scene.meshInstances[i].mesh].mesh)
+      return false;
   if (features != m.features) return false;
   if (sceneSpecialization(next, placed, m.frame) != m.specialization) return false;
   if (imageTextures(next) != m.textureKeys) return false;

@@ -17,9 +17,14 @@ constexpr std::array<uint32_t, 11> kArrayBindings = {
 
 }  // namespace
 
-std::vector<BindingSpec> sceneBindings(uint32_t imageTextures) {
+std::vector<BindingSpec> sceneBindings(const FeatureSet& features) {
+  uint32_t imageTextures = features.imageTextures;
   std::vector<BindingSpec> b = {{VKM_BINDING_HEADER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
   for (uint32_t binding : kArrayBindings) b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+  b.push_back({VKM_BINDING_MESH_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+  b.push_back({VKM_BINDING_MESH_TLAS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+  if (features.meshes && features.meshRayQuery)
+    b.push_back({VKM_BINDING_MESH_AS, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR});
   if (imageTextures) b.push_back({VKM_BINDING_TEXTURES, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, imageTextures});
   return b;
 }
@@ -35,13 +40,20 @@ std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedSc
   return spec;
 }
 
-SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, Precision precision,
-                           FrameSetup frame) {
+SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed,
+                           const FeatureSet& features, FrameSetup frame) {
+  Precision precision = features.precision;
   textures_ = std::make_unique<TextureSet>(ctx, scene);
   if (textures_->count() && !ctx.info().nonUniformSampledImages)
     fail(ErrorKind::Device, scene.file + ": image textures need shaderSampledImageArrayNonUniformIndexing, which " +
                                 ctx.info().name + " lacks");
-  GpuSceneData data = packScene(scene, placed, precision, frame);
+  if (!scene.meshInstances.empty()) {
+    meshes_ = std::make_unique<MeshBuffers>(ctx, scene, precision, features.meshRayQuery);
+  } else {
+    noInstances_ = Buffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "no mesh instances");
+    noTlas_ = Buffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "no mesh TLAS");
+  }
+  GpuSceneData data = packScene(scene, placed, precision, frame, meshes_ ? meshes_->addresses() : MeshAddresses{});
   uploaded_ = data;
   header_ = Buffer(ctx, data.header.size(), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "scene header");
   header_.write(data.header.data(), data.header.size());
@@ -57,8 +69,10 @@ SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const Pla
   }
 }
 
+SceneBuffers::~SceneBuffers() = default;
+
 size_t SceneBuffers::update(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame) {
-  GpuSceneData data = packScene(scene, placed, precision, frame);
+  GpuSceneData data = packScene(scene, placed, precision, frame, meshes_ ? meshes_->addresses() : MeshAddresses{});
   size_t bytes = 0;
   if (data.header != uploaded_.header) {
     header_.write(data.header.data(), data.header.size());
@@ -86,6 +100,12 @@ void SceneBuffers::bind(const ComputeProgram& program) const {
   for (size_t i = 0; i < arrays_.size(); ++i)
     program.bindBuffer(kArrayBindings[i], arrays_[i].handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
   textures_->bind(program);
+  if (meshes_) {
+    meshes_->bind(program);
+  } else {
+    program.bindBuffer(VKM_BINDING_MESH_INSTANCES, noInstances_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    program.bindBuffer(VKM_BINDING_MESH_TLAS, noTlas_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  }
 }
 
 }  // namespace vkm

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "gpu/gpu_scene.h"
+#include "render/mesh_buffers.h"
 #include "render/texture_set.h"
 #include "vulkan/compute_program.h"
 #include "vulkan/resources.h"
@@ -16,15 +17,19 @@ namespace vkm {
 class Context;
 
 // The bindings of compute/scene/bindings.glsl, shared by the render pass and probe passes.
-std::vector<BindingSpec> sceneBindings(uint32_t imageTextures);
+// Image textures, and the ray-query backend's acceleration structure where the features ask for it.
+std::vector<BindingSpec> sceneBindings(const FeatureSet& features);
 
 // Specialization constants: per-kind counts, light count, samples per pixel.
 std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame);
 
 class SceneBuffers {
  public:
-  SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, Precision precision,
+  // features.meshRayQuery: build the driver's acceleration structures for the meshes as well.
+  SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, const FeatureSet& features,
                FrameSetup frame);
+  ~SceneBuffers();
+  const MeshStats* meshStats() const { return meshes_ ? &meshes_->stats() : nullptr; }
   void bind(const ComputeProgram& program) const;
   uint32_t imageTextureCount() const { return textures_->count(); }
   // Re-packs a scene of the same shape (same counts and textures) and uploads only the buffers
@@ -35,6 +40,8 @@ class SceneBuffers {
   Buffer header_;
   std::unique_ptr<TextureSet> textures_;
   std::array<Buffer, 11> arrays_;  // primitives .. lights, SDF objects
+  std::unique_ptr<MeshBuffers> meshes_;
+  Buffer noInstances_, noTlas_;    // bound where the scene has no meshes
   GpuSceneData uploaded_;          // what the buffers hold
 };
 

@@ -16,6 +16,14 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     bool used = false;
     for (const PlacedPrimitive& p : placed.primitives) used = used || &scene.materials[p.material] == &m;
     for (const SdfObjectDesc& o : scene.sdfObjects) used = used || &scene.materials[o.material] == &m;
+    for (const MeshInstanceDesc& inst : scene.meshInstances) {
+      if (inst.material) {
+        used = used || &scene.materials[*inst.material] == &m;
+      } else {
+        for (uint32_t k : scene.meshes[inst.mesh].materials) used = used || &scene.materials[k] == &m;
+      }
+    }
+    if (used && m.cullBackFaces && !scene.meshInstances.empty()) f.backfaceCulling = true;
     if (!used) continue;
     f.blinn = f.blinn || (m.specularModel == SpecularModel::Blinn && m.ks > 0);
     f.fresnel[static_cast<size_t>(m.fresnel)] = true;
@@ -35,9 +43,11 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     if (l.kind == LightKind::Directional) f.directionalLights = true;
     if (l.kind == LightKind::Spot) f.spotLights = true;
     if (l.kind == LightKind::Warn) f.warnLights = true;
-    f.shadows = f.shadows || (l.castsShadows && (!placed.primitives.empty() || !scene.sdfObjects.empty()));
+    f.shadows = f.shadows || (l.castsShadows && (!placed.primitives.empty() || !scene.sdfObjects.empty() ||
+                                                 !scene.meshInstances.empty()));
     f.softShadows = f.softShadows || (l.castsShadows && l.penumbra > 0 && !scene.sdfObjects.empty());
   }
+  f.meshes = !scene.meshInstances.empty();
   f.precision = precision;
   return f;
 }
@@ -61,6 +71,9 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_SOFT_SHADOWS", flag(softShadows)});
   d.push_back({"VKM_SDF_CENTRAL_NORMALS", flag(sdfCentralNormals)});
   d.push_back({"VKM_SDF_STATS", flag(sdfStats && !sdfCode.empty())});
+  d.push_back({"VKM_HAS_MESH", flag(meshes)});
+  d.push_back({"VKM_MESH_RAYQUERY", flag(meshes && meshRayQuery)});
+  d.push_back({"VKM_HAS_BACKFACE_CULLING", flag(meshes && backfaceCulling)});
   d.push_back({"VKM_HAS_SPOT_LIGHT", flag(spotLights)});
   d.push_back({"VKM_HAS_WARN_LIGHT", flag(warnLights)});
   d.push_back({"VKM_HAS_SHADOWS", flag(shadows)});
@@ -97,6 +110,7 @@ std::string FeatureSet::describe() const {
   if (textures[1] || textures[2] || textures[3] || imageTextures) s += " | textures";
   if (!sdfCode.empty()) s += std::string(" | sdf") + (sdfCentralNormals ? "(central)" : "") + (sdfStats ? "(stats)" : "");
   if (softShadows) s += " | soft shadows";
+  if (meshes) s += std::string(" | mesh(") + (meshRayQuery ? "rayquery" : "bvh") + ")";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   return s;

@@ -35,6 +35,9 @@ struct FeatureSet {
   bool softShadows = false;                 // some light has a penumbra and the scene SDF objects
   bool sdfCentralNormals = false;           // SDF normals by central differences (else tetrahedron)
   bool sdfStats = false;                    // count sphere-tracing steps per pixel (set by the renderer)
+  bool meshes = false;                      // some mesh instance
+  bool meshRayQuery = false;                // meshes through GL_EXT_ray_query (set by the renderer)
+  bool backfaceCulling = false;             // some mesh triangle's material culls back faces
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"

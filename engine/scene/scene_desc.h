@@ -6,10 +6,14 @@
 #include "scene/sdf.h"
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace vkm {
+
+struct TriangleMesh;
 
 struct CameraDesc {
   glm::dvec3 position{0, 1, 5};
@@ -51,6 +55,7 @@ struct MaterialDesc {
   double kr = 0, kt = 0;                    // mirror reflection, transparency
   glm::dvec3 absorption{0.0};               // Beer-Lambert coefficient inside, per unit length
   TextureDesc texture;
+  bool cullBackFaces = false;               // mesh triangles seen from behind are not hit
 };
 
 enum class PrimitiveKind : uint32_t { Sphere, Plane, Box, Disk, Cylinder, Cone };
@@ -95,6 +100,7 @@ struct LightDesc {
 };
 
 enum class SdfNormals : uint32_t { Tetrahedron, Central };
+enum class BvhBuildQuality : uint32_t { Fast, Balanced, High };
 
 struct QualityDesc {
   uint32_t maxDepth = 5;            // secondary bounces (reflection, refraction) per camera ray
@@ -106,6 +112,21 @@ struct QualityDesc {
   double sdfThresholdAbsolute = 0;  // and never below this (world units)
   SdfNormals sdfNormals = SdfNormals::Tetrahedron;  // 4 evaluations, or central differences (6)
   bool sdfBounds = true;            // march only inside each object's bounding volume
+  BvhBuildQuality bvhQuality = BvhBuildQuality::Balanced;  // mesh BVH: faster build or faster traversal
+};
+
+// A mesh loaded once however many instances place it.
+struct MeshDesc {
+  std::string source;                       // file path or generator description
+  std::shared_ptr<const TriangleMesh> mesh;
+  std::vector<uint32_t> materials;          // the mesh's materials -> SceneDesc::materials
+};
+
+struct MeshInstanceDesc {
+  std::string where;
+  uint32_t mesh = 0;                        // into SceneDesc::meshes
+  glm::dmat4 worldFromObject{1.0};
+  std::optional<uint32_t> material;         // overrides every triangle's
 };
 
 struct SceneDesc {
@@ -119,6 +140,8 @@ struct SceneDesc {
   std::vector<MaterialDesc> materials;
   std::vector<PrimitiveDesc> primitives;
   std::vector<SdfObjectDesc> sdfObjects;  // ids after every analytic primitive
+  std::vector<MeshDesc> meshes;
+  std::vector<MeshInstanceDesc> meshInstances;  // ids after the SDF objects
   std::vector<LightDesc> lights;
 };
 

@@ -1,5 +1,10 @@
 #include "scene/scene_loader.h"
 
+#include <functional>
+
+#include "mesh/mesh_generator.h"
+#include "mesh/mesh_loader.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
@@ -66,6 +71,7 @@ Enum parseChoice(const JsonObject& o, std::string_view key, std::initializer_lis
 MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
   MaterialDesc d;
   d.name = name;
+  d.cullBackFaces = parseChoice(m, "backfaces", {std::pair{"show", false}, std::pair{"cull", true}}, false);
   d.color = m.rgb("color", d.color);
   d.specularColor = m.rgb("specular_color", d.specularColor);
   d.ka = m.nonNegative("ka", d.ka);
@@ -148,7 +154,7 @@ void parseMaterials(const JsonObject& root, SceneDesc& scene) {
   for (const auto& [name, value] : mats.items()) {
     JsonObject m(value, root.pointer("materials") + "/" + name, root.file(),
                  {"color", "specular_color", "ka", "kd", "ks", "shininess", "specular_model", "fresnel", "f0",
-                  "conductor_n", "conductor_k", "ior", "kr", "kt", "absorption", "texture"});
+                  "conductor_n", "conductor_k", "ior", "kr", "kt", "absorption", "texture", "backfaces"});
     if (name == "default") scene.materials[0] = parseMaterial(m, name);
     else scene.materials.push_back(parseMaterial(m, name));
   }
@@ -184,6 +190,71 @@ uint32_t materialIndex(const JsonObject& obj, const SceneDesc& scene) {
   obj.fail("material", "unknown material '" + name + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
 }
 
+// A mesh object: a file (relative to the scene) or a generator, placed by its transform. The
+// first object naming a file loads it; later ones are instances of the same mesh.
+void parseMeshObject(const Json& node, const std::string& pointer, SceneDesc& scene,
+                     std::map<std::string, uint32_t>& cache) {
+  JsonObject o(node, pointer, scene.file, {"type", "file", "generator", "material", "transform"});
+  if (o.has("file") == o.has("generator")) o.failHere("a mesh needs exactly one of \"file\" and \"generator\"");
+  std::string key;
+  std::function<TriangleMesh()> load;
+  if (o.has("file")) {
+    std::filesystem::path file = o.string("file");
+    if (file.is_relative()) file = std::filesystem::path(scene.file).parent_path() / file;
+    std::string path = file.lexically_normal().string();
+    key = "file:" + path;
+    load = [path, &o] {
+      try {
+        return loadMesh(path);
+      } catch (const Error& e) {
+        o.fail("file", e.what());
+      }
+    };
+  } else {
+    JsonObject g = o.object("generator", {"type", "subdivisions", "triangles", "p", "q", "radius", "tube"});
+    std::string type = parseChoice(g, "type", {std::pair{"icosphere", std::string("icosphere")},
+                                               std::pair{"torus_knot", std::string("torus_knot")}},
+                                   std::string());
+    if (type.empty()) g.fail("type", "required: icosphere or torus_knot");
+    double radius = g.positive("radius", 1.0);
+    if (type == "icosphere") {
+      uint32_t subdivisions = g.integer("subdivisions", 0, 10, 3u);
+      key = "icosphere:" + std::to_string(subdivisions) + ":" + formatNumber(radius);
+      load = [=] { return icosphere(subdivisions, radius); };
+    } else {
+      uint32_t triangles = g.integer("triangles", 64, 1u << 27, 100000u);
+      uint32_t p = g.integer("p", 1, 64, 2u), q = g.integer("q", 1, 64, 3u);
+      double tube = g.positive("tube", 0.3);
+      key = "torus_knot:" + std::to_string(triangles) + ":" + std::to_string(p) + ":" + std::to_string(q) + ":" +
+            formatNumber(radius) + ":" + formatNumber(tube);
+      load = [=] { return torusKnot(triangles, p, q, radius, tube); };
+    }
+  }
+  MeshInstanceDesc instance;
+  instance.where = pointer;
+  instance.worldFromObject = parseTransform(o);
+  if (o.has("material")) instance.material = materialIndex(o, scene);
+  auto cached = cache.find(key);
+  if (cached != cache.end()) {
+    instance.mesh = cached->second;
+  } else {
+    MeshDesc mesh;
+    auto loaded = std::make_shared<TriangleMesh>(load());
+    mesh.source = loaded->source;
+    // The file's materials join the scene's, named FILE#NAME (they are unused under an override).
+    for (const MaterialDesc& m : loaded->materials) {
+      mesh.materials.push_back(static_cast<uint32_t>(scene.materials.size()));
+      scene.materials.push_back(m);
+      scene.materials.back().name = std::filesystem::path(mesh.source).filename().string() + "#" + m.name;
+    }
+    mesh.mesh = std::move(loaded);
+    instance.mesh = static_cast<uint32_t>(scene.meshes.size());
+    cache.emplace(key, instance.mesh);
+    scene.meshes.push_back(std::move(mesh));
+  }
+  scene.meshInstances.push_back(std::move(instance));
+}
+
 PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const SceneDesc& scene) {
   static const std::map<std::string, PrimitiveKind, std::less<>> kinds = {
       {"sphere", PrimitiveKind::Sphere}, {"plane", PrimitiveKind::Plane},       {"box", PrimitiveKind::Box},
@@ -196,6 +267,8 @@ PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const Sc
   if (kind == kinds.end()) {
     std::vector<std::string_view> names;
     for (const auto& [n, k] : kinds) names.push_back(n);
+    names.push_back("sdf");
+    names.push_back("mesh");
     std::string hint = nearestWord(type, names);
     failAt(scene.file, pointer + "/type",
            "unknown object type '" + type + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
@@ -407,7 +480,7 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
   if (root.has("quality")) {
     JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold",
                                            "sdf_threshold_absolute", "sdf_max_distance", "sdf_relaxation",
-                                           "sdf_normals", "sdf_bounds"});
+                                           "sdf_normals", "sdf_bounds", "bvh_quality"});
     scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
     scene.quality.minContribution = q.nonNegative("min_contribution", scene.quality.minContribution);
     scene.quality.sdfMaxSteps = q.integer("sdf_max_steps", 1, 1u << 20, scene.quality.sdfMaxSteps);
@@ -421,6 +494,11 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
                                                               std::pair{"central", SdfNormals::Central}},
                                            scene.quality.sdfNormals);
     scene.quality.sdfBounds = q.boolean("sdf_bounds", scene.quality.sdfBounds);
+    scene.quality.bvhQuality = parseChoice(q, "bvh_quality",
+                                           {std::pair{"fast", BvhBuildQuality::Fast},
+                                            std::pair{"balanced", BvhBuildQuality::Balanced},
+                                            std::pair{"high", BvhBuildQuality::High}},
+                                           scene.quality.bvhQuality);
   }
   parseCamera(root, scene);
   scene.background = root.rgb("background", scene.background);
@@ -428,6 +506,7 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
   parseMaterials(root, scene);
   if (root.has("objects")) {
     const Json& objects = root.raw("objects");
+    std::map<std::string, uint32_t> meshCache;  // one load per file or generator, however many instances
     if (!objects.is_array()) root.fail("objects", "expected an array, got " + jsonTypeName(objects));
     for (size_t i = 0; i < objects.size(); ++i) {
       std::string pointer = root.pointer("objects") + "/" + std::to_string(i);
@@ -442,6 +521,8 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
         if (d.stepScale > 1) sdf.fail("step_scale", "must be in (0, 1]: larger steps would overshoot, got " + formatNumber(d.stepScale));
         d.stepScale = sdfStepScale(d, scene.file);  // with what its deformations and displacements need
         scene.sdfObjects.push_back(std::move(d));
+      } else if (o.is_object() && o.contains("type") && o["type"] == "mesh") {
+        parseMeshObject(o, pointer, scene, meshCache);
       } else {
         scene.primitives.push_back(parseObject(o, pointer, scene));
       }

@@ -99,6 +99,19 @@ void ComputeProgram::bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorT
   vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
 }
 
+void ComputeProgram::bindAccelerationStructure(uint32_t binding, VkAccelerationStructureKHR structure) const {
+  VkWriteDescriptorSetAccelerationStructureKHR as{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR};
+  as.accelerationStructureCount = 1;
+  as.pAccelerationStructures = &structure;
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.pNext = &as;
+  write.dstSet = set_;
+  write.dstBinding = binding;
+  write.descriptorCount = 1;
+  write.descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
+  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+}
+
 void ComputeProgram::bindStorageImage(uint32_t binding, VkImageView view) const {
   VkDescriptorImageInfo info{VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
   VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};

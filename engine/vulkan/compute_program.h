@@ -28,6 +28,7 @@ class ComputeProgram {
 
   void bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type) const;
   void bindStorageImage(uint32_t binding, VkImageView view) const;
+  void bindAccelerationStructure(uint32_t binding, VkAccelerationStructureKHR structure) const;
   // Combined image samplers, in SHADER_READ_ONLY_OPTIMAL, as the elements of an array binding.
   void bindSampledImages(uint32_t binding, std::span<const VkDescriptorImageInfo> images) const;
 

@@ -79,6 +79,16 @@ int pickQueueFamily(VkInstance instance, VkPhysicalDevice device, const ContextO
   return best;
 }
 
+bool hasDeviceExtension(VkPhysicalDevice device, const char* name) {
+  uint32_t count = 0;
+  VKM_CHECK(vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr));
+  std::vector<VkExtensionProperties> extensions(count);
+  VKM_CHECK(vkEnumerateDeviceExtensionProperties(device, nullptr, &count, extensions.data()));
+  for (const VkExtensionProperties& e : extensions)
+    if (std::strcmp(e.extensionName, name) == 0) return true;
+  return false;
+}
+
 DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index) {
   VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
   VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
@@ -89,9 +99,18 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   VkPhysicalDeviceFeatures features{};
   vkGetPhysicalDeviceFeatures(device, &features);
   VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  VkPhysicalDeviceAccelerationStructureFeaturesKHR accel{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR};
+  VkPhysicalDeviceRayQueryFeaturesKHR rayQuery{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_QUERY_FEATURES_KHR};
+  bool rayQueryExtensions = hasDeviceExtension(device, VK_KHR_RAY_QUERY_EXTENSION_NAME) &&
+                            hasDeviceExtension(device, VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME) &&
+                            hasDeviceExtension(device, VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME);
   if (props.properties.apiVersion >= VK_API_VERSION_1_2) {
     VkPhysicalDeviceFeatures2 features2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features2.pNext = &features12;
+    if (rayQueryExtensions) {
+      features12.pNext = &accel;
+      accel.pNext = &rayQuery;
+    }
     vkGetPhysicalDeviceFeatures2(device, &features2);
   }
 
@@ -105,6 +124,8 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   info.apiVersion = props.properties.apiVersion;
   info.shaderFloat64 = features.shaderFloat64;
   info.nonUniformSampledImages = features12.shaderSampledImageArrayNonUniformIndexing;
+  info.bufferDeviceAddress = features12.bufferDeviceAddress;
+  info.rayQuery = info.bufferDeviceAddress && rayQueryExtensions && accel.accelerationStructure && rayQuery.rayQuery;
   info.subgroupArithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
                             (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
   info.timestampPeriodNs = props.properties.limits.timestampPeriod;
@@ -304,8 +325,20 @@ void Context::createDevice() {
   features.shaderFloat64 = info_.shaderFloat64 ? VK_TRUE : VK_FALSE;
   VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
   features12.shaderSampledImageArrayNonUniformIndexing = info_.nonUniformSampledImages ? VK_TRUE : VK_FALSE;
+  features12.bufferDeviceAddress = info_.bufferDeviceAddress ? VK_TRUE : VK_FALSE;
+  VkPhysicalDeviceAccelerationStructureFeaturesKHR accel{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR};
+  VkPhysicalDeviceRayQueryFeaturesKHR rayQuery{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_QUERY_FEATURES_KHR};
+  if (info_.rayQuery) {
+    accel.accelerationStructure = VK_TRUE;
+    rayQuery.rayQuery = VK_TRUE;
+    features12.pNext = &accel;
+    accel.pNext = &rayQuery;
+    for (const char* e : {VK_KHR_RAY_QUERY_EXTENSION_NAME, VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME,
+                          VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME})
+      deviceExtensions_.push_back(e);
+  }
   VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-  if (info_.nonUniformSampledImages) info.pNext = &features12;
+  if (info_.apiVersion >= VK_API_VERSION_1_2) info.pNext = &features12;
   info.queueCreateInfoCount = 1;
   info.pQueueCreateInfos = &queueInfo;
   info.pEnabledFeatures = &features;

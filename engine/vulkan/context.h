@@ -41,6 +41,8 @@ struct DeviceInfo {
   bool subgroupArithmetic = false;  // in compute shaders
   bool timestamps = false;          // on the chosen queue family
   bool nonUniformSampledImages = false;  // shaderSampledImageArrayNonUniformIndexing (image textures)
+  bool bufferDeviceAddress = false;      // meshes: buffers past maxStorageBufferRange, through addresses
+  bool rayQuery = false;                 // VK_KHR_ray_query + VK_KHR_acceleration_structure (mesh backend)
   double timestampPeriodNs = 1.0;
   uint32_t maxImageDimension2D = 0;
   uint64_t maxStorageBufferRange = 0;

@@ -9,9 +9,12 @@ namespace vkm {
 namespace {
 
 VkDeviceMemory allocate(const Context& ctx, VkMemoryRequirements req, VkMemoryPropertyFlags required,
-                        VkMemoryPropertyFlags preferred, uint32_t* typeIndex) {
+                        VkMemoryPropertyFlags preferred, uint32_t* typeIndex, bool deviceAddress = false) {
   *typeIndex = ctx.findMemoryType(req.memoryTypeBits, required, preferred);
   VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  VkMemoryAllocateFlagsInfo flags{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO};
+  flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
+  if (deviceAddress) info.pNext = &flags;
   info.allocationSize = req.size;
   info.memoryTypeIndex = *typeIndex;
   VkDeviceMemory memory = VK_NULL_HANDLE;
@@ -48,8 +51,14 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
   }
   uint32_t typeIndex = 0;
   try {
-    memory_ = allocate(ctx, req, required, preferred, &typeIndex);
+    bool addressable = usage & VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+    memory_ = allocate(ctx, req, required, preferred, &typeIndex, addressable);
     VKM_CHECK(vkBindBufferMemory(ctx.device(), buffer_, memory_, 0));
+    if (addressable) {
+      VkBufferDeviceAddressInfo addressInfo{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
+      addressInfo.buffer = buffer_;
+      address_ = vkGetBufferDeviceAddress(ctx.device(), &addressInfo);
+    }
     VkPhysicalDeviceMemoryProperties props;
     vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice(), &props);
     VkMemoryPropertyFlags flags = props.memoryTypes[typeIndex].propertyFlags;
@@ -67,6 +76,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     ctx_ = std::exchange(o.ctx_, nullptr);
     buffer_ = std::exchange(o.buffer_, VK_NULL_HANDLE);
     memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);
+    address_ = std::exchange(o.address_, 0);
     size_ = std::exchange(o.size_, 0);
     mapped_ = std::exchange(o.mapped_, nullptr);
     coherent_ = std::exchange(o.coherent_, false);

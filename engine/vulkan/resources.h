@@ -30,6 +30,8 @@ class Buffer {
   VkBuffer handle() const { return buffer_; }
   VkDeviceSize size() const { return size_; }
   void* mapped() const { return mapped_; }
+  // The buffer's device address (usage with VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT), else 0.
+  VkDeviceAddress deviceAddress() const { return address_; }
   // Copies bytes into a mapped buffer and makes them visible to the device.
   void write(const void* data, size_t bytes, size_t offset = 0);
   // Makes host writes through mapped() visible to the device.
@@ -46,6 +48,7 @@ class Buffer {
   VkDeviceMemory memory_ = VK_NULL_HANDLE;
   VkDeviceSize size_ = 0;
   void* mapped_ = nullptr;
+  VkDeviceAddress address_ = 0;
   bool coherent_ = false;
 };
 

@@ -2,3 +2,13 @@
 add_executable(bench_minimal bench_minimal.cpp)
 target_link_libraries(bench_minimal PRIVATE engine CLI11::CLI11 vkmarch_warnings)
 target_compile_definitions(bench_minimal PRIVATE VKMARCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# vkmarch against Embree 3 on the same mesh scene: built when Debian's libembree-dev is installed.
+find_package(embree 3 CONFIG QUIET)
+if(embree_FOUND)
+  add_executable(embree_compare embree_compare.cpp)
+  target_link_libraries(embree_compare PRIVATE engine embree CLI11::CLI11)
+  target_compile_definitions(embree_compare PRIVATE VKMARCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+else()
+  message(STATUS "Embree 3 not found: tests/bench/embree_compare is not built (apt install libembree-dev)")
+endif()

@@ -31,19 +31,21 @@ namespace {
 
 template <typename L>
 std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision,
-                                  const char* entry = "probe/intersect.comp", uint32_t object = 0) {
+                                  const char* entry = "probe/intersect.comp", uint32_t object = 0,
+                                  bool rayQuery = false) {
   Context& ctx = gpu();
   PlacedScene placed = placeScene(scene);
   FrameSetup frame{16, 16, 1};
   FeatureSet features = analyseFeatures(scene, placed, precision);
   features.sdfStats = true;  // the probe reports the steps of each closest-hit march
+  features.meshRayQuery = rayQuery;
   CompiledShader shader = compileShader({entry, features.defines(), features.sdfCode});
-  std::vector<BindingSpec> bindings = sceneBindings(features.imageTextures);
+  std::vector<BindingSpec> bindings = sceneBindings(features);
   bindings.push_back({VKM_BINDING_PROBE_INPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
   bindings.push_back({VKM_BINDING_PROBE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
   ComputeProgram program(ctx, shader.spirv, bindings, 2 * sizeof(uint32_t), sceneSpecialization(scene, placed, frame),
                          "probe");
-  SceneBuffers buffers(ctx, scene, placed, precision, frame);
+  SceneBuffers buffers(ctx, scene, placed, features, frame);
   buffers.bind(program);
 
   using R = typename L::real;
@@ -75,16 +77,18 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
   for (uint32_t i = 0; i < count; ++i) {
     const auto& h = hits[i];
     results.push_back({h.primitive != VKM_NO_HIT, h.primitive, h.anyHit != 0, double(h.normalT.w),
-                       glm::dvec3(h.normalT.x, h.normalT.y, h.normalT.z), h.steps});
+                       glm::dvec3(h.normalT.x, h.normalT.y, h.normalT.z), h.steps, h.triangle});
   }
   return results;
 }
 
 }  // namespace
 
-std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision) {
-  return precision == Precision::Double ? runProbe<gpu::LayoutD>(scene, rays, precision)
-                                        : runProbe<gpu::LayoutF>(scene, rays, precision);
+std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision,
+                               bool rayQuery) {
+  const char* entry = "probe/intersect.comp";
+  return precision == Precision::Double ? runProbe<gpu::LayoutD>(scene, rays, precision, entry, 0, rayQuery)
+                                        : runProbe<gpu::LayoutF>(scene, rays, precision, entry, 0, rayQuery);
 }
 
 std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std::vector<glm::dvec3>& points,

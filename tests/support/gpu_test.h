@@ -31,7 +31,8 @@ struct ProbeResult {
   bool anyHit;
   double t;
   glm::dvec3 normal;
-  uint32_t steps;  // sphere-tracing steps of the closest-hit query
+  uint32_t steps;     // sphere-tracing steps of the closest-hit query
+  uint32_t triangle;  // mesh hits: the triangle's id (in scene order: meshes, then their triangles)
 };
 
 struct Ray3 {
@@ -39,7 +40,9 @@ struct Ray3 {
 };
 
 // Traces rays through the scene with the shaders' intersection code (compute/probe/intersect.comp).
-std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision);
+// rayQuery: meshes through the driver's acceleration structures instead of the project's BVH.
+std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision,
+                               bool rayQuery = false);
 
 // Distances of SDF object `object` at `points`, by the scene's generated code (probe/sdf_distance.comp).
 std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std::vector<glm::dvec3>& points,

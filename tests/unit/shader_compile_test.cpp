@@ -41,6 +41,7 @@ FeatureSet allFeatures(Precision precision) {
                                "<test>");
   f.sdfCode = generateSdfCode(scene.sdfObjects);
   f.softShadows = f.sdfCentralNormals = f.sdfStats = true;  // the tetrahedron normals: every other render
+  f.meshes = f.backfaceCulling = true;
   f.precision = precision;
   return f;
 }
@@ -50,12 +51,14 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
   for (const std::string& file : shaderFiles()) {
     if (!file.ends_with(".comp")) continue;
     ++entries;
-    for (Precision p : {Precision::Float, Precision::Double}) {
-      FeatureSet f = allFeatures(p);
-      CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
-      EXPECT_GT(s.spirv.size(), 100u) << file;
-      EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";
-    }
+    for (Precision p : {Precision::Float, Precision::Double})
+      for (bool rayQuery : {false, true}) {  // both mesh backends
+        FeatureSet f = allFeatures(p);
+        f.meshRayQuery = rayQuery;
+        CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
+        EXPECT_GT(s.spirv.size(), 100u) << file;
+        EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";
+      }
   }
   EXPECT_GE(entries, 2);
 }

@@ -1,0 +1,173 @@
+// Mesh ray queries over the two-level BVH: the top level over instances (world space), then each
+// instance's bottom level in its object space. Nodes hold both children's boxes; the nearer child
+// is visited first, the farther pushed on a small stack; leaves are intersected as soon as their
+// box is hit. Shadow rays stop at the first hit. With VKM_MESH_RAYQUERY the same queries go to the
+// driver's acceleration structures through GL_EXT_ray_query instead.
+#ifndef VKM_MESH_TRAVERSE_GLSL
+#define VKM_MESH_TRAVERSE_GLSL
+#if VKM_HAS_MESH
+#include "buffers.glsl"
+#include "triangle.glsl"
+
+#if VKM_MESH_RAYQUERY
+#extension GL_EXT_ray_query : require
+layout(set = 0, binding = VKM_BINDING_MESH_AS) uniform accelerationStructureEXT meshAccel;
+#endif
+
+// Box exit distances are stretched by a few ulps so rounding never culls a box the ray touches
+// (Ize 2013): boxes must not leak the rays the watertight test would hit.
+#if VKM_DOUBLE
+#define VKM_BOX_SLACK R(1.0000000000000004)
+#else
+#define VKM_BOX_SLACK R(1.0000004)
+#endif
+
+bool hitBox(vec3 lo, vec3 hi, WatertightRay r, real tMin, real tMax, out real tEnter) {
+  vec3r t0 = vec3r(lo) * r.invDirection - r.originScaled, t1 = vec3r(hi) * r.invDirection - r.originScaled;
+  vec3r near = min(t0, t1), far = max(t0, t1);
+  tEnter = max(maxComponent(near), tMin);
+  return tEnter <= min(minComponent(far) * VKM_BOX_SLACK, tMax);
+}
+
+// The closest hit of one leaf's triangles; returns true when it found one below `best`.
+bool intersectLeaf(uint ref, WatertightRay r, real tMin, inout real best, inout uint triangle,
+                   inout vec2r barycentric) {
+  uint first = ref & VKM_BVH_FIRST_MASK, count = ((ref >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
+  bool found = false;
+  for (uint i = first; i < first + count; ++i) {
+    MeshTriangle tri = VKM_MESH_TRIANGLE(i);
+    real t;
+    vec2r b;
+    bool front;
+    if (!intersectTriangle(r, vec3r(tri.v0.xyz), vec3r(tri.v1.xyz), vec3r(tri.v2.xyz), tMin, best, t, b, front)) continue;
+    uint id = floatBitsToUint(tri.v0.w);
+#if VKM_HAS_BACKFACE_CULLING
+    if (!front) {
+      uint m = VKM_MESH_INFO(id).material & ~VKM_MESH_FLAT;
+      if ((materials[m].flags & VKM_MATERIAL_CULL_BACKFACES) != 0u) continue;
+    }
+#endif
+    best = t;
+    triangle = id;
+    barycentric = b;
+    found = true;
+  }
+  return found;
+}
+
+// One instance's bottom level: the closest hit below `best` (or any, for shadow rays).
+bool traverseMesh(uint root, WatertightRay r, real tMin, bool anyHit, inout real best, inout uint triangle,
+                  inout vec2r barycentric) {
+  uint stack[VKM_BVH_STACK_SIZE];
+  uint depth = 0u, node = root;
+  bool found = false;
+  for (;;) {
+    BvhNode n = VKM_MESH_NODE(node);
+    uint left = floatBitsToUint(n.leftMin.w), right = floatBitsToUint(n.leftMax.w);
+    real tl, tr;
+    bool hitL = hitBox(n.leftMin.xyz, n.leftMax.xyz, r, tMin, best, tl);
+    bool hitR = right != VKM_BVH_EMPTY && hitBox(n.rightMin.xyz, n.rightMax.xyz, r, tMin, best, tr);
+    if (hitL && (left & VKM_BVH_LEAF) != 0u) {
+      found = intersectLeaf(left, r, tMin, best, triangle, barycentric) || found;
+      if (found && anyHit) return true;
+      hitL = false;
+    }
+    if (hitR && (right & VKM_BVH_LEAF) != 0u) {
+      found = intersectLeaf(right, r, tMin, best, triangle, barycentric) || found;
+      if (found && anyHit) return true;
+      hitR = false;
+    }
+    if (hitL && hitR) {
+      bool leftFirst = tl <= tr;
+      stack[depth++] = leftFirst ? right : left;
+      node = leftFirst ? left : right;
+    } else if (hitL || hitR) {
+      node = hitL ? left : right;
+    } else {
+      if (depth == 0u) break;
+      node = stack[--depth];
+    }
+  }
+  return found;
+}
+
+// Closest hit among the instances' triangles below hit.t; updates hit. anyHit: stop at the first.
+bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
+#if VKM_MESH_RAYQUERY
+  rayQueryEXT q;
+  uint flags = gl_RayFlagsOpaqueEXT | (anyHit ? gl_RayFlagsTerminateOnFirstHitEXT : 0u);
+  rayQueryInitializeEXT(q, meshAccel, flags, 0xffu, vec3(ray.origin), float(tMin), vec3(ray.direction), float(hit.t));
+  while (rayQueryProceedEXT(q)) {
+  }
+  if (rayQueryGetIntersectionTypeEXT(q, true) != gl_RayQueryCommittedIntersectionTriangleEXT) return false;
+  uint id = uint(rayQueryGetIntersectionInstanceCustomIndexEXT(q, true));
+  MeshInstance inst = meshInstances[id];
+  hit.t = real(rayQueryGetIntersectionTEXT(q, true));
+  hit.primitive = meshPrimitiveBase() + id;
+  // Geometry 0 of the mesh's BLAS: the primitive index is the triangle's index in its mesh.
+  hit.triangle = inst.firstTriangle + uint(rayQueryGetIntersectionPrimitiveIndexEXT(q, true));
+  hit.barycentric = vec2r(rayQueryGetIntersectionBarycentricsEXT(q, true));
+  uint own = VKM_MESH_INFO(hit.triangle).material & ~VKM_MESH_FLAT;
+  hit.material = inst.material != VKM_NO_MATERIAL ? inst.material : own;
+  return true;
+#else
+  if (scene.meshInstanceCount == 1u) {  // one instance: no top level to walk (12% faster here)
+    MeshInstance inst = meshInstances[0];
+    WatertightRay local = watertightRay(instancePoint(inst, ray.origin), instanceVector(inst, ray.direction));
+    uint triangle = 0u;
+    vec2r barycentric = vec2r(0);
+    if (!traverseMesh(inst.root, local, tMin, anyHit, hit.t, triangle, barycentric)) return false;
+    hit.primitive = meshPrimitiveBase() + inst.id;
+    hit.triangle = triangle;
+    hit.barycentric = barycentric;
+    hit.material = inst.material;
+    if (hit.material == VKM_NO_MATERIAL) hit.material = VKM_MESH_INFO(hit.triangle).material & ~VKM_MESH_FLAT;
+    return true;
+  }
+  WatertightRay world = watertightRay(ray.origin, ray.direction);
+  uint stack[VKM_BVH_STACK_SIZE];
+  uint depth = 0u, node = 0u;
+  bool found = false;
+  for (;;) {
+    BvhNode n = tlasNodes[node];
+    uint refs[2] = uint[2](floatBitsToUint(n.leftMin.w), floatBitsToUint(n.leftMax.w));
+    real tl, tr;
+    bool hits[2] = bool[2](hitBox(n.leftMin.xyz, n.leftMax.xyz, world, tMin, hit.t, tl),
+                           refs[1] != VKM_BVH_EMPTY && hitBox(n.rightMin.xyz, n.rightMax.xyz, world, tMin, hit.t, tr));
+    for (int c = 0; c < 2; ++c) {
+      if (!hits[c] || (refs[c] & VKM_BVH_LEAF) == 0u) continue;
+      hits[c] = false;
+      uint first = refs[c] & VKM_BVH_FIRST_MASK, count = ((refs[c] >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
+      for (uint k = first; k < first + count; ++k) {
+        MeshInstance inst = meshInstances[k];
+        WatertightRay local = watertightRay(instancePoint(inst, ray.origin), instanceVector(inst, ray.direction));
+        uint triangle = 0u;
+        vec2r barycentric = vec2r(0);
+        if (!traverseMesh(inst.root, local, tMin, anyHit, hit.t, triangle, barycentric)) continue;
+        found = true;
+        hit.primitive = meshPrimitiveBase() + inst.id;
+        hit.triangle = triangle;
+        hit.barycentric = barycentric;
+        hit.material = inst.material;
+        if (anyHit) return true;
+      }
+    }
+    if (hits[0] && hits[1]) {
+      bool leftFirst = tl <= tr;
+      stack[depth++] = leftFirst ? refs[1] : refs[0];
+      node = leftFirst ? refs[0] : refs[1];
+    } else if (hits[0] || hits[1]) {
+      node = hits[0] ? refs[0] : refs[1];
+    } else {
+      if (depth == 0u) break;
+      node = stack[--depth];
+    }
+  }
+  // The material of the closest triangle, once: the instance's override or the triangle's own.
+  if (found && hit.material == VKM_NO_MATERIAL) hit.material = VKM_MESH_INFO(hit.triangle).material & ~VKM_MESH_FLAT;
+  return found;
+#endif
+}
+
+#endif
+#endif

@@ -1,0 +1,171 @@
+#include "gpu/mesh_packing.h"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "core/error.h"
+#include "gpu/layout.h"
+#include "mesh/triangle_mesh.h"
+
+namespace vkm {
+namespace {
+
+using F4 = gpu::LayoutF::f32x4;
+using GpuNode = gpu::LayoutF::BvhNode;
+
+template <typename T>
+void append(Bytes& out, const T& value) {
+  size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &value, sizeof(T));
+}
+
+F4 f4(glm::vec3 v, uint32_t bits) { return {v.x, v.y, v.z, std::bit_cast<float>(bits)}; }
+F4 f4(glm::vec3 v, float w = 0) { return {v.x, v.y, v.z, w}; }
+
+BvhQuality toBvhQuality(BvhBuildQuality q) {
+  switch (q) {
+    case BvhBuildQuality::Fast: return BvhQuality::Fast;
+    case BvhBuildQuality::High: return BvhQuality::High;
+    default: return BvhQuality::Balanced;
+  }
+}
+
+// Flattens a binary BVH into nodes that hold both children's boxes, depth first with the left
+// child right after its parent. Leaves refer to `leafBase` + their first primitive in leaf order,
+// or with `byId` (leaves of one primitive) to the primitive's own id.
+uint32_t flatten(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, Bytes& out, bool byId = false) {
+  auto ref = [&](const BvhNode& child, auto&& self) -> uint32_t {
+    if (child.leaf()) {
+      uint32_t first = byId ? bvh.primitives[child.first] : leafBase + child.first;
+      if (first > VKM_BVH_FIRST_MASK || child.count > kBvhMaxLeafSize)
+        fail(ErrorKind::Input, "meshes: more than " + std::to_string(VKM_BVH_FIRST_MASK + 1u) + " triangles in one scene");
+      return VKM_BVH_LEAF | ((child.count - 1) << VKM_BVH_COUNT_SHIFT) | first;
+    }
+    return self(child, self);
+  };
+  std::vector<GpuNode> nodes;
+  auto emit = [&](const BvhNode& node, auto&& self) -> uint32_t {
+    uint32_t index = static_cast<uint32_t>(nodes.size());
+    nodes.emplace_back();
+    const BvhNode& l = bvh.nodes[node.first];
+    const BvhNode& r = bvh.nodes[node.first + 1];
+    uint32_t lref = ref(l, self), rref = ref(r, self);
+    nodes[index] = {f4(l.bounds.min, lref), f4(l.bounds.max, rref), f4(r.bounds.min), f4(r.bounds.max)};
+    return nodeBase + index;
+  };
+  const BvhNode& root = bvh.nodes[0];
+  uint32_t rootIndex;
+  if (root.leaf()) {  // a tiny mesh: one node with the leaf left and nothing right
+    rootIndex = nodeBase;
+    uint32_t lref = VKM_BVH_LEAF | ((root.count - 1) << VKM_BVH_COUNT_SHIFT) |
+                    (byId ? bvh.primitives[root.first] : leafBase + root.first);
+    nodes.push_back({f4(root.bounds.min, lref), f4(root.bounds.max, VKM_BVH_EMPTY), f4(root.bounds.min), f4(root.bounds.max)});
+  } else {
+    rootIndex = emit(root, emit);
+  }
+  for (const GpuNode& n : nodes) append(out, n);
+  return rootIndex;
+}
+
+}  // namespace
+
+Aabb transformBounds(const Aabb& box, const glm::dmat4& m) {
+  Aabb out;
+  for (int c = 0; c < 8; ++c) {
+    glm::dvec3 p((c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y, (c & 4) ? box.max.z : box.min.z);
+    glm::dvec3 w(m * glm::dvec4(p, 1.0));
+    // Round outward so the float box holds the double one.
+    out.grow(glm::vec3(std::nextafter(float(w.x), -INFINITY), std::nextafter(float(w.y), -INFINITY),
+                       std::nextafter(float(w.z), -INFINITY)));
+    out.grow(glm::vec3(std::nextafter(float(w.x), INFINITY), std::nextafter(float(w.y), INFINITY),
+                       std::nextafter(float(w.z), INFINITY)));
+  }
+  return out;
+}
+
+PackedMeshes packMeshes(const SceneDesc& scene) {
+  PackedMeshes out;
+  uint32_t vertexBase = 0, triangleBase = 0, nodeBase = 0;
+  for (const MeshDesc& desc : scene.meshes) {
+    const TriangleMesh& mesh = *desc.mesh;
+    std::vector<Aabb> boxes(mesh.triangles.size());
+    Aabb meshBounds;
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const glm::uvec3& tri = mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) boxes[t].grow(mesh.positions[tri[k]]);
+      meshBounds.grow(boxes[t]);
+    }
+    Bvh bvh = buildBvh(boxes, {toBvhQuality(scene.quality.bvhQuality), 0});
+    out.buildMs += bvh.buildMs;
+    out.maxDepth = std::max(out.maxDepth, bvh.depth);
+    out.firstVertex.push_back(vertexBase);
+    out.firstTriangle.push_back(triangleBase);
+    out.bounds.push_back(meshBounds);
+
+    size_t before = out.nodes.size() / sizeof(GpuNode);
+    out.roots.push_back(flatten(bvh, nodeBase, triangleBase, out.nodes));
+    nodeBase += static_cast<uint32_t>(out.nodes.size() / sizeof(GpuNode) - before);
+
+    bool flat = mesh.normals.empty();
+    for (uint32_t t : bvh.primitives) {
+      const glm::uvec3& tri = mesh.triangles[t];
+      gpu::LayoutF::MeshTriangle g{f4(mesh.positions[tri.x], triangleBase + t), f4(mesh.positions[tri.y]),
+                                   f4(mesh.positions[tri.z])};
+      append(out.triangles, g);
+    }
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const glm::uvec3& tri = mesh.triangles[t];
+      uint32_t material = desc.materials[mesh.triangleMaterial[t]] | (flat ? VKM_MESH_FLAT : 0u);
+      append(out.infos, gpu::LayoutF::MeshTriangleInfo{vertexBase + tri.x, vertexBase + tri.y, vertexBase + tri.z, material});
+      for (int k = 0; k < 3; ++k) append(out.indices, tri[k]);
+    }
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];
+      glm::vec3 n = flat ? glm::vec3(0) : mesh.normals[v];
+      append(out.vertices, gpu::LayoutF::MeshVertex{f4(mesh.positions[v], uv.x), f4(n, uv.y)});
+    }
+    vertexBase += static_cast<uint32_t>(mesh.positions.size());
+    triangleBase += static_cast<uint32_t>(mesh.triangles.size());
+  }
+  out.triangleCount = triangleBase;
+  out.nodeCount = nodeBase;
+  return out;
+}
+
+template <typename L>
+PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& meshes) {
+  using R = typename L::real;
+  std::vector<Aabb> boxes;
+  for (const MeshInstanceDesc& inst : scene.meshInstances)
+    boxes.push_back(transformBounds(meshes.bounds[inst.mesh], inst.worldFromObject));
+  PackedInstances out;
+  // Leaves of one instance each, referring to it by id: the instance array stays in scene order.
+  Bvh top = buildBvh(boxes, {BvhQuality::High, 1, 1});
+  out.depth = top.depth;
+  flatten(top, 0, 0, out.tlasNodes, true);
+  for (uint32_t i = 0; i < scene.meshInstances.size(); ++i) {
+    const MeshInstanceDesc& inst = scene.meshInstances[i];
+    glm::dmat4 objectFromWorld = glm::inverse(inst.worldFromObject);
+    typename L::MeshInstance g{};
+    g.root = meshes.roots[inst.mesh];
+    g.material = inst.material ? *inst.material : VKM_NO_MATERIAL;
+    g.firstTriangle = meshes.firstTriangle[inst.mesh];
+    g.id = i;  // hits report the scene's order
+    typename L::real4* rows[] = {&g.row0, &g.row1, &g.row2};
+    for (int r = 0; r < 3; ++r)
+      *rows[r] = {R(objectFromWorld[0][r]), R(objectFromWorld[1][r]), R(objectFromWorld[2][r]), R(objectFromWorld[3][r])};
+    append(out.instances, g);
+  }
+  return out;
+}
+
+PackedInstances packInstances(const SceneDesc& scene, const PackedMeshes& meshes, Precision precision) {
+  if (scene.meshInstances.empty()) return {};
+  return precision == Precision::Double ? packInstancesIn<gpu::LayoutD>(scene, meshes)
+                                        : packInstancesIn<gpu::LayoutF>(scene, meshes);
+}
+
+}  // namespace vkm

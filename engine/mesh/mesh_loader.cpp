@@ -1,0 +1,142 @@
+#include "mesh/mesh_loader.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace vkm {
+namespace {
+
+glm::dvec3 rgb(const aiColor3D& c) { return {c.r, c.g, c.b}; }
+double maxComponent(glm::dvec3 v) { return std::max({v.x, v.y, v.z}); }
+
+// The file's diffuse (or base colour) texture as an image texture, resolved against its folder.
+void mapTexture(const aiMaterial& m, aiTextureType type, const std::filesystem::path& folder, MaterialDesc& d) {
+  aiString path;
+  if (m.GetTexture(type, 0, &path) != AI_SUCCESS || path.length == 0) return;
+  std::string file = path.C_Str();
+  if (file.starts_with("*")) return;  // embedded in a .glb: not supported, the base colour stays
+  d.texture.kind = TextureKind::Image;
+  d.texture.target = TextureTarget::Diffuse;
+  d.texture.file = (folder / file).lexically_normal().string();
+}
+
+// OBJ/MTL and other Phong-style files: Kd -> C (k_d 1), Ka -> k_a (relative to Kd), Ks -> S (k_s 1),
+// Ns -> n, d -> k_t = 1 - d, Ni -> ior, map_Kd -> an image texture.
+MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& folder) {
+  MaterialDesc d;
+  aiString name;
+  if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) d.name = name.C_Str();
+  aiColor3D kd(0.8f, 0.8f, 0.8f), ka(0, 0, 0), ks(0, 0, 0);
+  m.Get(AI_MATKEY_COLOR_DIFFUSE, kd);
+  m.Get(AI_MATKEY_COLOR_AMBIENT, ka);
+  m.Get(AI_MATKEY_COLOR_SPECULAR, ks);
+  d.color = rgb(kd);
+  d.kd = 1;
+  double diffuse = maxComponent(d.color);
+  d.ka = diffuse > 0 ? std::min(1.0, maxComponent(rgb(ka)) / diffuse) : 0;
+  if (d.ka == 0) d.ka = 0.1;  // files without Ka still get some ambient
+  d.specularColor = rgb(ks);
+  d.ks = maxComponent(d.specularColor) > 0 ? 1 : 0;
+  float shininess = 0, opacity = 1, ior = 1.5f;
+  if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && shininess > 0) d.shininess = shininess;
+  if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS) d.kt = std::clamp(1.0 - double(opacity), 0.0, 1.0);
+  if (m.Get(AI_MATKEY_REFRACTI, ior) == AI_SUCCESS && ior > 0) d.ior = ior;
+  mapTexture(m, aiTextureType_DIFFUSE, folder, d);
+  return d;
+}
+
+// glTF's metallic-roughness onto the classic model: C = base (1 - metallic), k_d 1, k_a 0.1;
+// Schlick's W with F0 = mix(0.04, base, metallic) and k_s 1; the Blinn exponent equivalent to the
+// roughness (alpha = roughness^2, n = 2 / alpha^2 - 2); k_t = 1 - alpha for blended materials.
+MaterialDesc gltfMaterial(const aiMaterial& m, const std::filesystem::path& folder) {
+  MaterialDesc d = classicMaterial(m, folder);
+  aiColor4D base(1, 1, 1, 1);
+  if (m.Get(AI_MATKEY_BASE_COLOR, base) != AI_SUCCESS) m.Get(AI_MATKEY_COLOR_DIFFUSE, base);
+  float metallic = 1, roughness = 1;
+  m.Get(AI_MATKEY_METALLIC_FACTOR, metallic);
+  m.Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness);
+  glm::dvec3 baseColor(base.r, base.g, base.b);
+  d.color = baseColor * (1.0 - double(metallic));
+  d.kd = 1;
+  d.ka = 0.1;
+  d.fresnel = FresnelMode::Schlick;
+  d.f0 = glm::mix(glm::dvec3(0.04), baseColor, double(metallic));
+  d.specularColor = glm::dvec3(1);
+  d.ks = 1;
+  d.specularModel = SpecularModel::Blinn;
+  double alpha = std::max(1e-3, double(roughness) * double(roughness));
+  d.shininess = std::min(1e6, 2.0 / (alpha * alpha) - 2.0);
+  aiString mode;
+  d.kt = m.Get("$mat.gltf.alphaMode", 0, 0, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "BLEND"
+             ? std::clamp(1.0 - double(base.a), 0.0, 1.0)
+             : 0.0;
+  d.texture = {};
+  mapTexture(m, aiTextureType_BASE_COLOR, folder, d);
+  if (d.texture.kind == TextureKind::None) mapTexture(m, aiTextureType_DIFFUSE, folder, d);
+  return d;
+}
+
+}  // namespace
+
+TriangleMesh loadMesh(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) fail(ErrorKind::Input, path + ": no such mesh file");
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                     aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)
+    fail(ErrorKind::Input, path + ": cannot read the mesh: " + importer.GetErrorString());
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  bool gltf = ext == ".gltf" || ext == ".glb";
+  std::filesystem::path folder = std::filesystem::path(path).parent_path();
+
+  TriangleMesh mesh;
+  mesh.source = path;
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i)
+    mesh.materials.push_back(gltf ? gltfMaterial(*scene->mMaterials[i], folder) : classicMaterial(*scene->mMaterials[i], folder));
+  if (mesh.materials.empty()) mesh.materials.emplace_back();
+  bool anyNormals = false, anyUvs = false;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    anyNormals = anyNormals || scene->mMeshes[m]->HasNormals();
+    anyUvs = anyUvs || scene->mMeshes[m]->HasTextureCoords(0);
+  }
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh& am = *scene->mMeshes[m];
+    if (!(am.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    uint32_t base = static_cast<uint32_t>(mesh.positions.size());
+    for (unsigned v = 0; v < am.mNumVertices; ++v) {
+      mesh.positions.emplace_back(am.mVertices[v].x, am.mVertices[v].y, am.mVertices[v].z);
+      if (anyNormals)
+        mesh.normals.push_back(am.HasNormals() ? glm::vec3(am.mNormals[v].x, am.mNormals[v].y, am.mNormals[v].z)
+                                               : glm::vec3(0));
+      if (anyUvs)
+        mesh.uvs.push_back(am.HasTextureCoords(0) ? glm::vec2(am.mTextureCoords[0][v].x, am.mTextureCoords[0][v].y)
+                                                  : glm::vec2(0));
+    }
+    uint32_t material = std::min<uint32_t>(am.mMaterialIndex, static_cast<uint32_t>(mesh.materials.size() - 1));
+    for (unsigned f = 0; f < am.mNumFaces; ++f) {
+      const aiFace& face = am.mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      mesh.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
+      mesh.triangleMaterial.push_back(material);
+    }
+  }
+  if (mesh.triangles.empty()) fail(ErrorKind::Input, path + ": the file has no triangles");
+  for (const glm::vec3& p : mesh.positions)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      fail(ErrorKind::Input, path + ": a vertex position is NaN or infinite");
+  return mesh;
+}
+
+}  // namespace vkm

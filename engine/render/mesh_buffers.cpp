@@ -1,0 +1,63 @@
+#include "render/mesh_buffers.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "render/ray_query_scene.h"
+#include "shared/constants.h"
+#include "vulkan/context.h"
+
+namespace vkm {
+namespace {
+
+Buffer upload(const Context& ctx, const Bytes& bytes, VkBufferUsageFlags usage, const char* name) {
+  Buffer b(ctx, std::max<size_t>(bytes.size(), 64), usage, MemoryUse::Upload, name);
+  if (!bytes.empty()) b.write(bytes.data(), bytes.size());
+  return b;
+}
+
+}  // namespace
+
+MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery) {
+  PackedMeshes meshes = packMeshes(scene);
+  PackedInstances instances = packInstances(scene, meshes, precision);
+  stats_.triangles = meshes.triangleCount;
+  stats_.instances = scene.meshInstances.size();
+  stats_.nodes = meshes.nodeCount;
+  stats_.buildMs = meshes.buildMs;
+  stats_.depth = meshes.maxDepth;
+  if (meshes.maxDepth > VKM_BVH_STACK_SIZE || instances.depth > VKM_BVH_STACK_SIZE)
+    fail(ErrorKind::Input, scene.file + ": a mesh BVH is " + std::to_string(std::max(meshes.maxDepth, instances.depth)) +
+                               " levels deep, more than the traversal stack's " + std::to_string(VKM_BVH_STACK_SIZE));
+  if (!scene.meshes.empty() && !ctx.info().bufferDeviceAddress)
+    fail(ErrorKind::Device, scene.file + ": meshes need bufferDeviceAddress, which " + ctx.info().name + " lacks");
+
+  VkBufferUsageFlags addressed = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+  VkBufferUsageFlags buildInput = rayQuery ? VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR : 0;
+  nodes_ = upload(ctx, meshes.nodes, addressed, "mesh BVH nodes");
+  triangles_ = upload(ctx, meshes.triangles, addressed, "mesh triangles");
+  infos_ = upload(ctx, meshes.infos, addressed, "mesh triangle infos");
+  vertices_ = upload(ctx, meshes.vertices, addressed | buildInput, "mesh vertices");
+  if (rayQuery) indices_ = upload(ctx, meshes.indices, addressed | buildInput, "mesh indices");
+  instances_ = upload(ctx, instances.instances, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "mesh instances");
+  tlas_ = upload(ctx, instances.tlasNodes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "mesh top-level BVH");
+  addresses_ = {nodes_.deviceAddress(), triangles_.deviceAddress(), infos_.deviceAddress(), vertices_.deviceAddress(),
+                static_cast<uint32_t>(scene.meshInstances.size())};
+  for (const Buffer* b : {&nodes_, &triangles_, &infos_, &vertices_, &indices_, &instances_, &tlas_})
+    stats_.gpuBytes += b->size();
+  if (rayQuery && !scene.meshInstances.empty()) {
+    rayQuery_ = std::make_unique<RayQueryScene>(ctx, scene, meshes, vertices_, indices_);
+    stats_.accelBuildMs = rayQuery_->buildMs();
+    stats_.gpuBytes += rayQuery_->bytes();
+  }
+}
+
+MeshBuffers::~MeshBuffers() = default;
+
+void MeshBuffers::bind(const ComputeProgram& program) const {
+  program.bindBuffer(VKM_BINDING_MESH_INSTANCES, instances_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  program.bindBuffer(VKM_BINDING_MESH_TLAS, tlas_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  if (rayQuery_) rayQuery_->bind(program);
+}
+
+}  // namespace vkm

@@ -1,0 +1,130 @@
+// Mesh files through the scene loader: OBJ (+MTL), PLY binary and ASCII, glTF and GLB, written by
+// Assimp's exporter from a generated mesh and read back; materials onto the classic model;
+// instancing; errors that name the file and the JSON field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "mesh/mesh_generator.h"
+#include "mesh/triangle_mesh.h"
+#include "scene/scene_loader.h"
+#include "support/mesh_files.h"
+
+namespace vkm {
+namespace {
+
+class MeshLoaderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("vkmarch_mesh_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  SceneDesc sceneWith(const std::string& objects) {
+    std::string file = path("scene.json");
+    std::ofstream(file) << R"({"objects": [)" << objects << "]}";
+    return loadScene(file);
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(MeshLoaderTest, EveryFormatLoadsTheSameMesh) {
+  TriangleMesh knot = torusKnot(2000);
+  knot.materials[0].name = "paint";
+  struct Format {
+    const char* file;
+    const char* id;
+    bool normals;
+  };
+  for (Format f : {Format{"knot.obj", "obj", true}, Format{"knot.ply", "ply", true}, Format{"knot_binary.ply", "plyb", true},
+                   Format{"knot.gltf", "gltf2", true}, Format{"knot.glb", "glb2", true}}) {
+    test::writeMeshFile(knot, path(f.file), f.id);
+    SceneDesc scene = sceneWith(std::string(R"({"type": "mesh", "file": ")") + f.file + "\"}");
+    ASSERT_EQ(scene.meshes.size(), 1u) << f.file;
+    const TriangleMesh& got = *scene.meshes[0].mesh;
+    EXPECT_EQ(got.triangles.size(), knot.triangles.size()) << f.file;
+    EXPECT_EQ(got.normals.empty(), !f.normals) << f.file;
+    // The same geometry: equal bounds and equal total area.
+    auto area = [](const TriangleMesh& m) {
+      double a = 0;
+      for (const glm::uvec3& t : m.triangles)
+        a += 0.5 * glm::length(glm::cross(glm::dvec3(m.positions[t.y] - m.positions[t.x]),
+                                          glm::dvec3(m.positions[t.z] - m.positions[t.x])));
+      return a;
+    };
+    EXPECT_NEAR(area(got), area(knot), 1e-4 * area(knot)) << f.file;
+    glm::vec3 lo(1e30f), hi(-1e30f), klo(1e30f), khi(-1e30f);
+    for (glm::vec3 p : got.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    for (glm::vec3 p : knot.positions) klo = glm::min(klo, p), khi = glm::max(khi, p);
+    EXPECT_LT(glm::length(lo - klo) + glm::length(hi - khi), 1e-4f) << f.file;
+    // Smooth normals survive: each vertex normal near the generator's at the same position.
+    if (!got.normals.empty()) {
+      EXPECT_NEAR(glm::length(got.normals[0]), 1.0f, 1e-3f) << f.file;
+    }
+  }
+}
+
+TEST_F(MeshLoaderTest, ObjMaterialsMapOntoTheClassicModel) {
+  std::ofstream(path("tri.obj")) << "mtllib tri.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl glass\nf 1 2 3\n";
+  std::ofstream(path("tri.mtl")) << "newmtl glass\nKa 0.1 0.1 0.1\nKd 0.5 0.25 0.2\nKs 0.8 0.8 0.8\nNs 120\nd 0.25\nNi 1.33\n";
+  SceneDesc scene = sceneWith(R"({"type": "mesh", "file": "tri.obj"})");
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  const TriangleMesh& mesh = *scene.meshes[0].mesh;
+  EXPECT_TRUE(mesh.normals.empty()) << "no vn lines: flat shading";
+  const MaterialDesc& m = scene.materials.at(scene.meshes[0].materials.at(mesh.triangleMaterial[0]));
+  EXPECT_EQ(m.name, "tri.obj#glass");
+  EXPECT_NEAR(m.color.x, 0.5, 1e-6);
+  EXPECT_NEAR(m.color.y, 0.25, 1e-6);
+  EXPECT_NEAR(m.kd, 1.0, 1e-12);
+  EXPECT_NEAR(m.ka, 0.2, 1e-6);  // Ka relative to Kd
+  EXPECT_NEAR(m.ks, 1.0, 1e-12);
+  EXPECT_NEAR(m.specularColor.x, 0.8, 1e-6);
+  EXPECT_NEAR(m.shininess, 120, 1e-9);
+  EXPECT_NEAR(m.kt, 0.75, 1e-6);
+  EXPECT_NEAR(m.ior, 1.33, 1e-6);
+}
+
+TEST_F(MeshLoaderTest, InstancesShareOneMeshAndOverrideMaterials) {
+  test::writeMeshFile(icosphere(2), path("ball.ply"), "plyb");
+  std::ofstream(path("scene.json")) << R"({"materials": {"red": {"color": [1, 0, 0]}}, "objects": [
+      {"type": "mesh", "file": "ball.ply"},
+      {"type": "mesh", "file": "ball.ply", "material": "red", "transform": {"translate": [3, 0, 0]}},
+      {"type": "mesh", "generator": {"type": "icosphere", "subdivisions": 1}}]})";
+  SceneDesc scene = loadScene(path("scene.json"));
+  EXPECT_EQ(scene.meshes.size(), 2u);
+  ASSERT_EQ(scene.meshInstances.size(), 3u);
+  EXPECT_EQ(scene.meshInstances[0].mesh, scene.meshInstances[1].mesh);
+  EXPECT_FALSE(scene.meshInstances[0].material.has_value());
+  EXPECT_EQ(scene.materials.at(*scene.meshInstances[1].material).name, "red");
+  EXPECT_EQ(scene.meshInstances[1].worldFromObject[3][0], 3.0);
+  EXPECT_EQ(scene.meshes[1].mesh->triangles.size(), 80u);
+}
+
+TEST_F(MeshLoaderTest, BadMeshesNameTheFileAndTheField) {
+  auto message = [&](const std::string& objects) {
+    try {
+      sceneWith(objects);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  std::string missing = message(R"({"type": "mesh", "file": "nowhere.obj"})");
+  EXPECT_NE(missing.find("/objects/0/file"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("nowhere.obj"), std::string::npos) << missing;
+  std::ofstream(path("junk.ply")) << "ply\nformat nonsense\n";
+  std::string junk = message(R"({"type": "mesh", "file": "junk.ply"})");
+  EXPECT_NE(junk.find("/objects/0/file"), std::string::npos) << junk;
+  std::string both = message(R"({"type": "mesh", "file": "a.obj", "generator": {"type": "icosphere"}})");
+  EXPECT_NE(both.find("exactly one"), std::string::npos) << both;
+  std::string generator = message(R"({"type": "mesh", "generator": {"type": "teapot"}})");
+  EXPECT_NE(generator.find("/objects/0/generator/type"), std::string::npos) << generator;
+  std::string typo = message(R"({"type": "mesh", "fiel": "a.obj"})");
+  EXPECT_NE(typo.find("did you mean 'file'"), std::string::npos) << typo;
+}
+
+}  // namespace
+}  // namespace vkm

@@ -1,0 +1,269 @@
+// Meshes on the device: closest hits against a brute-force CPU intersector on random rays (same
+// triangle, distance to 1e-5 relative), watertightness on shared edges and vertices, instancing,
+// back faces, the ray-query backend against the BVH, a closed-form flat triangle, and a mesh
+// larger than lavapipe's 128 MiB storage-buffer range.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "mesh/mesh_generator.h"
+#include "mesh/triangle_mesh.h"
+#include "scene/scene_loader.h"
+#include "support/gpu_test.h"
+
+namespace vkm::test {
+namespace {
+
+class MeshTest : public ValidationGuard {};
+
+void addMesh(SceneDesc& scene, std::shared_ptr<const TriangleMesh> mesh, std::vector<glm::dmat4> placements,
+             std::optional<uint32_t> material = std::nullopt) {
+  MeshDesc d;
+  d.source = mesh->source;
+  d.mesh = std::move(mesh);
+  d.materials = {material.value_or(0)};
+  scene.meshes.push_back(d);
+  for (const glm::dmat4& m : placements) {
+    MeshInstanceDesc inst;
+    inst.mesh = static_cast<uint32_t>(scene.meshes.size() - 1);
+    inst.worldFromObject = m;
+    inst.material = material;
+    scene.meshInstances.push_back(inst);
+  }
+}
+
+struct CpuHit {
+  bool hit = false;
+  double t = 1e300, second = 1e300;  // the closest and the next closest other triangle
+  uint32_t triangle = 0, instance = 0;
+};
+
+// Brute force in double: every triangle of every instance (Moller-Trumbore in object space).
+CpuHit bruteForce(const SceneDesc& scene, const Ray3& ray) {
+  CpuHit best;
+  uint32_t firstTriangle = 0;
+  std::vector<uint32_t> firsts;
+  for (const MeshDesc& m : scene.meshes) {
+    firsts.push_back(firstTriangle);
+    firstTriangle += static_cast<uint32_t>(m.mesh->triangles.size());
+  }
+  for (uint32_t i = 0; i < scene.meshInstances.size(); ++i) {
+    const MeshInstanceDesc& inst = scene.meshInstances[i];
+    const TriangleMesh& mesh = *scene.meshes[inst.mesh].mesh;
+    glm::dmat4 inv = glm::inverse(inst.worldFromObject);
+    glm::dvec3 o(inv * glm::dvec4(ray.origin, 1)), d(inv * glm::dvec4(ray.direction, 0));
+    for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+      glm::dvec3 a(mesh.positions[mesh.triangles[t].x]), b(mesh.positions[mesh.triangles[t].y]),
+          c(mesh.positions[mesh.triangles[t].z]);
+      glm::dvec3 e1 = b - a, e2 = c - a, p = glm::cross(d, e2);
+      double det = glm::dot(e1, p);
+      if (std::abs(det) < 1e-300) continue;
+      glm::dvec3 s = o - a, q = glm::cross(s, e1);
+      double u = glm::dot(s, p) / det, v = glm::dot(d, q) / det, dist = glm::dot(e2, q) / det;
+      if (u < 0 || v < 0 || u + v > 1 || dist <= 0) continue;
+      if (dist < best.t) {
+        best.second = best.t;
+        best = {true, dist, best.second, firsts[inst.mesh] + t, i};
+      } else if (dist < best.second) {
+        best.second = dist;
+      }
+    }
+  }
+  return best;
+}
+
+SceneDesc instancedScene() {
+  SceneDesc scene = parseScene("{}", "<test>");
+  addMesh(scene, std::make_shared<TriangleMesh>(torusKnot(4000)),
+          {glm::dmat4(1.0), glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -3)) *
+                                glm::rotate(glm::dmat4(1.0), 0.7, glm::dvec3(1, 0, 0))});
+  addMesh(scene, std::make_shared<TriangleMesh>(icosphere(3)),
+          {glm::translate(glm::dmat4(1.0), glm::dvec3(2.5, 0.5, -1)) * glm::scale(glm::dmat4(1.0), glm::dvec3(0.5, 1.2, 0.8))});
+  return scene;
+}
+
+TEST_F(MeshTest, HitsMatchBruteForceOnRandomRays) {
+  SceneDesc scene = instancedScene();
+  std::mt19937 rng(51);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Ray3> rays;
+  for (int i = 0; i < 1500; ++i) {
+    glm::dvec3 o = 7.0 * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng))) + glm::dvec3(1, 0, -1.5);
+    glm::dvec3 target = glm::dvec3(1.5 * u(rng) + 1, 1.5 * u(rng), 2.5 * u(rng) - 1.5);
+    rays.push_back({o, (target - o) * (0.5 + 0.5 * (u(rng) + 1))});  // not unit length
+  }
+  for (Precision p : {Precision::Float, Precision::Double}) {
+    std::vector<ProbeResult> got = probe(scene, rays, p);
+    size_t hits = 0, ambiguous = 0;
+    uint32_t meshBase = 0;  // no analytic or SDF objects: instance ids start at 0
+    for (size_t i = 0; i < rays.size(); ++i) {
+      CpuHit want = bruteForce(scene, rays[i]);
+      ASSERT_EQ(got[i].hit, want.hit) << "ray " << i << (p == Precision::Double ? " double" : " float");
+      EXPECT_EQ(got[i].anyHit, want.hit) << i;
+      if (!want.hit) continue;
+      ++hits;
+      EXPECT_NEAR(got[i].t, want.t, 1e-5 * want.t) << "ray " << i;
+      EXPECT_EQ(got[i].primitive, meshBase + want.instance) << "ray " << i;
+      // The same triangle, unless another lies within the tolerance (a shared edge).
+      if (want.second - want.t < 1e-5 * want.t) {
+        ++ambiguous;
+      } else {
+        EXPECT_EQ(got[i].triangle, want.triangle) << "ray " << i;
+      }
+    }
+    EXPECT_GT(hits, 500u);
+    EXPECT_LT(ambiguous, hits / 20);
+  }
+}
+
+// Rays aimed exactly at the vertices and edge midpoints of a closed mesh, from outside: with the
+// watertight test none slips through (a miss would show the background behind the sphere).
+TEST_F(MeshTest, RaysThroughSharedEdgesAndVerticesNeverMiss) {
+  SceneDesc scene = parseScene("{}", "<test>");
+  auto ball = std::make_shared<TriangleMesh>(icosphere(3));
+  addMesh(scene, ball, {glm::dmat4(1.0)});
+  std::vector<Ray3> rays;
+  auto aim = [&](glm::dvec3 target) {
+    glm::dvec3 o = 3.0 * glm::normalize(target + glm::dvec3(0.01, 0.02, 0.03));
+    rays.push_back({o, target - o});
+  };
+  for (glm::vec3 v : ball->positions) aim(glm::dvec3(v));
+  for (const glm::uvec3& t : ball->triangles)
+    for (int k = 0; k < 3; ++k) aim(0.5 * (glm::dvec3(ball->positions[t[k]]) + glm::dvec3(ball->positions[t[(k + 1) % 3]])));
+  // And along the axes through a flat grid's vertices and edges, where the test's shear is exact.
+  SceneDesc grid = parseScene("{}", "<test>");
+  auto sheet = std::make_shared<TriangleMesh>();
+  const int n = 16;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) sheet->positions.emplace_back(float(x) / n, float(y) / n, 0.0f);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      uint32_t a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
+      sheet->triangles.push_back({a, b, d});
+      sheet->triangles.push_back({a, d, c});
+    }
+  sheet->triangleMaterial.assign(sheet->triangles.size(), 0);
+  sheet->materials.emplace_back();
+  addMesh(grid, sheet, {glm::dmat4(1.0)});
+  std::vector<Ray3> gridRays;
+  for (int y = 1; y < 2 * n; ++y)
+    for (int x = 1; x < 2 * n; ++x) gridRays.push_back({glm::dvec3(x * 0.5 / n, y * 0.5 / n, 1.0), glm::dvec3(0, 0, -1)});
+  for (Precision p : {Precision::Float, Precision::Double}) {
+    size_t misses = 0;
+    for (const ProbeResult& r : probe(scene, rays, p)) misses += !r.hit;
+    EXPECT_EQ(misses, 0u) << "of " << rays.size() << " rays at the sphere's vertices and edges";
+    misses = 0;
+    for (const ProbeResult& r : probe(grid, gridRays, p)) misses += !r.hit;
+    EXPECT_EQ(misses, 0u) << "of " << gridRays.size() << " rays at the grid's vertices and edges";
+  }
+}
+
+TEST_F(MeshTest, BackFacesAreCulledPerMaterial) {
+  for (bool cull : {false, true}) {
+    SceneDesc scene = parseScene(std::string(R"({"materials": {"m": {"backfaces": ")") + (cull ? "cull" : "show") + "\"}}}",
+                                 "<test>");
+    auto tri = std::make_shared<TriangleMesh>();
+    tri->positions = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};  // counter-clockwise seen from +z
+    tri->triangles = {{0, 1, 2}};
+    tri->triangleMaterial = {0};
+    tri->materials.emplace_back();
+    addMesh(scene, tri, {glm::dmat4(1.0)}, 1u);
+    std::vector<ProbeResult> got = probe(scene, {{{0, 0, 2}, {0, 0, -1}}, {{0, 0, -2}, {0, 0, 1}}}, Precision::Float);
+    EXPECT_TRUE(got[0].hit) << "the front face";
+    EXPECT_EQ(got[1].hit, !cull) << "the back face, cull " << cull;
+    if (got[0].hit) {
+      EXPECT_NEAR(got[0].normal.z, 1.0, 1e-6) << "flat: the face normal";
+    }
+  }
+}
+
+TEST_F(MeshTest, RayQueryBackendAgreesWithTheBvh) {
+  if (!gpu().info().rayQuery) GTEST_SKIP() << gpu().info().name << " has no VK_KHR_ray_query";
+  SceneDesc scene = instancedScene();
+  std::mt19937 rng(61);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Ray3> rays;
+  for (int i = 0; i < 600; ++i) {
+    glm::dvec3 o = 7.0 * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+    rays.push_back({o, glm::normalize(glm::dvec3(1.5 * u(rng), 1.5 * u(rng), 2 * u(rng) - 1.5) - o)});
+  }
+  std::vector<ProbeResult> bvh = probe(scene, rays, Precision::Float);
+  std::vector<ProbeResult> rq = probe(scene, rays, Precision::Float, true);
+  size_t hits = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    CpuHit want = bruteForce(scene, rays[i]);
+    if (want.hit && want.second - want.t < 1e-4 * want.t) continue;  // an edge: either triangle
+    ASSERT_EQ(rq[i].hit, bvh[i].hit) << i;
+    if (!bvh[i].hit) continue;
+    ++hits;
+    EXPECT_NEAR(rq[i].t, bvh[i].t, 1e-4 * bvh[i].t) << i;
+    EXPECT_EQ(rq[i].primitive, bvh[i].primitive) << i;
+    EXPECT_EQ(rq[i].triangle, bvh[i].triangle) << i;
+    EXPECT_GT(glm::dot(rq[i].normal, bvh[i].normal), 0.9999) << i;
+  }
+  EXPECT_GT(hits, 150u);
+}
+
+// A flat triangle facing the camera under a directional light at 60 degrees: every covered pixel
+// is k_a I_a C + k_d I C cos(60) exactly.
+TEST_F(MeshTest, FlatTriangleHasTheClosedFormRadiance) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 32, "height": 32},
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 20},
+    "ambient": 0.5, "background": 0,
+    "materials": {"m": {"color": [0.8, 0.6, 0.4], "ka": 0.3, "kd": 0.7}},
+    "lights": [{"type": "directional", "direction": [0, -0.8660254037844386, -0.5], "intensity": 2}]})",
+                               "<test>");
+  auto tri = std::make_shared<TriangleMesh>();
+  tri->positions = {{-4, -4, 0}, {4, -4, 0}, {0, 4, 0}};
+  tri->triangles = {{0, 1, 2}};
+  tri->triangleMaterial = {0};
+  tri->materials.emplace_back();
+  addMesh(scene, tri, {glm::dmat4(1.0)}, 1u);
+  for (Precision p : {Precision::Float, Precision::Double}) {
+    RenderedImage image = renderScene(scene, p);
+    glm::dvec3 c(0.8, 0.6, 0.4), want = 0.3 * 0.5 * c + 0.7 * 2.0 * 0.5 * c;
+    for (uint32_t y = 8; y < 24; ++y)
+      for (uint32_t x = 8; x < 24; ++x) {
+        glm::dvec3 got = pixel(image, x, y);
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(got[k], want[k], 1e-5) << x << "," << y;
+      }
+  }
+}
+
+// 2.9 million triangles: 139 MB of triangles alone, past maxStorageBufferRange (128 MiB); the
+// arrays are read through device addresses.
+TEST_F(MeshTest, AMeshLargerThanTheStorageBufferRangeRenders) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 48, "height": 27},
+    "camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 45},
+    "background": 0, "ambient": 1,
+    "materials": {"m": {"color": 1, "ka": 1, "kd": 0}},
+    "objects": [{"type": "mesh", "generator": {"type": "torus_knot", "triangles": 2900000}, "material": "m"}]})",
+                               "<test>");
+  RenderSettings settings;
+  settings.progress = false;
+  Renderer renderer(gpu(), scene, settings);
+  EXPECT_GT(renderer.setupStats().meshTriangles, 2850000u);
+  EXPECT_GT(renderer.setupStats().meshGpuBytes, uint64_t(2) * 128 << 20);
+  EXPECT_GT(uint64_t(renderer.setupStats().meshTriangles) * 48, gpu().info().maxStorageBufferRange);
+  RenderedImage image = renderer.render();
+  // The knot's tube at a pixel the brute-force intersector says it covers; the centre is a hole.
+  size_t lit = 0;
+  for (size_t i = 0; i < image.rgb.size(); i += 3) lit += image.rgb[i] > 0.5f;
+  EXPECT_GT(lit, image.rgb.size() / 3 / 10);
+  size_t checked = 0;
+  for (uint32_t y = 1; y < image.height; y += 6)
+    for (uint32_t x = 1; x < image.width; x += 9) {
+      Ray3 ray = cameraRay(scene, x, y);
+      bool covered = bruteForce(scene, ray).hit;
+      EXPECT_EQ(pixel(image, x, y).x > 0.5, covered) << x << "," << y;
+      ++checked;
+    }
+  EXPECT_GT(checked, 20u);
+}
+
+}  // namespace
+}  // namespace vkm::test
