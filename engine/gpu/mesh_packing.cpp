@@ -1,6 +1,8 @@
 #include "gpu/mesh_packing.h"
 
+#include <array>
 #include <bit>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -33,41 +35,45 @@ BvhQuality toBvhQuality(BvhBuildQuality q) {
   }
 }
 
-// Flattens a binary BVH into nodes that hold both children's boxes, depth first with the left
-// child right after its parent. Leaves refer to `leafBase` + their first primitive in leaf order,
-// or with `byId` (leaves of one primitive) to the primitive's own id.
-uint32_t flatten(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, Bytes& out, bool byId = false) {
-  auto ref = [&](const BvhNode& child, auto&& self) -> uint32_t {
-    if (child.leaf()) {
-      uint32_t first = byId ? bvh.primitives[child.first] : leafBase + child.first;
-      if (first > VKM_BVH_FIRST_MASK || child.count > kBvhMaxLeafSize)
-        fail(ErrorKind::Input, "meshes: more than " + std::to_string(VKM_BVH_FIRST_MASK + 1u) + " triangles in one scene");
-      return VKM_BVH_LEAF | ((child.count - 1) << VKM_BVH_COUNT_SHIFT) | first;
-    }
-    return self(child, self);
+// Flattens a binary BVH depth first, the left child right after its parent, each node written
+// by `write(leftBox, leftRef, rightBox, rightRef)`. Leaves refer to `leafBase` + their first
+// primitive in leaf order, or with `byId` (leaves of one primitive) to the primitive's own id.
+template <typename Write>
+uint32_t flatten(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId, Write&& write) {
+  auto leafRef = [&](const BvhNode& leaf) {
+    uint32_t first = byId ? bvh.primitives[leaf.first] : leafBase + leaf.first;
+    if (first > VKM_BVH_FIRST_MASK || leaf.count > kBvhMaxLeafSize)
+      fail(ErrorKind::Input, "meshes: more than " + std::to_string(VKM_BVH_FIRST_MASK + 1u) + " triangles in one scene");
+    return VKM_BVH_LEAF | ((leaf.count - 1) << VKM_BVH_COUNT_SHIFT) | first;
   };
-  std::vector<GpuNode> nodes;
-  auto emit = [&](const BvhNode& node, auto&& self) -> uint32_t {
-    uint32_t index = static_cast<uint32_t>(nodes.size());
-    nodes.emplace_back();
-    const BvhNode& l = bvh.nodes[node.first];
-    const BvhNode& r = bvh.nodes[node.first + 1];
-    uint32_t lref = ref(l, self), rref = ref(r, self);
-    nodes[index] = {f4(l.bounds.min, lref), f4(l.bounds.max, rref), f4(r.bounds.min), f4(r.bounds.max)};
-    return nodeBase + index;
+  struct Slot {
+    Aabb left, right;
+    uint32_t leftRef = 0, rightRef = 0;
   };
+  std::vector<Slot> slots;
   const BvhNode& root = bvh.nodes[0];
-  uint32_t rootIndex;
   if (root.leaf()) {  // a tiny mesh: one node with the leaf left and nothing right
-    rootIndex = nodeBase;
-    uint32_t lref = VKM_BVH_LEAF | ((root.count - 1) << VKM_BVH_COUNT_SHIFT) |
-                    (byId ? bvh.primitives[root.first] : leafBase + root.first);
-    nodes.push_back({f4(root.bounds.min, lref), f4(root.bounds.max, VKM_BVH_EMPTY), f4(root.bounds.min), f4(root.bounds.max)});
+    slots.push_back({root.bounds, root.bounds, leafRef(root), VKM_BVH_EMPTY});
   } else {
-    rootIndex = emit(root, emit);
+    auto emit = [&](const BvhNode& node, auto&& self) -> uint32_t {
+      uint32_t index = static_cast<uint32_t>(slots.size());
+      slots.emplace_back();
+      const BvhNode& l = bvh.nodes[node.first];
+      const BvhNode& r = bvh.nodes[node.first + 1];
+      uint32_t lref = l.leaf() ? leafRef(l) : self(l, self);
+      uint32_t rref = r.leaf() ? leafRef(r) : self(r, self);
+      slots[index] = {l.bounds, r.bounds, lref, rref};
+      return nodeBase + index;
+    };
+    emit(root, emit);
   }
-  for (const GpuNode& n : nodes) append(out, n);
-  return rootIndex;
+  for (const Slot& s : slots) write(s.left, s.leftRef, s.right, s.rightRef);
+  return nodeBase;  // the root comes first
+}
+
+// A node of both children's float boxes.
+void writeFloatNode(Bytes& out, const Aabb& l, uint32_t lref, const Aabb& r, uint32_t rref) {
+  append(out, GpuNode{f4(l.min, lref), f4(l.max, rref), f4(r.min), f4(r.max)});
 }
 
 }  // namespace
@@ -106,7 +112,9 @@ PackedMeshes packMeshes(const SceneDesc& scene) {
     out.bounds.push_back(meshBounds);
 
     size_t before = out.nodes.size() / sizeof(GpuNode);
-    out.roots.push_back(flatten(bvh, nodeBase, triangleBase, out.nodes));
+    out.roots.push_back(flatten(bvh, nodeBase, triangleBase, false, [&](const Aabb& l, uint32_t lref, const Aabb& r, uint32_t rref) {
+      writeFloatNode(out.nodes, l, lref, r, rref);
+    }));
     nodeBase += static_cast<uint32_t>(out.nodes.size() / sizeof(GpuNode) - before);
 
     bool flat = mesh.normals.empty();
@@ -145,7 +153,9 @@ PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& mesh
   // Leaves of one instance each, referring to it by id: the instance array stays in scene order.
   Bvh top = buildBvh(boxes, {BvhQuality::High, 1, 1});
   out.depth = top.depth;
-  flatten(top, 0, 0, out.tlasNodes, true);
+  flatten(top, 0, 0, true, [&](const Aabb& l, uint32_t lref, const Aabb& r, uint32_t rref) {
+    writeFloatNode(out.tlasNodes, l, lref, r, rref);
+  });
   for (uint32_t i = 0; i < scene.meshInstances.size(); ++i) {
     const MeshInstanceDesc& inst = scene.meshInstances[i];
     glm::dmat4 objectFromWorld = glm::inverse(inst.worldFromObject);
