@@ -442,9 +442,9 @@ BoundingSphere sdfBound(const SdfNode& n) {
     }
   }
   if (isSmooth(n.op)) b.radius += n.k;  // smooth blends bulge by at most k/4
-  b.radius += n.round + n.onion;
   b.center = glm::dvec3(n.worldFromLocal * glm::dvec4(b.center, 1.0));
   b.radius *= uniformScale(n.worldFromLocal);
+  b.radius += n.round + n.onion;  // applied to the scaled distance (Emitter::emit): world units
   return b;
 }
 

@@ -420,3 +420,19 @@ TEST_F(SdfTest, NormalsOfBothTechniquesMatchTheSphere) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// Rounding and shells add world units after a node's scale: a sphere of radius 1 scaled by 0.5
+// and rounded by 0.2 reaches 0.7, and its bound must too.
+TEST(SdfBound, RoundingAfterScaleStaysInside) {
+  SceneDesc scene = sdfScene(R"({"type": "sphere", "radius": 1, "round": 0.2, "onion": 0.05, "transform": {"scale": 0.5}})");
+  BoundingSphere b = sdfBound(scene.sdfObjects[0].root);
+  EXPECT_NEAR(evaluateSdf(scene.sdfObjects[0].root, {0.75, 0, 0}), 0.0, 1e-12);
+  EXPECT_GE(b.radius, 0.75);
+  EXPECT_LE(b.radius, 0.75 + 1e-9);
+}
+
+}  // namespace
+}  // namespace vkm::test
