@@ -138,7 +138,7 @@ int runBench(const BenchOptions& opt) {
       std::printf("  meshes         %llu triangles in %llu instances (%s): BVH build %.1f ms%s, %.1f MiB on the device\n",
                   static_cast<unsigned long long>(setup.meshTriangles), static_cast<unsigned long long>(setup.meshInstances),
                   setup.meshBackend.c_str(), setup.bvhBuildMs,
-                  setup.accelBuildMs > 0 ? (", driver structures " + std::to_string(setup.accelBuildMs) + " ms").c_str() : "",
+                  setup.accelBuildMs > 0 ? (", driver structures " + std::to_string(int(setup.accelBuildMs + 0.5)) + " ms").c_str() : "",
                   double(setup.meshGpuBytes) / double(1 << 20));
     nlohmann::json sdfJson;
     if (!scene.sdfObjects.empty()) sdfJson = benchSdf(ctx, scene, settings, d.median, opt);
