@@ -18,6 +18,7 @@ SceneDesc scaled(SceneDesc scene, double s) {
     p.radius *= s;
   }
   for (LightDesc& l : scene.lights) l.position *= s;  // attenuation [1, 0, 0]: radiance is scale-free
+  for (MeshInstanceDesc& m : scene.meshInstances) m.worldFromObject = glm::dmat4(glm::dmat3(s)) * m.worldFromObject;
   return scene;
 }
 
@@ -36,6 +37,27 @@ TEST_F(ExtremesTest, ImageIsInvariantUnderSceneScale) {
     for (size_t i = 0; i < image.rgb.size(); ++i)
       if (std::abs(image.rgb[i] - reference.rgb[i]) > 1e-3f) ++differ;
     // Only silhouette and shadow-edge pixels may flip.
+    EXPECT_LT(double(differ) / double(image.rgb.size()), 2e-3) << "scale " << s << ": " << differ << " values differ";
+  }
+}
+
+// The same for a mesh: triangles, BVH boxes and shadow-ray offsets at 1e-6 and 1e6.
+TEST_F(ExtremesTest, MeshImageIsInvariantUnderSceneScale) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 160, "height": 90},
+    "camera": {"position": [0, 1.5, 4], "look_at": [0, 0, 0], "fov": 45}, "ambient": 0.2,
+    "materials": {"m": {"color": [0.9, 0.6, 0.2], "ka": 0.2, "kd": 0.8, "ks": 0.4, "shininess": 50}},
+    "objects": [{"type": "mesh", "generator": {"type": "torus_knot", "triangles": 20000}, "material": "m"}],
+    "lights": [{"type": "directional", "direction": [-0.4, -1, -0.3], "intensity": 0.9}]})",
+                               "<test>");
+  RenderedImage reference = renderScene(scene);
+  for (double s : {1e-6, 1e6}) {
+    FrameStats stats;
+    RenderedImage image = renderScene(scaled(scene, s), Precision::Float, 0, &stats);
+    EXPECT_EQ(stats.nonFiniteSamples, 0u);
+    size_t differ = 0;
+    for (size_t i = 0; i < image.rgb.size(); ++i)
+      if (std::abs(image.rgb[i] - reference.rgb[i]) > 1e-3f) ++differ;
     EXPECT_LT(double(differ) / double(image.rgb.size()), 2e-3) << "scale " << s << ": " << differ << " values differ";
   }
 }
