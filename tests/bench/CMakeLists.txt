@@ -2,6 +2,9 @@
 add_executable(bench_minimal bench_minimal.cpp)
 target_link_libraries(bench_minimal PRIVATE engine CLI11::CLI11 vkmarch_warnings)
 target_compile_definitions(bench_minimal PRIVATE VKMARCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_mesh_minimal bench_mesh_minimal.cpp)
+target_link_libraries(bench_mesh_minimal PRIVATE engine CLI11::CLI11 vkmarch_warnings)
+target_compile_definitions(bench_mesh_minimal PRIVATE VKMARCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # vkmarch against Embree 3 on the same mesh scene: built when Debian's libembree-dev is installed.
 find_package(embree 3 CONFIG QUIET)

@@ -1,0 +1,146 @@
+// The engine's mesh path against a minimal one-file shader (minimal_mesh.comp) over the same
+// packed BVH, same scene (scenes/bench_mesh.json), same device, interleaved frame by frame: what
+// the engine's generality (instances, watertight triangles, device addresses, the full shading
+// model) costs. Prints medians of the dispatch times and their ratio.
+//   bench_mesh_minimal [--frames N] [--scene FILE]
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "gpu/mesh_packing.h"
+#include "render/renderer.h"
+#include "scene/camera_basis.h"
+#include "scene/scene_loader.h"
+#include "shader/compiler.h"
+#include "vulkan/compute_program.h"
+#include "vulkan/context.h"
+#include "vulkan/resources.h"
+
+namespace {
+
+using namespace vkm;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+void set4(float* out, glm::dvec3 v, double w = 0) {
+  out[0] = float(v.x), out[1] = float(v.y), out[2] = float(v.z), out[3] = float(w);
+}
+
+struct Params {
+  float eye[4], right[4], up[4], forward[4], toLight[4], color[4], light[4], ambient[4], background[4];
+  uint32_t size[4];
+};
+
+class MinimalMesh {
+ public:
+  MinimalMesh(const Context& ctx, const SceneDesc& scene, const std::string& shaderPath)
+      : ctx_(ctx), width_(scene.width), height_(scene.height) {
+    if (scene.meshInstances.size() != 1 || scene.meshInstances[0].worldFromObject != glm::dmat4(1.0))
+      throw std::runtime_error("the minimal shader takes one mesh instance without a transform");
+    std::ifstream in(shaderPath);
+    std::stringstream text;
+    text << in.rdbuf();
+    CompiledShader shader = compileShader({"minimal_mesh.comp", {}, "", text.str()});
+    BindingSpec bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                              {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                              {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                              {3, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
+    program_ = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings, 0, std::span<const uint32_t>{}, "minimal mesh");
+    PackedMeshes meshes = packMeshes(scene);
+    CameraBasis cam = cameraBasis(scene.camera);
+    double aspect = double(width_) / height_;
+    const LightDesc& light = scene.lights.at(0);
+    const MaterialDesc& m = scene.materials[scene.meshInstances[0].material.value_or(0)];
+    Params params{};
+    uint32_t root = meshes.roots[0];
+    float rootBits;
+    std::memcpy(&rootBits, &root, 4);
+    set4(params.eye, scene.camera.position);
+    params.eye[3] = rootBits;
+    set4(params.right, cam.right * cam.tanHalfFov * aspect);
+    set4(params.up, cam.up * cam.tanHalfFov);
+    set4(params.forward, cam.forward);
+    set4(params.toLight, glm::normalize(-light.direction));
+    set4(params.color, m.color, m.ka);
+    set4(params.light, light.intensity, m.kd);
+    set4(params.ambient, scene.ambient);
+    set4(params.background, scene.background);
+    params.size[0] = width_;
+    params.size[1] = height_;
+    auto upload = [&](const Bytes& bytes, const char* name) {
+      Buffer b(ctx, bytes.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, name);
+      b.write(bytes.data(), bytes.size());
+      return b;
+    };
+    nodes_ = upload(meshes.nodes, "minimal nodes");
+    triangles_ = upload(meshes.triangles, "minimal triangles");
+    pixels_ = Buffer(ctx, size_t(width_) * height_ * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "pixels");
+    params_ = Buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "params");
+    params_.write(&params, sizeof(params));
+    program_->bindBuffer(0, pixels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    program_->bindBuffer(1, nodes_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    program_->bindBuffer(2, triangles_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    program_->bindBuffer(3, params_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+    timestamps_ = TimestampPool(ctx, 2);
+  }
+
+  double render() {
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+      vkCmdResetQueryPool(cmd, timestamps_.handle(), 0, 2);
+      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps_.handle(), 0);
+      program_->bind(cmd);
+      vkCmdDispatch(cmd, (width_ + 7) / 8, (height_ + 7) / 8, 1);
+      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_.handle(), 1);
+    });
+    return timestamps_.elapsedNs(0, 1) * 1e-6;
+  }
+
+ private:
+  const Context& ctx_;
+  uint32_t width_, height_;
+  std::unique_ptr<ComputeProgram> program_;
+  Buffer nodes_, triangles_, pixels_, params_;
+  TimestampPool timestamps_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"the engine's mesh path against a minimal one-file shader"};
+  uint32_t frames = 7;
+  std::string scenePath = VKMARCH_SOURCE_DIR "/scenes/bench_mesh.json";
+  app.add_option("--frames", frames, "interleaved frames of each");
+  app.add_option("--scene", scenePath, "one untransformed mesh instance and a directional light");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    SceneDesc scene = loadScene(scenePath);
+    Context ctx;
+    RenderSettings settings;
+    settings.progress = false;
+    settings.meshBackend = MeshBackend::Bvh;
+    Renderer engine(ctx, scene, settings);
+    MinimalMesh minimal(ctx, scene, VKMARCH_SOURCE_DIR "/tests/bench/minimal_mesh.comp");
+    FrameStats stats;
+    engine.render(&stats);
+    minimal.render();
+    std::vector<double> e, m;
+    for (uint32_t i = 0; i < frames; ++i) {
+      engine.render(&stats);
+      e.push_back(stats.dispatchGpuMs);
+      m.push_back(minimal.render());
+    }
+    std::printf("engine  dispatch ms median %7.2f\nminimal dispatch ms median %7.2f\nratio engine / minimal: %.3f\n",
+                median(e), median(m), median(e) / median(m));
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "bench_mesh_minimal: %s\n", ex.what());
+    return 1;
+  }
+  return 0;
+}
