@@ -101,7 +101,7 @@ struct Renderer::Impl {
           fail(ErrorKind::Device, "--mesh-backend rayquery: " + ctx.info().name +
                                       " lacks VK_KHR_ray_query / VK_KHR_acceleration_structure");
         return true;
-      default: return ctx.info().rayQuery && !ctx.info().isCpu();
+      default: return autoPrefersRayQuery(ctx.info());
     }
   }
 
@@ -331,6 +331,8 @@ struct Renderer::Impl {
     return image;
   }
 };
+
+bool autoPrefersRayQuery(const DeviceInfo& device) { return device.rayQuery && !device.isCpu(); }
 
 Renderer::Renderer(const Context& ctx, const SceneDesc& scene, const RenderSettings& settings)
     : impl_(std::make_unique<Impl>(ctx, scene, settings)) {
