@@ -91,6 +91,26 @@ bool traverseMesh(uint root, WatertightRay r, real tMin, bool anyHit, inout real
   return found;
 }
 
+// One instance's triangles in its object space; on a closer hit below hit.t, takes it (the
+// material stays the instance's override, VKM_NO_MATERIAL without one: resolveMeshMaterial).
+bool traceInstance(uint k, Ray ray, real tMin, bool anyHit, inout Hit hit) {
+  MeshInstance inst = meshInstances[k];
+  WatertightRay local = watertightRay(instancePoint(inst, ray.origin), instanceVector(inst, ray.direction));
+  uint triangle = 0u;
+  vec2r barycentric = vec2r(0);
+  if (!traverseMesh(inst.root, local, tMin, anyHit, hit.t, triangle, barycentric)) return false;
+  hit.primitive = meshPrimitiveBase() + inst.id;
+  hit.triangle = triangle;
+  hit.barycentric = barycentric;
+  hit.material = inst.material;
+  return true;
+}
+
+// The material of the closest triangle, once: the instance's override or the triangle's own.
+void resolveMeshMaterial(inout Hit hit) {
+  if (hit.material == VKM_NO_MATERIAL) hit.material = VKM_MESH_INFO(hit.triangle).material & ~VKM_MESH_FLAT;
+}
+
 // Closest hit among the instances' triangles below hit.t; updates hit. anyHit: stop at the first.
 bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
 #if VKM_MESH_RAYQUERY
@@ -107,21 +127,13 @@ bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
   // Geometry 0 of the mesh's BLAS: the primitive index is the triangle's index in its mesh.
   hit.triangle = inst.firstTriangle + uint(rayQueryGetIntersectionPrimitiveIndexEXT(q, true));
   hit.barycentric = vec2r(rayQueryGetIntersectionBarycentricsEXT(q, true));
-  uint own = VKM_MESH_INFO(hit.triangle).material & ~VKM_MESH_FLAT;
-  hit.material = inst.material != VKM_NO_MATERIAL ? inst.material : own;
+  hit.material = inst.material;
+  resolveMeshMaterial(hit);
   return true;
 #else
   if (scene.meshInstanceCount == 1u) {  // one instance: no top level to walk (12% faster here)
-    MeshInstance inst = meshInstances[0];
-    WatertightRay local = watertightRay(instancePoint(inst, ray.origin), instanceVector(inst, ray.direction));
-    uint triangle = 0u;
-    vec2r barycentric = vec2r(0);
-    if (!traverseMesh(inst.root, local, tMin, anyHit, hit.t, triangle, barycentric)) return false;
-    hit.primitive = meshPrimitiveBase() + inst.id;
-    hit.triangle = triangle;
-    hit.barycentric = barycentric;
-    hit.material = inst.material;
-    if (hit.material == VKM_NO_MATERIAL) hit.material = VKM_MESH_INFO(hit.triangle).material & ~VKM_MESH_FLAT;
+    if (!traceInstance(0u, ray, tMin, anyHit, hit)) return false;
+    resolveMeshMaterial(hit);
     return true;
   }
   WatertightRay world = watertightRay(ray.origin, ray.direction);
@@ -139,16 +151,8 @@ bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
       hits[c] = false;
       uint first = refs[c] & VKM_BVH_FIRST_MASK, count = ((refs[c] >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
       for (uint k = first; k < first + count; ++k) {
-        MeshInstance inst = meshInstances[k];
-        WatertightRay local = watertightRay(instancePoint(inst, ray.origin), instanceVector(inst, ray.direction));
-        uint triangle = 0u;
-        vec2r barycentric = vec2r(0);
-        if (!traverseMesh(inst.root, local, tMin, anyHit, hit.t, triangle, barycentric)) continue;
+        if (!traceInstance(k, ray, tMin, anyHit, hit)) continue;
         found = true;
-        hit.primitive = meshPrimitiveBase() + inst.id;
-        hit.triangle = triangle;
-        hit.barycentric = barycentric;
-        hit.material = inst.material;
         if (anyHit) return true;
       }
     }
@@ -163,8 +167,7 @@ bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
       node = stack[--depth];
     }
   }
-  // The material of the closest triangle, once: the instance's override or the triangle's own.
-  if (found && hit.material == VKM_NO_MATERIAL) hit.material = VKM_MESH_INFO(hit.triangle).material & ~VKM_MESH_FLAT;
+  if (found) resolveMeshMaterial(hit);
   return found;
 #endif
 }

@@ -11,13 +11,6 @@
 namespace vkm {
 namespace {
 
-template <typename T>
-void append(Bytes& out, const T& value) {
-  size_t at = out.size();
-  out.resize(at + sizeof(T));
-  std::memcpy(out.data() + at, &value, sizeof(T));
-}
-
 template <typename L>
 typename L::real4 r4(glm::dvec3 v, double w = 0) {
   using R = typename L::real;
@@ -71,7 +64,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.viewHeight = viewHeight;
   h.viewsX = multi ? frame.viewsX : 1;
   h.viewCount = multi ? frame.viewCount : 1;
-  append(out.header, h);
+  appendBytes(out.header, h);
 
   std::array<uint32_t, 6> next{};
   uint32_t transformCount = 0;
@@ -85,19 +78,19 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
       t.row0 = r4<L>(glm::dvec3(m[0]), m[0].w);
       t.row1 = r4<L>(glm::dvec3(m[1]), m[1].w);
       t.row2 = r4<L>(glm::dvec3(m[2]), m[2].w);
-      append(out.transforms, t);
+      appendBytes(out.transforms, t);
     }
-    append(out.primitives, prim);
+    appendBytes(out.primitives, prim);
     switch (p.kind) {
-      case PrimitiveKind::Sphere: append(out.spheres, typename L::Sphere{r4<L>(p.center, p.radius)}); break;
-      case PrimitiveKind::Plane: append(out.planes, typename L::Plane{r4<L>(p.normal, p.planeOffset)}); break;
-      case PrimitiveKind::Box: append(out.boxes, typename L::Box{r4<L>(p.boxMin), r4<L>(p.boxMax)}); break;
-      case PrimitiveKind::Disk: append(out.disks, typename L::Disk{r4<L>(p.center, p.radius), r4<L>(p.normal)}); break;
+      case PrimitiveKind::Sphere: appendBytes(out.spheres, typename L::Sphere{r4<L>(p.center, p.radius)}); break;
+      case PrimitiveKind::Plane: appendBytes(out.planes, typename L::Plane{r4<L>(p.normal, p.planeOffset)}); break;
+      case PrimitiveKind::Box: appendBytes(out.boxes, typename L::Box{r4<L>(p.boxMin), r4<L>(p.boxMax)}); break;
+      case PrimitiveKind::Disk: appendBytes(out.disks, typename L::Disk{r4<L>(p.center, p.radius), r4<L>(p.normal)}); break;
       case PrimitiveKind::Cylinder:
-        append(out.cylinders, typename L::Cylinder{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
+        appendBytes(out.cylinders, typename L::Cylinder{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
         break;
       case PrimitiveKind::Cone:
-        append(out.cones, typename L::Cone{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height),
+        appendBytes(out.cones, typename L::Cone{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height),
                                            r4<L>(glm::dvec3(p.topRadius, 0, 0))});
         break;
     }
@@ -108,8 +101,8 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     g.material = o.material;
     if (!scene.quality.sdfBounds) b.radius = -1;  // march the whole ray (to measure what the bounds save)
     g.bound = r4<L>(b.center, b.radius);
-    g.params = r4<L>(glm::dvec3(sdfStepScale(o, scene.file), scene.quality.sdfRelaxation, 0));
-    append(out.sdfObjects, g);
+    g.params = r4<L>(glm::dvec3(o.stepScale, scene.quality.sdfRelaxation, 0));
+    appendBytes(out.sdfObjects, g);
   }
   for (const MaterialDesc& m : scene.materials) {
     typename L::Material g{};
@@ -135,7 +128,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     g.textureColor = r4<L>(m.texture.color);
     g.textureScale = {typename L::real(m.texture.scale.x), typename L::real(m.texture.scale.y),
                       typename L::real(m.texture.offset.x), typename L::real(m.texture.offset.y)};
-    append(out.materials, g);
+    appendBytes(out.materials, g);
   }
   for (const LightDesc& l : scene.lights) {
     typename L::Light g{};
@@ -161,7 +154,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
       // Each of the grid's points carries an equal share of the intensity.
       g.intensity = r4<L>(l.intensity / double(l.grid.x * l.grid.y));
     }
-    append(out.lights, g);
+    appendBytes(out.lights, g);
   }
   return out;
 }
@@ -179,7 +172,7 @@ Bytes packViewsAs(std::span<const CameraDesc> cameras, FrameSetup frame) {
   for (uint32_t v = 0; v < frame.viewCount; ++v) {
     const CameraDesc& c = cameras[std::min<size_t>(v, cameras.size() - 1)];  // unused views repeat the last
     CameraBasis b = cameraBasis(c);
-    append(out, typename L::View{r4<L>(c.position, double(cameras.size())), r4<L>(b.right * b.tanHalfFov * aspect), r4<L>(b.up * b.tanHalfFov),
+    appendBytes(out, typename L::View{r4<L>(c.position, double(cameras.size())), r4<L>(b.right * b.tanHalfFov * aspect), r4<L>(b.up * b.tanHalfFov),
                                  r4<L>(b.forward)});
   }
   return out;

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -13,6 +14,14 @@
 namespace vkm {
 
 using Bytes = std::vector<std::byte>;
+
+// Appends a value's bytes (a struct of the shared layout) to a buffer image.
+template <typename T>
+void appendBytes(Bytes& out, const T& value) {
+  size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &value, sizeof(T));
+}
 
 struct FrameSetup {
   uint32_t width = 0, height = 0, samplesPerPixel = 1;

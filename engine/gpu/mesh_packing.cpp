@@ -17,13 +17,6 @@ namespace {
 using F4 = gpu::LayoutF::f32x4;
 using GpuNode = gpu::LayoutF::BvhNode;
 
-template <typename T>
-void append(Bytes& out, const T& value) {
-  size_t at = out.size();
-  out.resize(at + sizeof(T));
-  std::memcpy(out.data() + at, &value, sizeof(T));
-}
-
 F4 f4(glm::vec3 v, uint32_t bits) { return {v.x, v.y, v.z, std::bit_cast<float>(bits)}; }
 F4 f4(glm::vec3 v, float w = 0) { return {v.x, v.y, v.z, w}; }
 
@@ -73,7 +66,7 @@ uint32_t flatten(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId
 
 // A node of both children's float boxes.
 void writeFloatNode(Bytes& out, const Aabb& l, uint32_t lref, const Aabb& r, uint32_t rref) {
-  append(out, GpuNode{f4(l.min, lref), f4(l.max, rref), f4(r.min), f4(r.max)});
+  appendBytes(out, GpuNode{f4(l.min, lref), f4(l.max, rref), f4(r.min), f4(r.max)});
 }
 
 }  // namespace
@@ -122,18 +115,18 @@ PackedMeshes packMeshes(const SceneDesc& scene) {
       const glm::uvec3& tri = mesh.triangles[t];
       gpu::LayoutF::MeshTriangle g{f4(mesh.positions[tri.x], triangleBase + t), f4(mesh.positions[tri.y]),
                                    f4(mesh.positions[tri.z])};
-      append(out.triangles, g);
+      appendBytes(out.triangles, g);
     }
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
       const glm::uvec3& tri = mesh.triangles[t];
       uint32_t material = desc.materials[mesh.triangleMaterial[t]] | (flat ? VKM_MESH_FLAT : 0u);
-      append(out.infos, gpu::LayoutF::MeshTriangleInfo{vertexBase + tri.x, vertexBase + tri.y, vertexBase + tri.z, material});
-      for (int k = 0; k < 3; ++k) append(out.indices, tri[k]);
+      appendBytes(out.infos, gpu::LayoutF::MeshTriangleInfo{vertexBase + tri.x, vertexBase + tri.y, vertexBase + tri.z, material});
+      for (int k = 0; k < 3; ++k) appendBytes(out.indices, tri[k]);
     }
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];
       glm::vec3 n = flat ? glm::vec3(0) : mesh.normals[v];
-      append(out.vertices, gpu::LayoutF::MeshVertex{f4(mesh.positions[v], uv.x), f4(n, uv.y)});
+      appendBytes(out.vertices, gpu::LayoutF::MeshVertex{f4(mesh.positions[v], uv.x), f4(n, uv.y)});
     }
     vertexBase += static_cast<uint32_t>(mesh.positions.size());
     triangleBase += static_cast<uint32_t>(mesh.triangles.size());
@@ -167,7 +160,7 @@ PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& mesh
     typename L::real4* rows[] = {&g.row0, &g.row1, &g.row2};
     for (int r = 0; r < 3; ++r)
       *rows[r] = {R(objectFromWorld[0][r]), R(objectFromWorld[1][r]), R(objectFromWorld[2][r]), R(objectFromWorld[3][r])};
-    append(out.instances, g);
+    appendBytes(out.instances, g);
   }
   return out;
 }

@@ -306,11 +306,15 @@ SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::st
     if (!o.has("child")) o.fail("child", "required: the node this one deforms or displaces");
     n.children.push_back(parseSdfNode(o.raw("child"), o.pointer("child"), file));
   }
+  // Edge lengths: one number for a cube, or [x, y, z].
+  auto boxSize = [&] {
+    return o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1));
+  };
   switch (n.op) {
     case SdfOp::Sphere: n.radius = o.positive("radius", 1.0); break;
-    case SdfOp::Box: n.size = o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1)); break;
+    case SdfOp::Box: n.size = boxSize(); break;
     case SdfOp::RoundBox:
-      n.size = o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1));
+      n.size = boxSize();
       n.radius = o.nonNegative("radius", 0.1);
       if (2 * n.radius > std::min({n.size.x, n.size.y, n.size.z})) o.fail("radius", "more than half the box's smallest side");
       break;

@@ -51,7 +51,9 @@ struct SdfObjectDesc {
   std::string where;
   uint32_t material = 0;
   SdfNode root;
-  double stepScale = 1;            // < 1 when the distance may overestimate (declared by the user)
+  // The march's step factor: the object's declared step_scale, lowered by the loader to what its
+  // deformations and displacements need (sdfStepScale).
+  double stepScale = 1;
 };
 
 // The factor every sphere-tracing step of the object is scaled by: the object's declared

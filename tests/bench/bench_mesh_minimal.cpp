@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bench_support.h"
 #include "gpu/mesh_packing.h"
 #include "render/renderer.h"
 #include "scene/camera_basis.h"
@@ -23,15 +24,8 @@
 namespace {
 
 using namespace vkm;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-void set4(float* out, glm::dvec3 v, double w = 0) {
-  out[0] = float(v.x), out[1] = float(v.y), out[2] = float(v.z), out[3] = float(w);
-}
+using bench::median;
+using bench::set4;
 
 struct Params {
   float eye[4], right[4], up[4], forward[4], toLight[4], color[4], light[4], ambient[4], background[4];
@@ -91,16 +85,7 @@ class MinimalMesh {
     timestamps_ = TimestampPool(ctx, 2);
   }
 
-  double render() {
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-      vkCmdResetQueryPool(cmd, timestamps_.handle(), 0, 2);
-      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps_.handle(), 0);
-      program_->bind(cmd);
-      vkCmdDispatch(cmd, (width_ + 7) / 8, (height_ + 7) / 8, 1);
-      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_.handle(), 1);
-    });
-    return timestamps_.elapsedNs(0, 1) * 1e-6;
-  }
+  double render() { return bench::timedDispatch(ctx_, *program_, timestamps_, width_, height_); }
 
  private:
   const Context& ctx_;

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bench_support.h"
 #include "render/renderer.h"
 #include "scene/camera_basis.h"
 #include "scene/scene_loader.h"
@@ -23,6 +24,8 @@
 namespace {
 
 using namespace vkm;
+using bench::median;
+using bench::set4;
 
 struct MinimalSphere {
   float centerRadius[4], colorKa[4], specularKs[4], kdShininess[4];
@@ -32,15 +35,6 @@ struct MinimalParams {
       groundKd[4];
   uint32_t size[4];
 };
-
-void set4(float* out, glm::dvec3 v, double w = 0) {
-  out[0] = float(v.x), out[1] = float(v.y), out[2] = float(v.z), out[3] = float(w);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 class MinimalRenderer {
  public:
@@ -96,21 +90,7 @@ class MinimalRenderer {
   }
 
   // One frame; returns the dispatch's GPU milliseconds.
-  double render() {
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-      vkCmdResetQueryPool(cmd, timestamps_.handle(), 0, 2);
-      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps_.handle(), 0);
-      program_->bind(cmd);
-      vkCmdDispatch(cmd, (width_ + 7) / 8, (height_ + 7) / 8, 1);
-      vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_.handle(), 1);
-      VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-      barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-      barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &barrier, 0,
-                           nullptr, 0, nullptr);
-    });
-    return timestamps_.elapsedNs(0, 1) * 1e-6;
-  }
+  double render() { return bench::timedDispatch(ctx_, *program_, timestamps_, width_, height_); }
 
   // RGBA floats of the last frame.
   const float* pixels() {

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_support.h"
 #include "core/timer.h"
 #include "mesh/triangle_mesh.h"
 #include "render/renderer.h"
@@ -27,11 +28,7 @@
 namespace {
 
 using namespace vkm;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using bench::median;
 
 class EmbreeRenderer {
  public:

@@ -22,12 +22,9 @@ SceneDesc scaled(SceneDesc scene, double s) {
   return scene;
 }
 
-// The spheres scene at 1e-6 and 1e6 times its size is the same image: ray offsets, intersection
-// and shadow tests are all relative to the scene's magnitude.
-TEST_F(ExtremesTest, ImageIsInvariantUnderSceneScale) {
-  SceneDesc scene = loadScene(sourcePath("../scenes/spheres.json"));
-  scene.width = 160;
-  scene.height = 90;
+// The scene at 1e-6 and 1e6 times its size renders the same image, no value non-finite; only
+// silhouette and shadow-edge pixels may flip.
+void expectScaleInvariant(const SceneDesc& scene) {
   RenderedImage reference = renderScene(scene);
   for (double s : {1e-6, 1e6}) {
     FrameStats stats;
@@ -36,9 +33,16 @@ TEST_F(ExtremesTest, ImageIsInvariantUnderSceneScale) {
     size_t differ = 0;
     for (size_t i = 0; i < image.rgb.size(); ++i)
       if (std::abs(image.rgb[i] - reference.rgb[i]) > 1e-3f) ++differ;
-    // Only silhouette and shadow-edge pixels may flip.
     EXPECT_LT(double(differ) / double(image.rgb.size()), 2e-3) << "scale " << s << ": " << differ << " values differ";
   }
+}
+
+// Ray offsets, intersection and shadow tests are all relative to the scene's magnitude.
+TEST_F(ExtremesTest, ImageIsInvariantUnderSceneScale) {
+  SceneDesc scene = loadScene(sourcePath("../scenes/spheres.json"));
+  scene.width = 160;
+  scene.height = 90;
+  expectScaleInvariant(scene);
 }
 
 // The same for a mesh: triangles, BVH boxes and shadow-ray offsets at 1e-6 and 1e6.
@@ -50,16 +54,7 @@ TEST_F(ExtremesTest, MeshImageIsInvariantUnderSceneScale) {
     "objects": [{"type": "mesh", "generator": {"type": "torus_knot", "triangles": 20000}, "material": "m"}],
     "lights": [{"type": "directional", "direction": [-0.4, -1, -0.3], "intensity": 0.9}]})",
                                "<test>");
-  RenderedImage reference = renderScene(scene);
-  for (double s : {1e-6, 1e6}) {
-    FrameStats stats;
-    RenderedImage image = renderScene(scaled(scene, s), Precision::Float, 0, &stats);
-    EXPECT_EQ(stats.nonFiniteSamples, 0u);
-    size_t differ = 0;
-    for (size_t i = 0; i < image.rgb.size(); ++i)
-      if (std::abs(image.rgb[i] - reference.rgb[i]) > 1e-3f) ++differ;
-    EXPECT_LT(double(differ) / double(image.rgb.size()), 2e-3) << "scale " << s << ": " << differ << " values differ";
-  }
+  expectScaleInvariant(scene);
 }
 
 TEST_F(ExtremesTest, HugeShininessAndLightOnTheSurface) {

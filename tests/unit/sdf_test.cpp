@@ -44,17 +44,24 @@ const std::vector<std::pair<std::string, std::string>>& exactShapes() {
   return shapes;
 }
 
-TEST_F(SdfTest, DistancesMatchTheFormulas) {
-  for (const auto& [name, shape] : exactShapes()) {
+// The generated GLSL against evaluateSdf (the same formulas on the CPU, in double) at random
+// points, in both precisions.
+void expectMatchesCpu(const std::vector<std::pair<std::string, std::string>>& shapes, uint32_t seed,
+                      double floatTolerance, double doubleTolerance) {
+  for (const auto& [name, shape] : shapes) {
     SceneDesc scene = sdfScene(shape);
-    std::vector<glm::dvec3> points = randomPoints(7, 500, 2.0);
+    std::vector<glm::dvec3> points = randomPoints(seed, 500, 2.0);
     for (Precision p : {Precision::Float, Precision::Double}) {
       std::vector<double> got = probeSdf(scene, 0, points, p);
-      double tolerance = p == Precision::Double ? 1e-12 : 1e-5;
+      double tolerance = p == Precision::Double ? doubleTolerance : floatTolerance;
       for (size_t i = 0; i < points.size(); ++i)
         ASSERT_NEAR(got[i], evaluateSdf(scene.sdfObjects[0].root, points[i]), tolerance) << name << " point " << i;
     }
   }
+}
+
+TEST_F(SdfTest, DistancesMatchTheFormulas) {
+  expectMatchesCpu(exactShapes(), 7, 1e-5, 1e-12);
   // And the formulas themselves against plain geometry at a few points.
   SceneDesc sphere = sdfScene(R"({"type": "sphere", "radius": 1, "transform": {"translate": [1, 0, 0]}})");
   EXPECT_NEAR(evaluateSdf(sphere.sdfObjects[0].root, {3, 0, 0}), 1.0, 1e-15);
@@ -143,11 +150,6 @@ TEST_F(SdfTest, StepLimitIsGraceful) {
   for (float v : image.rgb) ASSERT_TRUE(std::isfinite(v));
 }
 
-}  // namespace
-}  // namespace vkm::test
-
-namespace vkm::test {
-namespace {
 
 // Over-relaxed tracing finds what plain tracing finds, thin features included.
 TEST_F(SdfTest, OverRelaxationMissesNoThinFeature) {
@@ -179,11 +181,6 @@ TEST_F(SdfTest, OverRelaxationMissesNoThinFeature) {
   EXPECT_EQ(differ, 0u) << "pixels where over-relaxation missed (" << missed << ") or invented geometry, of " << lit;
 }
 
-}  // namespace
-}  // namespace vkm::test
-
-namespace vkm::test {
-namespace {
 
 // Deformations, displacement and repetition: the generated GLSL computes what the CPU twin does.
 const std::vector<std::pair<std::string, std::string>>& deformedShapes() {
@@ -197,18 +194,7 @@ const std::vector<std::pair<std::string, std::string>>& deformedShapes() {
   return shapes;
 }
 
-TEST_F(SdfTest, DeformedNodesMatchTheirCpuTwin) {
-  for (const auto& [name, shape] : deformedShapes()) {
-    SceneDesc scene = sdfScene(shape);
-    std::vector<glm::dvec3> points = randomPoints(17, 500, 2.0);
-    for (Precision p : {Precision::Float, Precision::Double}) {
-      std::vector<double> got = probeSdf(scene, 0, points, p);
-      double tolerance = p == Precision::Double ? 1e-10 : 2e-5;
-      for (size_t i = 0; i < points.size(); ++i)
-        ASSERT_NEAR(got[i], evaluateSdf(scene.sdfObjects[0].root, points[i]), tolerance) << name << " point " << i;
-    }
-  }
-}
+TEST_F(SdfTest, DeformedNodesMatchTheirCpuTwin) { expectMatchesCpu(deformedShapes(), 17, 2e-5, 1e-10); }
 
 // Repetition of a sphere is exact: the distance to the nearest copy of the lattice (clamped to
 // the copies that exist when finite).
@@ -348,11 +334,6 @@ TEST_F(SdfTest, BoundsAndNormalTechniquesDoNotChangeTheImage) {
   EXPECT_LT(differNormals, bounded.rgb.size() / 500) << "values that changed with central differences";
 }
 
-}  // namespace
-}  // namespace vkm::test
-
-namespace vkm::test {
-namespace {
 
 // Soft shadows of an SDF sphere on an analytic floor under a directional light at 45 degrees,
 // seen from straight above the shadow: black in the umbra, the unshadowed Lambert value
@@ -418,11 +399,6 @@ TEST_F(SdfTest, NormalsOfBothTechniquesMatchTheSphere) {
   }
 }
 
-}  // namespace
-}  // namespace vkm::test
-
-namespace vkm::test {
-namespace {
 
 // Rounding and shells add world units after a node's scale: a sphere of radius 1 scaled by 0.5
 // and rounded by 0.2 reaches 0.7, and its bound must too.
