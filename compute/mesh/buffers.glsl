@@ -1,5 +1,6 @@
 // The scene's meshes: bottom-level arrays by buffer device address (they may be larger than
-// maxStorageBufferRange), instances and the top-level BVH in storage buffers.
+// maxStorageBufferRange) or, for nodes and triangles, as texel buffers (VKM_MESH_TEXELS);
+// instances and the top-level BVH in storage buffers.
 #ifndef VKM_MESH_BUFFERS_GLSL
 #define VKM_MESH_BUFFERS_GLSL
 #if VKM_HAS_MESH
@@ -14,10 +15,32 @@ layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer Me
 layout(std430, set = 0, binding = VKM_BINDING_MESH_INSTANCES) readonly buffer MeshInstanceBuffer { MeshInstance meshInstances[]; };
 layout(std430, set = 0, binding = VKM_BINDING_MESH_TLAS) readonly buffer MeshTlasBuffer { BvhNode tlasNodes[]; };
 
+#if VKM_MESH_TEXELS
+// The traversal's two hot arrays as RGBA32F texel buffers: on lavapipe a texelFetch loads a texel
+// per lane with vector code, where a load by device address becomes eight scalar loads (and a
+// storage-buffer load adds a bounds check to each); 1M-triangle benchmark: 1.6x faster.
+// textureBuffer, not samplerBuffer: a fetch needs no sampler (and SPIR-V frowns on sampled buffer images).
+#extension GL_EXT_samplerless_texture_functions : require
+layout(set = 0, binding = VKM_BINDING_MESH_NODE_TEXELS) uniform textureBuffer meshNodeTexels;
+layout(set = 0, binding = VKM_BINDING_MESH_TRIANGLE_TEXELS) uniform textureBuffer meshTriangleTexels;
+BvhNode meshNodeTexel(uint i) {
+  int t = int(i) * 4;
+  return BvhNode(texelFetch(meshNodeTexels, t), texelFetch(meshNodeTexels, t + 1), texelFetch(meshNodeTexels, t + 2),
+                 texelFetch(meshNodeTexels, t + 3));
+}
+MeshTriangle meshTriangleTexel(uint i) {
+  int t = int(i) * 3;
+  return MeshTriangle(texelFetch(meshTriangleTexels, t), texelFetch(meshTriangleTexels, t + 1),
+                      texelFetch(meshTriangleTexels, t + 2));
+}
+#define VKM_MESH_NODE(i) meshNodeTexel(i)
+#define VKM_MESH_TRIANGLE(i) meshTriangleTexel(i)
+#else
 // Device addresses measured faster on lavapipe than the same arrays bound as storage buffers
 // (1M-triangle benchmark: 780 against 983 ms).
 #define VKM_MESH_NODE(i) BvhNodeArray(uvec2(scene.meshNodesLo, scene.meshNodesHi)).v[i]
 #define VKM_MESH_TRIANGLE(i) MeshTriangleArray(uvec2(scene.meshTrianglesLo, scene.meshTrianglesHi)).v[i]
+#endif
 #define VKM_MESH_INFO(i) MeshInfoArray(uvec2(scene.meshInfosLo, scene.meshInfosHi)).v[i]
 #define VKM_MESH_VERTEX(i) MeshVertexArray(uvec2(scene.meshVerticesLo, scene.meshVerticesHi)).v[i]
 

@@ -38,6 +38,8 @@
 #define VKM_BINDING_MESH_INSTANCES 19  // MeshInstance[]
 #define VKM_BINDING_MESH_TLAS      20  // BvhNode[]: the top level, over instances
 #define VKM_BINDING_MESH_AS        21  // accelerationStructureEXT (the ray-query mesh backend)
+#define VKM_BINDING_MESH_NODE_TEXELS     22  // textureBuffer, RGBA32F: BvhNode[] as 4 texels each (VKM_MESH_TEXELS)
+#define VKM_BINDING_MESH_TRIANGLE_TEXELS 23  // textureBuffer, RGBA32F: MeshTriangle[] as 3 texels each
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader

@@ -28,6 +28,7 @@ struct CommonOptions {
   std::optional<double> sdfThreshold, sdfThresholdAbsolute, sdfMaxDistance, sdfRelaxation, penumbra;
   std::string sdfNormals, sdfBounds;
   std::string meshBackend = "auto";  // auto | bvh | rayquery
+  std::string meshFetch = "auto";    // auto | texels | addresses
   std::string bvhQuality;            // fast | balanced | high (unset: the scene's)
 
   void add(CLI::App& app);

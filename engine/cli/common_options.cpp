@@ -43,6 +43,11 @@ void CommonOptions::add(CLI::App& app) {
                  "mesh traversal: bvh (the project's), rayquery (the driver's acceleration structures), auto")
       ->check(CLI::IsMember({"auto", "bvh", "rayquery"}))
       ->capture_default_str();
+  app.add_option("--mesh-fetch", meshFetch,
+                 "how the bvh backend reads nodes and triangles: texels (texel buffers), addresses (device "
+                 "addresses, no size limit), auto (texels where they fit)")
+      ->check(CLI::IsMember({"auto", "texels", "addresses"}))
+      ->capture_default_str();
   app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast, balanced or high (slower build, faster traversal)")
       ->check(CLI::IsMember({"fast", "balanced", "high"}));
   app.add_option("--precision", precision, "shader arithmetic: float, or double (the reference)")
@@ -65,6 +70,7 @@ RenderSettings CommonOptions::renderSettings() const {
   settings.precision = precisionValue();
   settings.tileSize = tile;
   settings.meshBackend = meshBackend == "bvh" ? MeshBackend::Bvh : meshBackend == "rayquery" ? MeshBackend::RayQuery : MeshBackend::Auto;
+  settings.meshFetch = meshFetch == "texels" ? MeshFetch::Texels : meshFetch == "addresses" ? MeshFetch::Addresses : MeshFetch::Auto;
   return settings;
 }
 

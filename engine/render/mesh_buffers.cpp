@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "gpu/layout.h"
+#include "mesh/triangle_mesh.h"
 #include "render/ray_query_scene.h"
 #include "shared/constants.h"
 #include "vulkan/context.h"
@@ -16,9 +18,29 @@ Buffer upload(const Context& ctx, const Bytes& bytes, VkBufferUsageFlags usage, 
   return b;
 }
 
+// Texels per node and per triangle (RGBA32F, 16 bytes each).
+constexpr uint64_t kNodeTexels = sizeof(gpu::LayoutF::BvhNode) / 16;
+constexpr uint64_t kTriangleTexels = sizeof(gpu::LayoutF::MeshTriangle) / 16;
+
 }  // namespace
 
-MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery) {
+bool useMeshTexels(MeshFetch fetch, const SceneDesc& scene, const DeviceInfo& device) {
+  if (fetch == MeshFetch::Addresses || scene.meshInstances.empty()) return false;
+  // A BVH over n triangles has at most n nodes (each holds both children's boxes), and each
+  // triangle sits in one leaf: an upper bound known before the build.
+  uint64_t triangles = 0;
+  for (const MeshDesc& m : scene.meshes) triangles += m.mesh->triangleCount();
+  uint64_t texels = std::max(triangles * kNodeTexels, triangles * kTriangleTexels);
+  bool fits = texels <= device.maxTexelBufferElements;
+  if (fetch == MeshFetch::Texels && !fits)
+    fail(ErrorKind::Device, "--mesh-fetch texels: " + scene.file + " needs up to " + std::to_string(texels) +
+                                " texels per buffer, more than " + device.name + "'s maxTexelBufferElements (" +
+                                std::to_string(device.maxTexelBufferElements) + "); use --mesh-fetch addresses");
+  return fits;
+}
+
+MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery,
+                         bool texels) {
   PackedMeshes meshes = packMeshes(scene);
   PackedInstances instances = packInstances(scene, meshes, precision);
   stats_.triangles = meshes.triangleCount;
@@ -34,8 +56,14 @@ MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision p
 
   VkBufferUsageFlags addressed = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
   VkBufferUsageFlags buildInput = rayQuery ? VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR : 0;
-  nodes_ = upload(ctx, meshes.nodes, addressed, "mesh BVH nodes");
-  triangles_ = upload(ctx, meshes.triangles, addressed, "mesh triangles");
+  VkBufferUsageFlags texelUse = texels ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT : 0;
+  nodes_ = upload(ctx, meshes.nodes, addressed | texelUse, "mesh BVH nodes");
+  triangles_ = upload(ctx, meshes.triangles, addressed | texelUse, "mesh triangles");
+  if (texels) {
+    nodeTexels_ = BufferView(ctx, nodes_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, VK_WHOLE_SIZE, "mesh BVH node texels");
+    triangleTexels_ =
+        BufferView(ctx, triangles_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, VK_WHOLE_SIZE, "mesh triangle texels");
+  }
   infos_ = upload(ctx, meshes.infos, addressed, "mesh triangle infos");
   vertices_ = upload(ctx, meshes.vertices, addressed | buildInput, "mesh vertices");
   if (rayQuery) indices_ = upload(ctx, meshes.indices, addressed | buildInput, "mesh indices");
@@ -58,6 +86,11 @@ void MeshBuffers::bind(const ComputeProgram& program) const {
   program.bindBuffer(VKM_BINDING_MESH_INSTANCES, instances_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
   program.bindBuffer(VKM_BINDING_MESH_TLAS, tlas_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
   if (rayQuery_) rayQuery_->bind(program);
+  if (nodeTexels_.handle()) {
+    program.bindTexelBuffer(VKM_BINDING_MESH_NODE_TEXELS, nodeTexels_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
+    program.bindTexelBuffer(VKM_BINDING_MESH_TRIANGLE_TEXELS, triangleTexels_.handle(),
+                            VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
+  }
 }
 
 }  // namespace vkm

@@ -1,11 +1,13 @@
 #pragma once
 // The scene's meshes on the device: bottom-level BVHs, triangles and vertex attributes in buffers
-// reached by device address (so one mesh may exceed maxStorageBufferRange), and the instances
+// reached by device address (so one mesh may exceed maxStorageBufferRange), BVH nodes and
+// triangles also as uniform texel buffers where the traversal reads them so, and the instances
 // with their top-level BVH in ordinary storage buffers.
 #include <memory>
 
 #include "gpu/gpu_scene.h"
 #include "gpu/mesh_packing.h"
+#include "render/render_types.h"
 #include "vulkan/compute_program.h"
 #include "vulkan/resources.h"
 
@@ -13,6 +15,13 @@ namespace vkm {
 
 class Context;
 class RayQueryScene;
+struct DeviceInfo;
+
+// Whether the BVH backend reads nodes and triangles through texel buffers: as `fetch` says, and
+// for Auto when the scene's nodes and triangles fit in the device's maxTexelBufferElements (an
+// RGBA32F texel each 16 bytes: 4 per node, 3 per triangle). Texels that do not fit throw
+// Error(Device).
+bool useMeshTexels(MeshFetch fetch, const SceneDesc& scene, const DeviceInfo& device);
 
 struct MeshStats {
   uint64_t triangles = 0, instances = 0, nodes = 0;
@@ -24,8 +33,9 @@ struct MeshStats {
 
 class MeshBuffers {
  public:
-  // rayQuery: also build the driver's acceleration structures (VK_KHR_acceleration_structure).
-  MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery);
+  // rayQuery: also build the driver's acceleration structures (VK_KHR_acceleration_structure);
+  // texels: views of the nodes and triangles for the texel-fetch traversal (VKM_MESH_TEXELS).
+  MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery, bool texels);
   ~MeshBuffers();
   MeshBuffers(const MeshBuffers&) = delete;
   MeshBuffers& operator=(const MeshBuffers&) = delete;
@@ -38,6 +48,7 @@ class MeshBuffers {
   MeshAddresses addresses_;
   MeshStats stats_;
   Buffer nodes_, triangles_, infos_, vertices_, indices_, instances_, tlas_;
+  BufferView nodeTexels_, triangleTexels_;
   std::unique_ptr<RayQueryScene> rayQuery_;
 };
 

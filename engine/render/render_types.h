@@ -8,6 +8,10 @@
 namespace vkm {
 
 enum class MeshBackend { Auto, Bvh, RayQuery };
+// How the BVH backend reads nodes and triangles: uniform texel buffers (texelFetch; on lavapipe
+// 1.6x faster than device addresses, whose per-lane loads do not vectorise) or device addresses
+// (no size limit but memory); auto: texels when they fit in maxTexelBufferElements.
+enum class MeshFetch { Auto, Texels, Addresses };
 
 struct RenderSettings {
   uint32_t width = 0, height = 0;   // 0: the scene's
@@ -26,6 +30,7 @@ struct RenderSettings {
   // ray queries, or auto (ray queries on GPUs that have them, the BVH on CPU devices: measured
   // faster on lavapipe).
   MeshBackend meshBackend = MeshBackend::Auto;
+  MeshFetch meshFetch = MeshFetch::Auto;
 };
 
 // Linear RGB, row-major from the top-left, 3 floats a pixel.
@@ -70,6 +75,7 @@ struct SetupStats {
   double accelBuildMs = 0;    // the driver's acceleration structures (ray-query backend)
   uint64_t meshGpuBytes = 0;  // device memory of the mesh data
   std::string meshBackend;    // "bvh" or "rayquery"
+  std::string meshFetch;      // the BVH backend's reads: "texels" or "addresses" (empty for rayquery)
 };
 
 }  // namespace vkm

@@ -122,6 +122,7 @@ struct Renderer::Impl {
     features.multiView = frame.viewCount > 1;
     features.sdfStats = settings.sdfStats;
     features.meshRayQuery = useRayQuery();
+    features.meshTexels = !features.meshRayQuery && useMeshTexels(settings.meshFetch, scene, ctx.info());
     specialization = sceneSpecialization(scene, placed, frame);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
@@ -166,6 +167,7 @@ struct Renderer::Impl {
       setup.accelBuildMs = m->accelBuildMs;
       setup.meshGpuBytes = m->gpuBytes;
       setup.meshBackend = features.meshRayQuery ? "rayquery" : "bvh";
+      setup.meshFetch = features.meshRayQuery ? "" : features.meshTexels ? "texels" : "addresses";
     }
     if (features.multiView) {
       Bytes initial = packViews(std::span<const CameraDesc>(&scene.camera, 1), settings.precision, frame);
@@ -370,6 +372,7 @@ bool Renderer::update(const SceneDesc& next) {
   features.multiView = multi;
   features.sdfStats = m.settings.sdfStats;
   features.meshRayQuery = m.features.meshRayQuery;
+  features.meshTexels = m.features.meshTexels;
   // Meshes are built once per renderer: moved or changed instances need a new one.
   if (next.meshes.size() != m.scene.meshes.size() || next.meshInstances.size() != m.scene.meshInstances.size())
     return false;

@@ -73,6 +73,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_SDF_STATS", flag(sdfStats && !sdfCode.empty())});
   d.push_back({"VKM_HAS_MESH", flag(meshes)});
   d.push_back({"VKM_MESH_RAYQUERY", flag(meshes && meshRayQuery)});
+  d.push_back({"VKM_MESH_TEXELS", flag(meshes && !meshRayQuery && meshTexels)});
   d.push_back({"VKM_HAS_BACKFACE_CULLING", flag(meshes && backfaceCulling)});
   d.push_back({"VKM_HAS_SPOT_LIGHT", flag(spotLights)});
   d.push_back({"VKM_HAS_WARN_LIGHT", flag(warnLights)});
@@ -110,7 +111,7 @@ std::string FeatureSet::describe() const {
   if (textures[1] || textures[2] || textures[3] || imageTextures) s += " | textures";
   if (!sdfCode.empty()) s += std::string(" | sdf") + (sdfCentralNormals ? "(central)" : "") + (sdfStats ? "(stats)" : "");
   if (softShadows) s += " | soft shadows";
-  if (meshes) s += std::string(" | mesh(") + (meshRayQuery ? "rayquery" : "bvh") + ")";
+  if (meshes) s += std::string(" | mesh(") + (meshRayQuery ? "rayquery" : meshTexels ? "bvh, texels" : "bvh") + ")";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   return s;

@@ -37,6 +37,7 @@ struct FeatureSet {
   bool sdfStats = false;                    // count sphere-tracing steps per pixel (set by the renderer)
   bool meshes = false;                      // some mesh instance
   bool meshRayQuery = false;                // meshes through GL_EXT_ray_query (set by the renderer)
+  bool meshTexels = false;                  // BVH nodes and triangles read as texel buffers (set by the renderer)
   bool backfaceCulling = false;             // some mesh triangle's material culls back faces
 
   std::vector<ShaderDefine> defines() const;

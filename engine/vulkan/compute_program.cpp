@@ -99,6 +99,16 @@ void ComputeProgram::bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorT
   vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
 }
 
+void ComputeProgram::bindTexelBuffer(uint32_t binding, VkBufferView view, VkDescriptorType type) const {
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = set_;
+  write.dstBinding = binding;
+  write.descriptorCount = 1;
+  write.descriptorType = type;
+  write.pTexelBufferView = &view;
+  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+}
+
 void ComputeProgram::bindAccelerationStructure(uint32_t binding, VkAccelerationStructureKHR structure) const {
   VkWriteDescriptorSetAccelerationStructureKHR as{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR};
   as.accelerationStructureCount = 1;

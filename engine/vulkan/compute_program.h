@@ -27,6 +27,8 @@ class ComputeProgram {
   ComputeProgram& operator=(const ComputeProgram&) = delete;
 
   void bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type) const;
+  // A uniform or storage texel buffer (`type`) through `view`.
+  void bindTexelBuffer(uint32_t binding, VkBufferView view, VkDescriptorType type) const;
   void bindStorageImage(uint32_t binding, VkImageView view) const;
   void bindAccelerationStructure(uint32_t binding, VkAccelerationStructureKHR structure) const;
   // Combined image samplers, in SHADER_READ_ONLY_OPTIMAL, as the elements of an array binding.

@@ -46,6 +46,7 @@ struct DeviceInfo {
   double timestampPeriodNs = 1.0;
   uint32_t maxImageDimension2D = 0;
   uint64_t maxStorageBufferRange = 0;
+  uint32_t maxTexelBufferElements = 0;
 
   bool isCpu() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
   std::string typeName() const;

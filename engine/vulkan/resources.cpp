@@ -173,6 +173,34 @@ void Image::reset() {
   ctx_ = nullptr;
 }
 
+BufferView::BufferView(const Context& ctx, const Buffer& buffer, VkFormat format, VkDeviceSize offset,
+                       VkDeviceSize range, const std::string& name)
+    : ctx_(&ctx) {
+  VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  info.buffer = buffer.handle();
+  info.format = format;
+  info.offset = offset;
+  info.range = range;
+  VKM_CHECK(vkCreateBufferView(ctx.device(), &info, nullptr, &view_));
+  ctx.setName(reinterpret_cast<uint64_t>(view_), VK_OBJECT_TYPE_BUFFER_VIEW, name);
+}
+
+BufferView& BufferView::operator=(BufferView&& o) noexcept {
+  if (this != &o) {
+    reset();
+    ctx_ = std::exchange(o.ctx_, nullptr);
+    view_ = std::exchange(o.view_, VK_NULL_HANDLE);
+  }
+  return *this;
+}
+
+void BufferView::reset() {
+  if (!ctx_) return;
+  if (view_) vkDestroyBufferView(ctx_->device(), view_, nullptr);
+  view_ = VK_NULL_HANDLE;
+  ctx_ = nullptr;
+}
+
 TimestampPool::TimestampPool(const Context& ctx, uint32_t count) : ctx_(&ctx), count_(count) {
   VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
   info.queryType = VK_QUERY_TYPE_TIMESTAMP;

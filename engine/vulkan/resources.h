@@ -77,6 +77,26 @@ class Image {
   uint32_t width_ = 0, height_ = 0;
 };
 
+// A typed view of a buffer's bytes [offset, offset + range) for texel-buffer descriptors.
+class BufferView {
+ public:
+  BufferView() = default;
+  BufferView(const Context& ctx, const Buffer& buffer, VkFormat format, VkDeviceSize offset, VkDeviceSize range,
+             const std::string& name);
+  ~BufferView() { reset(); }
+  BufferView(BufferView&& o) noexcept { *this = std::move(o); }
+  BufferView& operator=(BufferView&& o) noexcept;
+  BufferView(const BufferView&) = delete;
+  BufferView& operator=(const BufferView&) = delete;
+
+  VkBufferView handle() const { return view_; }
+
+ private:
+  void reset();
+  const Context* ctx_ = nullptr;
+  VkBufferView view_ = VK_NULL_HANDLE;
+};
+
 // A pool of timestamp queries; results in nanoseconds.
 class TimestampPool {
  public:

@@ -13,6 +13,7 @@
 
 #include "bench_support.h"
 #include "gpu/mesh_packing.h"
+#include "io/image_writer.h"
 #include "render/renderer.h"
 #include "scene/camera_basis.h"
 #include "scene/scene_loader.h"
@@ -30,6 +31,7 @@ using bench::set4;
 struct Params {
   float eye[4], right[4], up[4], forward[4], toLight[4], color[4], light[4], ambient[4], background[4];
   uint32_t size[4];
+  uint32_t addresses[4];  // nodes and triangles as device addresses (lo, hi), for shaders that read them so
 };
 
 class MinimalMesh {
@@ -45,7 +47,11 @@ class MinimalMesh {
     BindingSpec bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                               {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                               {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                              {3, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
+                              {3, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER},
+                              {4, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER},
+                              {5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER},
+                              {6, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER},
+                              {7, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER}};
     program_ = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings, 0, std::span<const uint32_t>{}, "minimal mesh");
     PackedMeshes meshes = packMeshes(scene);
     CameraBasis cam = cameraBasis(scene.camera);
@@ -69,29 +75,50 @@ class MinimalMesh {
     params.size[0] = width_;
     params.size[1] = height_;
     auto upload = [&](const Bytes& bytes, const char* name) {
-      Buffer b(ctx, bytes.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, name);
+      Buffer b(ctx, bytes.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
+                                     VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT,
+               MemoryUse::Upload, name);
       b.write(bytes.data(), bytes.size());
       return b;
     };
     nodes_ = upload(meshes.nodes, "minimal nodes");
     triangles_ = upload(meshes.triangles, "minimal triangles");
     pixels_ = Buffer(ctx, size_t(width_) * height_ * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "pixels");
+    auto split = [](VkDeviceAddress a, uint32_t* out) { out[0] = uint32_t(a), out[1] = uint32_t(a >> 32); };
+    split(nodes_.deviceAddress(), params.addresses);
+    split(triangles_.deviceAddress(), params.addresses + 2);
     params_ = Buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "params");
     params_.write(&params, sizeof(params));
     program_->bindBuffer(0, pixels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     program_->bindBuffer(1, nodes_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     program_->bindBuffer(2, triangles_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     program_->bindBuffer(3, params_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+    nodeTexels_ = BufferView(ctx, nodes_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, VK_WHOLE_SIZE, "minimal node texels");
+    triangleTexels_ = BufferView(ctx, triangles_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, VK_WHOLE_SIZE, "minimal triangle texels");
+    program_->bindTexelBuffer(4, nodeTexels_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
+    program_->bindTexelBuffer(5, triangleTexels_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
+    program_->bindTexelBuffer(6, nodeTexels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER);
+    program_->bindTexelBuffer(7, triangleTexels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER);
     timestamps_ = TimestampPool(ctx, 2);
   }
 
   double render() { return bench::timedDispatch(ctx_, *program_, timestamps_, width_, height_); }
+
+  RenderedImage image() {
+    pixels_.invalidate();
+    const float* rgba = static_cast<const float*>(pixels_.mapped());
+    RenderedImage out{width_, height_, std::vector<float>(size_t(width_) * height_ * 3), {}};
+    for (size_t i = 0; i < size_t(width_) * height_; ++i)
+      for (int c = 0; c < 3; ++c) out.rgb[i * 3 + c] = rgba[i * 4 + c];
+    return out;
+  }
 
  private:
   const Context& ctx_;
   uint32_t width_, height_;
   std::unique_ptr<ComputeProgram> program_;
   Buffer nodes_, triangles_, pixels_, params_;
+  BufferView nodeTexels_, triangleTexels_;
   TimestampPool timestamps_;
 };
 
@@ -102,7 +129,12 @@ int main(int argc, char** argv) {
   uint32_t frames = 7;
   std::string scenePath = VKMARCH_SOURCE_DIR "/scenes/bench_mesh.json";
   app.add_option("--frames", frames, "interleaved frames of each");
+  std::vector<std::string> shaderPaths;
   app.add_option("--scene", scenePath, "one untransformed mesh instance and a directional light");
+  app.add_option("--shader", shaderPaths,
+                 "minimal shaders to time, interleaved (same bindings as minimal_mesh.comp, the default)");
+  std::string imagePath;
+  app.add_option("--image", imagePath, "write the minimal shader's last frame here");
   CLI11_PARSE(app, argc, argv);
   try {
     SceneDesc scene = loadScene(scenePath);
@@ -111,18 +143,25 @@ int main(int argc, char** argv) {
     settings.progress = false;
     settings.meshBackend = MeshBackend::Bvh;
     Renderer engine(ctx, scene, settings);
-    MinimalMesh minimal(ctx, scene, VKMARCH_SOURCE_DIR "/tests/bench/minimal_mesh.comp");
+    if (shaderPaths.empty()) shaderPaths.push_back(VKMARCH_SOURCE_DIR "/tests/bench/minimal_mesh.comp");
+    std::vector<std::unique_ptr<MinimalMesh>> minimal;
+    for (const std::string& path : shaderPaths) minimal.push_back(std::make_unique<MinimalMesh>(ctx, scene, path));
     FrameStats stats;
     engine.render(&stats);
-    minimal.render();
-    std::vector<double> e, m;
+    for (auto& m : minimal) m->render();
+    std::vector<double> e;
+    std::vector<std::vector<double>> m(minimal.size());
     for (uint32_t i = 0; i < frames; ++i) {
       engine.render(&stats);
       e.push_back(stats.dispatchGpuMs);
-      m.push_back(minimal.render());
+      for (size_t k = 0; k < minimal.size(); ++k) m[k].push_back(minimal[k]->render());
     }
-    std::printf("engine  dispatch ms median %7.2f\nminimal dispatch ms median %7.2f\nratio engine / minimal: %.3f\n",
-                median(e), median(m), median(e) / median(m));
+    auto least = [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); };
+    std::printf("engine  dispatch ms median %7.2f  min %7.2f\n", median(e), least(e));
+    for (size_t k = 0; k < minimal.size(); ++k)
+      std::printf("minimal dispatch ms median %7.2f  min %7.2f  ratio engine / minimal %.3f (medians)  %s\n",
+                  median(m[k]), least(m[k]), median(e) / median(m[k]), shaderPaths[k].c_str());
+    if (!imagePath.empty()) writeImage(imagePath, minimal.back()->image());
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "bench_mesh_minimal: %s\n", ex.what());
     return 1;

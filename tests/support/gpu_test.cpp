@@ -8,6 +8,7 @@
 
 #include "gpu/gpu_scene.h"
 #include "gpu/layout.h"
+#include "render/mesh_buffers.h"
 #include "render/scene_buffers.h"
 #include "scene/camera_basis.h"
 #include "scene/placement.h"
@@ -32,13 +33,14 @@ namespace {
 template <typename L>
 std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision,
                                   const char* entry = "probe/intersect.comp", uint32_t object = 0,
-                                  bool rayQuery = false) {
+                                  bool rayQuery = false, MeshFetch fetch = MeshFetch::Auto) {
   Context& ctx = gpu();
   PlacedScene placed = placeScene(scene);
   FrameSetup frame{16, 16, 1};
   FeatureSet features = analyseFeatures(scene, placed, precision);
   features.sdfStats = true;  // the probe reports the steps of each closest-hit march
   features.meshRayQuery = rayQuery;
+  features.meshTexels = !rayQuery && useMeshTexels(fetch, scene, ctx.info());
   CompiledShader shader = compileShader({entry, features.defines(), features.sdfCode});
   std::vector<BindingSpec> bindings = sceneBindings(features);
   bindings.push_back({VKM_BINDING_PROBE_INPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
@@ -85,10 +87,10 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
 }  // namespace
 
 std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision,
-                               bool rayQuery) {
+                               bool rayQuery, MeshFetch fetch) {
   const char* entry = "probe/intersect.comp";
-  return precision == Precision::Double ? runProbe<gpu::LayoutD>(scene, rays, precision, entry, 0, rayQuery)
-                                        : runProbe<gpu::LayoutF>(scene, rays, precision, entry, 0, rayQuery);
+  return precision == Precision::Double ? runProbe<gpu::LayoutD>(scene, rays, precision, entry, 0, rayQuery, fetch)
+                                        : runProbe<gpu::LayoutF>(scene, rays, precision, entry, 0, rayQuery, fetch);
 }
 
 std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std::vector<glm::dvec3>& points,

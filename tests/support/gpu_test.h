@@ -40,9 +40,10 @@ struct Ray3 {
 };
 
 // Traces rays through the scene with the shaders' intersection code (compute/probe/intersect.comp).
-// rayQuery: meshes through the driver's acceleration structures instead of the project's BVH.
+// rayQuery: meshes through the driver's acceleration structures instead of the project's BVH;
+// fetch: how the BVH backend reads nodes and triangles.
 std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision,
-                               bool rayQuery = false);
+                               bool rayQuery = false, MeshFetch fetch = MeshFetch::Auto);
 
 // Distances of SDF object `object` at `points`, by the scene's generated code (probe/sdf_distance.comp).
 std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std::vector<glm::dvec3>& points,

@@ -8,7 +8,9 @@
 #include <memory>
 #include <random>
 
+#include "core/error.h"
 #include "mesh/mesh_generator.h"
+#include "render/mesh_buffers.h"
 #include "mesh/triangle_mesh.h"
 #include "scene/scene_loader.h"
 #include "support/gpu_test.h"
@@ -94,8 +96,10 @@ TEST_F(MeshTest, HitsMatchBruteForceOnRandomRays) {
     glm::dvec3 target = glm::dvec3(1.5 * u(rng) + 1, 1.5 * u(rng), 2.5 * u(rng) - 1.5);
     rays.push_back({o, (target - o) * (0.5 + 0.5 * (u(rng) + 1))});  // not unit length
   }
+  for (MeshFetch fetch : {MeshFetch::Texels, MeshFetch::Addresses})
   for (Precision p : {Precision::Float, Precision::Double}) {
-    std::vector<ProbeResult> got = probe(scene, rays, p);
+    SCOPED_TRACE(fetch == MeshFetch::Texels ? "texel buffers" : "device addresses");
+    std::vector<ProbeResult> got = probe(scene, rays, p, false, fetch);
     size_t hits = 0, ambiguous = 0;
     uint32_t meshBase = 0;  // no analytic or SDF objects: instance ids start at 0
     for (size_t i = 0; i < rays.size(); ++i) {
@@ -150,12 +154,14 @@ TEST_F(MeshTest, RaysThroughSharedEdgesAndVerticesNeverMiss) {
   std::vector<Ray3> gridRays;
   for (int y = 1; y < 2 * n; ++y)
     for (int x = 1; x < 2 * n; ++x) gridRays.push_back({glm::dvec3(x * 0.5 / n, y * 0.5 / n, 1.0), glm::dvec3(0, 0, -1)});
+  for (MeshFetch fetch : {MeshFetch::Texels, MeshFetch::Addresses})
   for (Precision p : {Precision::Float, Precision::Double}) {
+    SCOPED_TRACE(fetch == MeshFetch::Texels ? "texel buffers" : "device addresses");
     size_t misses = 0;
-    for (const ProbeResult& r : probe(scene, rays, p)) misses += !r.hit;
+    for (const ProbeResult& r : probe(scene, rays, p, false, fetch)) misses += !r.hit;
     EXPECT_EQ(misses, 0u) << "of " << rays.size() << " rays at the sphere's vertices and edges";
     misses = 0;
-    for (const ProbeResult& r : probe(grid, gridRays, p)) misses += !r.hit;
+    for (const ProbeResult& r : probe(grid, gridRays, p, false, fetch)) misses += !r.hit;
     EXPECT_EQ(misses, 0u) << "of " << gridRays.size() << " rays at the grid's vertices and edges";
   }
 }
@@ -233,9 +239,59 @@ TEST_F(MeshTest, FlatTriangleHasTheClosedFormRadiance) {
   }
 }
 
+// Auto reads through texel buffers exactly when the bound (4 texels per node, at most one node
+// per triangle) fits the device's maxTexelBufferElements; forcing texels past it is an error.
+TEST(MeshFetchChoice, TexelsOnlyWhereTheyFit) {
+  SceneDesc scene = parseScene("{}", "<test>");
+  DeviceInfo device;
+  device.name = "test device";
+  device.maxTexelBufferElements = 1u << 20;
+  EXPECT_FALSE(useMeshTexels(MeshFetch::Auto, scene, device));  // no meshes
+  auto ball = std::make_shared<TriangleMesh>(icosphere(3));
+  addMesh(scene, ball, {glm::dmat4(1.0), glm::translate(glm::dmat4(1.0), glm::dvec3(3, 0, 0))});  // one mesh, twice
+  uint32_t need = 4 * uint32_t(ball->triangleCount());
+  device.maxTexelBufferElements = need;
+  EXPECT_TRUE(useMeshTexels(MeshFetch::Auto, scene, device));
+  EXPECT_TRUE(useMeshTexels(MeshFetch::Texels, scene, device));
+  EXPECT_FALSE(useMeshTexels(MeshFetch::Addresses, scene, device));
+  device.maxTexelBufferElements = need - 1;
+  EXPECT_FALSE(useMeshTexels(MeshFetch::Auto, scene, device));
+  try {
+    useMeshTexels(MeshFetch::Texels, scene, device);
+    ADD_FAILURE() << "texels past maxTexelBufferElements were accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Device);
+    EXPECT_NE(std::string(e.what()).find("maxTexelBufferElements"), std::string::npos) << e.what();
+  }
+}
+
+// Both ways of reading the BVH give the same image, bit for bit (same data, same arithmetic).
+TEST_F(MeshTest, TexelAndAddressFetchesRenderTheSameImage) {
+  SceneDesc scene = loadScene(sourcePath("../scenes/mesh.json"));
+  std::vector<float> images[2];
+  for (int k = 0; k < 2; ++k) {
+    RenderSettings settings;
+    settings.progress = false;
+    settings.width = 192, settings.height = 108;
+    settings.meshBackend = MeshBackend::Bvh;
+    settings.meshFetch = k == 0 ? MeshFetch::Texels : MeshFetch::Addresses;
+    Renderer renderer(gpu(), scene, settings);
+    EXPECT_EQ(renderer.setupStats().meshFetch, k == 0 ? "texels" : "addresses");
+    images[k] = renderer.render().rgb;
+  }
+  ASSERT_EQ(images[0].size(), images[1].size());
+  size_t differ = 0, covered = 0;
+  for (size_t i = 0; i < images[0].size(); ++i) differ += images[0][i] != images[1][i];
+  for (size_t i = 0; i < images[0].size(); i += 3) covered += images[0][i] != images[0][0];
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(covered, images[0].size() / 3 / 10);  // the meshes are in the picture
+}
+
 // 2.9 million triangles: 139 MB of triangles alone, past maxStorageBufferRange (128 MiB); the
-// arrays are read through device addresses.
-TEST_F(MeshTest, AMeshLargerThanTheStorageBufferRangeRenders) {
+// arrays are read as texel buffers (8.7M texels) or through device addresses.
+class LargeMeshTest : public MeshTest, public ::testing::WithParamInterface<MeshFetch> {};
+
+TEST_P(LargeMeshTest, AMeshLargerThanTheStorageBufferRangeRenders) {
   SceneDesc scene = parseScene(R"({
     "image": {"width": 48, "height": 27},
     "camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 45},
@@ -245,7 +301,10 @@ TEST_F(MeshTest, AMeshLargerThanTheStorageBufferRangeRenders) {
                                "<test>");
   RenderSettings settings;
   settings.progress = false;
+  settings.meshBackend = MeshBackend::Bvh;
+  settings.meshFetch = GetParam();
   Renderer renderer(gpu(), scene, settings);
+  EXPECT_EQ(renderer.setupStats().meshFetch, GetParam() == MeshFetch::Texels ? "texels" : "addresses");
   EXPECT_GT(renderer.setupStats().meshTriangles, 2850000u);
   EXPECT_GT(renderer.setupStats().meshGpuBytes, uint64_t(2) * 128 << 20);
   EXPECT_GT(uint64_t(renderer.setupStats().meshTriangles) * 48, gpu().info().maxStorageBufferRange);
@@ -264,6 +323,9 @@ TEST_F(MeshTest, AMeshLargerThanTheStorageBufferRangeRenders) {
     }
   EXPECT_GT(checked, 20u);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothFetches, LargeMeshTest, ::testing::Values(MeshFetch::Texels, MeshFetch::Addresses),
+                         [](const auto& p) { return p.param == MeshFetch::Texels ? "Texels" : "Addresses"; });
 
 }  // namespace
 }  // namespace vkm::test

@@ -52,9 +52,10 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
     if (!file.ends_with(".comp")) continue;
     ++entries;
     for (Precision p : {Precision::Float, Precision::Double})
-      for (bool rayQuery : {false, true}) {  // both mesh backends
+      for (int mesh = 0; mesh < 3; ++mesh) {  // ray queries; the BVH through texels or addresses
         FeatureSet f = allFeatures(p);
-        f.meshRayQuery = rayQuery;
+        f.meshRayQuery = mesh == 0;
+        f.meshTexels = mesh == 1;
         CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
         EXPECT_GT(s.spirv.size(), 100u) << file;
         EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";
