@@ -89,4 +89,12 @@ real powr(real x, real n) {
 real maxComponent(vec3r v) { return max(v.x, max(v.y, v.z)); }
 real minComponent(vec3r v) { return min(v.x, min(v.y, v.z)); }
 
+// min and max as selects, for hot loops over finite values: llvmpipe turns min()/max() into
+// minps plus a NaN fix-up (three instructions), a select `a < b ? a : b` into one minps. They
+// differ from min()/max() only when an argument is NaN.
+real lessOf(real a, real b) { return a < b ? a : b; }
+real greaterOf(real a, real b) { return a > b ? a : b; }
+vec3r lessOf(vec3r a, vec3r b) { return mix(b, a, lessThan(a, b)); }
+vec3r greaterOf(vec3r a, vec3r b) { return mix(b, a, greaterThan(a, b)); }
+
 #endif

@@ -22,11 +22,13 @@ layout(set = 0, binding = VKM_BINDING_MESH_AS) uniform accelerationStructureEXT 
 #define VKM_BOX_SLACK R(1.0000004)
 #endif
 
+// The slabs' t are finite (invDirection has no infinities; coordinates below 1e8), so selects
+// stand in for min/max.
 bool hitBox(vec3 lo, vec3 hi, WatertightRay r, real tMin, real tMax, out real tEnter) {
   vec3r t0 = vec3r(lo) * r.invDirection - r.originScaled, t1 = vec3r(hi) * r.invDirection - r.originScaled;
-  vec3r near = min(t0, t1), far = max(t0, t1);
-  tEnter = max(maxComponent(near), tMin);
-  return tEnter <= min(minComponent(far) * VKM_BOX_SLACK, tMax);
+  vec3r near = lessOf(t0, t1), far = greaterOf(t0, t1);
+  tEnter = greaterOf(greaterOf(near.x, near.y), greaterOf(near.z, tMin));
+  return tEnter <= lessOf(lessOf(far.x, far.y), far.z) * VKM_BOX_SLACK && tEnter <= tMax;
 }
 
 // The closest hit of one leaf's triangles; returns true when it found one below `best`.

@@ -1,8 +1,11 @@
-// The engine's mesh path against a minimal one-file shader (minimal_mesh.comp) over the same
-// packed BVH, same scene (scenes/bench_mesh.json), same device, interleaved frame by frame: what
-// the engine's generality (instances, watertight triangles, device addresses, the full shading
-// model) costs. Prints medians of the dispatch times and their ratio.
-//   bench_mesh_minimal [--frames N] [--scene FILE]
+// The engine's mesh path against minimal one-file shaders over the same packed BVH, same scene
+// (scenes/bench_mesh.json), same device, interleaved frame by frame: what the engine's generality
+// (instances, watertight triangles, the full shading model) costs, and what other shapes of
+// traversal would gain. The shaders: minimal_mesh.comp (storage buffers, per-ray stack),
+// minimal_mesh_texels.comp (texel buffers and select min/max, like the engine's default) and
+// minimal_mesh_packet.comp (8-ray packets per subgroup). Prints medians (and minima) of the
+// dispatch times and the engine's ratio to each.
+//   bench_mesh_minimal [--frames N] [--scene FILE] [--shader FILE]... [--image FILE]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -31,7 +34,6 @@ using bench::set4;
 struct Params {
   float eye[4], right[4], up[4], forward[4], toLight[4], color[4], light[4], ambient[4], background[4];
   uint32_t size[4];
-  uint32_t addresses[4];  // nodes and triangles as device addresses (lo, hi), for shaders that read them so
 };
 
 class MinimalMesh {
@@ -49,9 +51,7 @@ class MinimalMesh {
                               {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                               {3, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER},
                               {4, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER},
-                              {5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER},
-                              {6, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER},
-                              {7, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER}};
+                              {5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER}};
     program_ = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings, 0, std::span<const uint32_t>{}, "minimal mesh");
     PackedMeshes meshes = packMeshes(scene);
     CameraBasis cam = cameraBasis(scene.camera);
@@ -75,8 +75,7 @@ class MinimalMesh {
     params.size[0] = width_;
     params.size[1] = height_;
     auto upload = [&](const Bytes& bytes, const char* name) {
-      Buffer b(ctx, bytes.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
-                                     VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT,
+      Buffer b(ctx, bytes.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                MemoryUse::Upload, name);
       b.write(bytes.data(), bytes.size());
       return b;
@@ -84,9 +83,6 @@ class MinimalMesh {
     nodes_ = upload(meshes.nodes, "minimal nodes");
     triangles_ = upload(meshes.triangles, "minimal triangles");
     pixels_ = Buffer(ctx, size_t(width_) * height_ * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "pixels");
-    auto split = [](VkDeviceAddress a, uint32_t* out) { out[0] = uint32_t(a), out[1] = uint32_t(a >> 32); };
-    split(nodes_.deviceAddress(), params.addresses);
-    split(triangles_.deviceAddress(), params.addresses + 2);
     params_ = Buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "params");
     params_.write(&params, sizeof(params));
     program_->bindBuffer(0, pixels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
@@ -97,8 +93,6 @@ class MinimalMesh {
     triangleTexels_ = BufferView(ctx, triangles_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, VK_WHOLE_SIZE, "minimal triangle texels");
     program_->bindTexelBuffer(4, nodeTexels_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
     program_->bindTexelBuffer(5, triangleTexels_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
-    program_->bindTexelBuffer(6, nodeTexels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER);
-    program_->bindTexelBuffer(7, triangleTexels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER);
     timestamps_ = TimestampPool(ctx, 2);
   }
 
@@ -132,9 +126,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> shaderPaths;
   app.add_option("--scene", scenePath, "one untransformed mesh instance and a directional light");
   app.add_option("--shader", shaderPaths,
-                 "minimal shaders to time, interleaved (same bindings as minimal_mesh.comp, the default)");
+                 "minimal shaders to time, interleaved (default: the three in tests/bench)");
   std::string imagePath;
-  app.add_option("--image", imagePath, "write the minimal shader's last frame here");
+  app.add_option("--image", imagePath, "write the last minimal shader's last frame here");
   CLI11_PARSE(app, argc, argv);
   try {
     SceneDesc scene = loadScene(scenePath);
@@ -143,7 +137,9 @@ int main(int argc, char** argv) {
     settings.progress = false;
     settings.meshBackend = MeshBackend::Bvh;
     Renderer engine(ctx, scene, settings);
-    if (shaderPaths.empty()) shaderPaths.push_back(VKMARCH_SOURCE_DIR "/tests/bench/minimal_mesh.comp");
+    if (shaderPaths.empty())
+      for (const char* name : {"minimal_mesh.comp", "minimal_mesh_texels.comp", "minimal_mesh_packet.comp"})
+        shaderPaths.push_back(std::string(VKMARCH_SOURCE_DIR "/tests/bench/") + name);
     std::vector<std::unique_ptr<MinimalMesh>> minimal;
     for (const std::string& path : shaderPaths) minimal.push_back(std::make_unique<MinimalMesh>(ctx, scene, path));
     FrameStats stats;
@@ -156,7 +152,11 @@ int main(int argc, char** argv) {
       e.push_back(stats.dispatchGpuMs);
       for (size_t k = 0; k < minimal.size(); ++k) m[k].push_back(minimal[k]->render());
     }
-    auto least = [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); };
+    auto least = [](const std::vector<double>& v) {
+      double low = v.empty() ? 0.0 : v.front();
+      for (double x : v) low = std::min(low, x);
+      return low;
+    };
     std::printf("engine  dispatch ms median %7.2f  min %7.2f\n", median(e), least(e));
     for (size_t k = 0; k < minimal.size(); ++k)
       std::printf("minimal dispatch ms median %7.2f  min %7.2f  ratio engine / minimal %.3f (medians)  %s\n",

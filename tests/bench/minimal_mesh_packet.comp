@@ -1,14 +1,20 @@
-// Experiment: packet traversal, one subgroup = one packet of rays, uniform control flow.
+// The packet counterpart of minimal_mesh_texels.comp, for `bench_mesh_minimal`: a subgroup of 8
+// rays walks the tree together in uniform control flow (a node is visited when any lane's ray
+// hits its box). Each node costs one texel fetch, lanes 0-3 fetching its four texels and
+// broadcasting them; any-lane votes are ORs of broadcasts (llvmpipe's subgroupAny is a loop over
+// the lanes); the stack lives in registers across the lanes (entry k in lane k % 8 of register
+// k / 8); children are ordered along the packet's first ray. Needs every lane of the subgroup
+// active (8 on lavapipe), which this shader guarantees: lanes without a ray ride along disabled.
 #version 460
 #extension GL_KHR_shader_subgroup_basic : require
-#extension GL_KHR_shader_subgroup_vote : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_EXT_samplerless_texture_functions : require
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(std430, binding = 0) writeonly buffer Image { vec4 pixels[]; };
-layout(std430, binding = 1) readonly buffer Nodes { float nodeF[]; };
-layout(std430, binding = 2) readonly buffer Triangles { float triF[]; };
+layout(binding = 4) uniform textureBuffer nodeTexels;      // 4 RGBA32F texels a node
+layout(binding = 5) uniform textureBuffer triangleTexels;  // 3 a triangle
 layout(std140, binding = 3) uniform Params {
   vec4 eye;       // xyz, w root
   vec4 right;
@@ -26,39 +32,50 @@ const uint LEAF = 0x80000000u, EMPTY = 0xffffffffu;
 
 #define BC(v, i) subgroupBroadcast(v, i)
 
+// Every lane takes part (uniform control flow), so lane k's value is live for each broadcast.
+bool anyLane(bool b) {
+  uint x = b ? 1u : 0u;
+  return ((BC(x, 0) | BC(x, 1)) | (BC(x, 2) | BC(x, 3)) | (BC(x, 4) | BC(x, 5)) | (BC(x, 6) | BC(x, 7))) != 0u;
+}
+
+float lo2(float a, float b) { return a < b ? a : b; }
+float hi2(float a, float b) { return a > b ? a : b; }
+vec3 lo3(vec3 a, vec3 b) { return mix(b, a, lessThan(a, b)); }
+vec3 hi3(vec3 a, vec3 b) { return mix(b, a, greaterThan(a, b)); }
 bool box(vec3 lo, vec3 hi, vec3 o, vec3 inv, float tMax, out float tNear) {
   vec3 a = (lo - o) * inv, b = (hi - o) * inv;
-  vec3 n = min(a, b), f = max(a, b);
-  tNear = max(max(n.x, n.y), max(n.z, 0.0));
-  return tNear <= min(min(f.x, f.y), min(f.z, tMax));
+  vec3 n = lo3(a, b), f = hi3(a, b);
+  tNear = hi2(hi2(n.x, n.y), hi2(n.z, 0.0));
+  return tNear <= lo2(lo2(f.x, f.y), lo2(f.z, tMax));
 }
 
 // Closest hit (or any, for shadows) for the packet; lanes with enabled == false take no part.
 float trace(vec3 o, vec3 d, bool enabled, bool anyHit, out vec3 normal) {
   uint lane = gl_SubgroupInvocationID;
   vec3 inv = 1.0 / d;
+  vec3 dPacket = vec3(BC(d.x, 0), BC(d.y, 0), BC(d.z, 0));
   float best = enabled ? 1e30 : -1.0;
   normal = vec3(0);
-  uint stack[64];
+  uint s0 = 0u, s1 = 0u, s2 = 0u, s3 = 0u, s4 = 0u, s5 = 0u, s6 = 0u, s7 = 0u;
   uint depth = 0u, node = floatBitsToUint(p.eye.w);
-  if (!subgroupAny(enabled)) return best;
+  if (!anyLane(enabled)) return best;
   for (;;) {
-    float a = nodeF[node * 16u + lane], b = nodeF[node * 16u + 8u + lane];
-    vec3 lmin = vec3(BC(a, 0), BC(a, 1), BC(a, 2)), lmax = vec3(BC(a, 4), BC(a, 5), BC(a, 6));
-    vec3 rmin = vec3(BC(b, 0), BC(b, 1), BC(b, 2)), rmax = vec3(BC(b, 4), BC(b, 5), BC(b, 6));
-    uint l = floatBitsToUint(BC(a, 3)), r = floatBitsToUint(BC(a, 7));
+    vec4 q = texelFetch(nodeTexels, int(node * 4u + (lane & 3u)));
+    vec3 lmin = vec3(BC(q.x, 0), BC(q.y, 0), BC(q.z, 0)), lmax = vec3(BC(q.x, 1), BC(q.y, 1), BC(q.z, 1));
+    vec3 rmin = vec3(BC(q.x, 2), BC(q.y, 2), BC(q.z, 2)), rmax = vec3(BC(q.x, 3), BC(q.y, 3), BC(q.z, 3));
+    uint l = floatBitsToUint(BC(q.w, 0)), r = floatBitsToUint(BC(q.w, 1));
     float tl, tr;
     bool hl = box(lmin, lmax, o, inv, best, tl);
     bool hr = r != EMPTY && box(rmin, rmax, o, inv, best, tr);
-    bool anyL = subgroupAny(hl), anyR = subgroupAny(hr);
+    bool anyL = anyLane(hl), anyR = anyLane(hr);
     for (int side = 0; side < 2; ++side) {
       uint ref = side == 0 ? l : r;
       if (!(side == 0 ? anyL : anyR) || (ref & LEAF) == 0u) continue;
       uint first = ref & 0x07ffffffu, count = ((ref >> 27) & 15u) + 1u;
       for (uint i = first; i < first + count; ++i) {
-        float ta = triF[i * 12u + lane], tb = triF[i * 12u + 8u + (lane & 3u)];
-        vec3 v0 = vec3(BC(ta, 0), BC(ta, 1), BC(ta, 2)), v1 = vec3(BC(ta, 4), BC(ta, 5), BC(ta, 6));
-        vec3 v2 = vec3(BC(tb, 0), BC(tb, 1), BC(tb, 2));
+        vec4 tq = texelFetch(triangleTexels, int(i * 3u + min(lane, 2u)));
+        vec3 v0 = vec3(BC(tq.x, 0), BC(tq.y, 0), BC(tq.z, 0)), v1 = vec3(BC(tq.x, 1), BC(tq.y, 1), BC(tq.z, 1));
+        vec3 v2 = vec3(BC(tq.x, 2), BC(tq.y, 2), BC(tq.z, 2));
         vec3 e1 = v1 - v0, e2 = v2 - v0, q = cross(d, e2);
         float det = dot(e1, q);
         float f = 1.0 / det;
@@ -71,20 +88,28 @@ float trace(vec3 o, vec3 d, bool enabled, bool anyHit, out vec3 normal) {
           normal = cross(e1, e2);
         }
       }
-      if (anyHit && !subgroupAny(best > 0.0)) return -1.0;
+      if (anyHit && !anyLane(best > 0.0)) return -1.0;
       if (side == 0) anyL = false; else anyR = false;
     }
     if (anyL && anyR) {
-      uint preferLeft = subgroupBallotBitCount(subgroupBallot(hl && (!hr || tl <= tr)));
-      uint preferRight = subgroupBallotBitCount(subgroupBallot(hr && (!hl || tr < tl)));
-      bool leftFirst = preferLeft >= preferRight;
-      stack[depth++] = leftFirst ? r : l;
+      bool leftFirst = dot(lmin + lmax - rmin - rmax, dPacket) <= 0.0;
+      uint pushed = leftFirst ? r : l, reg = depth >> 3u;
+      bool mine = lane == (depth & 7u);
+      s0 = mine && reg == 0u ? pushed : s0; s1 = mine && reg == 1u ? pushed : s1;
+      s2 = mine && reg == 2u ? pushed : s2; s3 = mine && reg == 3u ? pushed : s3;
+      s4 = mine && reg == 4u ? pushed : s4; s5 = mine && reg == 5u ? pushed : s5;
+      s6 = mine && reg == 6u ? pushed : s6; s7 = mine && reg == 7u ? pushed : s7;
+      depth++;
       node = leftFirst ? l : r;
     } else if (anyL || anyR) {
       node = anyL ? l : r;
     } else {
       if (depth == 0u) break;
-      node = stack[--depth];
+      --depth;
+      uint reg = depth >> 3u;
+      uint held = reg < 4u ? (reg < 2u ? (reg == 0u ? s0 : s1) : (reg == 2u ? s2 : s3))
+                           : (reg < 6u ? (reg == 4u ? s4 : s5) : (reg == 6u ? s6 : s7));
+      node = subgroupShuffle(held, depth & 7u);
     }
   }
   return best;
@@ -100,7 +125,6 @@ void main() {
   float t = trace(o, d, inside, false, n);
   vec3 c = p.background.rgb;
   bool hit = inside && t < 1e30;
-  bool lit = false;
   float nl = 0.0;
   vec3 hitPoint = o + t * d;
   if (hit) {
