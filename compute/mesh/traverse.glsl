@@ -31,8 +31,9 @@ bool hitBox(vec3 lo, vec3 hi, WatertightRay r, real tMin, real tMax, out real tE
   return tEnter <= lessOf(lessOf(far.x, far.y), far.z) * VKM_BOX_SLACK && tEnter <= tMax;
 }
 
-// The closest hit of one leaf's triangles; returns true when it found one below `best`.
-bool intersectLeaf(uint ref, WatertightRay r, real tMin, inout real best, inout uint triangle,
+// The closest hit of one leaf's triangles (anyHit: the first); returns true when it found one
+// below `best`.
+bool intersectLeaf(uint ref, WatertightRay r, real tMin, bool anyHit, inout real best, inout uint triangle,
                    inout vec2r barycentric) {
   uint first = ref & VKM_BVH_FIRST_MASK, count = ((ref >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
   bool found = false;
@@ -53,6 +54,7 @@ bool intersectLeaf(uint ref, WatertightRay r, real tMin, inout real best, inout 
     triangle = id;
     barycentric = b;
     found = true;
+    if (anyHit) break;
   }
   return found;
 }
@@ -70,12 +72,12 @@ bool traverseMesh(uint root, WatertightRay r, real tMin, bool anyHit, inout real
     bool hitL = hitBox(n.leftMin.xyz, n.leftMax.xyz, r, tMin, best, tl);
     bool hitR = right != VKM_BVH_EMPTY && hitBox(n.rightMin.xyz, n.rightMax.xyz, r, tMin, best, tr);
     if (hitL && (left & VKM_BVH_LEAF) != 0u) {
-      found = intersectLeaf(left, r, tMin, best, triangle, barycentric) || found;
+      found = intersectLeaf(left, r, tMin, anyHit, best, triangle, barycentric) || found;
       if (found && anyHit) return true;
       hitL = false;
     }
     if (hitR && (right & VKM_BVH_LEAF) != 0u) {
-      found = intersectLeaf(right, r, tMin, best, triangle, barycentric) || found;
+      found = intersectLeaf(right, r, tMin, anyHit, best, triangle, barycentric) || found;
       if (found && anyHit) return true;
       hitR = false;
     }
