@@ -1,16 +1,19 @@
 // The packet counterpart of minimal_mesh_texels.comp, for `bench_mesh_minimal`: a subgroup of 8
-// rays walks the tree together in uniform control flow (a node is visited when any lane's ray
-// hits its box). Each node costs one texel fetch, lanes 0-3 fetching its four texels and
-// broadcasting them; any-lane votes are ORs of broadcasts (llvmpipe's subgroupAny is a loop over
-// the lanes); the stack lives in registers across the lanes (entry k in lane k % 8 of register
-// k / 8); children are ordered along the packet's first ray. Needs every lane of the subgroup
-// active (8 on lavapipe), which this shader guarantees: lanes without a ray ride along disabled.
+// lanes walks the tree together for an 8 x RAYS block of pixels (lane = column, RAYS rays a lane),
+// in uniform control flow: a node is visited when any of the packet's rays hits its box, so its
+// cost (one texel fetch by lanes 0-3, broadcasts, votes, the stack) is shared by 8 RAYS rays.
+// Any-lane votes are ORs of broadcasts (llvmpipe's subgroupAny is a loop over the lanes); the
+// stack lives in registers across the lanes (entry k in lane k % 8 of register k / 8); children
+// are ordered along the packet's first ray. Needs every lane of the subgroup (8 on lavapipe)
+// active, which this shader guarantees: rays without a pixel ride along disabled.
+// Measured (1M-triangle knot, 1080p): RAYS 1: 420 ms, 2: 280, 4: 222, 8: 202 (minimal_mesh_texels 459).
 #version 460
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
 #extension GL_EXT_samplerless_texture_functions : require
-layout(local_size_x = 8, local_size_y = 8) in;
+#define RAYS 8
+layout(local_size_x = 8, local_size_y = 1) in;
 
 layout(std430, binding = 0) writeonly buffer Image { vec4 pixels[]; };
 layout(binding = 4) uniform textureBuffer nodeTexels;      // 4 RGBA32F texels a node
@@ -49,24 +52,30 @@ bool box(vec3 lo, vec3 hi, vec3 o, vec3 inv, float tMax, out float tNear) {
   return tNear <= lo2(lo2(f.x, f.y), lo2(f.z, tMax));
 }
 
-// Closest hit (or any, for shadows) for the packet; lanes with enabled == false take no part.
-float trace(vec3 o, vec3 d, bool enabled, bool anyHit, out vec3 normal) {
+
+// RAYS rays a lane: the subgroup's 8 lanes hold an 8 x RAYS block of pixels (lane = column).
+struct Rays { vec3 o[RAYS]; vec3 d[RAYS]; vec3 inv[RAYS]; float best[RAYS]; vec3 n[RAYS]; };
+
+void traceN(inout Rays R, bool anyHit) {
   uint lane = gl_SubgroupInvocationID;
-  vec3 inv = 1.0 / d;
-  vec3 dPacket = vec3(BC(d.x, 0), BC(d.y, 0), BC(d.z, 0));
-  float best = enabled ? 1e30 : -1.0;
-  normal = vec3(0);
+  vec3 dPacket = vec3(BC(R.d[0].x, 0), BC(R.d[0].y, 0), BC(R.d[0].z, 0));
+  bool any0 = false;
+  for (int k = 0; k < RAYS; ++k) { R.inv[k] = 1.0 / R.d[k]; any0 = any0 || R.best[k] > 0.0; R.n[k] = vec3(0); }
   uint s0 = 0u, s1 = 0u, s2 = 0u, s3 = 0u, s4 = 0u, s5 = 0u, s6 = 0u, s7 = 0u;
   uint depth = 0u, node = floatBitsToUint(p.eye.w);
-  if (!anyLane(enabled)) return best;
+  if (!anyLane(any0)) return;
   for (;;) {
     vec4 q = texelFetch(nodeTexels, int(node * 4u + (lane & 3u)));
     vec3 lmin = vec3(BC(q.x, 0), BC(q.y, 0), BC(q.z, 0)), lmax = vec3(BC(q.x, 1), BC(q.y, 1), BC(q.z, 1));
     vec3 rmin = vec3(BC(q.x, 2), BC(q.y, 2), BC(q.z, 2)), rmax = vec3(BC(q.x, 3), BC(q.y, 3), BC(q.z, 3));
     uint l = floatBitsToUint(BC(q.w, 0)), r = floatBitsToUint(BC(q.w, 1));
-    float tl, tr;
-    bool hl = box(lmin, lmax, o, inv, best, tl);
-    bool hr = r != EMPTY && box(rmin, rmax, o, inv, best, tr);
+    float t;
+    bool hl = false, hr = false;
+    for (int k = 0; k < RAYS; ++k) {
+      hl = hl || box(lmin, lmax, R.o[k], R.inv[k], R.best[k], t);
+      hr = hr || box(rmin, rmax, R.o[k], R.inv[k], R.best[k], t);
+    }
+    hr = hr && r != EMPTY;
     bool anyL = anyLane(hl), anyR = anyLane(hr);
     for (int side = 0; side < 2; ++side) {
       uint ref = side == 0 ? l : r;
@@ -76,19 +85,25 @@ float trace(vec3 o, vec3 d, bool enabled, bool anyHit, out vec3 normal) {
         vec4 tq = texelFetch(triangleTexels, int(i * 3u + min(lane, 2u)));
         vec3 v0 = vec3(BC(tq.x, 0), BC(tq.y, 0), BC(tq.z, 0)), v1 = vec3(BC(tq.x, 1), BC(tq.y, 1), BC(tq.z, 1));
         vec3 v2 = vec3(BC(tq.x, 2), BC(tq.y, 2), BC(tq.z, 2));
-        vec3 e1 = v1 - v0, e2 = v2 - v0, q = cross(d, e2);
-        float det = dot(e1, q);
-        float f = 1.0 / det;
-        vec3 s = o - v0;
-        float u = f * dot(s, q);
-        vec3 k = cross(s, e1);
-        float v = f * dot(d, k), dist = f * dot(e2, k);
-        if (abs(det) >= 1e-20 && u >= 0.0 && v >= 0.0 && u + v <= 1.0 && dist > 0.0 && dist < best) {
-          best = anyHit ? -1.0 : dist;
-          normal = cross(e1, e2);
+        vec3 e1 = v1 - v0, e2 = v2 - v0;
+        for (int k = 0; k < RAYS; ++k) {
+          vec3 qq = cross(R.d[k], e2);
+          float det = dot(e1, qq);
+          float f = 1.0 / det;
+          vec3 s = R.o[k] - v0;
+          float u = f * dot(s, qq);
+          vec3 kk = cross(s, e1);
+          float v = f * dot(R.d[k], kk), dist = f * dot(e2, kk);
+          bool h = abs(det) >= 1e-20 && u >= 0.0 && v >= 0.0 && u + v <= 1.0 && dist > 0.0 && dist < R.best[k];
+          R.best[k] = h ? (anyHit ? -1.0 : dist) : R.best[k];
+          R.n[k] = h ? cross(e1, e2) : R.n[k];
         }
       }
-      if (anyHit && !anyLane(best > 0.0)) return -1.0;
+      if (anyHit) {
+        bool live = false;
+        for (int k = 0; k < RAYS; ++k) live = live || R.best[k] > 0.0;
+        if (!anyLane(live)) return;
+      }
       if (side == 0) anyL = false; else anyR = false;
     }
     if (anyL && anyR) {
@@ -112,31 +127,47 @@ float trace(vec3 o, vec3 d, bool enabled, bool anyHit, out vec3 normal) {
       node = subgroupShuffle(held, depth & 7u);
     }
   }
-  return best;
+}
+
+vec3 direction(uvec2 pixel) {
+  vec2 ndc = vec2(2.0 * (float(pixel.x) + 0.5) / float(p.size.x) - 1.0, 1.0 - 2.0 * (float(pixel.y) + 0.5) / float(p.size.y));
+  return normalize(p.forward.xyz + ndc.x * p.right.xyz + ndc.y * p.up.xyz);
 }
 
 void main() {
-  uvec2 pixel = gl_GlobalInvocationID.xy;
-  bool inside = pixel.x < p.size.x && pixel.y < p.size.y;
-  vec2 ndc = vec2(2.0 * (float(pixel.x) + 0.5) / float(p.size.x) - 1.0, 1.0 - 2.0 * (float(pixel.y) + 0.5) / float(p.size.y));
-  vec3 o = p.eye.xyz;
-  vec3 d = normalize(p.forward.xyz + ndc.x * p.right.xyz + ndc.y * p.up.xyz);
-  vec3 n;
-  float t = trace(o, d, inside, false, n);
-  vec3 c = p.background.rgb;
-  bool hit = inside && t < 1e30;
-  float nl = 0.0;
-  vec3 hitPoint = o + t * d;
-  if (hit) {
-    n = normalize(n);
-    if (dot(n, d) > 0.0) n = -n;
-    c = p.color.rgb * p.color.w * p.ambient.rgb;
-    nl = dot(n, p.toLight.xyz);
-    hitPoint += 1e-4 * n;
+  uint idx = gl_LocalInvocationIndex, sg = idx >> 3u, ln = idx & 7u;
+  uvec2 base = gl_WorkGroupID.xy * 8u + uvec2(0u, sg * uint(RAYS));
+  Rays R;
+  bool inside[RAYS];
+  uvec2 px[RAYS];
+  for (int k = 0; k < RAYS; ++k) {
+    px[k] = base + uvec2(ln, uint(k));
+    inside[k] = px[k].x < p.size.x && px[k].y < p.size.y;
+    R.o[k] = p.eye.xyz;
+    R.d[k] = direction(px[k]);
+    R.best[k] = inside[k] ? 1e30 : -1.0;
   }
-  vec3 unused;
-  bool wantShadow = hit && nl > 0.0;
-  float s = trace(hitPoint, p.toLight.xyz, wantShadow, true, unused);
-  if (wantShadow && s > 0.0) c += p.color.rgb * p.light.w * nl * p.light.rgb;
-  if (inside) pixels[pixel.y * p.size.x + pixel.x] = vec4(c, 1.0);
+  traceN(R, false);
+  vec3 c[RAYS];
+  float nl[RAYS];
+  Rays S;
+  for (int k = 0; k < RAYS; ++k) {
+    bool hit = inside[k] && R.best[k] < 1e30;
+    c[k] = p.background.rgb;
+    nl[k] = 0.0;
+    vec3 n = normalize(R.n[k]);
+    if (dot(n, R.d[k]) > 0.0) n = -n;
+    if (hit) {
+      c[k] = p.color.rgb * p.color.w * p.ambient.rgb;
+      nl[k] = dot(n, p.toLight.xyz);
+    }
+    S.o[k] = R.o[k] + R.best[k] * R.d[k] + 1e-4 * n;
+    S.d[k] = p.toLight.xyz;
+    S.best[k] = hit && nl[k] > 0.0 ? 1e30 : -1.0;
+  }
+  traceN(S, true);
+  for (int k = 0; k < RAYS; ++k) {
+    if (nl[k] > 0.0 && S.best[k] > 0.0) c[k] += p.color.rgb * p.light.w * nl[k] * p.light.rgb;
+    if (inside[k]) pixels[px[k].y * p.size.x + px[k].x] = vec4(c[k], 1.0);
+  }
 }
