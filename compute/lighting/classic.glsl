@@ -73,6 +73,23 @@ vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, inout uint rays) {
 // Per camera sample: picks the Warn grid points a sample shadow-tests when it may not test all.
 uint gSampleSeed = 0u;
 
+// Diffuse and specular response to a unit light sample with N.L = nDotL > 0 (unshadowed).
+vec3r lightTerm(LightSample ls, Material mat, vec3r n, vec3r viewDir, real nDotL) {
+  real ks = real(mat.specularKs.w), kd = real(mat.diffuseShine.x), shininess = real(mat.diffuseShine.y);
+  vec3r term = vec3r(mat.colorAmbient.rgb) * (kd * nDotL);
+  if (ks > R(0.0)) {
+    real lobe;
+#if VKM_HAS_BLINN
+    if ((mat.flags & VKM_MATERIAL_BLINN) != 0u)
+      lobe = dot(n, normalize(ls.toLight + viewDir));
+    else
+#endif
+      lobe = dot(R(2.0) * nDotL * n - ls.toLight, viewDir);
+    if (lobe > R(0.0)) term += vec3r(mat.specularKs.rgb) * specularW(mat, nDotL) * powr(min(lobe, R(1.0)), shininess);
+  }
+  return term;
+}
+
 // One light sample's diffuse and specular contribution, shadowed.
 vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3r viewDir, vec3r shadowOrigin,
                         inout uint rays) {
@@ -96,19 +113,7 @@ vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3
     if (radiance == vec3r(0)) return vec3r(0);
   }
 #endif
-  real ks = real(mat.specularKs.w), kd = real(mat.diffuseShine.x), shininess = real(mat.diffuseShine.y);
-  vec3r term = vec3r(mat.colorAmbient.rgb) * (kd * nDotL);
-  if (ks > R(0.0)) {
-    real lobe;
-#if VKM_HAS_BLINN
-    if ((mat.flags & VKM_MATERIAL_BLINN) != 0u)
-      lobe = dot(n, normalize(ls.toLight + viewDir));
-    else
-#endif
-      lobe = dot(R(2.0) * nDotL * n - ls.toLight, viewDir);
-    if (lobe > R(0.0)) term += vec3r(mat.specularKs.rgb) * specularW(mat, nDotL) * powr(min(lobe, R(1.0)), shininess);
-  }
-  return radiance * term;
+  return radiance * lightTerm(ls, mat, n, viewDir, nDotL);
 }
 
 // The local (direct) term at a hit. `n` faces the viewer; adds the shadow rays it traces to `rays`.

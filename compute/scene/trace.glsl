@@ -92,7 +92,7 @@ Hit traceClosestOf(Ray ray, real tMin, real tMax, bool sdf) {
     if (t < hit.t) { hit.t = t; hit.primitive = base + i; hit.material = sdfObjects[i].material; }
   }
 #endif
-#if VKM_HAS_MESH
+#if VKM_HAS_MESH && !VKM_MESH_PACKETS  // packets: the caller traces meshes (mesh/packet.glsl)
   traceMeshesOf(ray, tMin, false, hit);
 #endif
   return hit;
@@ -129,7 +129,7 @@ bool traceAnyOf(Ray ray, real tMin, real tMax, bool sdf) {
   for (uint i = 0u; sdf && i < kSdfCount; ++i)
     if (marchSdf(i, ray, tMin, tMax) < tMax) return true;
 #endif
-#if VKM_HAS_MESH
+#if VKM_HAS_MESH && !VKM_MESH_PACKETS
   Hit meshHit = VKM_MISS(tMax);
   if (traceMeshesOf(ray, tMin, true, meshHit)) return true;
 #endif

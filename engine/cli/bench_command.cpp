@@ -137,7 +137,9 @@ int runBench(const BenchOptions& opt) {
     if (setup.meshInstances)
       std::printf("  meshes         %llu triangles in %llu instances (%s): BVH build %.1f ms%s, %.1f MiB on the device\n",
                   static_cast<unsigned long long>(setup.meshTriangles), static_cast<unsigned long long>(setup.meshInstances),
-                  (setup.meshBackend + (setup.meshFetch.empty() ? "" : ", " + setup.meshFetch)).c_str(), setup.bvhBuildMs,
+                  (setup.meshBackend + (setup.meshFetch.empty() ? "" : ", " + setup.meshFetch) +
+                   (setup.meshPackets ? ", packets" : "")).c_str(),
+                  setup.bvhBuildMs,
                   setup.accelBuildMs > 0 ? (", driver structures " + std::to_string(int(setup.accelBuildMs + 0.5)) + " ms").c_str() : "",
                   double(setup.meshGpuBytes) / double(1 << 20));
     nlohmann::json sdfJson;

@@ -29,6 +29,7 @@ struct CommonOptions {
   std::string sdfNormals, sdfBounds;
   std::string meshBackend = "auto";  // auto | bvh | rayquery
   std::string meshFetch = "auto";    // auto | texels | addresses
+  std::string meshPackets = "on";    // on | off
   std::string bvhQuality;            // fast | balanced | high (unset: the scene's)
 
   void add(CLI::App& app);

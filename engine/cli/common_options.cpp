@@ -48,6 +48,10 @@ void CommonOptions::add(CLI::App& app) {
                  "addresses, no size limit), auto (texels where they fit)")
       ->check(CLI::IsMember({"auto", "texels", "addresses"}))
       ->capture_default_str();
+  app.add_option("--mesh-packets", meshPackets,
+                 "trace a scene's one mesh in packets of 8 x 4 rays where scene and device allow (on), or ray by ray")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast, balanced or high (slower build, faster traversal)")
       ->check(CLI::IsMember({"fast", "balanced", "high"}));
   app.add_option("--precision", precision, "shader arithmetic: float, or double (the reference)")
@@ -70,6 +74,7 @@ RenderSettings CommonOptions::renderSettings() const {
   settings.precision = precisionValue();
   settings.tileSize = tile;
   settings.meshBackend = meshBackend == "bvh" ? MeshBackend::Bvh : meshBackend == "rayquery" ? MeshBackend::RayQuery : MeshBackend::Auto;
+  settings.meshPackets = meshPackets == "on";
   settings.meshFetch = meshFetch == "texels" ? MeshFetch::Texels : meshFetch == "addresses" ? MeshFetch::Addresses : MeshFetch::Auto;
   return settings;
 }

@@ -31,6 +31,10 @@ struct RenderSettings {
   // faster on lavapipe).
   MeshBackend meshBackend = MeshBackend::Auto;
   MeshFetch meshFetch = MeshFetch::Auto;
+  // Trace the mesh in packets (a subgroup's 8 lanes, kPacketRays rays each) where the scene and
+  // device allow (packetsFit and an 8-lane subgroup with ballot and shuffle: lavapipe), 1.5x
+  // faster there; false: ray by ray.
+  bool meshPackets = true;
 };
 
 // Linear RGB, row-major from the top-left, 3 floats a pixel.
@@ -76,6 +80,7 @@ struct SetupStats {
   uint64_t meshGpuBytes = 0;  // device memory of the mesh data
   std::string meshBackend;    // "bvh" or "rayquery"
   std::string meshFetch;      // the BVH backend's reads: "texels" or "addresses" (empty for rayquery)
+  bool meshPackets = false;   // the mesh traced in packets (render_packets.comp)
 };
 
 }  // namespace vkm

@@ -123,6 +123,8 @@ struct Renderer::Impl {
     features.sdfStats = settings.sdfStats;
     features.meshRayQuery = useRayQuery();
     features.meshTexels = !features.meshRayQuery && useMeshTexels(settings.meshFetch, scene, ctx.info());
+    features.meshPackets = settings.meshPackets && packetsFit(features, scene.meshInstances.size()) &&
+                           ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
     specialization = sceneSpecialization(scene, placed, frame);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
@@ -142,7 +144,8 @@ struct Renderer::Impl {
                    ctx.info().driverInfo.c_str(), static_cast<unsigned long long>(cap), plan.samplesPerPass,
                    plan.passes);
 
-    CompiledShader shader = compileShader({"render.comp", features.defines(), features.sdfCode});
+    CompiledShader shader = compileShader(
+        {features.meshPackets ? "render_packets.comp" : "render.comp", features.defines(), features.sdfCode});
     setup.compileMs = shader.compileMs;
     Stopwatch pipelineWatch;
     std::vector<BindingSpec> bindings = sceneBindings(features);
@@ -168,6 +171,7 @@ struct Renderer::Impl {
       setup.meshGpuBytes = m->gpuBytes;
       setup.meshBackend = features.meshRayQuery ? "rayquery" : "bvh";
       setup.meshFetch = features.meshRayQuery ? "" : features.meshTexels ? "texels" : "addresses";
+      setup.meshPackets = features.meshPackets;
     }
     if (features.multiView) {
       Bytes initial = packViews(std::span<const CameraDesc>(&scene.camera, 1), settings.precision, frame);
@@ -373,6 +377,7 @@ bool Renderer::update(const SceneDesc& next) {
   features.sdfStats = m.settings.sdfStats;
   features.meshRayQuery = m.features.meshRayQuery;
   features.meshTexels = m.features.meshTexels;
+  features.meshPackets = m.features.meshPackets;
   // Meshes are built once per renderer: moved or changed instances need a new one.
   if (next.meshes.size() != m.scene.meshes.size() || next.meshInstances.size() != m.scene.meshInstances.size())
     return false;

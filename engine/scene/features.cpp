@@ -52,6 +52,11 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
   return f;
 }
 
+bool packetsFit(const FeatureSet& f, size_t meshInstances) {
+  return f.meshes && meshInstances == 1 && !f.meshRayQuery && f.meshTexels && f.precision == Precision::Float &&
+         !f.reflection && !f.transparency && f.sdfCode.empty() && !f.warnLights && !f.multiView && !f.sdfStats;
+}
+
 std::vector<ShaderDefine> FeatureSet::defines() const {
   static const char* kindNames[] = {"SPHERE", "PLANE", "BOX", "DISK", "CYLINDER", "CONE"};
   auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
@@ -74,6 +79,8 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_MESH", flag(meshes)});
   d.push_back({"VKM_MESH_RAYQUERY", flag(meshes && meshRayQuery)});
   d.push_back({"VKM_MESH_TEXELS", flag(meshes && !meshRayQuery && meshTexels)});
+  d.push_back({"VKM_MESH_PACKETS", flag(meshes && !meshRayQuery && meshTexels && meshPackets)});
+  d.push_back({"VKM_PACKET_RAYS", std::to_string(kPacketRays)});
   d.push_back({"VKM_HAS_BACKFACE_CULLING", flag(meshes && backfaceCulling)});
   d.push_back({"VKM_HAS_SPOT_LIGHT", flag(spotLights)});
   d.push_back({"VKM_HAS_WARN_LIGHT", flag(warnLights)});
@@ -111,7 +118,9 @@ std::string FeatureSet::describe() const {
   if (textures[1] || textures[2] || textures[3] || imageTextures) s += " | textures";
   if (!sdfCode.empty()) s += std::string(" | sdf") + (sdfCentralNormals ? "(central)" : "") + (sdfStats ? "(stats)" : "");
   if (softShadows) s += " | soft shadows";
-  if (meshes) s += std::string(" | mesh(") + (meshRayQuery ? "rayquery" : meshTexels ? "bvh, texels" : "bvh") + ")";
+  if (meshes)
+    s += std::string(" | mesh(") +
+         (meshRayQuery ? "rayquery" : meshPackets ? "bvh, texels, packets" : meshTexels ? "bvh, texels" : "bvh") + ")";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   return s;

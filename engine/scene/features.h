@@ -38,12 +38,24 @@ struct FeatureSet {
   bool meshes = false;                      // some mesh instance
   bool meshRayQuery = false;                // meshes through GL_EXT_ray_query (set by the renderer)
   bool meshTexels = false;                  // BVH nodes and triangles read as texel buffers (set by the renderer)
+  bool meshPackets = false;                 // the one mesh instance traced in packets: render_packets.comp
+                                            // (set by the renderer; needs meshTexels, float, 8-lane subgroups)
   bool backfaceCulling = false;             // some mesh triangle's material culls back faces
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"
   bool operator==(const FeatureSet&) const = default;
 };
+
+// Rays a lane of a mesh packet (render_packets.comp): a subgroup of 8 traces an 8 x kPacketRays
+// pixel block together. 1M-triangle benchmark, vkmarch bench: 2 rays a lane 446 ms, 4: 410, 8:
+// 569 (the engine's larger per-ray state spills; the minimal shader still gains at 8: 202 ms).
+inline constexpr int kPacketRays = 4;
+
+// Whether the scene's render can trace its mesh in packets: one mesh instance, primary rays and
+// direct light only (no reflection, transparency, SDF objects or Warn lights), float, one view,
+// no step statistics, the BVH read as texels.
+bool packetsFit(const FeatureSet& features, size_t meshInstances);
 
 FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Precision precision);
 

@@ -126,6 +126,10 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   info.nonUniformSampledImages = features12.shaderSampledImageArrayNonUniformIndexing;
   info.bufferDeviceAddress = features12.bufferDeviceAddress;
   info.rayQuery = info.bufferDeviceAddress && rayQueryExtensions && accel.accelerationStructure && rayQuery.rayQuery;
+  info.subgroupSize = subgroup.subgroupSize;
+  info.subgroupShuffle = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
+                         (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
+                         (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_SHUFFLE_BIT);
   info.subgroupArithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
                             (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
   info.timestampPeriodNs = props.properties.limits.timestampPeriod;

@@ -39,6 +39,8 @@ struct DeviceInfo {
   uint32_t apiVersion = 0;
   bool shaderFloat64 = false;
   bool subgroupArithmetic = false;  // in compute shaders
+  bool subgroupShuffle = false;     // ballot (broadcast) and shuffle in compute shaders
+  uint32_t subgroupSize = 0;
   bool timestamps = false;          // on the chosen queue family
   bool nonUniformSampledImages = false;  // shaderSampledImageArrayNonUniformIndexing (image textures)
   bool bufferDeviceAddress = false;      // meshes: buffers past maxStorageBufferRange, through addresses

@@ -51,11 +51,14 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
   for (const std::string& file : shaderFiles()) {
     if (!file.ends_with(".comp")) continue;
     ++entries;
+    bool packets = file == "render_packets.comp";  // float, the BVH as texels, in packets only
     for (Precision p : {Precision::Float, Precision::Double})
       for (int mesh = 0; mesh < 3; ++mesh) {  // ray queries; the BVH through texels or addresses
+        if (packets && (p == Precision::Double || mesh != 1)) continue;
         FeatureSet f = allFeatures(p);
         f.meshRayQuery = mesh == 0;
         f.meshTexels = mesh == 1;
+        f.meshPackets = packets;
         CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
         EXPECT_GT(s.spirv.size(), 100u) << file;
         EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";

@@ -1,0 +1,151 @@
+// Packet traversal of a scene's one mesh instance (VKM_MESH_PACKETS): the 8 lanes of a subgroup
+// walk its BVH together for VKM_PACKET_RAYS rays a lane, in uniform control flow. A node is
+// visited when any of the packet's rays hits its box, so the node's cost (one texel fetch by
+// lanes 0-3, broadcasts, votes, the stack) is shared by 8 x VKM_PACKET_RAYS coherent rays; on
+// lavapipe, where a node visit costs the same for 1 lane or 8, that is what makes traversal fast
+// (1M-triangle benchmark: see tests/bench/minimal_mesh_packet.comp). Per ray, the box and
+// triangle tests are the per-ray traversal's own (hitBox, the watertight intersectTriangle), so a
+// packet finds the same hits.
+//
+// Contract: every lane of the subgroup calls together (uniform control flow), the subgroup has 8
+// lanes, and the BVH is read as texels (VKM_MESH_TEXELS); float precision only.
+#ifndef VKM_MESH_PACKET_GLSL
+#define VKM_MESH_PACKET_GLSL
+#if VKM_MESH_PACKETS
+#if VKM_DOUBLE || !VKM_MESH_TEXELS
+#error "VKM_MESH_PACKETS needs float precision and VKM_MESH_TEXELS"
+#endif
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_EXT_control_flow_attributes : require  // [[unroll]]: the per-ray arrays stay in registers
+#include "traverse.glsl"
+
+#define VKM_LANE(v, i) subgroupBroadcast(v, i)
+
+// True when `b` holds on some lane. ORs of broadcasts: llvmpipe's subgroupAny is a loop with a
+// branch per lane, this is eight permutes.
+bool packetAnyLane(bool b) {
+  uint x = b ? 1u : 0u;
+  return ((VKM_LANE(x, 0) | VKM_LANE(x, 1)) | (VKM_LANE(x, 2) | VKM_LANE(x, 3)) |
+          (VKM_LANE(x, 4) | VKM_LANE(x, 5)) | (VKM_LANE(x, 6) | VKM_LANE(x, 7))) != 0u;
+}
+
+// The packet's traversal stack, spread over the lanes: entry k lives in lane k % 8 of register
+// k / 8 (64 entries, VKM_BVH_STACK_SIZE), so a push and a pop are selects and one shuffle.
+struct PacketStack {
+  uint r0, r1, r2, r3, r4, r5, r6, r7;
+  uint depth;
+};
+
+void packetPush(inout PacketStack s, uint ref) {
+  uint reg = s.depth >> 3u;
+  bool mine = gl_SubgroupInvocationID == (s.depth & 7u);
+  s.r0 = mine && reg == 0u ? ref : s.r0;
+  s.r1 = mine && reg == 1u ? ref : s.r1;
+  s.r2 = mine && reg == 2u ? ref : s.r2;
+  s.r3 = mine && reg == 3u ? ref : s.r3;
+  s.r4 = mine && reg == 4u ? ref : s.r4;
+  s.r5 = mine && reg == 5u ? ref : s.r5;
+  s.r6 = mine && reg == 6u ? ref : s.r6;
+  s.r7 = mine && reg == 7u ? ref : s.r7;
+  ++s.depth;
+}
+
+uint packetPop(inout PacketStack s) {
+  --s.depth;
+  uint reg = s.depth >> 3u;
+  uint held = reg < 4u ? (reg < 2u ? (reg == 0u ? s.r0 : s.r1) : (reg == 2u ? s.r2 : s.r3))
+                       : (reg < 6u ? (reg == 4u ? s.r4 : s.r5) : (reg == 6u ? s.r6 : s.r7));
+  return subgroupShuffle(held, s.depth & 7u);
+}
+
+// The packet's rays against the instance's triangles: ray k takes part when best[k] > tMin, and
+// on a hit below best[k] takes it (anyHit: takes the first, then drops out); found[k] tells.
+void tracePacket(Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit, inout real best[VKM_PACKET_RAYS],
+                 out bool found[VKM_PACKET_RAYS], out uint triangle[VKM_PACKET_RAYS],
+                 out vec2r barycentric[VKM_PACKET_RAYS]) {
+  MeshInstance inst = meshInstances[0];
+  WatertightRay local[VKM_PACKET_RAYS];
+  bool live = false;
+  [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+    local[k] = watertightRay(instancePoint(inst, rays[k].origin), instanceVector(inst, rays[k].direction));
+    found[k] = false;
+    triangle[k] = 0u;
+    barycentric[k] = vec2r(0);
+    live = live || best[k] > tMin;
+  }
+  if (!packetAnyLane(live)) return;
+  // Children are ordered along the first ray of lane 0.
+  vec3 order = vec3(VKM_LANE(local[0].direction.x, 0), VKM_LANE(local[0].direction.y, 0),
+                    VKM_LANE(local[0].direction.z, 0));
+  int texel = int(gl_SubgroupInvocationID & 3u);
+  PacketStack stack = PacketStack(0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u);
+  uint node = inst.root;
+  for (;;) {
+    // Lane j < 4 fetches the node's texel j (left min | left ref, left max | right ref, right min, right max).
+    vec4 q = texelFetch(meshNodeTexels, int(node) * 4 + texel);
+    vec3 leftMin = vec3(VKM_LANE(q.x, 0), VKM_LANE(q.y, 0), VKM_LANE(q.z, 0));
+    vec3 leftMax = vec3(VKM_LANE(q.x, 1), VKM_LANE(q.y, 1), VKM_LANE(q.z, 1));
+    vec3 rightMin = vec3(VKM_LANE(q.x, 2), VKM_LANE(q.y, 2), VKM_LANE(q.z, 2));
+    vec3 rightMax = vec3(VKM_LANE(q.x, 3), VKM_LANE(q.y, 3), VKM_LANE(q.z, 3));
+    uint left = floatBitsToUint(VKM_LANE(q.w, 0)), right = floatBitsToUint(VKM_LANE(q.w, 1));
+    bool hitL = false, hitR = false;
+    [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+      real tEnter;
+      hitL = hitBox(leftMin, leftMax, local[k], tMin, best[k], tEnter) || hitL;
+      hitR = hitBox(rightMin, rightMax, local[k], tMin, best[k], tEnter) || hitR;
+    }
+    bool anyL = packetAnyLane(hitL), anyR = right != VKM_BVH_EMPTY && packetAnyLane(hitR);
+    for (int side = 0; side < 2; ++side) {
+      uint ref = side == 0 ? left : right;
+      if (!(side == 0 ? anyL : anyR) || (ref & VKM_BVH_LEAF) == 0u) continue;
+      if (side == 0) anyL = false; else anyR = false;
+      uint first = ref & VKM_BVH_FIRST_MASK, count = ((ref >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
+      for (uint i = first; i < first + count; ++i) {
+        // Lane j < 3 fetches vertex j (v0.w: the triangle's id).
+        vec4 t = texelFetch(meshTriangleTexels, int(i) * 3 + min(texel, 2));
+        vec3 v0 = vec3(VKM_LANE(t.x, 0), VKM_LANE(t.y, 0), VKM_LANE(t.z, 0));
+        vec3 v1 = vec3(VKM_LANE(t.x, 1), VKM_LANE(t.y, 1), VKM_LANE(t.z, 1));
+        vec3 v2 = vec3(VKM_LANE(t.x, 2), VKM_LANE(t.y, 2), VKM_LANE(t.z, 2));
+        uint id = floatBitsToUint(VKM_LANE(t.w, 0));
+#if VKM_HAS_BACKFACE_CULLING
+        bool cullBack = (materials[VKM_MESH_INFO(id).material & ~VKM_MESH_FLAT].flags & VKM_MATERIAL_CULL_BACKFACES) != 0u;
+#endif
+        [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+          real tHit;
+          vec2r b;
+          bool front;
+          bool hit = best[k] > tMin && intersectTriangle(local[k], v0, v1, v2, tMin, best[k], tHit, b, front);
+#if VKM_HAS_BACKFACE_CULLING
+          hit = hit && (front || !cullBack);
+#endif
+          if (hit) {
+            best[k] = anyHit ? R(-1.0) : tHit;  // a shadow ray is done: it drops out
+            found[k] = true;
+            triangle[k] = id;
+            barycentric[k] = b;
+          }
+        }
+      }
+      if (anyHit) {
+        bool open = false;
+        [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) open = open || best[k] > tMin;
+        if (!packetAnyLane(open)) return;
+      }
+    }
+    if (anyL && anyR) {
+      bool leftFirst = dot(leftMin + leftMax - rightMin - rightMax, order) <= 0.0;
+      packetPush(stack, leftFirst ? right : left);
+      node = leftFirst ? left : right;
+    } else if (anyL || anyR) {
+      node = anyL ? left : right;
+    } else {
+      if (stack.depth == 0u) break;
+      node = packetPop(stack);
+    }
+  }
+}
+
+#endif
+#endif

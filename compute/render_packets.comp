@@ -1,0 +1,142 @@
+// The render pass for scenes whose one mesh instance is traced in packets (VKM_MESH_PACKETS): an
+// invocation shades a column of VKM_PACKET_RAYS pixels of its tile, so a subgroup of 8 holds an
+// 8 x VKM_PACKET_RAYS block, and the block's camera rays, then its shadow rays light by light,
+// cross the mesh together (mesh/packet.glsl). Analytic primitives are traced ray by ray as in
+// render.comp, and the shading is render.comp's: primary rays and direct light only (the
+// renderer picks this pass for scenes without reflection, transparency, SDF objects or Warn
+// lights, in float, on 8-lane subgroups). Control flow stays uniform across the subgroup: pixels
+// outside the tile ride along with their rays disabled.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#if !VKM_MESH_PACKETS
+#error "render_packets.comp is the VKM_MESH_PACKETS render pass"
+#endif
+#if VKM_IMAGE_TEXTURE_COUNT > 0
+#extension GL_EXT_nonuniform_qualifier : require
+#endif
+
+#extension GL_EXT_control_flow_attributes : require
+#include "scene/bindings.glsl"
+#include "camera.glsl"
+#include "lighting/classic.glsl"
+#include "mesh/packet.glsl"
+
+#define N VKM_PACKET_RAYS
+layout(local_size_x = VKM_WORKGROUP_X, local_size_y = VKM_WORKGROUP_Y / N) in;
+layout(std430, set = 0, binding = VKM_BINDING_OUTPUT) buffer AccumulatorBuffer { vec4 accumulator[]; };
+layout(std430, set = 0, binding = VKM_BINDING_COUNTERS) buffer CounterBuffer { uint counters[]; };
+layout(push_constant) uniform PushBlock { DispatchParams params; };
+
+// Closest hits of the packet's rays: analytic primitives ray by ray, then the mesh as a packet
+// below each ray's analytic hit. Rays of pixels outside the tile (inside[k] false) find nothing.
+void traceClosestPacket(Ray rays[N], bool inside[N], out Hit hits[N]) {
+  real best[N];
+  [[unroll]] for (int k = 0; k < N; ++k) {
+    hits[k] = inside[k] ? traceClosest(rays[k], R(0.0), VKM_REAL_MAX) : VKM_MISS(R(-1.0));
+    best[k] = hits[k].t;
+  }
+  bool found[N];
+  uint triangle[N];
+  vec2r barycentric[N];
+  tracePacket(rays, R(0.0), false, best, found, triangle, barycentric);
+  MeshInstance inst = meshInstances[0];
+  [[unroll]] for (int k = 0; k < N; ++k) {
+    if (!found[k]) continue;
+    hits[k] = Hit(best[k], meshPrimitiveBase() + inst.id, inst.material, triangle[k], barycentric[k]);
+    resolveMeshMaterial(hits[k]);
+  }
+}
+
+void main() {
+  uvec2 column = gl_GlobalInvocationID.xy * uvec2(1u, N);
+  uvec2 pixel[N];
+  bool inside[N];
+  vec3r sum[N];
+  uint rays[N];
+  [[unroll]] for (int k = 0; k < N; ++k) {
+    uvec2 local = column + uvec2(0u, uint(k));
+    inside[k] = local.x < params.tileWidth && local.y < params.tileHeight;
+    pixel[k] = uvec2(params.tileX, params.tileY) + min(local, uvec2(params.tileWidth - 1u, params.tileHeight - 1u));
+    sum[k] = vec3r(0);
+    rays[k] = 0u;
+  }
+  uint nonFinite = 0u;
+  for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) {
+    Ray camera[N];
+    [[unroll]] for (int k = 0; k < N; ++k) {
+      camera[k] = cameraRay(samplePosition(pixel[k], s));
+      rays[k] += inside[k] ? 1u : 0u;
+    }
+    Hit hit[N];
+    traceClosestPacket(camera, inside, hit);
+
+    // The surfaces, and the ambient term (render.comp's traceSample and shadeClassic).
+    Surface surf[N];
+    Material mat[N];
+    vec3r n[N], viewDir[N], shadowOrigin[N], radiance[N];
+    bool shaded[N];
+    [[unroll]] for (int k = 0; k < N; ++k) {
+      shaded[k] = hit[k].primitive != VKM_NO_HIT;
+      radiance[k] = vec3r(scene.background.rgb);
+      if (!shaded[k]) continue;
+      surf[k] = surfaceAt(camera[k], hit[k]);
+      viewDir[k] = -normalize(camera[k].direction);
+      n[k] = dot(surf[k].normal, viewDir[k]) < R(0.0) ? -surf[k].normal : surf[k].normal;
+      mat[k] = surfaceMaterial(surf[k], hit[k].t * real(scene.quality.y), dot(n[k], viewDir[k]));
+      radiance[k] = vec3r(mat[k].colorAmbient.rgb) * real(mat[k].colorAmbient.w) * vec3r(scene.ambient.rgb);
+      shadowOrigin[k] = surf[k].position + surfaceOffset(camera[k], hit[k], surf[k].position) * n[k];
+    }
+
+    // Light by light: the shadow rays of the block as one packet (lightContribution's rules).
+    for (uint l = 0u; l < kLightCount; ++l) {
+      Light light = lights[l];
+      LightSample ls[N];
+      real nDotL[N], tMax[N];
+      bool lit[N];
+      Ray shadow[N];
+      [[unroll]] for (int k = 0; k < N; ++k) {
+        lit[k] = false;
+        tMax[k] = R(-1.0);
+        shadow[k] = Ray(vec3r(0), vec3r(0, 0, 1));
+        if (!shaded[k]) continue;
+        ls[k] = sampleLight(light, surf[k].position, n[k]);
+        nDotL[k] = dot(n[k], ls[k].toLight);
+        lit[k] = nDotL[k] > R(0.0) && ls[k].radiance != vec3r(0);
+      }
+#if VKM_HAS_SHADOWS
+      if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
+        [[unroll]] for (int k = 0; k < N; ++k) {
+          if (!lit[k]) continue;
+          ++rays[k];
+          real segment = ls[k].distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(ls[k].position - shadowOrigin[k]);
+          shadow[k] = Ray(shadowOrigin[k], ls[k].toLight);
+          lit[k] = !traceAny(shadow[k], R(0.0), segment);  // analytic occluders
+          tMax[k] = lit[k] ? segment : R(-1.0);
+        }
+        bool occluded[N];
+        uint triangle[N];
+        vec2r barycentric[N];
+        tracePacket(shadow, R(0.0), true, tMax, occluded, triangle, barycentric);
+        [[unroll]] for (int k = 0; k < N; ++k) lit[k] = lit[k] && !occluded[k];
+      }
+#endif
+      [[unroll]] for (int k = 0; k < N; ++k)
+        if (lit[k]) radiance[k] += ls[k].radiance * lightTerm(ls[k], mat[k], n[k], viewDir[k], nDotL[k]);
+    }
+
+    [[unroll]] for (int k = 0; k < N; ++k) {
+      if (any(isnan(radiance[k])) || any(isinf(radiance[k]))) {
+        radiance[k] = vec3r(0);
+        nonFinite += inside[k] ? 1u : 0u;
+      }
+      sum[k] += radiance[k];
+    }
+  }
+  [[unroll]] for (int k = 0; k < N; ++k) {
+    if (!inside[k]) continue;
+    uint index = pixel[k].y * scene.imageWidth + pixel[k].x;
+    vec4 previous = params.firstPass != 0u ? vec4(0) : accumulator[index];
+    accumulator[index] = previous + vec4(vec3(sum[k]), float(rays[k]));
+  }
+  if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);
+}
