@@ -36,7 +36,12 @@ uvec2 kindAndIndex(uint id) {
 // A mesh hit's surface: the interpolated vertex normal (the face normal where the mesh has none),
 // interpolated UVs, all from object space through the instance's transform.
 void meshSurface(Ray ray, Hit hit, uint instanceId, inout Surface s) {
+#if VKM_MESH_PACKETS
+  // The one instance, at a constant index: one load for the whole subgroup, not one per lane.
+  MeshInstance inst = meshInstances[0];
+#else
   MeshInstance inst = meshInstances[instanceId];
+#endif
   MeshTriangleInfo info = VKM_MESH_INFO(hit.triangle);
   MeshVertex a = VKM_MESH_VERTEX(info.v0), b = VKM_MESH_VERTEX(info.v1), c = VKM_MESH_VERTEX(info.v2);
   real w1 = hit.barycentric.x, w2 = hit.barycentric.y, w0 = R(1.0) - w1 - w2;

@@ -8,7 +8,10 @@ vkmarch=$1
 scenes=$2
 command -v xvfb-run >/dev/null || { echo "preview_test: xvfb-run missing (cmake/setup.sh installs xvfb)"; exit 1; }
 work=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
+# xvfb-run does not pass a signal on to its children (the preview, Xvfb): a background run gets a
+# process group of its own (setsid), and stopping it stops the whole group.
+stop() { for p in "$@"; do kill -TERM -- "-$p" 2>/dev/null || kill "$p" 2>/dev/null || true; done; }
+trap 'stop $(jobs -p); rm -rf "$work"' EXIT
 export VKMARCH_VALIDATION=fatal   # any validation message makes vkmarch exit non-zero
 run() { xvfb-run -a -s "-screen 0 1280x800x24" "$vkmarch" "$@"; }
 
@@ -29,7 +32,8 @@ echo "preview_test: resize recreated the swapchain at 400x300"
 
 # 3. Hot reload: broken, then fixed; the window stays up throughout.
 cp "$scenes/sphere.json" "$work/scene.json"
-run preview "$work/scene.json" --width 320 --height 180 > "$work/3.out" 2> "$work/3.log" &
+setsid xvfb-run -a -s "-screen 0 1280x800x24" "$vkmarch" preview "$work/scene.json" --width 320 --height 180 \
+  > "$work/3.out" 2> "$work/3.log" &
 pid=$!
 for _ in $(seq 1 100); do grep -q "keys:" "$work/3.log" 2>/dev/null && break; sleep 0.1; done
 sleep 1
@@ -41,6 +45,6 @@ sed 's/"radius": 1/"radius": 0.8/' "$scenes/sphere.json" > "$work/scene.json"
 for _ in $(seq 1 30); do grep -q "reloaded" "$work/3.log" && break; sleep 0.1; done
 grep -q "reloaded" "$work/3.log" || { echo "preview_test: the fixed scene was not reloaded"; cat "$work/3.log"; exit 1; }
 kill -0 $pid 2>/dev/null || { echo "preview_test: the preview died"; cat "$work/3.log"; exit 1; }
-kill $pid; wait $pid 2>/dev/null || true
+stop $pid; wait $pid 2>/dev/null || true
 if grep -q "validation" "$work/3.log"; then echo "preview_test: validation messages"; cat "$work/3.log"; exit 1; fi
 echo "preview_test: hot reload reported the broken scene within a second and took the fixed one"
