@@ -16,6 +16,7 @@ layout(local_size_x = VKM_WORKGROUP_X, local_size_y = VKM_WORKGROUP_Y) in;
 layout(std430, set = 0, binding = VKM_BINDING_OUTPUT) buffer AccumulatorBuffer { vec4 accumulator[]; };
 layout(std430, set = 0, binding = VKM_BINDING_COUNTERS) buffer CounterBuffer { uint counters[]; };
 layout(push_constant) uniform PushBlock { DispatchParams params; };
+#include "common/tile_blocks.glsl"
 #if VKM_SDF_STATS
 layout(std430, set = 0, binding = VKM_BINDING_SDF_STATS) buffer SdfStatsBuffer { uvec4 sdfStats[]; };
 #endif
@@ -48,8 +49,10 @@ vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
 }
 
 void main() {
-  uvec2 local = gl_GlobalInvocationID.xy;
-  if (local.x >= params.tileWidth || local.y >= params.tileHeight) return;
+  uvec2 block;
+  bool inTile = tileBlock(params, block);
+  uvec2 local = block + gl_LocalInvocationID.xy;
+  if (!inTile || local.x >= params.tileWidth || local.y >= params.tileHeight) return;
   uvec2 pixel = uvec2(params.tileX, params.tileY) + local;
   uint index = pixel.y * scene.imageWidth + pixel.x;
 #if VKM_MULTI_VIEW

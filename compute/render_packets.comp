@@ -26,6 +26,7 @@ layout(local_size_x = VKM_WORKGROUP_X, local_size_y = VKM_WORKGROUP_Y / N) in;
 layout(std430, set = 0, binding = VKM_BINDING_OUTPUT) buffer AccumulatorBuffer { vec4 accumulator[]; };
 layout(std430, set = 0, binding = VKM_BINDING_COUNTERS) buffer CounterBuffer { uint counters[]; };
 layout(push_constant) uniform PushBlock { DispatchParams params; };
+#include "common/tile_blocks.glsl"
 
 // Closest hits of the packet's rays: analytic primitives ray by ray, then the mesh as a packet
 // below each ray's analytic hit. Rays of pixels outside the tile (inside[k] false) find nothing.
@@ -48,14 +49,16 @@ void traceClosestPacket(Ray rays[N], bool inside[N], out Hit hits[N]) {
 }
 
 void main() {
-  uvec2 column = gl_GlobalInvocationID.xy * uvec2(1u, N);
+  uvec2 block;
+  bool inTile = tileBlock(params, block);
+  uvec2 column = block + gl_LocalInvocationID.xy * uvec2(1u, N);
   uvec2 pixel[N];
   bool inside[N];
   vec3r sum[N];
   uint rays[N];
   [[unroll]] for (int k = 0; k < N; ++k) {
     uvec2 local = column + uvec2(0u, uint(k));
-    inside[k] = local.x < params.tileWidth && local.y < params.tileHeight;
+    inside[k] = inTile && local.x < params.tileWidth && local.y < params.tileHeight;
     pixel[k] = uvec2(params.tileX, params.tileY) + min(local, uvec2(params.tileWidth - 1u, params.tileHeight - 1u));
     sum[k] = vec3r(0);
     rays[k] = 0u;

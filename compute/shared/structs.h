@@ -193,6 +193,14 @@ struct DispatchParams {
   uint sampleEnd;
   uint counterSlot;
   uint firstPass;        // 1: overwrite the accumulator, 0: add to it
+  // The tile in 8 x 8 pixel blocks, shaded by a (blockRows x rows) grid of workgroups: workgroup
+  // (x, y) shades block x * rows + y. CPU drivers hand each thread a contiguous range of
+  // workgroups (lavapipe: rows / threads rows each), so every thread gets blocks from all over
+  // the tile instead of one band of it: balanced when a band holds more geometry than another.
+  uint blocksX;          // blocks in a row of the tile
+  uint blockCount;       // blocks in the tile
+  uint rows;             // y extent of the grid (1 on GPUs)
+  uint pad;
 };
 
 // Probe passes (tests): one ray in, its closest hit out.

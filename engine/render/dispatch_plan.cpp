@@ -4,10 +4,33 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <thread>
 
 #include "core/error.h"
 
 namespace vkm {
+
+BlockGrid blockGrid(uint32_t width, uint32_t height, uint32_t threads, uint32_t maxColumns) {
+  BlockGrid g;
+  g.blocksX = (width + 7) / 8;
+  g.blockCount = g.blocksX * ((height + 7) / 8);
+  uint32_t t = std::max(threads, 1u);
+  g.rows = std::min(t, std::max(g.blockCount, 1u));
+  // A tile too large for the grid's x limit takes more rows, still a multiple of the threads.
+  if ((g.blockCount + g.rows - 1) / g.rows > maxColumns)
+    g.rows = ((g.blockCount + maxColumns - 1) / maxColumns + t - 1) / t * t;
+  g.columns = (g.blockCount + g.rows - 1) / g.rows;
+  return g;
+}
+
+uint32_t cpuDriverThreads() {
+  if (const char* env = std::getenv("LP_NUM_THREADS"); env && *env) {
+    long n = std::strtol(env, nullptr, 10);
+    if (n > 0) return static_cast<uint32_t>(n);
+  }
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 uint64_t driverLoopIterationCap(uint32_t driverId, const std::string& driverInfo) {
   if (driverId != VK_DRIVER_ID_MESA_LLVMPIPE) return 0;

@@ -28,8 +28,6 @@
 namespace vkm {
 namespace {
 
-uint32_t groups(uint32_t n, uint32_t size) { return (n + size - 1) / size; }
-
 void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags srcAccess, VkPipelineStageFlags dst,
                    VkAccessFlags dstAccess) {
   VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -72,6 +70,7 @@ struct Renderer::Impl {
   FrameSetup frame;
   SetupStats setup;
   DispatchPlan plan;
+  uint32_t cpuThreads = cpuDriverThreads();  // how a CPU driver splits a dispatch (blockGrid)
   std::unique_ptr<SceneBuffers> sceneBuffers;
   Buffer counters, accumulator, readback;  // readback only where the accumulator is not host-visible
   Buffer views;                            // multi-view cameras
@@ -231,10 +230,12 @@ struct Renderer::Impl {
                            dispatches[i - 1].sampleBegin != r.sampleBegin))
         memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-      gpu::LayoutF::DispatchParams params{r.x, r.y, r.width, r.height, r.sampleBegin, r.sampleEnd,
-                                          static_cast<uint32_t>(i), r.firstPass ? 1u : 0u};
+      BlockGrid grid = blockGrid(r.width, r.height, ctx.info().isCpu() ? cpuThreads : 1u);
+      gpu::LayoutF::DispatchParams params{r.x,         r.y,        r.width,         r.height,
+                                          r.sampleBegin, r.sampleEnd, static_cast<uint32_t>(i), r.firstPass ? 1u : 0u,
+                                          grid.blocksX, grid.blockCount, grid.rows,  0u};
       program->pushConstants(cmd, &params, sizeof(params));
-      vkCmdDispatch(cmd, groups(r.width, VKM_WORKGROUP_X), groups(r.height, VKM_WORKGROUP_Y), 1);
+      vkCmdDispatch(cmd, grid.columns, grid.rows, 1);
     }
     if (timestamps.valid())
       vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps.handle(), 2 * submission + 1);

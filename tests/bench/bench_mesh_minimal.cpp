@@ -6,9 +6,11 @@
 // minimal_mesh_packet.comp (8-ray packets per subgroup). Prints medians (and minima) of the
 // dispatch times and the engine's ratio to each.
 //   bench_mesh_minimal [--frames N] [--scene FILE] [--shader FILE]... [--image FILE]
+//                      [--engine-shaders DIR]... [--no-minimal]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -127,6 +129,10 @@ int main(int argc, char** argv) {
   app.add_option("--scene", scenePath, "one untransformed mesh instance and a directional light");
   app.add_option("--shader", shaderPaths,
                  "minimal shaders to time, interleaved (default: the three in tests/bench)");
+  std::vector<std::string> engineShaderDirs;
+  app.add_option("--engine-shaders", engineShaderDirs, "also time the engine compiled from this compute/ folder");
+  bool noMinimal = false;
+  app.add_flag("--no-minimal", noMinimal, "time no minimal shader (unless --shader names some)");
   std::string imagePath;
   app.add_option("--image", imagePath, "write the last minimal shader's last frame here");
   CLI11_PARSE(app, argc, argv);
@@ -136,20 +142,28 @@ int main(int argc, char** argv) {
     RenderSettings settings;
     settings.progress = false;
     settings.meshBackend = MeshBackend::Bvh;
-    Renderer engine(ctx, scene, settings);
-    if (shaderPaths.empty())
+    // The engine as built, then compiled from each --engine-shaders folder (VKMARCH_SHADER_DIR).
+    std::vector<std::unique_ptr<Renderer>> engines;
+    engines.push_back(std::make_unique<Renderer>(ctx, scene, settings));
+    for (const std::string& dir : engineShaderDirs) {
+      setenv("VKMARCH_SHADER_DIR", dir.c_str(), 1);
+      engines.push_back(std::make_unique<Renderer>(ctx, scene, settings));
+      unsetenv("VKMARCH_SHADER_DIR");
+    }
+    if (shaderPaths.empty() && !noMinimal)
       for (const char* name : {"minimal_mesh.comp", "minimal_mesh_texels.comp", "minimal_mesh_packet.comp"})
         shaderPaths.push_back(std::string(VKMARCH_SOURCE_DIR "/tests/bench/") + name);
     std::vector<std::unique_ptr<MinimalMesh>> minimal;
     for (const std::string& path : shaderPaths) minimal.push_back(std::make_unique<MinimalMesh>(ctx, scene, path));
     FrameStats stats;
-    engine.render(&stats);
+    for (auto& engine : engines) engine->render(&stats);
     for (auto& m : minimal) m->render();
-    std::vector<double> e;
-    std::vector<std::vector<double>> m(minimal.size());
+    std::vector<std::vector<double>> e(engines.size()), m(minimal.size());
     for (uint32_t i = 0; i < frames; ++i) {
-      engine.render(&stats);
-      e.push_back(stats.dispatchGpuMs);
+      for (size_t k = 0; k < engines.size(); ++k) {
+        engines[k]->render(&stats);
+        e[k].push_back(stats.dispatchGpuMs);
+      }
       for (size_t k = 0; k < minimal.size(); ++k) m[k].push_back(minimal[k]->render());
     }
     auto least = [](const std::vector<double>& v) {
@@ -157,10 +171,13 @@ int main(int argc, char** argv) {
       for (double x : v) low = std::min(low, x);
       return low;
     };
-    std::printf("engine  dispatch ms median %7.2f  min %7.2f\n", median(e), least(e));
+    std::printf("engine  dispatch ms median %7.2f  min %7.2f\n", median(e[0]), least(e[0]));
+    for (size_t k = 1; k < engines.size(); ++k)
+      std::printf("engine  dispatch ms median %7.2f  min %7.2f  ratio to the first %.3f (medians)  shaders from %s\n",
+                  median(e[k]), least(e[k]), median(e[k]) / median(e[0]), engineShaderDirs[k - 1].c_str());
     for (size_t k = 0; k < minimal.size(); ++k)
       std::printf("minimal dispatch ms median %7.2f  min %7.2f  ratio engine / minimal %.3f (medians)  %s\n",
-                  median(m[k]), least(m[k]), median(e) / median(m[k]), shaderPaths[k].c_str());
+                  median(m[k]), least(m[k]), median(e[0]) / median(m[k]), shaderPaths[k].c_str());
     if (!imagePath.empty()) writeImage(imagePath, minimal.back()->image());
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "bench_mesh_minimal: %s\n", ex.what());

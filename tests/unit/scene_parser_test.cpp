@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 #include <vulkan/vulkan.h>
 
+#include <algorithm>
+#include <utility>
+#include <vector>
+
 #include "core/error.h"
 #include "render/dispatch_plan.h"
 #include "scene/placement.h"
@@ -100,6 +104,44 @@ TEST(DispatchPlan, LoopCappedDriversGetSamplePasses) {
   EXPECT_THROW(planDispatches({64, 64, 1, 64, 70000, 65535}), Error);
   EXPECT_EQ(driverLoopIterationCap(VK_DRIVER_ID_MESA_LLVMPIPE, "Mesa 22.3.6 (LLVM 15.0.6)"), 65535u);
   EXPECT_EQ(driverLoopIterationCap(VK_DRIVER_ID_MESA_LLVMPIPE, "Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"), 0u);
+}
+
+// Workgroup (x, y) shades block x * rows + y: every block of the tile exactly once, and each of
+// `threads` equal contiguous ranges of workgroups (x fastest, as lavapipe hands them out) takes
+// blocks from the top and the bottom of the tile alike.
+TEST(DispatchPlan, BlockGridSpreadsEachThreadOverTheTile) {
+  for (uint32_t threads : {1u, 2u, 3u, 16u})
+    for (auto [w, h] : {std::pair{256u, 256u}, std::pair{100u, 70u}, std::pair{8u, 8u}, std::pair{1920u, 1080u}}) {
+      BlockGrid g = blockGrid(w, h, threads);
+      ASSERT_EQ(g.blocksX, (w + 7) / 8);
+      ASSERT_EQ(g.blockCount, g.blocksX * ((h + 7) / 8));
+      ASSERT_GE(uint64_t(g.columns) * g.rows, g.blockCount);
+      std::vector<int> seen(g.blockCount, 0);
+      uint64_t total = uint64_t(g.columns) * g.rows;
+      std::vector<uint32_t> firstRow(threads, UINT32_MAX), lastRow(threads, 0);
+      for (uint32_t y = 0; y < g.rows; ++y)
+        for (uint32_t x = 0; x < g.columns; ++x) {
+          uint32_t b = x * g.rows + y;
+          if (b >= g.blockCount) continue;
+          ++seen[b];
+          uint64_t w1 = x + uint64_t(y) * g.columns;  // the workgroup's place in dispatch order
+          uint32_t t = uint32_t(w1 * std::min<uint64_t>(threads, total) / total);
+          uint32_t row = b / g.blocksX;
+          firstRow[t] = std::min(firstRow[t], row), lastRow[t] = std::max(lastRow[t], row);
+        }
+      for (uint32_t b = 0; b < g.blockCount; ++b) ASSERT_EQ(seen[b], 1) << w << "x" << h << " block " << b;
+      uint32_t blockRows = (h + 7) / 8;
+      if (g.blockCount >= 8 * threads)
+        for (uint32_t t = 0; t < threads; ++t) {
+          EXPECT_EQ(firstRow[t], 0u) << threads << " threads, " << w << "x" << h << ", thread " << t;
+          EXPECT_EQ(lastRow[t], blockRows - 1) << threads << " threads, " << w << "x" << h << ", thread " << t;
+        }
+    }
+  // Past the grid's x limit the rows grow, in multiples of the threads.
+  BlockGrid big = blockGrid(8 * 1000, 8 * 1000, 2, 65535);
+  EXPECT_LE(big.columns, 65535u);
+  EXPECT_EQ(big.rows % 2, 0u);
+  EXPECT_GE(uint64_t(big.columns) * big.rows, 1000000u);
 }
 
 }  // namespace
