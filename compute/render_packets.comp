@@ -77,54 +77,61 @@ void main() {
     Surface surf[N];
     Material mat[N];
     vec3r n[N], viewDir[N], shadowOrigin[N], radiance[N];
-    bool shaded[N];
+    bool shaded[N], anyShaded = false;
     [[unroll]] for (int k = 0; k < N; ++k) {
       shaded[k] = hit[k].primitive != VKM_NO_HIT;
       radiance[k] = vec3r(scene.background.rgb);
-      if (!shaded[k]) continue;
-      surf[k] = surfaceAt(camera[k], hit[k]);
-      viewDir[k] = -normalize(camera[k].direction);
-      n[k] = dot(surf[k].normal, viewDir[k]) < R(0.0) ? -surf[k].normal : surf[k].normal;
-      mat[k] = surfaceMaterial(surf[k], hit[k].t * real(scene.quality.y), dot(n[k], viewDir[k]));
-      radiance[k] = vec3r(mat[k].colorAmbient.rgb) * real(mat[k].colorAmbient.w) * vec3r(scene.ambient.rgb);
-      shadowOrigin[k] = surf[k].position + surfaceOffset(camera[k], hit[k], surf[k].position) * n[k];
+      anyShaded = anyShaded || shaded[k];
     }
-
-    // Light by light: the shadow rays of the block as one packet (lightContribution's rules).
-    for (uint l = 0u; l < kLightCount; ++l) {
-      Light light = lights[l];
-      LightSample ls[N];
-      real nDotL[N], tMax[N];
-      bool lit[N];
-      Ray shadow[N];
+    // A loop run once or not at all, not an `if`: llvmpipe runs both sides of every `if` under a
+    // mask but skips a loop whose condition holds on no lane, so a block of background costs nothing.
+    for (uint once = packetAnyLane(anyShaded) ? 0u : 1u; once < 1u; ++once) {
       [[unroll]] for (int k = 0; k < N; ++k) {
-        lit[k] = false;
-        tMax[k] = R(-1.0);
-        shadow[k] = Ray(vec3r(0), vec3r(0, 0, 1));
         if (!shaded[k]) continue;
-        ls[k] = sampleLight(light, surf[k].position, n[k]);
-        nDotL[k] = dot(n[k], ls[k].toLight);
-        lit[k] = nDotL[k] > R(0.0) && ls[k].radiance != vec3r(0);
+        surf[k] = surfaceAt(camera[k], hit[k]);
+        viewDir[k] = -normalize(camera[k].direction);
+        n[k] = dot(surf[k].normal, viewDir[k]) < R(0.0) ? -surf[k].normal : surf[k].normal;
+        mat[k] = surfaceMaterial(surf[k], hit[k].t * real(scene.quality.y), dot(n[k], viewDir[k]));
+        radiance[k] = vec3r(mat[k].colorAmbient.rgb) * real(mat[k].colorAmbient.w) * vec3r(scene.ambient.rgb);
+        shadowOrigin[k] = surf[k].position + surfaceOffset(camera[k], hit[k], surf[k].position) * n[k];
       }
-#if VKM_HAS_SHADOWS
-      if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
+
+      // Light by light: the shadow rays of the block as one packet (lightContribution's rules).
+      for (uint l = 0u; l < kLightCount; ++l) {
+        Light light = lights[l];
+        LightSample ls[N];
+        real nDotL[N], tMax[N];
+        bool lit[N];
+        Ray shadow[N];
         [[unroll]] for (int k = 0; k < N; ++k) {
-          if (!lit[k]) continue;
-          ++rays[k];
-          real segment = ls[k].distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(ls[k].position - shadowOrigin[k]);
-          shadow[k] = Ray(shadowOrigin[k], ls[k].toLight);
-          lit[k] = !traceAny(shadow[k], R(0.0), segment);  // analytic occluders
-          tMax[k] = lit[k] ? segment : R(-1.0);
+          lit[k] = false;
+          tMax[k] = R(-1.0);
+          shadow[k] = Ray(vec3r(0), vec3r(0, 0, 1));
+          if (!shaded[k]) continue;
+          ls[k] = sampleLight(light, surf[k].position, n[k]);
+          nDotL[k] = dot(n[k], ls[k].toLight);
+          lit[k] = nDotL[k] > R(0.0) && ls[k].radiance != vec3r(0);
         }
-        bool occluded[N];
-        uint triangle[N];
-        vec2r barycentric[N];
-        tracePacket(shadow, R(0.0), true, tMax, occluded, triangle, barycentric);
-        [[unroll]] for (int k = 0; k < N; ++k) lit[k] = lit[k] && !occluded[k];
-      }
+#if VKM_HAS_SHADOWS
+        if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
+          [[unroll]] for (int k = 0; k < N; ++k) {
+            if (!lit[k]) continue;
+            ++rays[k];
+            real segment = ls[k].distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(ls[k].position - shadowOrigin[k]);
+            shadow[k] = Ray(shadowOrigin[k], ls[k].toLight);
+            lit[k] = !traceAny(shadow[k], R(0.0), segment);  // analytic occluders
+            tMax[k] = lit[k] ? segment : R(-1.0);
+          }
+          bool occluded[N];
+          uint triangle[N];
+          vec2r barycentric[N];
+          tracePacket(shadow, R(0.0), true, tMax, occluded, triangle, barycentric);
+          [[unroll]] for (int k = 0; k < N; ++k) lit[k] = lit[k] && !occluded[k];
+        }
 #endif
-      [[unroll]] for (int k = 0; k < N; ++k)
-        if (lit[k]) radiance[k] += ls[k].radiance * lightTerm(ls[k], mat[k], n[k], viewDir[k], nDotL[k]);
+        [[unroll]] for (int k = 0; k < N; ++k)
+          if (lit[k]) radiance[k] += ls[k].radiance * lightTerm(ls[k], mat[k], n[k], viewDir[k], nDotL[k]);
+      }
     }
 
     [[unroll]] for (int k = 0; k < N; ++k) {

@@ -75,14 +75,17 @@ void tracePacket(Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit, inout real b
     barycentric[k] = vec2r(0);
     live = live || best[k] > tMin;
   }
-  if (!packetAnyLane(live)) return;
+  // A loop, not an `if` and an endless loop: llvmpipe runs both sides of every `if` under a
+  // mask, but skips a loop whose condition holds on no lane, so a packet with no live ray costs
+  // one vote.
+  bool walking = packetAnyLane(live);
   // Children are ordered along the first ray of lane 0.
   vec3 order = vec3(VKM_LANE(local[0].direction.x, 0), VKM_LANE(local[0].direction.y, 0),
                     VKM_LANE(local[0].direction.z, 0));
   int texel = int(gl_SubgroupInvocationID & 3u);
   PacketStack stack = PacketStack(0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u);
   uint node = inst.root;
-  for (;;) {
+  while (walking) {
     // Lane j < 4 fetches the node's texel j (left min | left ref, left max | right ref, right min, right max).
     vec4 q = texelFetch(meshNodeTexels, int(node) * 4 + texel);
     vec3 leftMin = vec3(VKM_LANE(q.x, 0), VKM_LANE(q.y, 0), VKM_LANE(q.z, 0));
