@@ -1,4 +1,4 @@
-// The render pass for scenes whose one mesh instance is traced in packets (VKM_MESH_PACKETS): an
+// The render pass for scenes whose mesh instances are traced in packets (VKM_MESH_PACKETS): an
 // invocation shades a column of VKM_PACKET_RAYS pixels of its tile, so a subgroup of 8 holds an
 // 8 x VKM_PACKET_RAYS block, and the block's camera rays, then its shadow rays light by light,
 // cross the mesh together (mesh/packet.glsl). Analytic primitives are traced ray by ray as in
@@ -37,13 +37,18 @@ void traceClosestPacket(Ray rays[N], bool inside[N], out Hit hits[N]) {
     best[k] = hits[k].t;
   }
   bool found[N];
-  uint triangle[N];
+  uint instance[N], triangle[N];
   vec2r barycentric[N];
-  tracePacket(rays, R(0.0), false, best, found, triangle, barycentric);
-  MeshInstance inst = meshInstances[0];
+  tracePacket(rays, R(0.0), false, best, found, instance, triangle, barycentric);
   [[unroll]] for (int k = 0; k < N; ++k) {
     if (!found[k]) continue;
-    hits[k] = Hit(best[k], meshPrimitiveBase() + inst.id, inst.material, triangle[k], barycentric[k]);
+    // The instance's id and material override (MeshInstance.id: its index in the scene).
+#if VKM_MESH_ONE_INSTANCE
+    uint id = meshInstances[0].id, material = meshInstances[0].material;
+#else
+    uint id = meshInstances[instance[k]].id, material = meshInstances[instance[k]].material;
+#endif
+    hits[k] = Hit(best[k], meshPrimitiveBase() + id, material, triangle[k], barycentric[k]);
     resolveMeshMaterial(hits[k]);
   }
 }
@@ -123,9 +128,9 @@ void main() {
             tMax[k] = lit[k] ? segment : R(-1.0);
           }
           bool occluded[N];
-          uint triangle[N];
+          uint instance[N], triangle[N];
           vec2r barycentric[N];
-          tracePacket(shadow, R(0.0), true, tMax, occluded, triangle, barycentric);
+          tracePacket(shadow, R(0.0), true, tMax, occluded, instance, triangle, barycentric);
           [[unroll]] for (int k = 0; k < N; ++k) lit[k] = lit[k] && !occluded[k];
         }
 #endif

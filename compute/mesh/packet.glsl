@@ -1,5 +1,5 @@
-// Packet traversal of a scene's one mesh instance (VKM_MESH_PACKETS): the 8 lanes of a subgroup
-// walk its BVH together for VKM_PACKET_RAYS rays a lane, in uniform control flow. A node is
+// Packet traversal of a scene's mesh instances (VKM_MESH_PACKETS): the 8 lanes of a subgroup walk
+// the BVHs together for VKM_PACKET_RAYS rays a lane, in uniform control flow. A node is
 // visited when any of the packet's rays hits its box, so the node's cost (one texel fetch by
 // lanes 0-3, broadcasts, votes, the stack) is shared by 8 x VKM_PACKET_RAYS coherent rays; on
 // lavapipe, where a node visit costs the same for 1 lane or 8, that is what makes traversal fast
@@ -60,19 +60,17 @@ uint packetPop(inout PacketStack s) {
   return subgroupShuffle(held, s.depth & 7u);
 }
 
-// The packet's rays against the instance's triangles: ray k takes part when best[k] > tMin, and
-// on a hit below best[k] takes it (anyHit: takes the first, then drops out); found[k] tells.
-void tracePacket(Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit, inout real best[VKM_PACKET_RAYS],
-                 out bool found[VKM_PACKET_RAYS], out uint triangle[VKM_PACKET_RAYS],
-                 out vec2r barycentric[VKM_PACKET_RAYS]) {
-  MeshInstance inst = meshInstances[0];
+// The packet's rays against one instance's triangles (the instance `index`): ray k takes part
+// when best[k] > tMin, and on a hit below best[k] takes it (anyHit: takes the first, then drops
+// out), noting found[k], instance[k], triangle[k] and barycentric[k].
+void tracePacketInstance(MeshInstance inst, uint index, Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit,
+                         inout real best[VKM_PACKET_RAYS], inout bool found[VKM_PACKET_RAYS],
+                         inout uint instance[VKM_PACKET_RAYS], inout uint triangle[VKM_PACKET_RAYS],
+                         inout vec2r barycentric[VKM_PACKET_RAYS]) {
   WatertightRay local[VKM_PACKET_RAYS];
   bool live = false;
   [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
     local[k] = watertightRay(instancePoint(inst, rays[k].origin), instanceVector(inst, rays[k].direction));
-    found[k] = false;
-    triangle[k] = 0u;
-    barycentric[k] = vec2r(0);
     live = live || best[k] > tMin;
   }
   // A loop, not an `if` and an endless loop: llvmpipe runs both sides of every `if` under a
@@ -126,6 +124,7 @@ void tracePacket(Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit, inout real b
           if (hit) {
             best[k] = anyHit ? R(-1.0) : tHit;  // a shadow ray is done: it drops out
             found[k] = true;
+            instance[k] = index;
             triangle[k] = id;
             barycentric[k] = b;
           }
@@ -148,6 +147,85 @@ void tracePacket(Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit, inout real b
       node = packetPop(stack);
     }
   }
+}
+
+// The mesh instance array as floats, for lane-distributed loads of top-level nodes (16 floats).
+layout(std430, set = 0, binding = VKM_BINDING_MESH_TLAS) readonly buffer MeshTlasFloats { float tlasFloats[]; };
+
+// The packet's rays against every mesh instance (see tracePacketInstance): the one instance
+// directly (VKM_MESH_ONE_INSTANCE), else the top-level BVH walked as a packet too, each instance
+// leaf traced in its object space.
+void tracePacket(Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit, inout real best[VKM_PACKET_RAYS],
+                 out bool found[VKM_PACKET_RAYS], out uint instance[VKM_PACKET_RAYS],
+                 out uint triangle[VKM_PACKET_RAYS], out vec2r barycentric[VKM_PACKET_RAYS]) {
+  bool live = false;
+  [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+    found[k] = false;
+    instance[k] = 0u;
+    triangle[k] = 0u;
+    barycentric[k] = vec2r(0);
+    live = live || best[k] > tMin;
+  }
+#if VKM_MESH_ONE_INSTANCE
+  // One instance, at a constant index (one load for the subgroup, not one a lane); no top level.
+  tracePacketInstance(meshInstances[0], 0u, rays, tMin, anyHit, best, found, instance, triangle, barycentric);
+#else
+  // Only what the box test reads stays live across the bottom-level walks (register pressure).
+  vec3r invDirection[VKM_PACKET_RAYS], originScaled[VKM_PACKET_RAYS];
+  [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+    WatertightRay w = watertightRay(rays[k].origin, rays[k].direction);
+    invDirection[k] = w.invDirection;
+    originScaled[k] = w.originScaled;
+  }
+  vec3 order = vec3(VKM_LANE(rays[0].direction.x, 0), VKM_LANE(rays[0].direction.y, 0),
+                    VKM_LANE(rays[0].direction.z, 0));
+  uint lane = gl_SubgroupInvocationID;
+  PacketStack stack = PacketStack(0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u);
+  uint node = 0u;
+  bool walking = packetAnyLane(live);
+  while (walking) {
+    // Lane j fetches floats j and 8 + j of the node (BvhNode: left min | ref, left max | ref, right min, right max).
+    float a = tlasFloats[node * 16u + lane], b = tlasFloats[node * 16u + 8u + lane];
+    vec3 leftMin = vec3(VKM_LANE(a, 0), VKM_LANE(a, 1), VKM_LANE(a, 2));
+    vec3 leftMax = vec3(VKM_LANE(a, 4), VKM_LANE(a, 5), VKM_LANE(a, 6));
+    vec3 rightMin = vec3(VKM_LANE(b, 0), VKM_LANE(b, 1), VKM_LANE(b, 2));
+    vec3 rightMax = vec3(VKM_LANE(b, 4), VKM_LANE(b, 5), VKM_LANE(b, 6));
+    uint left = floatBitsToUint(VKM_LANE(a, 3)), right = floatBitsToUint(VKM_LANE(a, 7));
+    bool hitL = false, hitR = false;
+    [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+      WatertightRay w;
+      w.invDirection = invDirection[k];
+      w.originScaled = originScaled[k];
+      real tEnter;
+      hitL = hitBox(leftMin, leftMax, w, tMin, best[k], tEnter) || hitL;
+      hitR = hitBox(rightMin, rightMax, w, tMin, best[k], tEnter) || hitR;
+    }
+    bool anyL = packetAnyLane(hitL), anyR = right != VKM_BVH_EMPTY && packetAnyLane(hitR);
+    for (int side = 0; side < 2; ++side) {
+      uint ref = side == 0 ? left : right;
+      if (!(side == 0 ? anyL : anyR) || (ref & VKM_BVH_LEAF) == 0u) continue;
+      if (side == 0) anyL = false; else anyR = false;
+      uint first = ref & VKM_BVH_FIRST_MASK, count = ((ref >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
+      for (uint i = first; i < first + count; ++i)
+        tracePacketInstance(meshInstances[i], i, rays, tMin, anyHit, best, found, instance, triangle, barycentric);
+      if (anyHit) {
+        bool open = false;
+        [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) open = open || best[k] > tMin;
+        if (!packetAnyLane(open)) return;
+      }
+    }
+    if (anyL && anyR) {
+      bool leftFirst = dot(leftMin + leftMax - rightMin - rightMax, order) <= 0.0;
+      packetPush(stack, leftFirst ? right : left);
+      node = leftFirst ? left : right;
+    } else if (anyL || anyR) {
+      node = anyL ? left : right;
+    } else {
+      if (stack.depth == 0u) break;
+      node = packetPop(stack);
+    }
+  }
+#endif
 }
 
 #endif

@@ -135,11 +135,11 @@ bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
   resolveMeshMaterial(hit);
   return true;
 #else
-  if (scene.meshInstanceCount == 1u) {  // one instance: no top level to walk (12% faster here)
-    if (!traceInstance(0u, ray, tMin, anyHit, hit)) return false;
-    resolveMeshMaterial(hit);
-    return true;
-  }
+#if VKM_MESH_ONE_INSTANCE  // no top level to walk (12% faster here)
+  if (!traceInstance(0u, ray, tMin, anyHit, hit)) return false;
+  resolveMeshMaterial(hit);
+  return true;
+#else
   WatertightRay world = watertightRay(ray.origin, ray.direction);
   uint stack[VKM_BVH_STACK_SIZE];
   uint depth = 0u, node = 0u;
@@ -173,6 +173,7 @@ bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
   }
   if (found) resolveMeshMaterial(hit);
   return found;
+#endif
 #endif
 }
 

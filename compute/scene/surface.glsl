@@ -36,8 +36,8 @@ uvec2 kindAndIndex(uint id) {
 // A mesh hit's surface: the interpolated vertex normal (the face normal where the mesh has none),
 // interpolated UVs, all from object space through the instance's transform.
 void meshSurface(Ray ray, Hit hit, uint instanceId, inout Surface s) {
-#if VKM_MESH_PACKETS
-  // The one instance, at a constant index: one load for the whole subgroup, not one per lane.
+#if VKM_MESH_ONE_INSTANCE
+  // At a constant index: one load for the whole subgroup, not one per lane.
   MeshInstance inst = meshInstances[0];
 #else
   MeshInstance inst = meshInstances[instanceId];

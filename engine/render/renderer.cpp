@@ -122,7 +122,7 @@ struct Renderer::Impl {
     features.sdfStats = settings.sdfStats;
     features.meshRayQuery = useRayQuery();
     features.meshTexels = !features.meshRayQuery && useMeshTexels(settings.meshFetch, scene, ctx.info());
-    features.meshPackets = settings.meshPackets && packetsFit(features, scene.meshInstances.size()) &&
+    features.meshPackets = settings.meshPackets && packetsFit(features) &&
                            ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
     specialization = sceneSpecialization(scene, placed, frame);
     textureKeys = imageTextures(scene);

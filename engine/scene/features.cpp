@@ -48,12 +48,13 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     f.softShadows = f.softShadows || (l.castsShadows && l.penumbra > 0 && !scene.sdfObjects.empty());
   }
   f.meshes = !scene.meshInstances.empty();
+  f.oneMeshInstance = scene.meshInstances.size() == 1;
   f.precision = precision;
   return f;
 }
 
-bool packetsFit(const FeatureSet& f, size_t meshInstances) {
-  return f.meshes && meshInstances == 1 && !f.meshRayQuery && f.meshTexels && f.precision == Precision::Float &&
+bool packetsFit(const FeatureSet& f) {
+  return f.meshes && !f.meshRayQuery && f.meshTexels && f.precision == Precision::Float &&
          !f.reflection && !f.transparency && f.sdfCode.empty() && !f.warnLights && !f.multiView && !f.sdfStats;
 }
 
@@ -79,6 +80,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_MESH", flag(meshes)});
   d.push_back({"VKM_MESH_RAYQUERY", flag(meshes && meshRayQuery)});
   d.push_back({"VKM_MESH_TEXELS", flag(meshes && !meshRayQuery && meshTexels)});
+  d.push_back({"VKM_MESH_ONE_INSTANCE", flag(meshes && oneMeshInstance)});
   d.push_back({"VKM_MESH_PACKETS", flag(meshes && !meshRayQuery && meshTexels && meshPackets)});
   d.push_back({"VKM_PACKET_RAYS", std::to_string(kPacketRays)});
   d.push_back({"VKM_HAS_BACKFACE_CULLING", flag(meshes && backfaceCulling)});

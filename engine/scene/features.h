@@ -36,9 +36,10 @@ struct FeatureSet {
   bool sdfCentralNormals = false;           // SDF normals by central differences (else tetrahedron)
   bool sdfStats = false;                    // count sphere-tracing steps per pixel (set by the renderer)
   bool meshes = false;                      // some mesh instance
+  bool oneMeshInstance = false;             // exactly one (packets skip the top-level BVH)
   bool meshRayQuery = false;                // meshes through GL_EXT_ray_query (set by the renderer)
   bool meshTexels = false;                  // BVH nodes and triangles read as texel buffers (set by the renderer)
-  bool meshPackets = false;                 // the one mesh instance traced in packets: render_packets.comp
+  bool meshPackets = false;                 // the mesh instances traced in packets: render_packets.comp
                                             // (set by the renderer; needs meshTexels, float, 8-lane subgroups)
   bool backfaceCulling = false;             // some mesh triangle's material culls back faces
 
@@ -52,10 +53,10 @@ struct FeatureSet {
 // 569 (the engine's larger per-ray state spills; the minimal shader still gains at 8: 202 ms).
 inline constexpr int kPacketRays = 4;
 
-// Whether the scene's render can trace its mesh in packets: one mesh instance, primary rays and
-// direct light only (no reflection, transparency, SDF objects or Warn lights), float, one view,
-// no step statistics, the BVH read as texels.
-bool packetsFit(const FeatureSet& features, size_t meshInstances);
+// Whether the scene's render can trace its meshes in packets: primary rays and direct light only
+// (no reflection, transparency, SDF objects or Warn lights), float, one view, no step
+// statistics, the BVH read as texels.
+bool packetsFit(const FeatureSet& features);
 
 FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Precision precision);
 

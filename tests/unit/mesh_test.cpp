@@ -239,26 +239,11 @@ TEST_F(MeshTest, FlatTriangleHasTheClosedFormRadiance) {
   }
 }
 
-// The packet render pass (render_packets.comp) against the ray-by-ray one on a scene it takes:
-// one transformed mesh instance over an analytic floor, an analytic occluder, a point, a spot and
-// a directional light, two samples a pixel, an image whose size is no multiple of the 8 x 4
-// packet. Same rays counted; every pixel the same but where two triangles tie (shared edges).
-TEST_F(MeshTest, PacketsRenderWhatRayByRayRenders) {
-  SceneDesc scene = parseScene(R"({
-    "image": {"width": 101, "height": 67, "samples": 2},
-    "camera": {"position": [0, 1.5, 5], "look_at": [0, 0.3, 0], "fov": 45},
-    "background": [0.05, 0.05, 0.08], "ambient": 0.2,
-    "materials": {"knot": {"color": [0.9, 0.5, 0.2], "ka": 0.2, "kd": 0.7, "ks": 0.5, "shininess": 40},
-                  "floor": {"color": 0.7, "ka": 0.3, "kd": 0.7}},
-    "objects": [
-      {"type": "plane", "material": "floor", "point": [0, -1, 0]},
-      {"type": "sphere", "center": [1.6, 1.6, 0.5], "radius": 0.35, "material": "floor"},
-      {"type": "mesh", "generator": {"type": "torus_knot", "triangles": 20000, "p": 2, "q": 3, "tube": 0.3},
-       "material": "knot", "transform": {"translate": [0, 0.2, 0], "rotate": [80, 0, 0], "scale": 0.8}}],
-    "lights": [{"type": "point", "position": [2, 4, 3], "intensity": 0.8, "attenuation": [1, 0.05, 0.01]},
-               {"type": "spot", "position": [-2, 3, 2], "direction": [0.5, -0.8, -0.4], "intensity": 0.6, "angle": 40, "exponent": 2},
-               {"type": "directional", "direction": [-0.3, -1, -0.5], "intensity": 0.3}]})",
-                               "<test>");
+// The packet render pass (render_packets.comp) against the ray-by-ray one, on scenes it takes:
+// `json` rendered both ways counts the same rays and gives every pixel the same colour but where
+// two triangles tie (shared edges); `minCovered` pixels in 1000 show the orange mesh.
+void expectPacketsMatchRayByRay(const std::string& json, size_t minCovered) {
+  SceneDesc scene = parseScene(json, "<test>");
   RenderedImage images[2];
   FrameStats stats[2];
   for (int k = 0; k < 2; ++k) {
@@ -272,18 +257,62 @@ TEST_F(MeshTest, PacketsRenderWhatRayByRayRenders) {
   }
   EXPECT_EQ(stats[0].primaryRays, stats[1].primaryRays);
   EXPECT_EQ(stats[0].secondaryRays, stats[1].secondaryRays);
-  EXPECT_GT(stats[0].secondaryRays, stats[0].primaryRays);  // three lights, most pixels lit
+  EXPECT_GT(stats[0].secondaryRays, stats[0].primaryRays);  // several lights, most pixels lit
   ASSERT_EQ(images[0].rgb.size(), images[1].rgb.size());
-  size_t differ = 0, knot = 0;
+  size_t differ = 0, covered = 0;
   float worst = 0;
   for (size_t i = 0; i < images[0].rgb.size(); ++i) {
     float d = std::abs(images[0].rgb[i] - images[1].rgb[i]);
     differ += d > 1e-6f;
     worst = std::max(worst, d);
   }
-  for (size_t i = 0; i < images[0].rgb.size(); i += 3) knot += images[0].rgb[i] > 1.3f * images[0].rgb[i + 2];
+  for (size_t i = 0; i < images[0].rgb.size(); i += 3) covered += images[0].rgb[i] > 1.3f * images[0].rgb[i + 2];
   EXPECT_LE(differ, images[0].rgb.size() / 1000) << "largest difference " << worst;
-  EXPECT_GT(knot, images[0].rgb.size() / 3 / 20);  // the orange knot covers part of the picture
+  EXPECT_GT(covered * 1000, images[0].rgb.size() / 3 * minCovered);
+}
+
+// One transformed mesh instance over an analytic floor, an analytic occluder, a point, a spot and
+// a directional light, two samples a pixel, an image whose size is no multiple of the 8 x 4 packet.
+TEST_F(MeshTest, PacketsRenderWhatRayByRayRenders) {
+  expectPacketsMatchRayByRay(R"({
+    "image": {"width": 101, "height": 67, "samples": 2},
+    "camera": {"position": [0, 1.5, 5], "look_at": [0, 0.3, 0], "fov": 45},
+    "background": [0.05, 0.05, 0.08], "ambient": 0.2,
+    "materials": {"knot": {"color": [0.9, 0.5, 0.2], "ka": 0.2, "kd": 0.7, "ks": 0.5, "shininess": 40},
+                  "floor": {"color": 0.7, "ka": 0.3, "kd": 0.7}},
+    "objects": [
+      {"type": "plane", "material": "floor", "point": [0, -1, 0]},
+      {"type": "sphere", "center": [1.6, 1.6, 0.5], "radius": 0.35, "material": "floor"},
+      {"type": "mesh", "generator": {"type": "torus_knot", "triangles": 20000, "p": 2, "q": 3, "tube": 0.3},
+       "material": "knot", "transform": {"translate": [0, 0.2, 0], "rotate": [80, 0, 0], "scale": 0.8}}],
+    "lights": [{"type": "point", "position": [2, 4, 3], "intensity": 0.8, "attenuation": [1, 0.05, 0.01]},
+               {"type": "spot", "position": [-2, 3, 2], "direction": [0.5, -0.8, -0.4], "intensity": 0.6,
+                "angle": 40, "exponent": 2},
+               {"type": "directional", "direction": [-0.3, -1, -0.5], "intensity": 0.3}]})",
+                             50);
+}
+
+// Several instances (one mesh twice, one with a material override, another mesh scaled
+// unevenly): the top-level BVH walked as a packet too.
+TEST_F(MeshTest, PacketsRenderInstancesWhatRayByRayRenders) {
+  expectPacketsMatchRayByRay(R"({
+    "image": {"width": 96, "height": 64},
+    "camera": {"position": [0, 1.2, 6], "look_at": [0, 0.2, 0], "fov": 50},
+    "background": [0.05, 0.05, 0.08], "ambient": 0.2,
+    "materials": {"knot": {"color": [0.9, 0.5, 0.2], "ka": 0.2, "kd": 0.7, "ks": 0.4, "shininess": 30},
+                  "blue": {"color": [0.2, 0.3, 0.9], "ka": 0.2, "kd": 0.8},
+                  "floor": {"color": 0.7, "ka": 0.3, "kd": 0.7}},
+    "objects": [
+      {"type": "plane", "material": "floor", "point": [0, -1, 0]},
+      {"type": "mesh", "generator": {"type": "torus_knot", "triangles": 8000, "tube": 0.3},
+       "material": "knot", "transform": {"translate": [-1.6, 0.2, 0], "rotate": [80, 0, 0], "scale": 0.6}},
+      {"type": "mesh", "generator": {"type": "torus_knot", "triangles": 8000, "tube": 0.3},
+       "material": "blue", "transform": {"translate": [1.6, 0.2, -0.5], "rotate": [20, 40, 0], "scale": 0.6}},
+      {"type": "mesh", "generator": {"type": "icosphere", "subdivisions": 3},
+       "material": "knot", "transform": {"translate": [0, -0.2, 0.8], "scale": [0.7, 0.4, 0.5]}}],
+    "lights": [{"type": "point", "position": [2, 4, 3], "intensity": 0.8},
+               {"type": "directional", "direction": [-0.3, -1, -0.5], "intensity": 0.4}]})",
+                             30);
 }
 
 // Auto reads through texel buffers exactly when the bound (4 texels per node, at most one node

@@ -53,11 +53,12 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
     ++entries;
     bool packets = file == "render_packets.comp";  // float, the BVH as texels, in packets only
     for (Precision p : {Precision::Float, Precision::Double})
-      for (int mesh = 0; mesh < 3; ++mesh) {  // ray queries; the BVH through texels or addresses
-        if (packets && (p == Precision::Double || mesh != 1)) continue;
+      for (int mesh = 0; mesh < 6; ++mesh) {  // ray queries; the BVH through texels or addresses; 1 or more instances
+        if (packets && (p == Precision::Double || mesh % 3 != 1)) continue;
         FeatureSet f = allFeatures(p);
-        f.meshRayQuery = mesh == 0;
-        f.meshTexels = mesh == 1;
+        f.meshRayQuery = mesh % 3 == 0;
+        f.meshTexels = mesh % 3 == 1;
+        f.oneMeshInstance = mesh >= 3;
         f.meshPackets = packets;
         CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
         EXPECT_GT(s.spirv.size(), 100u) << file;
