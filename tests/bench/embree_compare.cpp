@@ -2,7 +2,8 @@
 // a 1M-triangle torus knot at 1920x1080, one directional light, hard shadows), interleaved frame
 // by frame. Embree traces the same primary and shadow rays with rtcIntersect1 + rtcOccluded1 and
 // Lambert shading on `--threads` threads (2 by default, the machine's cores); vkmarch renders the
-// frame on its device. Prints BVH build times, medians of the frame time, Mrays/s, the ratio, and
+// frame on its device. Prints BVH build times, medians of the frame time, Mrays/s, the ratio (of
+// the medians, and of the fastest frames), and
 // how many pixels differ in hit / shadow classification.
 //   embree_compare [--frames N] [--scene FILE] [--threads T] [--mesh-backend bvh|rayquery]
 #include <CLI/CLI.hpp>
@@ -185,6 +186,11 @@ int main(int argc, char** argv) {
     std::printf("Embree 3 (rtcIntersect1 + rtcOccluded1, %u threads): %.1f ms/frame, %.1f Mrays/s (%llu rays)\n", threads,
                 b, double(embreeRays) / (b * 1e-3) * 1e-6, static_cast<unsigned long long>(embreeRays));
     std::printf("ratio vkmarch / Embree: %.2f (medians of %u interleaved frames)\n", a / b, frames);
+    // On a shared machine the fastest frame of each is the least disturbed one.
+    double fastOurs = *std::min_element(oursMs.begin(), oursMs.end());
+    double fastEmbree = *std::min_element(embreeMs.begin(), embreeMs.end());
+    std::printf("fastest frames: vkmarch %.1f ms, Embree %.1f ms, ratio %.2f\n", fastOurs, fastEmbree,
+                fastOurs / fastEmbree);
     // Agreement: pixels where one lit the surface and the other did not (hit or shadow differs).
     size_t differ = 0, pixels = size_t(scene.width) * scene.height;
     for (size_t p = 0; p < pixels; ++p) differ += std::abs(image.rgb[3 * p + 1] - embree.image()[3 * p + 1]) > 0.05f;
