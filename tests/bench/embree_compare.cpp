@@ -3,8 +3,8 @@
 // by frame. Embree traces the same primary and shadow rays with rtcIntersect1 + rtcOccluded1 and
 // Lambert shading on `--threads` threads (2 by default, the machine's cores); vkmarch renders the
 // frame on its device. Prints BVH build times, medians of the frame time, Mrays/s, the ratio (of
-// the medians, and of the fastest frames), and
-// how many pixels differ in hit / shadow classification.
+// the medians, and of the fastest frames), and how many pixels differ in hit / shadow
+// classification.
 //   embree_compare [--frames N] [--scene FILE] [--threads T] [--mesh-backend bvh|rayquery]
 #include <CLI/CLI.hpp>
 #include <embree3/rtcore.h>
