@@ -14,7 +14,7 @@ class Context;
 struct DeviceInfo;
 
 // What --mesh-backend auto picks on a device: ray queries on GPUs that have them, the project's
-// BVH on CPU devices (on lavapipe the BVH measured 3.8x faster than its ray queries).
+// BVH on CPU devices (on lavapipe the BVH, in packets, measured 9x faster than its ray queries).
 bool autoPrefersRayQuery(const DeviceInfo& device);
 
 class Renderer {
