@@ -60,6 +60,31 @@ uint packetPop(inout PacketStack s) {
   return subgroupShuffle(held, s.depth & 7u);
 }
 
+// True when no ray of the packet is still open (best[k] <= tMin on every lane).
+bool packetDone(real best[VKM_PACKET_RAYS], real tMin) {
+  bool open = false;
+  [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) open = open || best[k] > tMin;
+  return !packetAnyLane(open);
+}
+
+// After a node: the nearer of two hit children (ordered along `order`; `leftMinusRight`: the left
+// box's centre minus the right's, doubled; the farther is pushed), the one hit child, or the top
+// of the stack; false when the walk is done.
+bool packetNext(bool anyL, bool anyR, uint left, uint right, vec3 leftMinusRight, vec3 order,
+                inout PacketStack stack, inout uint node) {
+  if (anyL && anyR) {
+    bool leftFirst = dot(leftMinusRight, order) <= 0.0;
+    packetPush(stack, leftFirst ? right : left);
+    node = leftFirst ? left : right;
+  } else if (anyL || anyR) {
+    node = anyL ? left : right;
+  } else {
+    if (stack.depth == 0u) return false;
+    node = packetPop(stack);
+  }
+  return true;
+}
+
 // The packet's rays against one instance's triangles (the instance `index`): ray k takes part
 // when best[k] > tMin, and on a hit below best[k] takes it (anyHit: takes the first, then drops
 // out), noting found[k], instance[k], triangle[k] and barycentric[k].
@@ -130,22 +155,9 @@ void tracePacketInstance(MeshInstance inst, uint index, Ray rays[VKM_PACKET_RAYS
           }
         }
       }
-      if (anyHit) {
-        bool open = false;
-        [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) open = open || best[k] > tMin;
-        if (!packetAnyLane(open)) return;
-      }
+      if (anyHit && packetDone(best, tMin)) return;
     }
-    if (anyL && anyR) {
-      bool leftFirst = dot(leftMin + leftMax - rightMin - rightMax, order) <= 0.0;
-      packetPush(stack, leftFirst ? right : left);
-      node = leftFirst ? left : right;
-    } else if (anyL || anyR) {
-      node = anyL ? left : right;
-    } else {
-      if (stack.depth == 0u) break;
-      node = packetPop(stack);
-    }
+    if (!packetNext(anyL, anyR, left, right, leftMin + leftMax - rightMin - rightMax, order, stack, node)) break;
   }
 }
 
@@ -208,22 +220,9 @@ void tracePacket(Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit, inout real b
       uint first = ref & VKM_BVH_FIRST_MASK, count = ((ref >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
       for (uint i = first; i < first + count; ++i)
         tracePacketInstance(meshInstances[i], i, rays, tMin, anyHit, best, found, instance, triangle, barycentric);
-      if (anyHit) {
-        bool open = false;
-        [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) open = open || best[k] > tMin;
-        if (!packetAnyLane(open)) return;
-      }
+      if (anyHit && packetDone(best, tMin)) return;
     }
-    if (anyL && anyR) {
-      bool leftFirst = dot(leftMin + leftMax - rightMin - rightMax, order) <= 0.0;
-      packetPush(stack, leftFirst ? right : left);
-      node = leftFirst ? left : right;
-    } else if (anyL || anyR) {
-      node = anyL ? left : right;
-    } else {
-      if (stack.depth == 0u) break;
-      node = packetPop(stack);
-    }
+    if (!packetNext(anyL, anyR, left, right, leftMin + leftMax - rightMin - rightMax, order, stack, node)) break;
   }
 #endif
 }

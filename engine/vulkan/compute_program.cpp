@@ -88,60 +88,42 @@ void ComputeProgram::release() {
   setLayout_ = VK_NULL_HANDLE;
 }
 
-void ComputeProgram::bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type) const {
-  VkDescriptorBufferInfo info{buffer, 0, VK_WHOLE_SIZE};
+void ComputeProgram::write(uint32_t binding, VkDescriptorType type, uint32_t count,
+                           const std::function<void(VkWriteDescriptorSet&)>& payload) const {
   VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
   write.dstSet = set_;
   write.dstBinding = binding;
-  write.descriptorCount = 1;
+  write.descriptorCount = count;
   write.descriptorType = type;
-  write.pBufferInfo = &info;
+  payload(write);
   vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
 }
 
+void ComputeProgram::bindBuffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type) const {
+  VkDescriptorBufferInfo info{buffer, 0, VK_WHOLE_SIZE};
+  write(binding, type, 1, [&](VkWriteDescriptorSet& w) { w.pBufferInfo = &info; });
+}
+
 void ComputeProgram::bindTexelBuffer(uint32_t binding, VkBufferView view, VkDescriptorType type) const {
-  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-  write.dstSet = set_;
-  write.dstBinding = binding;
-  write.descriptorCount = 1;
-  write.descriptorType = type;
-  write.pTexelBufferView = &view;
-  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+  write(binding, type, 1, [&](VkWriteDescriptorSet& w) { w.pTexelBufferView = &view; });
 }
 
 void ComputeProgram::bindAccelerationStructure(uint32_t binding, VkAccelerationStructureKHR structure) const {
   VkWriteDescriptorSetAccelerationStructureKHR as{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR};
   as.accelerationStructureCount = 1;
   as.pAccelerationStructures = &structure;
-  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-  write.pNext = &as;
-  write.dstSet = set_;
-  write.dstBinding = binding;
-  write.descriptorCount = 1;
-  write.descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
-  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+  write(binding, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1, [&](VkWriteDescriptorSet& w) { w.pNext = &as; });
 }
 
 void ComputeProgram::bindStorageImage(uint32_t binding, VkImageView view) const {
   VkDescriptorImageInfo info{VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
-  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-  write.dstSet = set_;
-  write.dstBinding = binding;
-  write.descriptorCount = 1;
-  write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-  write.pImageInfo = &info;
-  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+  write(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, [&](VkWriteDescriptorSet& w) { w.pImageInfo = &info; });
 }
 
 void ComputeProgram::bindSampledImages(uint32_t binding, std::span<const VkDescriptorImageInfo> images) const {
   if (images.empty()) return;
-  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-  write.dstSet = set_;
-  write.dstBinding = binding;
-  write.descriptorCount = static_cast<uint32_t>(images.size());
-  write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  write.pImageInfo = images.data();
-  vkUpdateDescriptorSets(ctx_.device(), 1, &write, 0, nullptr);
+  write(binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, static_cast<uint32_t>(images.size()),
+        [&](VkWriteDescriptorSet& w) { w.pImageInfo = images.data(); });
 }
 
 void ComputeProgram::bind(VkCommandBuffer cmd) const {

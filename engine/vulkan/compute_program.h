@@ -3,6 +3,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,6 +41,9 @@ class ComputeProgram {
 
  private:
   void release();
+  // One descriptor write of `count` elements at `binding`; `payload` points it at its data.
+  void write(uint32_t binding, VkDescriptorType type, uint32_t count,
+             const std::function<void(VkWriteDescriptorSet&)>& payload) const;
   const Context& ctx_;
   VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
