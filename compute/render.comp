@@ -33,11 +33,10 @@ vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
   Hit hit = traceClosest(ray, R(0.0), VKM_REAL_MAX);
   vec3r radiance = vec3r(scene.background.rgb);
   if (hit.primitive != VKM_NO_HIT) {
-    Surface surf = surfaceAt(ray, hit);
-    vec3r viewDir = -normalize(ray.direction);
-    // Two-sided: shade the side the ray arrived from (planes, disks, a camera inside a sphere).
-    vec3r n = dot(surf.normal, viewDir) < R(0.0) ? -surf.normal : surf.normal;
-    Material mat = surfaceMaterial(surf, hit.t * real(scene.quality.y), dot(n, viewDir));
+    Surface surf;
+    vec3r viewDir, n;
+    Material mat;
+    cameraHitShading(ray, hit, surf, viewDir, n, mat);
     radiance = shadeClassic(ray, hit, surf, mat, n, viewDir, rays);
   }
 #endif

@@ -78,7 +78,7 @@ void main() {
     Hit hit[N];
     traceClosestPacket(camera, inside, hit);
 
-    // The surfaces, and the ambient term (render.comp's traceSample and shadeClassic).
+    // The surfaces and the ambient term, as render.comp's traceSample and shadeClassic.
     Surface surf[N];
     Material mat[N];
     vec3r n[N], viewDir[N], shadowOrigin[N], radiance[N];
@@ -93,12 +93,9 @@ void main() {
     for (uint once = packetAnyLane(anyShaded) ? 0u : 1u; once < 1u; ++once) {
       [[unroll]] for (int k = 0; k < N; ++k) {
         if (!shaded[k]) continue;
-        surf[k] = surfaceAt(camera[k], hit[k]);
-        viewDir[k] = -normalize(camera[k].direction);
-        n[k] = dot(surf[k].normal, viewDir[k]) < R(0.0) ? -surf[k].normal : surf[k].normal;
-        mat[k] = surfaceMaterial(surf[k], hit[k].t * real(scene.quality.y), dot(n[k], viewDir[k]));
-        radiance[k] = vec3r(mat[k].colorAmbient.rgb) * real(mat[k].colorAmbient.w) * vec3r(scene.ambient.rgb);
-        shadowOrigin[k] = surf[k].position + surfaceOffset(camera[k], hit[k], surf[k].position) * n[k];
+        cameraHitShading(camera[k], hit[k], surf[k], viewDir[k], n[k], mat[k]);
+        radiance[k] = ambientTerm(mat[k]);
+        shadowOrigin[k] = shadowRayOrigin(camera[k], hit[k], surf[k], n[k]);
       }
 
       // Light by light: the shadow rays of the block as one packet (lightContribution's rules).
@@ -122,7 +119,7 @@ void main() {
           [[unroll]] for (int k = 0; k < N; ++k) {
             if (!lit[k]) continue;
             ++rays[k];
-            real segment = ls[k].distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(ls[k].position - shadowOrigin[k]);
+            real segment = shadowSegment(ls[k], shadowOrigin[k]);
             shadow[k] = Ray(shadowOrigin[k], ls[k].toLight);
             lit[k] = !traceAny(shadow[k], R(0.0), segment);  // analytic occluders
             tMax[k] = lit[k] ? segment : R(-1.0);

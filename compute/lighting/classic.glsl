@@ -70,6 +70,31 @@ vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, inout uint rays) {
 #endif
 }
 
+// A camera ray's hit as the classic model shades it: the surface, the direction to the viewer,
+// the normal on the viewer's side (two-sided: planes, disks, a camera inside a sphere), and the
+// material with its texture (mip level from the hit's footprint).
+void cameraHitShading(Ray ray, Hit hit, out Surface surf, out vec3r viewDir, out vec3r n, out Material mat) {
+  surf = surfaceAt(ray, hit);
+  viewDir = -normalize(ray.direction);
+  n = dot(surf.normal, viewDir) < R(0.0) ? -surf.normal : surf.normal;
+  mat = surfaceMaterial(surf, hit.t * real(scene.quality.y), dot(n, viewDir));
+}
+
+// The ambient term C k_a I_a.
+vec3r ambientTerm(Material mat) {
+  return vec3r(mat.colorAmbient.rgb) * real(mat.colorAmbient.w) * vec3r(scene.ambient.rgb);
+}
+
+// Where a hit's shadow rays start: off the surface along `n`, the normal facing the viewer.
+vec3r shadowRayOrigin(Ray ray, Hit hit, Surface surf, vec3r n) {
+  return surf.position + surfaceOffset(ray, hit, surf.position) * n;
+}
+
+// The shadow segment from `origin`: it ends at the light; a distant light's is unbounded.
+real shadowSegment(LightSample ls, vec3r origin) {
+  return ls.distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(ls.position - origin);
+}
+
 // Per camera sample: picks the Warn grid points a sample shadow-tests when it may not test all.
 uint gSampleSeed = 0u;
 
@@ -98,8 +123,7 @@ vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3
   vec3r radiance = ls.radiance;
 #if VKM_HAS_SHADOWS
   if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
-    // The segment ends at the light; a distant light's segment is unbounded.
-    real tMax = ls.distance == VKM_REAL_MAX ? VKM_REAL_MAX : length(ls.position - shadowOrigin);
+    real tMax = shadowSegment(ls, shadowOrigin);
     Ray shadowRay = Ray(shadowOrigin, ls.toLight);
 #if VKM_HAS_SOFT_SHADOWS
     // Soft shadows: SDF objects darken by how closely the shadow ray passes them (opaque).
@@ -118,8 +142,8 @@ vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3
 
 // The local (direct) term at a hit. `n` faces the viewer; adds the shadow rays it traces to `rays`.
 vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r viewDir, inout uint rays) {
-  vec3r result = vec3r(mat.colorAmbient.rgb) * real(mat.colorAmbient.w) * vec3r(scene.ambient.rgb);
-  vec3r shadowOrigin = surf.position + surfaceOffset(ray, hit, surf.position) * n;
+  vec3r result = ambientTerm(mat);
+  vec3r shadowOrigin = shadowRayOrigin(ray, hit, surf, n);
 
   for (uint l = 0u; l < kLightCount; ++l) {
     Light light = lights[l];

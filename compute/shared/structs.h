@@ -193,7 +193,7 @@ struct DispatchParams {
   uint sampleEnd;
   uint counterSlot;
   uint firstPass;        // 1: overwrite the accumulator, 0: add to it
-  // The tile in 8 x 8 pixel blocks, shaded by a (blockRows x rows) grid of workgroups: workgroup
+  // The tile in 8 x 8 pixel blocks, shaded by a (columns x rows) grid of workgroups: workgroup
   // (x, y) shades block x * rows + y. CPU drivers hand each thread a contiguous range of
   // workgroups (lavapipe: rows / threads rows each), so every thread gets blocks from all over
   // the tile instead of one band of it: balanced when a band holds more geometry than another.

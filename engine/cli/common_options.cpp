@@ -49,7 +49,7 @@ void CommonOptions::add(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "texels", "addresses"}))
       ->capture_default_str();
   app.add_option("--mesh-packets", meshPackets,
-                 "trace a scene's one mesh in packets of 8 x 4 rays where scene and device allow (on), or ray by ray")
+                 "trace meshes in packets of 8 x 4 rays where scene and device allow (on), or ray by ray")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast, balanced or high (slower build, faster traversal)")

@@ -9,7 +9,7 @@ namespace vkm {
 
 enum class MeshBackend { Auto, Bvh, RayQuery };
 // How the BVH backend reads nodes and triangles: uniform texel buffers (texelFetch; on lavapipe
-// 1.6x faster than device addresses, whose per-lane loads do not vectorise) or device addresses
+// 1.3x faster than device addresses, whose per-lane loads do not vectorise) or device addresses
 // (no size limit but memory); auto: texels when they fit in maxTexelBufferElements.
 enum class MeshFetch { Auto, Texels, Addresses };
 
@@ -32,7 +32,7 @@ struct RenderSettings {
   MeshBackend meshBackend = MeshBackend::Auto;
   MeshFetch meshFetch = MeshFetch::Auto;
   // Trace the mesh in packets (a subgroup's 8 lanes, kPacketRays rays each) where the scene and
-  // device allow (packetsFit and an 8-lane subgroup with ballot and shuffle: lavapipe), 1.5x
+  // device allow (packetsFit and an 8-lane subgroup with ballot and shuffle: lavapipe), about 2x
   // faster there; false: ray by ray.
   bool meshPackets = true;
 };

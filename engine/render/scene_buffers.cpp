@@ -25,7 +25,7 @@ std::vector<BindingSpec> sceneBindings(const FeatureSet& features) {
   b.push_back({VKM_BINDING_MESH_TLAS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
   if (features.meshes && features.meshRayQuery)
     b.push_back({VKM_BINDING_MESH_AS, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR});
-  if (features.meshes && !features.meshRayQuery && features.meshTexels) {
+  if (features.meshes && features.meshTexels) {
     b.push_back({VKM_BINDING_MESH_NODE_TEXELS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER});
     b.push_back({VKM_BINDING_MESH_TRIANGLE_TEXELS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER});
   }
@@ -52,8 +52,7 @@ SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const Pla
     fail(ErrorKind::Device, scene.file + ": image textures need shaderSampledImageArrayNonUniformIndexing, which " +
                                 ctx.info().name + " lacks");
   if (!scene.meshInstances.empty()) {
-    meshes_ = std::make_unique<MeshBuffers>(ctx, scene, precision, features.meshRayQuery,
-                                            features.meshTexels && !features.meshRayQuery);
+    meshes_ = std::make_unique<MeshBuffers>(ctx, scene, precision, features.meshRayQuery, features.meshTexels);
   } else {
     noInstances_ = Buffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "no mesh instances");
     noTlas_ = Buffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "no mesh TLAS");

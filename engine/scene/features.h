@@ -38,7 +38,8 @@ struct FeatureSet {
   bool meshes = false;                      // some mesh instance
   bool oneMeshInstance = false;             // exactly one (packets skip the top-level BVH)
   bool meshRayQuery = false;                // meshes through GL_EXT_ray_query (set by the renderer)
-  bool meshTexels = false;                  // BVH nodes and triangles read as texel buffers (set by the renderer)
+  bool meshTexels = false;                  // BVH nodes and triangles read as texel buffers (set by the
+                                            // renderer; never with meshRayQuery)
   bool meshPackets = false;                 // the mesh instances traced in packets: render_packets.comp
                                             // (set by the renderer; needs meshTexels, float, 8-lane subgroups)
   bool backfaceCulling = false;             // some mesh triangle's material culls back faces
@@ -49,8 +50,8 @@ struct FeatureSet {
 };
 
 // Rays a lane of a mesh packet (render_packets.comp): a subgroup of 8 traces an 8 x kPacketRays
-// pixel block together. 1M-triangle benchmark, vkmarch bench: 2 rays a lane 446 ms, 4: 410, 8:
-// 569 (the engine's larger per-ray state spills; the minimal shader still gains at 8: 202 ms).
+// pixel block together. 1M-triangle benchmark, vkmarch bench: 2 rays a lane 446 ms, 4: 410; 8 is
+// no faster than 4 (about 280 against 270 ms) and makes a larger shader to compile.
 inline constexpr int kPacketRays = 4;
 
 // Whether the scene's render can trace its meshes in packets: primary rays and direct light only

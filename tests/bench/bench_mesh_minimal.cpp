@@ -2,9 +2,9 @@
 // (scenes/bench_mesh.json), same device, interleaved frame by frame: what the engine's generality
 // (instances, watertight triangles, the full shading model) costs, and what other shapes of
 // traversal would gain. The shaders: minimal_mesh.comp (storage buffers, per-ray stack),
-// minimal_mesh_texels.comp (texel buffers and select min/max, like the engine's default) and
-// minimal_mesh_packet.comp (8-ray packets per subgroup). Prints medians (and minima) of the
-// dispatch times and the engine's ratio to each.
+// minimal_mesh_texels.comp (texel buffers and select min/max, as the engine reads its BVH) and
+// minimal_mesh_packet.comp (64-ray packets per subgroup, 8 a lane). Prints medians (and minima)
+// of the dispatch times and the engine's ratio to each.
 //   bench_mesh_minimal [--frames N] [--scene FILE] [--shader FILE]... [--image FILE]
 //                      [--engine-shaders DIR]... [--no-minimal]
 #include <CLI/CLI.hpp>
@@ -31,6 +31,7 @@ namespace {
 
 using namespace vkm;
 using bench::median;
+using bench::minimum;
 using bench::set4;
 
 struct Params {
@@ -166,19 +167,14 @@ int main(int argc, char** argv) {
       }
       for (size_t k = 0; k < minimal.size(); ++k) m[k].push_back(minimal[k]->render());
     }
-    auto least = [](const std::vector<double>& v) {
-      double low = v.empty() ? 0.0 : v.front();
-      for (double x : v) low = std::min(low, x);
-      return low;
-    };
-    std::printf("engine  dispatch ms median %7.2f  min %7.2f\n", median(e[0]), least(e[0]));
+    std::printf("engine  dispatch ms median %7.2f  min %7.2f\n", median(e[0]), minimum(e[0]));
     for (size_t k = 1; k < engines.size(); ++k)
       std::printf("engine  dispatch ms median %7.2f  min %7.2f  ratio to the first %.3f (medians)  shaders from %s\n",
-                  median(e[k]), least(e[k]), median(e[k]) / median(e[0]), engineShaderDirs[k - 1].c_str());
+                  median(e[k]), minimum(e[k]), median(e[k]) / median(e[0]), engineShaderDirs[k - 1].c_str());
     for (size_t k = 0; k < minimal.size(); ++k)
       std::printf("minimal dispatch ms median %7.2f  min %7.2f  ratio engine / minimal %.3f (medians)  %s\n",
-                  median(m[k]), least(m[k]), median(e[0]) / median(m[k]), shaderPaths[k].c_str());
-    if (!imagePath.empty()) writeImage(imagePath, minimal.back()->image());
+                  median(m[k]), minimum(m[k]), median(e[0]) / median(m[k]), shaderPaths[k].c_str());
+    if (!imagePath.empty() && !minimal.empty()) writeImage(imagePath, minimal.back()->image());
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "bench_mesh_minimal: %s\n", ex.what());
     return 1;

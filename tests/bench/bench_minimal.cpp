@@ -152,9 +152,9 @@ int main(int argc, char** argv) {
     std::printf("scene: %s, %ux%u, 1 spp, %u interleaved frames each\n", scenePath.c_str(), image.width, image.height,
                 frames);
     std::printf("engine  (specialised, tiled, counted) dispatch ms median %7.2f  min %7.2f\n", e,
-                *std::min_element(engineMs.begin(), engineMs.end()));
+                bench::minimum(engineMs));
     std::printf("minimal (one file, one dispatch)      dispatch ms median %7.2f  min %7.2f\n", m,
-                *std::min_element(minimalMs.begin(), minimalMs.end()));
+                bench::minimum(minimalMs));
     std::printf("ratio engine / minimal: %.3f\n", e / m);
     std::printf("image difference: max %.2e, %zu of %zu channel values differ by more than 1e-3\n", maxDiff, differing,
                 pixels * 3);

@@ -17,6 +17,11 @@ inline double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// The fastest of a set of timings (0 for none): on a shared machine, the least disturbed run.
+inline double minimum(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+}
+
 inline void set4(float* out, glm::dvec3 v, double w = 0) {
   out[0] = float(v.x), out[1] = float(v.y), out[2] = float(v.z), out[3] = float(w);
 }

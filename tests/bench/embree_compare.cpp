@@ -187,8 +187,7 @@ int main(int argc, char** argv) {
                 b, double(embreeRays) / (b * 1e-3) * 1e-6, static_cast<unsigned long long>(embreeRays));
     std::printf("ratio vkmarch / Embree: %.2f (medians of %u interleaved frames)\n", a / b, frames);
     // On a shared machine the fastest frame of each is the least disturbed one.
-    double fastOurs = *std::min_element(oursMs.begin(), oursMs.end());
-    double fastEmbree = *std::min_element(embreeMs.begin(), embreeMs.end());
+    double fastOurs = bench::minimum(oursMs), fastEmbree = bench::minimum(embreeMs);
     std::printf("fastest frames: vkmarch %.1f ms, Embree %.1f ms, ratio %.2f\n", fastOurs, fastEmbree,
                 fastOurs / fastEmbree);
     // Agreement: pixels where one lit the surface and the other did not (hit or shadow differs).

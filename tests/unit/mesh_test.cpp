@@ -10,8 +10,8 @@
 
 #include "core/error.h"
 #include "mesh/mesh_generator.h"
-#include "render/mesh_buffers.h"
 #include "mesh/triangle_mesh.h"
+#include "render/mesh_buffers.h"
 #include "scene/scene_loader.h"
 #include "support/gpu_test.h"
 
@@ -240,8 +240,9 @@ TEST_F(MeshTest, FlatTriangleHasTheClosedFormRadiance) {
 }
 
 // The packet render pass (render_packets.comp) against the ray-by-ray one, on scenes it takes:
-// `json` rendered both ways counts the same rays and gives every pixel the same colour but where
-// two triangles tie (shared edges); `minCovered` pixels in 1000 show the orange mesh.
+// `json` rendered both ways counts the same rays and gives every pixel the same colour, bit for
+// bit (same box and triangle tests; a ray meeting two triangles at exactly the same t could pick
+// either, which these scenes do not have); `minCovered` pixels in 1000 show the orange mesh.
 void expectPacketsMatchRayByRay(const std::string& json, size_t minCovered) {
   SceneDesc scene = parseScene(json, "<test>");
   RenderedImage images[2];
@@ -267,7 +268,7 @@ void expectPacketsMatchRayByRay(const std::string& json, size_t minCovered) {
     worst = std::max(worst, d);
   }
   for (size_t i = 0; i < images[0].rgb.size(); i += 3) covered += images[0].rgb[i] > 1.3f * images[0].rgb[i + 2];
-  EXPECT_LE(differ, images[0].rgb.size() / 1000) << "largest difference " << worst;
+  EXPECT_EQ(differ, 0u) << "largest difference " << worst;
   EXPECT_GT(covered * 1000, images[0].rgb.size() / 3 * minCovered);
 }
 

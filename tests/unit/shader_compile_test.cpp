@@ -52,18 +52,20 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
     if (!file.ends_with(".comp")) continue;
     ++entries;
     bool packets = file == "render_packets.comp";  // float, the BVH as texels, in packets only
+    enum class MeshPath { RayQuery, Texels, Addresses };
     for (Precision p : {Precision::Float, Precision::Double})
-      for (int mesh = 0; mesh < 6; ++mesh) {  // ray queries; the BVH through texels or addresses; 1 or more instances
-        if (packets && (p == Precision::Double || mesh % 3 != 1)) continue;
-        FeatureSet f = allFeatures(p);
-        f.meshRayQuery = mesh % 3 == 0;
-        f.meshTexels = mesh % 3 == 1;
-        f.oneMeshInstance = mesh >= 3;
-        f.meshPackets = packets;
-        CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
-        EXPECT_GT(s.spirv.size(), 100u) << file;
-        EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";
-      }
+      for (MeshPath path : {MeshPath::RayQuery, MeshPath::Texels, MeshPath::Addresses})
+        for (bool oneInstance : {false, true}) {
+          if (packets && (p == Precision::Double || path != MeshPath::Texels)) continue;
+          FeatureSet f = allFeatures(p);
+          f.meshRayQuery = path == MeshPath::RayQuery;
+          f.meshTexels = path == MeshPath::Texels;
+          f.oneMeshInstance = oneInstance;
+          f.meshPackets = packets;
+          CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
+          EXPECT_GT(s.spirv.size(), 100u) << file;
+          EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";
+        }
   }
   EXPECT_GE(entries, 2);
 }
