@@ -23,6 +23,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # its CMake config is broken on Debian 12
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)   # the speed/accuracy plots
 
 add_subdirectory(engine)
 

@@ -10,6 +10,7 @@ packages=(
   libvulkan-dev vulkan-validationlayers vulkan-tools glslang-dev glslang-tools
   libglm-dev libglfw3-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libassimp-dev libembree-dev fonts-dejavu-core
+  libplplot-dev plplot-driver-cairo
   xvfb x11-apps
   slurm-wlm munge
 )

@@ -28,7 +28,7 @@ Ray cameraRay(vec2r pixelPoint) {
 vec2r samplePosition(uvec2 pixel, uint s) {
   if (kSamplesPerPixel == 1u) return vec2r(pixel) + vec2r(0.5);
   uint strataY = kSamplesPerPixel / scene.strataX;
-  vec2 jitter = random2(pixel, s, 0u);
+  vec2 jitter = random2(pixel, seededSample(s, scene.seed), 0u);
   vec2r cell = vec2r(real(s % scene.strataX), real(s / scene.strataX));
   return vec2r(pixel) + (cell + vec2r(jitter)) / vec2r(real(scene.strataX), real(strataY));
 }

@@ -23,7 +23,7 @@ layout(std430, set = 0, binding = VKM_BINDING_SDF_STATS) buffer SdfStatsBuffer {
 
 // Radiance of one camera sample; counts the rays it traced.
 vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
-  gSampleSeed = pcgHash(pixel.x ^ pcgHash(pixel.y ^ pcgHash(s)));
+  gSampleSeed = pcgHash(pixel.x ^ pcgHash(pixel.y ^ pcgHash(seededSample(s, scene.seed))));
   Ray ray = cameraRay(samplePosition(pixel, s));
   ++rays;
 #if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY

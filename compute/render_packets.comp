@@ -112,7 +112,7 @@ void main() {
           if (!shaded[k]) continue;
           ls[k] = sampleLight(light, surf[k].position, n[k]);
           nDotL[k] = dot(n[k], ls[k].toLight);
-          lit[k] = nDotL[k] > R(0.0) && ls[k].radiance != vec3r(0);
+          lit[k] = lightSampleCounts(ls[k], nDotL[k]);
         }
 #if VKM_HAS_SHADOWS
         if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {

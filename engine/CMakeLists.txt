@@ -13,6 +13,7 @@ add_library(engine STATIC
   vulkan/context.cpp
   vulkan/resources.cpp
   vulkan/compute_program.cpp
+  vulkan/pipeline_cache_store.cpp
   shader/compiler.cpp
   gpu/layout.cpp
   gpu/gpu_scene.cpp
@@ -21,6 +22,7 @@ add_library(engine STATIC
   scene/placement.cpp
   scene/features.cpp
   scene/sdf.cpp
+  scene/quality_preset.cpp
   mesh/mesh_loader.cpp
   mesh/mesh_generator.cpp
   mesh/bvh.cpp
@@ -31,9 +33,18 @@ add_library(engine STATIC
   render/scene_buffers.cpp
   render/texture_set.cpp
   render/renderer.cpp
+  accuracy/image_metrics.cpp
+  accuracy/knobs.cpp
+  accuracy/trade.cpp
+  accuracy/pareto_plot.cpp
+  accuracy/trade_table.cpp
+  accuracy/trade_report.cpp
   batch/job.cpp
   batch/batch_runner.cpp
+  cache/disk_cache.cpp
   io/atomic_file.cpp
+  io/image_reader.cpp
+  io/heat_map.cpp
   io/image_writer.cpp
   io/step_heat_map.cpp
   io/progress.cpp
@@ -43,7 +54,7 @@ target_include_directories(engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${VKMARC
 target_link_libraries(engine
   PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
   PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV
-          glslang::glslang-default-resource-limits PkgConfig::OIIO assimp::assimp)
+          glslang::glslang-default-resource-limits PkgConfig::OIIO PkgConfig::PLPLOT assimp::assimp)
 target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)
 
 add_library(vkmarch_cli STATIC
@@ -54,6 +65,8 @@ add_library(vkmarch_cli STATIC
   cli/devices_command.cpp
   cli/batch_command.cpp
   cli/preview_command.cpp
+  cli/compare_command.cpp
+  cli/trade_command.cpp
   preview/swapchain.cpp
   preview/camera_controller.cpp
   preview/preview_app.cpp)

@@ -7,7 +7,8 @@ target_link_libraries(vkmarch_test_support PUBLIC engine GTest::gtest PRIVATE vk
 target_compile_definitions(vkmarch_test_support PUBLIC VKMARCH_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # CPU-only tests: parsing, placement, planning, shader compilation.
-add_executable(unit_tests unit/scene_parser_test.cpp unit/shader_compile_test.cpp unit/bvh_test.cpp
+add_executable(unit_tests unit/scene_parser_test.cpp unit/shader_compile_test.cpp unit/bvh_test.cpp unit/cache_test.cpp
+  unit/metrics_test.cpp
   unit/mesh_loader_test.cpp)
 target_link_libraries(unit_tests PRIVATE vkmarch_test_support GTest::gtest_main PRIVATE vkmarch_warnings)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
@@ -15,12 +16,12 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 # GPU tests on lavapipe with validation: intersections, known answers, golden images.
 add_executable(gpu_tests unit/intersection_test.cpp image/known_answer_test.cpp image/golden_test.cpp
   image/full_model_test.cpp image/image_texture_test.cpp robustness/extremes_test.cpp unit/sdf_test.cpp
-  unit/mesh_test.cpp)
+  unit/mesh_test.cpp image/accuracy_test.cpp)
 target_link_libraries(gpu_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 gtest_discover_tests(gpu_tests DISCOVERY_TIMEOUT 60)
 
 # The CLI as users run it.
-add_executable(cli_tests robustness/bad_input_test.cpp robustness/batch_test.cpp)
+add_executable(cli_tests robustness/bad_input_test.cpp robustness/batch_test.cpp robustness/accuracy_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 target_compile_definitions(cli_tests PRIVATE VKMARCH_EXE="$<TARGET_FILE:vkmarch>")
 add_dependencies(cli_tests vkmarch)

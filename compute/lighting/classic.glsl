@@ -115,11 +115,18 @@ vec3r lightTerm(LightSample ls, Material mat, vec3r n, vec3r viewDir, real nDotL
   return term;
 }
 
+// Whether a light sample lights the surface and is worth its shadow ray: it faces the surface
+// and its radiance (max rgb) exceeds the light cut-off (quality.light_cutoff, 0 by default: only
+// black samples are skipped). Raising the cut-off is light culling, a speed/accuracy knob.
+bool lightSampleCounts(LightSample ls, real nDotL) {
+  return nDotL > R(0.0) && maxComponent(ls.radiance) > real(scene.cutoffs.y);
+}
+
 // One light sample's diffuse and specular contribution, shadowed.
 vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3r viewDir, vec3r shadowOrigin,
                         inout uint rays) {
   real nDotL = dot(n, ls.toLight);
-  if (nDotL <= R(0.0) || ls.radiance == vec3r(0)) return vec3r(0);
+  if (!lightSampleCounts(ls, nDotL)) return vec3r(0);
   vec3r radiance = ls.radiance;
 #if VKM_HAS_SHADOWS
   if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
@@ -145,34 +152,45 @@ vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r 
   vec3r result = ambientTerm(mat);
   vec3r shadowOrigin = shadowRayOrigin(ray, hit, surf, n);
 
+  // One call site of lightContribution (and so of the shadow-ray code) for every light kind: the
+  // driver inlines each call, and on llvmpipe the JIT time grows with the code.
   for (uint l = 0u; l < kLightCount; ++l) {
     Light light = lights[l];
+    uint count = 1u;  // light samples of this light
 #if VKM_HAS_WARN_LIGHT
-    if (light.kind == VKM_LIGHT_WARN) {
-      // Every grid point is a light of its own, with its own shadow ray: soft shadows. With a
-      // sample budget K < N points, the grid is cut into K strata of consecutive points and one
-      // point of each, chosen per camera sample, stands for its stratum (weight = stratum size):
-      // unbiased, and the full grid again as samples accumulate.
-      uint points = light.gridX * light.gridY;
-      uint budget = uint(light.cone.z);
-      if (budget == 0u || budget >= points) {
-        for (uint j = 0u; j < light.gridY; ++j)
-          for (uint i = 0u; i < light.gridX; ++i)
-            result += lightContribution(light, sampleWarnPoint(light, i, j, surf.position, n), mat, n, viewDir,
-                                        shadowOrigin, rays);
-      } else {
-        for (uint k = 0u; k < budget; ++k) {
+    // Every grid point is a light of its own, with its own shadow ray: soft shadows. With a
+    // sample budget K < N points, the grid is cut into K strata of consecutive points and one
+    // point of each, chosen per camera sample, stands for its stratum (weight = stratum size):
+    // unbiased, and the full grid again as samples accumulate.
+    bool warn = light.kind == VKM_LIGHT_WARN;
+    uint points = light.gridX * light.gridY, budget = uint(light.cone.z);
+    bool wholeGrid = budget == 0u || budget >= points;
+    if (warn) count = wholeGrid ? points : budget;
+#endif
+    uint gridI = 0u, gridJ = 0u;  // the whole grid row by row, without a division a point
+    for (uint k = 0u; k < count; ++k) {
+      LightSample ls;
+      real weight = R(1.0);
+#if VKM_HAS_WARN_LIGHT
+      if (warn) {
+        uint i = gridI, j = gridJ;
+        if (!wholeGrid) {
           uint first = k * points / budget, size = (k + 1u) * points / budget - first;
           uint pick = first + pcgHash(gSampleSeed ^ (k * 2654435761u) ^ (l * 40503u)) % size;
-          result += real(size) * lightContribution(light, sampleWarnPoint(light, pick % light.gridX, pick / light.gridX,
-                                                                          surf.position, n),
-                                                   mat, n, viewDir, shadowOrigin, rays);
+          i = pick % light.gridX;
+          j = pick / light.gridX;
+          weight = real(size);
         }
-      }
-      continue;
-    }
+        ls = sampleWarnPoint(light, i, j, surf.position, n);
+        if (++gridI == light.gridX) {
+          gridI = 0u;
+          ++gridJ;
+        }
+      } else
 #endif
-    result += lightContribution(light, sampleLight(light, surf.position, n), mat, n, viewDir, shadowOrigin, rays);
+        ls = sampleLight(light, surf.position, n);
+      result += weight * lightContribution(light, ls, mat, n, viewDir, shadowOrigin, rays);
+    }
   }
   return result;
 }

@@ -6,6 +6,18 @@
 #include "../shared/constants.h"
 #include "../shared/structs.h"
 
+// Per-kind and light counts: specialization constants (constant trip counts the driver unrolls),
+// or, in the über shader (VKM_RUNTIME_COUNTS), the header's counts, so one pipeline serves every
+// scene.
+#if VKM_RUNTIME_COUNTS
+#define kSphereCount scene.sphereCount
+#define kPlaneCount scene.planeCount
+#define kBoxCount scene.boxCount
+#define kDiskCount scene.diskCount
+#define kCylinderCount scene.cylinderCount
+#define kConeCount scene.coneCount
+#define kLightCount scene.lightCount
+#else
 layout(constant_id = VKM_SPEC_SPHERE_COUNT) const uint kSphereCount = 0u;
 layout(constant_id = VKM_SPEC_PLANE_COUNT) const uint kPlaneCount = 0u;
 layout(constant_id = VKM_SPEC_BOX_COUNT) const uint kBoxCount = 0u;
@@ -13,12 +25,22 @@ layout(constant_id = VKM_SPEC_DISK_COUNT) const uint kDiskCount = 0u;
 layout(constant_id = VKM_SPEC_CYLINDER_COUNT) const uint kCylinderCount = 0u;
 layout(constant_id = VKM_SPEC_CONE_COUNT) const uint kConeCount = 0u;
 layout(constant_id = VKM_SPEC_LIGHT_COUNT) const uint kLightCount = 0u;
-layout(constant_id = VKM_SPEC_SAMPLES) const uint kSamplesPerPixel = 1u;
-layout(constant_id = VKM_SPEC_MAX_DEPTH) const uint kMaxDepth = 0u;
+#endif
 layout(constant_id = VKM_SPEC_SDF_COUNT) const uint kSdfCount = 0u;
-layout(constant_id = VKM_SPEC_SDF_MAX_STEPS) const uint kSdfMaxSteps = 128u;
 
 layout(std140, set = 0, binding = VKM_BINDING_HEADER) uniform SceneHeaderBlock { SceneHeader scene; };
+
+// Quality knobs: run-time values from the header, so a new value reuses the pipeline (no JIT).
+// VKM_CONSTANT_KNOBS makes them specialization constants instead, to measure what that buys.
+#if VKM_CONSTANT_KNOBS
+layout(constant_id = VKM_SPEC_SAMPLES) const uint kSamplesPerPixel = 1u;
+layout(constant_id = VKM_SPEC_MAX_DEPTH) const uint kMaxDepth = 0u;
+layout(constant_id = VKM_SPEC_SDF_MAX_STEPS) const uint kSdfMaxSteps = 128u;
+#else
+#define kSamplesPerPixel scene.samplesPerPixel
+#define kMaxDepth scene.maxDepth
+#define kSdfMaxSteps scene.sdfMaxSteps
+#endif
 layout(std430, set = 0, binding = VKM_BINDING_PRIMITIVES) readonly buffer PrimitiveBuffer { Primitive primitives[]; };
 layout(std430, set = 0, binding = VKM_BINDING_MATERIALS) readonly buffer MaterialBuffer { Material materials[]; };
 layout(std430, set = 0, binding = VKM_BINDING_LIGHTS) readonly buffer LightBuffer { Light lights[]; };

@@ -28,7 +28,7 @@ void recordMarch(uint steps, bool limit) {
 
 // Hit threshold at distance t along a unit ray: relative to t (the pixel footprint), never below
 // the absolute floor.
-real sdfThreshold(real t) { return max(real(scene.quality.z) * t, max(real(scene.sdfQuality.x), R(1e-7))); }
+real sdfThreshold(real t) { return max(real(scene.quality.z) * t, max(real(scene.cutoffs.x), R(1e-7))); }
 
 // The part [t0, t1] of [tMin, min(tMax, max distance)] inside object i's bounding sphere, grown
 // by `margin`; false when the ray misses it.

@@ -111,7 +111,8 @@ struct SceneHeader {
   uint viewHeight;
   uint viewsX;           // views per row
   uint viewCount;
-  real4 sdfQuality;      // x SDF hit threshold floor (world units), yzw unused
+  real4 cutoffs;         // x SDF hit threshold floor (world units), y light cut-off: a point or spot
+                         // light whose attenuated intensity (max rgb) is below it is skipped (0: never), zw unused
   // Device addresses (low, high 32 bits) of the mesh arrays, which may exceed maxStorageBufferRange.
   uint meshNodesLo;      // BvhNode[] of every mesh's bottom level
   uint meshNodesHi;
@@ -122,13 +123,15 @@ struct SceneHeader {
   uint meshVerticesLo;   // MeshVertex[]
   uint meshVerticesHi;
   uint meshInstanceCount;
-  uint meshPad0;          // to a multiple of 32 bytes (dvec4 alignment in double builds)
-  uint meshPad1;
-  uint meshPad2;
-  uint meshPad3;
-  uint meshPad4;
-  uint meshPad5;
-  uint meshPad6;
+  // Run-time quality knobs: changing one needs no new pipeline (specialization constants only in
+  // VKM_CONSTANT_KNOBS builds, kept to measure what run-time values cost).
+  uint maxDepth;         // secondary bounces a camera ray may spawn (reflection, refraction)
+  uint sdfMaxSteps;      // sphere-tracing steps per ray and SDF object
+  uint seed;             // decorrelates the sample sequences (0: the historical sequence)
+  uint headerPad0;       // to a multiple of 32 bytes (dvec4 alignment in double builds)
+  uint headerPad1;
+  uint headerPad2;
+  uint headerPad3;
 };
 
 // One camera of a multi-view render, in the header's camera convention.

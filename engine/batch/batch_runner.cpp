@@ -239,6 +239,7 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
   uint32_t viewCapacity = 0;
   RenderSettings settings;
   settings.progress = false;
+  settings.precision = options.precision;
   size_t done = 0;
   for (size_t ti = 0; ti < mine.size(); ++ti) {
     const FrameTask* t = mine[ti];

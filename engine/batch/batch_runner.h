@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "batch/job.h"
+#include "scene/features.h"
 #include "vulkan/context.h"
 
 namespace vkm {
@@ -29,6 +30,7 @@ struct BatchOptions {
   // Small camera-only frames many to a frame (tiles of one image): "on", "off", or "auto": on for
   // GPUs, off for CPU devices, where encoding dominates and one dispatch a frame measured faster.
   std::string viewBatching = "auto";
+  Precision precision = Precision::Float;
   ContextOptions context;
 };
 

@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/stats_json.h"
 #include "io/atomic_file.h"
+#include "scene/quality_preset.h"
 
 namespace vkm::cli {
 namespace {
@@ -18,14 +19,25 @@ struct BatchCliOptions {
   std::string summary;
   std::string device = "auto";
   std::string viewBatching = "auto";
+  CacheOptions cache;
+  std::string quality, precision;
 };
 
 int runBatchCommand(const BatchCliOptions& opt) {
   JobDesc job = loadJob(opt.job);
+  opt.cache.apply();
+  Precision precision = opt.precision == "double" ? Precision::Double : Precision::Float;
+  if (!opt.quality.empty()) {
+    for (FrameTask& f : job.frames) {
+      Precision p = applyQualityPreset(f.scene, *parseQualityPreset(opt.quality));
+      if (opt.precision.empty()) precision = p;
+    }
+  }
   BatchOptions options;
   options.shard = shardFromEnvironment(opt.shard);
   options.resume = opt.resume;
   options.viewBatching = opt.viewBatching;
+  options.precision = precision;
   options.frameTimeoutSeconds = opt.frameTimeout;
   options.context.device = opt.device;
   options.context.validation = validationFromEnvironment();
@@ -73,6 +85,11 @@ Command addBatchCommand(CLI::App& app) {
                   "small camera-only frames many to a frame: on, off, auto (on for GPUs, off for CPU devices)")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
+  sub->add_option("--quality", opt->quality, "knob preset for every frame: draft, preview, final or reference")
+      ->check(CLI::IsMember({"draft", "preview", "final", "reference"}));
+  sub->add_option("--precision", opt->precision, "float (default, or the preset's) or double")
+      ->check(CLI::IsMember({"float", "double"}));
+  opt->cache.add(*sub);
   return [opt] { return runBatchCommand(*opt); };
 }
 

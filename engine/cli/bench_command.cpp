@@ -1,11 +1,16 @@
 // `vkmarch bench`: renders each scene repeatedly on one device and reports medians.
+#include <stdlib.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "cli/commands.h"
 #include "cli/stats_json.h"
+#include "core/error.h"
 #include "core/timer.h"
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
@@ -19,6 +24,10 @@ struct BenchOptions {
   uint32_t warmup = 2;
   std::string json;
   bool sdfCompare = false;  // also time SDF scenes with plain sphere tracing and without bounds
+  bool knobCompare = false;  // also time the scene with its knobs as specialization constants
+  std::vector<std::string> shadersFrom;  // also time the scene compiled from these compute/ folders
+  bool shaderCompare = false;            // also time the über shader against the specialized one
+  bool cold = false;         // empty caches: a temporary vkmarch and Mesa cache folder
   CommonOptions common;
 };
 
@@ -89,8 +98,69 @@ nlohmann::json benchSdf(const Context& ctx, const SceneDesc& scene, RenderSettin
   return j;
 }
 
+// One way of building the scene's renderer, timed against others.
+struct Variant {
+  std::string name;
+  RenderSettings settings;
+  std::string shaderDir;  // VKMARCH_SHADER_DIR while its shader compiles (empty: the built-in shaders)
+};
+
+// Builds each variant (set-up and JIT measured per variant), then times them interleaved frame by
+// frame, so all see the same machine load. Prints one line, "  LABEL  name ms, name ms (ratios)".
+nlohmann::json benchVariants(const Context& ctx, const SceneDesc& scene, const std::vector<Variant>& variants,
+                             const char* label, uint32_t frames) {
+  std::vector<std::unique_ptr<Renderer>> renderers;
+  for (const Variant& v : variants) {
+    if (!v.shaderDir.empty()) setenv("VKMARCH_SHADER_DIR", v.shaderDir.c_str(), 1);
+    renderers.push_back(std::make_unique<Renderer>(ctx, scene, v.settings));
+    if (!v.shaderDir.empty()) unsetenv("VKMARCH_SHADER_DIR");
+  }
+  std::vector<Renderer*> raw;
+  for (auto& r : renderers) raw.push_back(r.get());
+  std::vector<double> m = interleavedMedians(raw, frames);
+  std::printf("  %-14s dispatch ms median:", label);
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t i = 0; i < variants.size(); ++i) {
+    const SetupStats& s = renderers[i]->setupStats();
+    std::printf("%s %s %.2f", i ? "," : "", variants[i].name.c_str(), m[i]);
+    if (i) std::printf(" (%.3fx)", m[i] / m[0]);
+    j[variants[i].name] = {{"dispatch_ms", m[i]},   {"ratio_to_first", m[i] / m[0]}, {"compile_ms", s.compileMs},
+                           {"pipeline_ms", s.pipelineMs}, {"jit_ms", s.jitMs},       {"features", s.features}};
+  }
+  std::printf("; interleaved, %u frames each\n", frames);
+  std::printf("  %-14s set-up (compile + pipeline + JIT) ms:", "");
+  for (size_t i = 0; i < variants.size(); ++i) {
+    const SetupStats& s = renderers[i]->setupStats();
+    std::printf("%s %s %.0f", i ? "," : "", variants[i].name.c_str(), s.compileMs + s.pipelineMs + s.jitMs);
+  }
+  std::printf("\n");
+  return j;
+}
+
+// A fresh temporary folder for --cold, removed at exit.
+struct TemporaryFolder {
+  std::filesystem::path path;
+  TemporaryFolder() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "vkmarch-cold-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) fail(ErrorKind::Input, "--cold: cannot create a temporary cache folder");
+    path = pattern;
+  }
+  ~TemporaryFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 int runBench(const BenchOptions& opt) {
   if (!opt.json.empty() && opt.json != "-") checkStatsPath(opt.json);
+  std::optional<TemporaryFolder> coldFolder;
+  CommonOptions common = opt.common;
+  if (opt.cold) {
+    // Empty caches: ours and Mesa's (overriding MESA_SHADER_CACHE_DIR), so cold figures repeat.
+    coldFolder.emplace();
+    common.cache = {coldFolder->path.string(), false};
+    setenv("MESA_SHADER_CACHE_DIR", (coldFolder->path / "mesa").c_str(), 1);
+  }
   std::vector<std::string> scenes = opt.scenes;
   if (scenes.empty()) scenes.push_back("");  // the built-in default scene
   // Load every scene before touching the device: a bad scene fails fast.
@@ -100,7 +170,7 @@ int runBench(const BenchOptions& opt) {
     opt.common.applyTo(descs.back());
   }
 
-  Context ctx(opt.common.contextOptions());
+  Context ctx(common.contextOptions());
   const DeviceInfo& dev = ctx.info();
   std::printf("device: %s (%s), driver %s: %s\n", dev.name.c_str(), dev.typeName().c_str(), dev.driverName.c_str(),
               dev.driverInfo.c_str());
@@ -109,10 +179,11 @@ int runBench(const BenchOptions& opt) {
     RenderSettings settings = opt.common.renderSettings();
     settings.progress = false;
     Stopwatch setupWatch;
-    Renderer renderer(ctx, scene, settings);
+    Renderer renderer(ctx, scene, settings);  // compiles, creates the pipeline, uploads, pays the JIT
+    double setupMs = setupWatch.ms();
     FrameStats frame;
     Stopwatch firstWatch;
-    renderer.render(&frame);  // the first dispatch of a pipeline pays llvmpipe's lazy JIT
+    renderer.render(&frame);
     double firstFrameMs = firstWatch.ms();
     for (uint32_t i = 1; i < opt.warmup; ++i) renderer.render(&frame);
     std::vector<double> dispatch, whole, mrays;
@@ -132,8 +203,10 @@ int runBench(const BenchOptions& opt) {
     std::printf("  frame ms       median %8.2f   min %8.2f   max %8.2f   (incl. readback)\n", w.median, w.min, w.max);
     std::printf("  Mrays/s        median %8.1f   (%llu primary + %llu secondary: shadow, reflected, refracted; counted)\n", r.median,
                 static_cast<unsigned long long>(frame.primaryRays), static_cast<unsigned long long>(frame.secondaryRays));
-    std::printf("  compile ms %.1f, pipeline ms %.1f, upload ms %.1f, first frame ms %.1f\n", setup.compileMs,
-                setup.pipelineMs, setup.uploadMs, firstFrameMs);
+    std::printf("  set-up ms      %.1f%s: compile %.1f (SPIR-V %s), pipeline %.1f, JIT %.1f, upload %.1f; "
+                "first frame %.1f, so %.1f ms to the first image\n",
+                setupMs, opt.cold ? " (cold caches)" : "", setup.compileMs, setup.spirvSource.c_str(), setup.pipelineMs,
+                setup.jitMs, setup.uploadMs, firstFrameMs, setupMs + firstFrameMs);
     if (setup.meshInstances)
       std::printf("  meshes         %llu triangles in %llu instances (%s): BVH build %.1f ms%s, %.1f MiB on the device\n",
                   static_cast<unsigned long long>(setup.meshTriangles), static_cast<unsigned long long>(setup.meshInstances),
@@ -142,8 +215,24 @@ int runBench(const BenchOptions& opt) {
                   setup.bvhBuildMs,
                   setup.accelBuildMs > 0 ? (", driver structures " + std::to_string(int(setup.accelBuildMs + 0.5)) + " ms").c_str() : "",
                   double(setup.meshGpuBytes) / double(1 << 20));
-    nlohmann::json sdfJson;
+    nlohmann::json sdfJson, knobsJson, shadersJson = nlohmann::json::object();
     if (!scene.sdfObjects.empty()) sdfJson = benchSdf(ctx, scene, settings, d.median, opt);
+    if (opt.knobCompare) {
+      RenderSettings constant = settings;
+      constant.constantKnobs = true;
+      knobsJson = benchVariants(ctx, scene, {{"run-time", settings, ""}, {"constants", constant, ""}}, "knobs", opt.frames);
+    }
+    if (opt.shaderCompare) {
+      RenderSettings a = settings, b = settings;
+      a.uberShader = false;
+      b.uberShader = true;
+      shadersJson["uber"] = benchVariants(ctx, scene, {{"specialized", a, ""}, {"uber", b, ""}}, "shader", opt.frames);
+    }
+    if (!opt.shadersFrom.empty()) {
+      std::vector<Variant> variants{{"built-in", settings, ""}};
+      for (const std::string& dir : opt.shadersFrom) variants.push_back({dir, settings, dir});
+      shadersJson["from"] = benchVariants(ctx, scene, variants, "shaders", opt.frames);
+    }
     results.push_back({{"sdf", sdfJson},
                        {"scene", scene.file},
                        {"width", renderer.width()},
@@ -157,9 +246,16 @@ int runBench(const BenchOptions& opt) {
                        {"primary_rays", frame.primaryRays},
                        {"secondary_rays", frame.secondaryRays},
                        {"compile_ms", setup.compileMs},
+                       {"spirv", setup.spirvSource},
                        {"pipeline_ms", setup.pipelineMs},
+                       {"jit_ms", setup.jitMs},
                        {"upload_ms", setup.uploadMs},
+                       {"setup_ms", setupMs},
                        {"first_frame_ms", firstFrameMs},
+                       {"first_image_ms", setupMs + firstFrameMs},
+                       {"cold", opt.cold},
+                       {"knobs", knobsJson},
+                       {"shader_variants", shadersJson},
                        {"mesh", setup.meshInstances ? meshStatsJson(setup) : nlohmann::json()}});
   }
   if (!opt.json.empty()) writeStatsJson(opt.json, {{"device", deviceJson(dev)}, {"scenes", results}});
@@ -177,6 +273,14 @@ Command addBenchCommand(CLI::App& app) {
       ->check(CLI::Range(1u, 1000u))
       ->capture_default_str();
   sub->add_option("--json", opt->json, "also write the results as JSON (- for stdout)");
+  sub->add_flag("--knob-compare", opt->knobCompare,
+                "also time each scene with spp, max depth and SDF steps as specialization constants, interleaved");
+  sub->add_flag("--shader-compare", opt->shaderCompare,
+                "also time each scene with the über shader against the specialized one, interleaved");
+  sub->add_option("--shaders-from", opt->shadersFrom,
+                  "also time each scene compiled from this compute/ folder (A/B of shader changes), interleaved");
+  sub->add_flag("--cold", opt->cold,
+                "start with empty caches (temporary vkmarch and Mesa shader cache folders): reproducible cold set-up");
   sub->add_flag("--sdf-compare", opt->sdfCompare,
                 "SDF scenes: also time plain sphere tracing (omega 1) and marching without bounds, interleaved");
   opt->common.add(*sub);

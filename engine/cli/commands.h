@@ -13,10 +13,22 @@
 
 namespace vkm::cli {
 
+// Where compiled shaders and the Vulkan pipeline cache persist between runs.
+struct CacheOptions {
+  std::string folder;    // --cache-dir (default: defaultCacheFolder())
+  bool disabled = false; // --no-cache
+
+  void add(CLI::App& app);
+  // Configures the process's persistent cache, and Mesa's shader cache beside it when the folder
+  // was chosen explicitly (unless MESA_SHADER_CACHE_DIR is set). Call before any Context exists.
+  void apply() const;
+};
+
 // Options every rendering command shares.
 struct CommonOptions {
   std::string device = "auto";
-  std::string precision = "float";
+  std::string precision;  // float | double (unset: float, or the preset's)
+  std::string quality;    // draft | preview | final | reference (unset: final, the scene's own)
   uint32_t width = 0, height = 0, spp = 0;
   uint32_t tile = 256;
   uint32_t warnGrid = 0;        // 0: each Warn light's own grid
@@ -31,13 +43,19 @@ struct CommonOptions {
   std::string meshFetch = "auto";    // auto | texels | addresses
   std::string meshPackets = "on";    // on | off
   std::string bvhQuality;            // fast | balanced | high (unset: the scene's)
+  std::optional<double> lightCutoff;     // light culling threshold (unset: the scene's)
+  std::optional<uint32_t> seed;          // sample-sequence seed (unset: the scene's)
+  bool constantKnobs = false;            // --constant-knobs: spp, depth, SDF steps as spec constants
+  std::string shader = "specialized";    // specialized | uber
+  CacheOptions cache;
 
   void add(CLI::App& app);
+  // Applies the cache options too: call it before creating the Context.
   ContextOptions contextOptions() const;
   RenderSettings renderSettings() const;
   // Applies the quality knobs that live in the scene (Warn grids, secondary-ray limits).
   void applyTo(SceneDesc& scene) const;
-  Precision precisionValue() const { return precision == "double" ? Precision::Double : Precision::Float; }
+  Precision precisionValue() const;
 };
 
 // Registers a subcommand; the returned function runs it and gives the exit status.
@@ -47,6 +65,11 @@ Command addBenchCommand(CLI::App& app);
 Command addDevicesCommand(CLI::App& app);
 Command addBatchCommand(CLI::App& app);
 Command addPreviewCommand(CLI::App& app);
+Command addCompareCommand(CLI::App& app);
+Command addTradeCommand(CLI::App& app);
+
+// --size WxH of a sweep (empty: defaultTradeSize).
+void parseTradeSize(const std::string& text, const SceneDesc& scene, uint32_t& width, uint32_t& height);
 
 // Non-zero when validation was fatal and saw messages (VKMARCH_VALIDATION=fatal).
 int validationExitCode(const Context& ctx);

@@ -1,11 +1,52 @@
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "cache/disk_cache.h"
+#include "scene/quality_preset.h"
 
 #include "cli/commands.h"
 #include "shared/constants.h"
 
 namespace vkm::cli {
 
+void CacheOptions::add(CLI::App& app) {
+  app.add_option("--cache-dir", folder,
+                 "where compiled shaders and pipelines persist (default $VKMARCH_CACHE_DIR, $XDG_CACHE_HOME/vkmarch "
+                 "or ~/.cache/vkmarch); Mesa's shader cache goes to DIR/mesa unless MESA_SHADER_CACHE_DIR is set");
+  app.add_flag("--no-cache", disabled, "no persistent caches: neither vkmarch's nor Mesa's shader cache");
+}
+
+void CacheOptions::apply() const {
+  if (disabled) {
+    configureProcessCache({});
+    setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+    return;
+  }
+  if (folder.empty()) {
+    configureProcessCache(defaultCacheFolder());
+    return;
+  }
+  configureProcessCache(folder);
+  if (!std::getenv("MESA_SHADER_CACHE_DIR"))
+    setenv("MESA_SHADER_CACHE_DIR", (std::filesystem::path(folder) / "mesa").c_str(), 1);
+}
+
 void CommonOptions::add(CLI::App& app) {
+  cache.add(app);
+  app.add_option("--light-cutoff", lightCutoff,
+                 "light culling: a point, spot or Warn light sample weaker than this (attenuated, max rgb) is "
+                 "skipped with its shadow ray (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "sample-sequence seed: renders with different seeds share no sample positions");
+  app.add_option("--shader", shader,
+                 "specialized (only what the scene uses: fastest frames) or uber (every analytic, light and material "
+                 "feature, counts at run time: one pipeline for all such scenes, one JIT)")
+      ->check(CLI::IsMember({"specialized", "uber"}))
+      ->capture_default_str();
+  app.add_flag("--constant-knobs", constantKnobs,
+               "compile spp, max depth and SDF steps in as specialization constants (each value a new pipeline; "
+               "for measuring what run-time knobs cost)");
   app.add_option("--device", device, "auto (prefer a GPU), cpu (lavapipe), or a device index from `vkmarch devices`")
       ->capture_default_str();
   app.add_option("--width", width, "image width in pixels (overrides the scene)")->check(CLI::Range(1u, 32768u));
@@ -54,12 +95,16 @@ void CommonOptions::add(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast, balanced or high (slower build, faster traversal)")
       ->check(CLI::IsMember({"fast", "balanced", "high"}));
-  app.add_option("--precision", precision, "shader arithmetic: float, or double (the reference)")
-      ->check(CLI::IsMember({"float", "double"}))
-      ->capture_default_str();
+  app.add_option("--precision", precision, "shader arithmetic: float (default), or double (the reference)")
+      ->check(CLI::IsMember({"float", "double"}));
+  app.add_option("--quality", quality,
+                 "knob preset: draft, preview, final (the scene's own settings) or reference (double, 256 spp, "
+                 "depth 15, every ray, a seed of its own); explicit knobs apply after it")
+      ->check(CLI::IsMember({"draft", "preview", "final", "reference"}));
 }
 
 ContextOptions CommonOptions::contextOptions() const {
+  cache.apply();
   ContextOptions options;
   options.device = device;
   options.validation = validationFromEnvironment();
@@ -73,13 +118,21 @@ RenderSettings CommonOptions::renderSettings() const {
   settings.samplesPerPixel = spp;
   settings.precision = precisionValue();
   settings.tileSize = tile;
+  settings.constantKnobs = constantKnobs;
+  settings.uberShader = shader == "uber";
   settings.meshBackend = meshBackend == "bvh" ? MeshBackend::Bvh : meshBackend == "rayquery" ? MeshBackend::RayQuery : MeshBackend::Auto;
   settings.meshPackets = meshPackets == "on";
   settings.meshFetch = meshFetch == "texels" ? MeshFetch::Texels : meshFetch == "addresses" ? MeshFetch::Addresses : MeshFetch::Auto;
   return settings;
 }
 
+Precision CommonOptions::precisionValue() const {
+  if (!precision.empty()) return precision == "double" ? Precision::Double : Precision::Float;
+  return quality == "reference" ? Precision::Double : Precision::Float;
+}
+
 void CommonOptions::applyTo(SceneDesc& scene) const {
+  if (!quality.empty()) applyQualityPreset(scene, *parseQualityPreset(quality));
   for (LightDesc& l : scene.lights)
     if (l.kind == LightKind::Warn) {
       if (warnGrid) l.grid = {warnGrid, warnGrid};
@@ -97,6 +150,8 @@ void CommonOptions::applyTo(SceneDesc& scene) const {
   if (!sdfBounds.empty()) q.sdfBounds = sdfBounds == "on";
   if (penumbra)
     for (LightDesc& l : scene.lights) l.penumbra = *penumbra;
+  if (lightCutoff) q.lightCutoff = *lightCutoff;
+  if (seed) q.seed = *seed;
   if (!bvhQuality.empty())
     q.bvhQuality = bvhQuality == "fast" ? BvhBuildQuality::Fast : bvhQuality == "high" ? BvhBuildQuality::High : BvhBuildQuality::Balanced;
 }

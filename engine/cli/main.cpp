@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   vkm::cli::Command devices = vkm::cli::addDevicesCommand(app);
   vkm::cli::Command batch = vkm::cli::addBatchCommand(app);
   vkm::cli::Command preview = vkm::cli::addPreviewCommand(app);
+  vkm::cli::Command compare = vkm::cli::addCompareCommand(app);
+  vkm::cli::Command trade = vkm::cli::addTradeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -26,6 +28,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("devices")) return devices();
     if (app.got_subcommand("batch")) return batch();
     if (app.got_subcommand("preview")) return preview();
+    if (app.got_subcommand("compare")) return compare();
+    if (app.got_subcommand("trade")) return trade();
     if (app.got_subcommand("render")) return render();
     std::printf("%s", app.help().c_str());
     return 0;

@@ -7,6 +7,7 @@ namespace vkm::cli {
 
 Command addPreviewCommand(CLI::App& app) {
   auto opt = std::make_shared<PreviewOptions>();
+  auto cache = std::make_shared<CacheOptions>();
   CLI::App* sub = app.add_subcommand("preview", "open a window on a scene: interactive camera, progressive, hot reload");
   sub->add_option("scene", opt->scene, "scene JSON file (the built-in default scene without one)");
   sub->add_option("--width", opt->width, "window width")->check(CLI::Range(16u, 8192u));
@@ -24,7 +25,11 @@ Command addPreviewCommand(CLI::App& app) {
   sub->add_option("--resize-at", opt->resizeAtFrame, "scripted: resize the window at this frame ...");
   sub->add_option("--resize-width", opt->resizeWidth, "... to this width");
   sub->add_option("--resize-height", opt->resizeHeight, "... and height");
-  return [opt] { return runPreview(*opt); };
+  cache->add(*sub);
+  return [opt, cache] {
+    cache->apply();
+    return runPreview(*opt);
+  };
 }
 
 }  // namespace vkm::cli

@@ -2,7 +2,10 @@
 
 #include <cstdio>
 
+#include "cache/disk_cache.h"
 #include "io/atomic_file.h"
+#include "shader/compiler.h"
+#include "vulkan/compute_program.h"
 
 namespace vkm::cli {
 
@@ -26,6 +29,18 @@ nlohmann::json meshStatsJson(const SetupStats& s) {
           {"bvh_build_ms", s.bvhBuildMs}, {"accel_build_ms", s.accelBuildMs}, {"gpu_bytes", s.meshGpuBytes}};
 }
 
+nlohmann::json shaderJson(const SetupStats& s) {
+  ShaderCounters c = shaderCounters();
+  DiskCacheCounters d = processCache().counters();
+  return {{"spirv", s.spirvSource},
+          {"glslang_compiles", c.compiles},
+          {"spirv_memory_hits", c.memoryHits},
+          {"spirv_disk_hits", c.diskHits},
+          {"pipelines_created", ComputeProgram::created()},
+          {"cache_folder", processCache().enabled() ? processCache().folder().string() : ""},
+          {"cache", {{"hits", d.hits}, {"misses", d.misses}, {"rejected", d.rejected}, {"stores", d.stores}}}};
+}
+
 nlohmann::json renderStatsJson(const RenderReport& r) {
   double seconds = r.frame.dispatchGpuMs * 1e-3;
   nlohmann::json j = {
@@ -39,6 +54,7 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
        {{"load", r.loadMs},
         {"compile", r.setup.compileMs},
         {"pipeline", r.setup.pipelineMs},
+        {"jit", r.setup.jitMs},
         {"upload", r.setup.uploadMs},
         {"dispatch", r.frame.dispatchGpuMs},
         {"dispatch_wall", r.frame.dispatchWallMs},
@@ -53,8 +69,10 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
       {"non_finite_samples", r.frame.nonFiniteSamples},
       {"dispatches", r.frame.dispatches},
       {"submissions", r.frame.submissions},
+      {"shader", shaderJson(r.setup)},
   };
   if (r.frame.sdf.marches) j["sdf"] = sdfStatsJson(r.frame.sdf, r.frame.dispatchGpuMs);
+  if (!r.choice.is_null()) j["choice"] = r.choice;
   if (r.setup.meshInstances) j["mesh"] = meshStatsJson(r.setup);
   return j;
 }

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "accuracy/image_metrics.h"
 #include "render/render_types.h"
 #include "vulkan/context.h"
 
@@ -15,6 +16,7 @@ struct RenderReport {
   FrameStats frame;
   uint32_t width, height, spp;
   double loadMs, encodeMs, totalMs;
+  nlohmann::json choice;  // --max-error / --budget-ms: the setting chosen (null otherwise)
 };
 
 nlohmann::json deviceJson(const DeviceInfo& d);
@@ -23,6 +25,10 @@ nlohmann::json renderStatsJson(const RenderReport& r);
 nlohmann::json sdfStatsJson(const SdfStats& s, double dispatchMs);
 // Mesh triangles, BVH build and device memory of a renderer (its setup).
 nlohmann::json meshStatsJson(const SetupStats& s);
+// The per-pixel error of `test` as a log-scale heat map with a colour bar.
+void writeErrorHeatMap(const std::string& path, const RenderedImage& test, const RenderedImage& reference);
+// Where the shader came from and the process's compile, cache and pipeline counters.
+nlohmann::json shaderJson(const SetupStats& s);
 // "-" prints to stdout; otherwise written atomically.
 void writeStatsJson(const std::string& path, const nlohmann::json& j);
 void checkStatsPath(const std::string& path);

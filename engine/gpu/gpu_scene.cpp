@@ -37,7 +37,10 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   double spread = 2.0 * cam.tanHalfFov / double(viewHeight);
   h.quality = r4<L>(glm::dvec3(scene.quality.minContribution, spread, scene.quality.sdfThreshold),
                     scene.quality.sdfMaxDistance);
-  h.sdfQuality = r4<L>(glm::dvec3(scene.quality.sdfThresholdAbsolute, 0, 0));
+  h.cutoffs = r4<L>(glm::dvec3(scene.quality.sdfThresholdAbsolute, scene.quality.lightCutoff, 0));
+  h.maxDepth = scene.quality.maxDepth;
+  h.sdfMaxSteps = scene.quality.sdfMaxSteps;
+  h.seed = scene.quality.seed;
   auto split = [](uint64_t address, uint32_t& lo, uint32_t& hi) {
     lo = static_cast<uint32_t>(address);
     hi = static_cast<uint32_t>(address >> 32);

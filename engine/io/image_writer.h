@@ -3,7 +3,7 @@
 // The file is written whole or not at all: to a temporary name in the same folder, then renamed.
 #include <string>
 
-#include "render/render_types.h"
+#include "core/image.h"
 
 namespace vkm {
 

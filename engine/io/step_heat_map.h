@@ -3,17 +3,13 @@
 // colour map) with a colour bar and its scale to the right of the image.
 #include <string>
 
-#include "render/render_types.h"
+#include "io/heat_map.h"
+#include "core/image.h"
 
 namespace vkm {
 
-struct HeatMap {
-  RenderedImage image;   // linear RGB, the image and the colour bar
-  float scaleMax = 0;    // steps at the top of the bar (the most steps of a pixel, rounded up)
-  bool labelled = false; // false when no font was found for the bar's numbers
-};
-
-// From RenderedImage::sdfSteps (steps per pixel and sample).
+// From RenderedImage::sdfSteps (steps per pixel and sample); the bar's top is the most steps of a
+// pixel, rounded up to 1, 2 or 5 times a power of ten.
 HeatMap stepHeatMap(const RenderedImage& rendered);
 
 // Writes the steps of `rendered`: a heat map for .png/.jpg, the raw counts (grey) for .exr/.hdr/.pfm.

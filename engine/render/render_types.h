@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "core/image.h"
 #include "scene/features.h"
 
 namespace vkm {
@@ -35,13 +36,15 @@ struct RenderSettings {
   // device allow (packetsFit and an 8-lane subgroup with ballot and shuffle: lavapipe), about 2x
   // faster there; false: ray by ray.
   bool meshPackets = true;
-};
-
-// Linear RGB, row-major from the top-left, 3 floats a pixel.
-struct RenderedImage {
-  uint32_t width = 0, height = 0;
-  std::vector<float> rgb;
-  std::vector<float> sdfSteps;  // RenderSettings::sdfStats: sphere-tracing steps per pixel and sample
+  // Samples per pixel, max depth and SDF step limit as specialization constants (each new value a
+  // new pipeline and JIT) instead of run-time header values; kept to measure what each costs.
+  bool constantKnobs = false;
+  // The über shader (uberFeatures): every analytic, light and material feature compiled in and
+  // counts read at run time, so scenes share one pipeline; slower frames, one JIT for all.
+  bool uberShader = false;
+  // Force the driver's lazy JIT at set-up with a one-workgroup dispatch (SetupStats::jitMs), so
+  // frame timings never include it.
+  bool warmUp = true;
 };
 
 // Sphere-tracing cost of a frame (RenderSettings::sdfStats).
@@ -70,7 +73,12 @@ struct FrameStats {
 
 struct SetupStats {
   double compileMs = 0;      // GLSL -> SPIR-V (0 when cached)
+  bool spirvCached = false;  // the SPIR-V came from a cache (the process's or the disk's)
+  std::string spirvSource;   // "compiled", "memory" or "disk"
   double pipelineMs = 0;     // vkCreateComputePipelines and layouts
+  // The driver's JIT: the first dispatch of the new pipeline (one workgroup) minus the same
+  // dispatch once warm. llvmpipe compiles at the first dispatch; GPU drivers at pipeline creation.
+  double jitMs = 0;
   double uploadMs = 0;       // scene buffers
   std::string features;      // FeatureSet::describe()
   // Meshes (when the scene has some).

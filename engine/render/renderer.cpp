@@ -124,7 +124,9 @@ struct Renderer::Impl {
     features.meshTexels = !features.meshRayQuery && useMeshTexels(settings.meshFetch, scene, ctx.info());
     features.meshPackets = settings.meshPackets && packetsFit(features) &&
                            ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
-    specialization = sceneSpecialization(scene, placed, frame);
+    features.constantKnobs = settings.constantKnobs;
+    if (settings.uberShader) features = uberFeatures(features);
+    specialization = sceneSpecialization(scene, placed, frame, features);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
 
@@ -146,6 +148,8 @@ struct Renderer::Impl {
     CompiledShader shader = compileShader(
         {features.meshPackets ? "render_packets.comp" : "render.comp", features.defines(), features.sdfCode});
     setup.compileMs = shader.compileMs;
+    setup.spirvCached = shader.cached;
+    setup.spirvSource = shaderOriginName(shader.origin);
     Stopwatch pipelineWatch;
     std::vector<BindingSpec> bindings = sceneBindings(features);
     bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
@@ -205,6 +209,22 @@ struct Renderer::Impl {
     VKM_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd));
     VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     VKM_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &fence));
+    if (settings.warmUp) setup.jitMs = warmUp();
+  }
+
+  // One workgroup of one sample, twice: the first pays the driver's lazy JIT (llvmpipe compiles
+  // a pipeline at its first dispatch), the second is what such a dispatch costs warm. Returns the
+  // difference. The accumulator it writes is overwritten by the first pass of every frame.
+  double warmUp() {
+    std::vector<DispatchRegion> one{{0, 0, std::min(frame.width, 8u), std::min(frame.height, 8u), 0, 1, true}};
+    double ms[2];
+    for (double& m : ms) {
+      record(one, 0, 1, 0);
+      Stopwatch watch;
+      submitAndWait();
+      m = watch.ms();
+    }
+    return std::max(0.0, ms[0] - ms[1]);
   }
 
   // Records dispatches [first, last) into one submission; the first also clears, the last reads back.
@@ -379,6 +399,8 @@ bool Renderer::update(const SceneDesc& next) {
   features.meshRayQuery = m.features.meshRayQuery;
   features.meshTexels = m.features.meshTexels;
   features.meshPackets = m.features.meshPackets;
+  features.constantKnobs = m.settings.constantKnobs;
+  if (m.settings.uberShader) features = uberFeatures(features);
   // Meshes are built once per renderer: moved or changed instances need a new one.
   if (next.meshes.size() != m.scene.meshes.size() || next.meshInstances.size() != m.scene.meshInstances.size())
     return false;
@@ -388,7 +410,7 @@ bool Renderer::update(const SceneDesc& next) {
         next.meshes[next.meshInstances[i].mesh].mesh != m.scene.meshes[m.scene.meshInstances[i].mesh].mesh)
       return false;
   if (features != m.features) return false;
-  if (sceneSpecialization(next, placed, m.frame) != m.specialization) return false;
+  if (sceneSpecialization(next, placed, m.frame, features) != m.specialization) return false;
   if (imageTextures(next) != m.textureKeys) return false;
   m.lastUploadBytes = m.sceneBuffers->update(next, placed, m.settings.precision, m.frame);
   m.scene = next;

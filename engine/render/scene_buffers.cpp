@@ -33,14 +33,21 @@ std::vector<BindingSpec> sceneBindings(const FeatureSet& features) {
   return b;
 }
 
-std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame) {
+std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame,
+                                          const FeatureSet& features) {
   std::vector<uint32_t> spec(VKM_SPEC_COUNT, 0);
-  for (size_t k = 0; k < placed.kindCounts.size(); ++k) spec[VKM_SPEC_SPHERE_COUNT + k] = placed.kindCounts[k];
-  spec[VKM_SPEC_LIGHT_COUNT] = static_cast<uint32_t>(scene.lights.size());
-  spec[VKM_SPEC_SAMPLES] = frame.samplesPerPixel;
-  spec[VKM_SPEC_MAX_DEPTH] = scene.quality.maxDepth;
+  // Run-time counts (the über shader) and run-time knobs (the default) leave theirs 0, so every
+  // value shares one pipeline.
+  if (!features.runtimeCounts) {
+    for (size_t k = 0; k < placed.kindCounts.size(); ++k) spec[VKM_SPEC_SPHERE_COUNT + k] = placed.kindCounts[k];
+    spec[VKM_SPEC_LIGHT_COUNT] = static_cast<uint32_t>(scene.lights.size());
+  }
   spec[VKM_SPEC_SDF_COUNT] = static_cast<uint32_t>(scene.sdfObjects.size());
-  spec[VKM_SPEC_SDF_MAX_STEPS] = scene.quality.sdfMaxSteps;
+  if (features.constantKnobs) {
+    spec[VKM_SPEC_SAMPLES] = frame.samplesPerPixel;
+    spec[VKM_SPEC_MAX_DEPTH] = scene.quality.maxDepth;
+    spec[VKM_SPEC_SDF_MAX_STEPS] = scene.quality.sdfMaxSteps;
+  }
   return spec;
 }
 

@@ -20,8 +20,9 @@ class Context;
 // Image textures, and the ray-query backend's acceleration structure where the features ask for it.
 std::vector<BindingSpec> sceneBindings(const FeatureSet& features);
 
-// Specialization constants: per-kind counts, light count, samples per pixel.
-std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame);
+// Specialization constants: per-kind, light and SDF counts; knobs only with FeatureSet::constantKnobs.
+std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame,
+                                          const FeatureSet& features);
 
 class SceneBuffers {
  public:

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "io/image_reader.h"
 #include "shared/constants.h"
 #include "vulkan/check.h"
 #include "vulkan/compute_program.h"
@@ -21,17 +22,11 @@ constexpr VkFormat kFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 // Linear RGBA float pixels of an image file; sRGB-encoded files (PNG, JPEG) are decoded.
 OIIO::ImageBuf loadLinearRgba(const std::string& file, const std::string& where, const std::string& sceneFile) {
-  OIIO::ImageBuf src(file);
-  if (!src.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-    fail(ErrorKind::Input, sceneFile + ": " + where + "/file: cannot read image '" + file + "': " + src.geterror());
-  std::string space = src.spec().get_string_attribute("oiio:ColorSpace", "");
-  bool srgb = space == "sRGB" || (space.empty() && src.spec().format == OIIO::TypeDesc::UINT8);
   OIIO::ImageBuf linear;
-  if (srgb) {
-    if (!OIIO::ImageBufAlgo::colorconvert(linear, src, "sRGB", "linear"))
-      fail(ErrorKind::Input, sceneFile + ": " + where + "/file: sRGB decoding failed: " + linear.geterror());
-  } else {
-    linear = src;
+  try {
+    linear = readLinearImage(file);
+  } catch (const Error& e) {
+    fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + e.what());
   }
   // Always four channels: grey becomes RGB, a missing alpha becomes 1.
   int n = linear.nchannels();

@@ -58,6 +58,21 @@ bool packetsFit(const FeatureSet& f) {
          !f.reflection && !f.transparency && f.sdfCode.empty() && !f.warnLights && !f.multiView && !f.sdfStats;
 }
 
+FeatureSet uberFeatures(FeatureSet f) {
+  f.primitiveKinds.fill(true);
+  f.transformedKinds.fill(true);
+  f.pointLights = f.directionalLights = f.spotLights = f.warnLights = true;
+  f.blinn = true;
+  f.fresnel.fill(true);
+  f.reflection = f.transparency = f.absorption = true;
+  f.textures.fill(true);
+  f.shadows = true;
+  f.runtimeCounts = true;
+  f.constantKnobs = false;
+  f.meshPackets = false;  // packets are for direct light only; the über shader has every bounce
+  return f;
+}
+
 std::vector<ShaderDefine> FeatureSet::defines() const {
   static const char* kindNames[] = {"SPHERE", "PLANE", "BOX", "DISK", "CYLINDER", "CONE"};
   auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
@@ -99,6 +114,8 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_NOISE", flag(textures[3])});
   d.push_back({"VKM_IMAGE_TEXTURE_COUNT", std::to_string(imageTextures)});
   d.push_back({"VKM_HAS_TEXTURES", flag(textures[1] || textures[2] || textures[3] || imageTextures > 0)});
+  d.push_back({"VKM_CONSTANT_KNOBS", flag(constantKnobs)});
+  d.push_back({"VKM_RUNTIME_COUNTS", flag(runtimeCounts)});
   return d;
 }
 
@@ -125,6 +142,7 @@ std::string FeatureSet::describe() const {
          (meshRayQuery ? "rayquery" : meshPackets ? "bvh, texels, packets" : meshTexels ? "bvh, texels" : "bvh") + ")";
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
+  if (runtimeCounts) s += " | uber";
   return s;
 }
 

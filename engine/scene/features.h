@@ -43,6 +43,9 @@ struct FeatureSet {
   bool meshPackets = false;                 // the mesh instances traced in packets: render_packets.comp
                                             // (set by the renderer; needs meshTexels, float, 8-lane subgroups)
   bool backfaceCulling = false;             // some mesh triangle's material culls back faces
+  bool constantKnobs = false;               // spp, max depth and SDF steps as specialization constants
+                                            // (set by the renderer; default: run-time header values)
+  bool runtimeCounts = false;               // primitive and light counts from the header (the über shader)
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"
@@ -60,5 +63,11 @@ inline constexpr int kPacketRays = 4;
 bool packetsFit(const FeatureSet& features);
 
 FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Precision precision);
+
+// The über shader's features for a scene: every analytic primitive kind (transformed too), light
+// kind, material feature and procedural texture compiled in, counts read at run time, so every
+// scene without SDF objects or meshes shares one pipeline (per precision and image-texture count).
+// What is generated or chosen per scene stays the scene's: SDF code, mesh backend, image textures.
+FeatureSet uberFeatures(FeatureSet scene);
 
 }  // namespace vkm

@@ -113,6 +113,8 @@ struct QualityDesc {
   SdfNormals sdfNormals = SdfNormals::Tetrahedron;  // 4 evaluations, or central differences (6)
   bool sdfBounds = true;            // march only inside each object's bounding volume
   BvhBuildQuality bvhQuality = BvhBuildQuality::Balanced;  // mesh BVH: faster build or faster traversal
+  double lightCutoff = 0;           // point and spot lights weaker than this at a point are skipped there (0: never)
+  uint32_t seed = 0;                // decorrelates sample sequences: renders with different seeds share no positions
 };
 
 // A mesh loaded once however many instances place it.

@@ -536,6 +536,11 @@ SceneDesc parseScene(const std::string& text, const std::string& file) { return 
 
 SceneDesc loadScene(const std::string& path) { return sceneFromJson(readJsonFile(path), path); }
 
+std::string sceneIdentity(const std::string& path) {
+  if (path.empty()) return "<built-in default scene>\n" + std::string(*findEmbedded(builtin_scenes::embeddedFiles(), "default.json"));
+  return path + "\n" + readJsonFile(path).dump();
+}
+
 SceneDesc defaultScene() {
   auto text = findEmbedded(builtin_scenes::embeddedFiles(), "default.json");
   if (!text) fail(ErrorKind::Internal, "the built-in default scene is missing from this build");

@@ -13,6 +13,10 @@ SceneDesc parseScene(const std::string& text, const std::string& file);
 SceneDesc sceneFromJson(const Json& root, const std::string& file);
 // The scene `vkmarch render` draws without arguments (scenes/default.json, embedded).
 SceneDesc defaultScene();
+
+// A canonical text of the scene file (its JSON re-serialised, so whitespace does not matter), or
+// of the built-in default scene for an empty path: what persistent keys of a scene's results use.
+std::string sceneIdentity(const std::string& path);
 // Camera fields of `cam` (position, look_at, up, fov) over `base`, validated.
 CameraDesc parseCameraFields(const JsonObject& cam, CameraDesc base);
 

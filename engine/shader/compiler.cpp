@@ -4,7 +4,10 @@
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
 
+#include <atomic>
 #include <cstdlib>
+#include <cstring>
+#include <span>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,6 +16,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cache/disk_cache.h"
 #include "core/embedded_files.h"
 #include "core/error.h"
 #include "core/timer.h"
@@ -74,11 +78,40 @@ bool cacheable() {
   return !dir || !*dir;
 }
 
+// Everything the SPIR-V depends on: the compiler and its settings, every shader source (embedded
+// in this binary), the entry, the defines and the generated code.
 std::string cacheKey(const ShaderProgramSource& source) {
-  return source.entry + "\n" + shaderPreamble(source) + "\n" + source.text + "\n" + source.generated;
+  return shaderCompilerIdentity() + "\n" + source.entry + "\n" + shaderPreamble(source) + "\n" + source.text + "\n" + source.generated;
+}
+
+std::atomic<uint64_t> gCompiles{0}, gMemoryHits{0}, gDiskHits{0};
+
+std::span<const std::byte> asBytes(const std::vector<uint32_t>& words) {
+  return std::as_bytes(std::span<const uint32_t>(words));
 }
 
 }  // namespace
+
+const char* shaderOriginName(ShaderOrigin origin) {
+  switch (origin) {
+    case ShaderOrigin::Memory: return "memory";
+    case ShaderOrigin::Disk: return "disk";
+    default: return "compiled";
+  }
+}
+
+const std::string& shaderCompilerIdentity() {
+  static const std::string identity = [] {
+    std::string all;
+    for (const EmbeddedFile& f : shaders::embeddedFiles()) all += std::string(f.path) + '\0' + std::string(f.data) + '\0';
+    glslang::Version v = glslang::GetVersion();
+    return "glslang " + std::to_string(v.major) + "." + std::to_string(v.minor) + "." + std::to_string(v.patch) +
+           " vulkan1.2 spv1.5 optimized, sources " + fingerprintHex(all);
+  }();
+  return identity;
+}
+
+ShaderCounters shaderCounters() { return {gCompiles.load(), gMemoryHits.load(), gDiskHits.load()}; }
 
 std::string shaderPreamble(const ShaderProgramSource& source) {
   std::string text;
@@ -99,7 +132,23 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
   std::lock_guard lock(mutex);
 
   std::string key = cacheKey(source);
-  if (auto it = cache.find(key); cacheable() && it != cache.end()) return {it->second, 0.0, true};
+  if (cacheable()) {
+    if (auto it = cache.find(key); it != cache.end()) {
+      ++gMemoryHits;
+      return {it->second, 0.0, true, ShaderOrigin::Memory};
+    }
+    // SPIR-V is a sequence of 32-bit words starting with the magic number.
+    if (auto bytes = processCache().load("spirv", key); bytes && bytes->size() % 4 == 0 && bytes->size() >= 20) {
+      std::vector<uint32_t> words(bytes->size() / 4);
+      std::memcpy(words.data(), bytes->data(), bytes->size());
+      if (words[0] == 0x07230203u) {
+        ++gDiskHits;
+        cache.emplace(key, words);
+        return {std::move(words), 0.0, true, ShaderOrigin::Disk};
+      }
+    }
+  }
+  ++gCompiles;
 
   Stopwatch watch;
   auto text = source.text.empty() ? readSource(source.entry) : std::optional<std::string>(source.text);
@@ -133,8 +182,12 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
   glslang::GlslangToSpv(*program.getIntermediate(stage), spirv, &logger, &options);
   if (!logger.getAllMessages().empty() && spirv.empty())
     fail(ErrorKind::Internal, "SPIR-V generation failed (" + source.entry + "): " + logger.getAllMessages());
-  if (cacheable()) cache.emplace(key, spirv);
-  return {std::move(spirv), watch.ms(), false};
+  double ms = watch.ms();
+  if (cacheable()) {
+    cache.emplace(key, spirv);
+    processCache().store("spirv", key, asBytes(spirv));
+  }
+  return {std::move(spirv), ms, false, ShaderOrigin::Compiled};
 }
 
 }  // namespace vkm

@@ -21,13 +21,30 @@ struct ShaderProgramSource {
   std::string text;                   // when set, the entry's source (a shader outside compute/)
 };
 
+enum class ShaderOrigin { Compiled, Memory, Disk };
+const char* shaderOriginName(ShaderOrigin origin);  // "compiled", "memory", "disk"
+
 struct CompiledShader {
   std::vector<uint32_t> spirv;
-  double compileMs = 0;  // 0 when it came from the cache
+  double compileMs = 0;  // glslang's time; 0 when it came from a cache
   bool cached = false;
+  ShaderOrigin origin = ShaderOrigin::Compiled;
 };
 
+// Compiles, or takes the SPIR-V from the process's memory or from the persistent cache
+// (processCache(), kind "spirv"): keyed by the entry, the defines, the generated code, every
+// shader source file and glslang's version, so any change to what would be compiled misses.
 CompiledShader compileShader(const ShaderProgramSource& source);
+
+// How often this process ran glslang and took SPIR-V from each cache (--stats' compile counter).
+struct ShaderCounters {
+  uint64_t compiles = 0, memoryHits = 0, diskHits = 0;
+};
+ShaderCounters shaderCounters();
+
+// The compiler, its settings and a fingerprint of every embedded shader source: part of every
+// persistent key whose value depends on what the shaders compute.
+const std::string& shaderCompilerIdentity();
 
 // The preamble text compileShader prepends (useful in error reports and tests).
 std::string shaderPreamble(const ShaderProgramSource& source);

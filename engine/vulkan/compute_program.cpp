@@ -1,11 +1,18 @@
 #include "vulkan/compute_program.h"
 
+#include <atomic>
 #include <map>
 
 #include "vulkan/check.h"
 #include "vulkan/context.h"
 
 namespace vkm {
+
+namespace {
+std::atomic<uint64_t> gCreated{0};
+}
+
+uint64_t ComputeProgram::created() { return gCreated.load(); }
 
 ComputeProgram::ComputeProgram(const Context& ctx, std::span<const uint32_t> spirv,
                                std::span<const BindingSpec> bindings, uint32_t pushConstantBytes,
@@ -51,6 +58,7 @@ ComputeProgram::ComputeProgram(const Context& ctx, std::span<const uint32_t> spi
     pipelineInfo.stage.pSpecializationInfo = specialization.empty() ? nullptr : &specInfo;
     pipelineInfo.layout = layout_;
     VKM_CHECK(vkCreateComputePipelines(device, ctx.pipelineCache(), 1, &pipelineInfo, nullptr, &pipeline_));
+    ++gCreated;
     vkDestroyShaderModule(device, module, nullptr);
     module = VK_NULL_HANDLE;
     ctx.setName(reinterpret_cast<uint64_t>(pipeline_), VK_OBJECT_TYPE_PIPELINE, name);

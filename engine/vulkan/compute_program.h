@@ -20,6 +20,9 @@ struct BindingSpec {
 
 class ComputeProgram {
  public:
+  // Compute pipelines this process has created (--stats' pipeline counter).
+  static uint64_t created();
+
   // `specialization[i]` is the value of constant_id i (all 32-bit).
   ComputeProgram(const Context& ctx, std::span<const uint32_t> spirv, std::span<const BindingSpec> bindings,
                  uint32_t pushConstantBytes, std::span<const uint32_t> specialization, const std::string& name);

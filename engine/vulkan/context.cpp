@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "vulkan/check.h"
+#include "vulkan/pipeline_cache_store.h"
 
 namespace vkm {
 namespace {
@@ -223,7 +224,12 @@ void Context::release() {
     if (VkResult r = vkDeviceWaitIdle(device_); r != VK_SUCCESS)
       std::fprintf(stderr, "vkmarch: vkDeviceWaitIdle failed: %s\n", vkResultName(r));
     if (commandPool_) vkDestroyCommandPool(device_, commandPool_, nullptr);
-    if (pipelineCache_) vkDestroyPipelineCache(device_, pipelineCache_, nullptr);
+    if (pipelineCache_) {
+      VkPhysicalDeviceProperties props;
+      vkGetPhysicalDeviceProperties(physical_, &props);
+      savePersistentPipelineCache(device_, pipelineCache_, props);
+      vkDestroyPipelineCache(device_, pipelineCache_, nullptr);
+    }
     vkDestroyDevice(device_, nullptr);
   }
   if (messenger_) {
@@ -356,8 +362,9 @@ void Context::createDevice() {
   poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   poolInfo.queueFamilyIndex = queueFamily_;
   VKM_CHECK(vkCreateCommandPool(device_, &poolInfo, nullptr, &commandPool_));
-  VkPipelineCacheCreateInfo cacheInfo{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
-  VKM_CHECK(vkCreatePipelineCache(device_, &cacheInfo, nullptr, &pipelineCache_));
+  VkPhysicalDeviceProperties props;
+  vkGetPhysicalDeviceProperties(physical_, &props);
+  pipelineCache_ = createPersistentPipelineCache(device_, props);
 }
 
 uint32_t Context::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags required,

@@ -45,7 +45,7 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
   std::vector<BindingSpec> bindings = sceneBindings(features);
   bindings.push_back({VKM_BINDING_PROBE_INPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
   bindings.push_back({VKM_BINDING_PROBE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-  ComputeProgram program(ctx, shader.spirv, bindings, 2 * sizeof(uint32_t), sceneSpecialization(scene, placed, frame),
+  ComputeProgram program(ctx, shader.spirv, bindings, 2 * sizeof(uint32_t), sceneSpecialization(scene, placed, frame, features),
                          "probe");
   SceneBuffers buffers(ctx, scene, placed, features, frame);
   buffers.bind(program);

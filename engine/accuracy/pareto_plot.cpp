@@ -1,0 +1,117 @@
+#include "accuracy/pareto_plot.h"
+
+#include <plplot/plstream.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+
+namespace vkm {
+namespace {
+
+// PLplot's colour map 0 entries this plot sets.
+enum Colour { kBackground = 0, kInk = 1, kKnob = 2, kCombination = 3, kPreset = 4, kScene = 5, kFront = 6 };
+
+}  // namespace
+
+void writeParetoPlot(const std::string& path, const TradeResult& result) {
+  if (result.points.empty()) fail(ErrorKind::Internal, "writeParetoPlot: no points");
+  checkWritablePath(path);
+  std::vector<double> ms, err;
+  for (const TradePoint& p : result.points) {
+    ms.push_back(std::log10(std::max(p.dispatchMs, 1e-3)));
+    err.push_back(std::log10(std::max(metricValue(p.error, result.metric), 1e-9)));
+  }
+  auto [msLo, msHi] = std::minmax_element(ms.begin(), ms.end());
+  auto [eLo, eHi] = std::minmax_element(err.begin(), err.end());
+  // Whole decades around the data, so the log axes read cleanly.
+  double x0 = std::floor(*msLo - 0.05), x1 = std::ceil(*msHi + 0.05);
+  double y0 = std::floor(*eLo - 0.05), y1 = std::ceil(*eHi + 0.05);
+
+  std::string temp = temporaryPathFor(path);
+  {
+    auto pls = std::make_unique<plstream>();
+    pls->sdev("pngcairo");
+    pls->sfnam(temp.c_str());
+    pls->spage(0, 0, 1200, 800, 0, 0);
+    pls->scol0(kBackground, 255, 255, 255);
+    pls->scol0(kInk, 0, 0, 0);
+    pls->scol0(kKnob, 150, 150, 150);
+    pls->scol0(kCombination, 40, 110, 220);
+    pls->scol0(kPreset, 30, 160, 60);
+    pls->scol0(kScene, 220, 40, 40);
+    pls->scol0(kFront, 240, 140, 0);
+    pls->init();
+    pls->schr(0, 0.8);
+    pls->col0(kInk);
+    pls->env(x0, x1, y0, y1, 0, 30);  // 30: log x and log y axes (coordinates are log10 values)
+    std::string title = result.scene + ": speed against accuracy (" + std::to_string(result.width) + "x" +
+                        std::to_string(result.height) + ", " + result.device + ")";
+    pls->lab("dispatch ms (median, warm)", (result.metric + " against the double reference").c_str(), title.c_str());
+
+    // The front as a line, fastest first.
+    std::vector<size_t> front;
+    for (size_t i = 0; i < result.points.size(); ++i)
+      if (result.points[i].pareto) front.push_back(i);
+    std::sort(front.begin(), front.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
+    std::vector<double> fx, fy;
+    for (size_t i : front) {
+      fx.push_back(ms[i]);
+      fy.push_back(err[i]);
+    }
+    pls->col0(kFront);
+    pls->width(2);
+    if (fx.size() > 1) pls->line(int(fx.size()), fx.data(), fy.data());
+    pls->width(1);
+
+    // Points by group: knob grey circles, combinations blue, presets green squares, scene red star.
+    auto draw = [&](const std::string& group, int colour, int symbol) {
+      std::vector<double> x, y;
+      for (size_t i = 0; i < result.points.size(); ++i)
+        if (result.points[i].group == group) {
+          x.push_back(ms[i]);
+          y.push_back(err[i]);
+        }
+      pls->col0(colour);
+      if (!x.empty()) pls->poin(int(x.size()), x.data(), y.data(), symbol);
+    };
+    pls->ssym(0, 1.4);
+    draw("knob", kKnob, 4);
+    draw("combination", kCombination, 4);
+    draw("preset", kPreset, 6);
+    draw("scene", kScene, 3);
+
+    // Labels: every front point, every preset and the scene's own setting.
+    // A label that would land on an earlier one moves down a line.
+    pls->schr(0, 0.6);
+    std::vector<std::pair<double, double>> placed;
+    const double lineHeight = 0.035 * (y1 - y0), labelWidth = 0.12 * (x1 - x0);
+    for (size_t i = 0; i < result.points.size(); ++i) {
+      const TradePoint& p = result.points[i];
+      if (!p.pareto && p.group != "preset" && p.group != "scene") continue;
+      double x = ms[i] + 0.02 * (x1 - x0), y = err[i];
+      for (bool moved = true; moved;) {
+        moved = false;
+        for (auto [px, py] : placed)
+          if (std::abs(px - x) < labelWidth && std::abs(py - y) < lineHeight) {
+            y = py - lineHeight;
+            moved = true;
+          }
+      }
+      placed.emplace_back(x, y);
+      pls->col0(p.group == "scene" ? kScene : p.group == "preset" ? kPreset : kInk);
+      pls->ptex(x, y, 1, 0, 0, p.label.c_str());
+    }
+    pls->schr(0, 0.7);
+    pls->col0(kInk);
+    pls->mtex("t", -1.5, 0.98, 1.0, "grey: one knob, blue: combinations, green: presets, red: the scene's own, orange: front");
+  }  // the stream's destructor finishes the file
+  if (!std::filesystem::exists(temp)) fail(ErrorKind::Internal, path + ": PLplot wrote no image (pngcairo driver missing?)");
+  commitTemporary(temp, path);
+}
+
+}  // namespace vkm

@@ -1,0 +1,113 @@
+// `vkmarch trade SCENE`: the speed/accuracy trade of a scene's knobs, measured, with a report.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "accuracy/trade_report.h"
+#include "accuracy/trade_table.h"
+#include "cli/commands.h"
+#include "core/error.h"
+#include "scene/scene_loader.h"
+
+namespace vkm::cli {
+namespace {
+
+struct TradeCliOptions {
+  std::string scene;
+  std::string out;
+  std::string knobs;  // comma-separated
+  std::string size;   // WxH
+  uint32_t frames = 5;
+  uint32_t referenceSpp = 256;
+  std::string metric = "rmse";
+  bool noCombinations = false;
+  std::string device = "auto";
+  CacheOptions cache;
+};
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+int runTradeCommand(const TradeCliOptions& opt) {
+  SceneDesc scene = opt.scene.empty() ? defaultScene() : loadScene(opt.scene);
+  TradeOptions options;
+  options.frames = opt.frames;
+  options.referenceSpp = opt.referenceSpp;
+  options.metric = opt.metric;
+  options.knobs = splitList(opt.knobs);
+  options.combinations = !opt.noCombinations;
+  parseTradeSize(opt.size, scene, options.width, options.height);
+  options.log = [](const std::string& line) {
+    std::printf("  %s\n", line.c_str());
+    std::fflush(stdout);
+  };
+  std::string folder = opt.out;
+  if (folder.empty())
+    folder = (opt.scene.empty() ? std::string("default") : std::filesystem::path(opt.scene).stem().string()) + "-trade";
+
+  opt.cache.apply();
+  ContextOptions context;
+  context.device = opt.device;
+  context.validation = validationFromEnvironment();
+  Context ctx(context);
+  std::printf("trade %s at %ux%u on %s: reference %u spp in double, %u timed frames a setting\n", scene.file.c_str(),
+              options.width, options.height, ctx.info().name.c_str(), options.referenceSpp, options.frames);
+  TradeResult result = runTrade(ctx, scene, sceneIdentity(opt.scene), options);
+  storeTradeTable(tradeTableKey(sceneIdentity(opt.scene), options.width, options.height, ctx.info().name, options.metric),
+                  result);
+  TradeFiles files = writeTradeReport(folder, result);
+  std::printf("\nPareto front (%s against the reference):\n%s\n%s\n", result.metric.c_str(), paretoTable(result).c_str(),
+              errorLevelTable(result).c_str());
+  std::printf("%zu settings in %.0f s (reference %s); wrote", result.points.size(), result.seconds,
+              result.referenceCached ? "from the cache" : "rendered");
+  for (const std::string& f : files.written) std::printf(" %s", f.c_str());
+  std::printf("\n");
+  return validationExitCode(ctx);
+}
+
+}  // namespace
+
+void parseTradeSize(const std::string& text, const SceneDesc& scene, uint32_t& width, uint32_t& height) {
+  if (text.empty()) {
+    defaultTradeSize(scene, width, height);
+    return;
+  }
+  unsigned w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w == 0 || h == 0 ||
+      w > 8192 || h > 8192)
+    fail(ErrorKind::Input, "--size: expected WxH with sides from 1 to 8192, got '" + text + "'");
+  width = w;
+  height = h;
+}
+
+Command addTradeCommand(CLI::App& app) {
+  auto opt = std::make_shared<TradeCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "trade", "measure the speed/accuracy trade of a scene's knobs against a double reference; write a report");
+  sub->add_option("scene", opt->scene, "scene JSON file (the built-in default scene without one)");
+  sub->add_option("--out", opt->out, "folder for trade.csv, trade.json, pareto.png, report.md (default SCENE-trade)");
+  sub->add_option("--knobs", opt->knobs,
+                  "comma-separated knobs to sweep (default: every knob the scene uses): spp, max-depth, "
+                  "min-contribution, warn-samples, sdf-max-steps, sdf-threshold, sdf-relaxation, light-cutoff, precision");
+  sub->add_option("--size", opt->size, "WxH of the sweep's images (default: the scene's aspect, at most 320 wide)");
+  sub->add_option("--frames", opt->frames, "timed frames a setting (median)")->check(CLI::Range(1u, 1000u))->capture_default_str();
+  sub->add_option("--reference-spp", opt->referenceSpp, "samples a pixel of the double reference")
+      ->check(CLI::Range(1u, 65536u))
+      ->capture_default_str();
+  sub->add_option("--metric", opt->metric, "the error the front and the picks minimise")
+      ->check(CLI::IsMember(errorMetricNames()))
+      ->capture_default_str();
+  sub->add_flag("--no-combinations", opt->noCombinations, "one knob at a time and the presets only");
+  sub->add_option("--device", opt->device, "auto, cpu or a device index")->capture_default_str();
+  opt->cache.add(*sub);
+  return [opt] { return runTradeCommand(*opt); };
+}
+
+}  // namespace vkm::cli

@@ -1,0 +1,108 @@
+// What the speed/accuracy measurements stand on: references converge, seeds decorrelate sample
+// sequences, run-time knobs and the über shader render exactly what the specialized constant
+// build renders, and light culling removes exactly the lights below the cut-off.
+#include <gtest/gtest.h>
+
+#include "accuracy/image_metrics.h"
+#include "scene/quality_preset.h"
+#include "scene/scene_loader.h"
+#include "support/gpu_test.h"
+
+namespace vkm::test {
+namespace {
+
+SceneDesc shipped(const std::string& name, uint32_t w = 64, uint32_t h = 36) {
+  SceneDesc s = loadScene(std::string(VKMARCH_TEST_SOURCE_DIR) + "/../scenes/" + name);
+  s.width = w;
+  s.height = h;
+  return s;
+}
+
+RenderedImage render(const SceneDesc& scene, RenderSettings settings, FrameStats* stats = nullptr) {
+  settings.progress = false;
+  settings.tileSize = 64;
+  return Renderer(gpu(), scene, settings).render(stats);
+}
+
+class AccuracyTest : public ValidationGuard {};
+
+// A fixed noisy setting against references of growing sample counts (double, their own seed):
+// the reference's noise shrinks, so the measured error falls toward the setting's own.
+TEST_F(AccuracyTest, ErrorAgainstGrowingReferencesFalls) {
+  SceneDesc scene = shipped("spheres.json", 96, 54);
+  RenderSettings test;
+  test.samplesPerPixel = 4;
+  RenderedImage image = render(scene, test);
+  double previous = 1e9;
+  for (uint32_t spp : {4u, 16u, 64u, 256u}) {
+    SceneDesc ref = scene;
+    RenderSettings settings;
+    settings.precision = applyQualityPreset(ref, QualityPreset::Reference);
+    settings.samplesPerPixel = spp;
+    double rmse = compareImages(image, render(ref, settings)).rmse;
+    EXPECT_LT(rmse, previous) << "reference of " << spp << " spp";
+    previous = rmse;
+  }
+  EXPECT_GT(previous, 0.0);
+}
+
+// Renders with different seeds share no sample positions: the same setting differs in its noisy
+// pixels, while seed 0 is the historical sequence (the golden images).
+TEST_F(AccuracyTest, SeedsDecorrelateSamples) {
+  SceneDesc a = shipped("spheres.json"), b = a;
+  b.quality.seed = 7;
+  RenderSettings settings;
+  settings.samplesPerPixel = 4;
+  RenderedImage x = render(a, settings), y = render(b, settings), z = render(a, settings);
+  EXPECT_EQ(x.rgb, z.rgb);
+  ImageMetrics m = compareImages(x, y);
+  EXPECT_GT(m.over1e3, 0.01) << "different seeds, same samples?";
+  EXPECT_LT(m.rmse, 0.05);  // the same image, differently sampled
+}
+
+// The default run-time knobs against the same knobs as specialization constants: the same
+// pixels, bit for bit.
+TEST_F(AccuracyTest, RuntimeKnobsRenderWhatConstantsRender) {
+  for (const char* name : {"spheres.json", "warn.json", "refraction.json", "textures.json", "sdf.json"}) {
+    SceneDesc scene = shipped(name);
+    RenderSettings runtime, constant;
+    runtime.samplesPerPixel = constant.samplesPerPixel = 2;
+    constant.constantKnobs = true;
+    RenderedImage r = render(scene, runtime), c = render(scene, constant);
+    EXPECT_EQ(r.rgb, c.rgb) << name << ": max diff " << compareImages(r, c).maxAbs;
+  }
+}
+
+// The über shader against the specialized one, on scenes that share its one pipeline (float, no
+// image textures, no SDF objects: its cold JIT costs about 90 s on lavapipe, so one is enough):
+// the same pixels, bit for bit. (textures.json, with its own über pipeline, measured a largest
+// difference of 3e-8, one float rounding, where LLVM contracts the bigger shader differently.)
+TEST_F(AccuracyTest, UberShaderRendersWhatSpecializedRenders) {
+  for (const char* name : {"spheres.json", "box.json", "transforms.json", "spot.json", "fresnel.json",
+                           "reflection.json", "refraction.json", "warn.json", "cone.json"}) {
+    SceneDesc scene = shipped(name);
+    RenderSettings specialized, uber;
+    specialized.samplesPerPixel = uber.samplesPerPixel = 2;
+    uber.uberShader = true;
+    RenderedImage r = render(scene, specialized), u = render(scene, uber);
+    EXPECT_EQ(r.rgb, u.rgb) << name << ": max diff " << compareImages(r, u).maxAbs;
+  }
+}
+
+// Light culling: a cut-off above every light sample's radiance leaves the ambient term alone, as
+// if the lights were black, and traces no shadow ray; a cut-off of 0 changes nothing.
+TEST_F(AccuracyTest, LightCutoffSkipsExactlyTheWeakSamples) {
+  SceneDesc scene = shipped("spheres.json"), culled = scene, dark = scene, zero = scene;
+  culled.quality.lightCutoff = 1e30;
+  for (LightDesc& l : dark.lights) l.intensity = glm::dvec3(0);
+  zero.quality.lightCutoff = 0;
+  FrameStats culledStats, baseStats;
+  RenderedImage base = render(scene, {}, &baseStats);
+  EXPECT_EQ(render(culled, {}, &culledStats).rgb, render(dark, {}).rgb);
+  EXPECT_EQ(culledStats.secondaryRays, 0u);
+  EXPECT_GT(baseStats.secondaryRays, 0u);
+  EXPECT_EQ(render(zero, {}).rgb, base.rgb);
+}
+
+}  // namespace
+}  // namespace vkm::test
