@@ -110,6 +110,11 @@
 #define VKM_FRESNEL_DIELECTRIC 2u
 #define VKM_FRESNEL_CONDUCTOR  3u
 
+// Sample patterns in a pixel.
+#define VKM_SAMPLER_STRATIFIED 0u  // one jittered sample in each cell of a grid (the default)
+#define VKM_SAMPLER_REGULAR    1u  // the cells' centres: POV-Ray's regular supersampling
+#define VKM_SAMPLER_SOBOL      2u  // the (0, 2)-sequence of Sobol's first two dimensions, XOR-scrambled per pixel
+
 // Light flags.
 #define VKM_LIGHT_CASTS_SHADOWS 1u
 

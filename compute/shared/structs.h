@@ -128,8 +128,8 @@ struct SceneHeader {
   uint maxDepth;         // secondary bounces a camera ray may spawn (reflection, refraction)
   uint sdfMaxSteps;      // sphere-tracing steps per ray and SDF object
   uint seed;             // decorrelates the sample sequences (0: the historical sequence)
-  uint headerPad0;       // to a multiple of 32 bytes (dvec4 alignment in double builds)
-  uint headerPad1;
+  uint samplePattern;    // VKM_SAMPLER_*: where a pixel's samples lie
+  uint headerPad1;       // to a multiple of 32 bytes (dvec4 alignment in double builds)
   uint headerPad2;
   uint headerPad3;
 };

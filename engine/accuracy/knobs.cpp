@@ -59,6 +59,9 @@ const std::vector<Knob> kKnobs = {
      {0, 1e-3, 1e-2, 0.05},
      [](const SceneDesc& s, const RenderSettings&) { return s.quality.lightCutoff; },
      [](double v, SceneDesc& s, RenderSettings&) { s.quality.lightCutoff = v; }},
+    {"sampler", "sample pattern: 0 stratified, 1 regular grid, 2 scrambled Sobol", always, {0, 1, 2},
+     [](const SceneDesc& s, const RenderSettings&) { return double(s.quality.sampler); },
+     [](double v, SceneDesc& s, RenderSettings&) { s.quality.sampler = static_cast<SamplerKind>(uint32_t(v)); }},
     {"precision", "shader arithmetic: 0 float, 1 double", always, {0, 1},
      [](const SceneDesc&, const RenderSettings& r) { return r.precision == Precision::Double ? 1.0 : 0.0; },
      [](double v, SceneDesc&, RenderSettings& r) { r.precision = v > 0.5 ? Precision::Double : Precision::Float; }},
@@ -87,6 +90,8 @@ std::string describeKnobs(const KnobValues& values) {
     if (it == values.end()) continue;
     char text[64];
     if (k.name == "precision") std::snprintf(text, sizeof text, "%s", it->second > 0.5 ? "double" : "float");
+    else if (k.name == "sampler")
+      std::snprintf(text, sizeof text, "%s", it->second > 1.5 ? "sobol" : it->second > 0.5 ? "regular" : "stratified");
     else std::snprintf(text, sizeof text, "%s=%g", k.name.c_str(), it->second);
     s += (s.empty() ? "" : " ") + std::string(text);
   }

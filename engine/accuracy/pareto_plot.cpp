@@ -36,6 +36,7 @@ void writeParetoPlot(const std::string& path, const TradeResult& result) {
   {
     auto pls = std::make_unique<plstream>();
     pls->sdev("pngcairo");
+    pls->spause(false);  // never wait for a key at the end of the page
     pls->sfnam(temp.c_str());
     pls->spage(0, 0, 1200, 800, 0, 0);
     pls->scol0(kBackground, 255, 255, 255);
@@ -94,13 +95,14 @@ void writeParetoPlot(const std::string& path, const TradeResult& result) {
       const TradePoint& p = result.points[i];
       if (!p.pareto && p.group != "preset" && p.group != "scene") continue;
       double x = ms[i] + 0.02 * (x1 - x0), y = err[i];
-      for (bool moved = true; moved;) {
-        moved = false;
-        for (auto [px, py] : placed)
-          if (std::abs(px - x) < labelWidth && std::abs(py - y) < lineHeight) {
-            y = py - lineHeight;
-            moved = true;
-          }
+      // Each move goes a line below the label it hit; the tolerance keeps a label exactly a line
+      // below another from counting as a hit again (rounding), so the search ends.
+      for (size_t tries = 0; tries <= placed.size(); ++tries) {
+        auto hit = std::find_if(placed.begin(), placed.end(), [&](const std::pair<double, double>& q) {
+          return std::abs(q.first - x) < labelWidth && std::abs(q.second - y) < 0.999 * lineHeight;
+        });
+        if (hit == placed.end()) break;
+        y = hit->second - lineHeight;
       }
       placed.emplace_back(x, y);
       pls->col0(p.group == "scene" ? kScene : p.group == "preset" ? kPreset : kInk);

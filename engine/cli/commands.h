@@ -45,6 +45,7 @@ struct CommonOptions {
   std::string bvhQuality;            // fast | balanced | high (unset: the scene's)
   std::optional<double> lightCutoff;     // light culling threshold (unset: the scene's)
   std::optional<uint32_t> seed;          // sample-sequence seed (unset: the scene's)
+  std::string sampler;                   // stratified | regular | sobol (unset: the scene's)
   bool constantKnobs = false;            // --constant-knobs: spp, depth, SDF steps as spec constants
   std::string shader = "specialized";    // specialized | uber
   CacheOptions cache;

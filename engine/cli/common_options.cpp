@@ -39,6 +39,10 @@ void CommonOptions::add(CLI::App& app) {
                  "skipped with its shadow ray (0: never)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--seed", seed, "sample-sequence seed: renders with different seeds share no sample positions");
+  app.add_option("--sampler", sampler,
+                 "sample pattern in a pixel: stratified (jittered grid), regular (grid centres, as POV-Ray), sobol "
+                 "(scrambled low-discrepancy sequence, any count)")
+      ->check(CLI::IsMember({"stratified", "regular", "sobol"}));
   app.add_option("--shader", shader,
                  "specialized (only what the scene uses: fastest frames) or uber (every analytic, light and material "
                  "feature, counts at run time: one pipeline for all such scenes, one JIT)")
@@ -152,6 +156,8 @@ void CommonOptions::applyTo(SceneDesc& scene) const {
     for (LightDesc& l : scene.lights) l.penumbra = *penumbra;
   if (lightCutoff) q.lightCutoff = *lightCutoff;
   if (seed) q.seed = *seed;
+  if (!sampler.empty())
+    q.sampler = sampler == "sobol" ? SamplerKind::Sobol : sampler == "regular" ? SamplerKind::Regular : SamplerKind::Stratified;
   if (!bvhQuality.empty())
     q.bvhQuality = bvhQuality == "fast" ? BvhBuildQuality::Fast : bvhQuality == "high" ? BvhBuildQuality::High : BvhBuildQuality::Balanced;
 }

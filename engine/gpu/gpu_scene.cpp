@@ -41,6 +41,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.maxDepth = scene.quality.maxDepth;
   h.sdfMaxSteps = scene.quality.sdfMaxSteps;
   h.seed = scene.quality.seed;
+  h.samplePattern = static_cast<uint32_t>(scene.quality.sampler);
   auto split = [](uint64_t address, uint32_t& lo, uint32_t& hi) {
     lo = static_cast<uint32_t>(address);
     hi = static_cast<uint32_t>(address >> 32);

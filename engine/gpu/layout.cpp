@@ -52,7 +52,8 @@ constexpr bool checkLayout() {
   static_assert(offsetof(H, viewWidth) == 7 * r4 + 48 && offsetof(H, viewCount) == 7 * r4 + 60);
   static_assert(offsetof(H, cutoffs) == 7 * r4 + 64 && offsetof(H, meshNodesLo) == 8 * r4 + 64 &&
                 offsetof(H, meshInstanceCount) == 8 * r4 + 96 &&
-                offsetof(H, maxDepth) == 8 * r4 + 100 && offsetof(H, seed) == 8 * r4 + 108 && sizeof(H) == 8 * r4 + 128);
+                offsetof(H, maxDepth) == 8 * r4 + 100 && offsetof(H, seed) == 8 * r4 + 108 &&
+                offsetof(H, samplePattern) == 8 * r4 + 112 && sizeof(H) == 8 * r4 + 128);
   static_assert(sizeof(typename L::BvhNode) == 64 && offsetof(typename L::BvhNode, rightMax) == 48);
   static_assert(sizeof(typename L::MeshTriangle) == 48 && sizeof(typename L::MeshTriangleInfo) == 16 &&
                 sizeof(typename L::MeshVertex) == 32);

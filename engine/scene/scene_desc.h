@@ -101,6 +101,7 @@ struct LightDesc {
 
 enum class SdfNormals : uint32_t { Tetrahedron, Central };
 enum class BvhBuildQuality : uint32_t { Fast, Balanced, High };
+enum class SamplerKind : uint32_t { Stratified, Regular, Sobol };  // VKM_SAMPLER_*
 
 struct QualityDesc {
   uint32_t maxDepth = 5;            // secondary bounces (reflection, refraction) per camera ray
@@ -115,6 +116,7 @@ struct QualityDesc {
   BvhBuildQuality bvhQuality = BvhBuildQuality::Balanced;  // mesh BVH: faster build or faster traversal
   double lightCutoff = 0;           // point and spot lights weaker than this at a point are skipped there (0: never)
   uint32_t seed = 0;                // decorrelates sample sequences: renders with different seeds share no positions
+  SamplerKind sampler = SamplerKind::Stratified;  // where a pixel's samples lie
 };
 
 // A mesh loaded once however many instances place it.

@@ -478,7 +478,8 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
                   {"image", "camera", "background", "ambient", "materials", "objects", "lights", "quality"});
   parseImage(root, scene);
   if (root.has("quality")) {
-    JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold",
+    JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold", "light_cutoff",
+                                           "seed", "sampler",
                                            "sdf_threshold_absolute", "sdf_max_distance", "sdf_relaxation",
                                            "sdf_normals", "sdf_bounds", "bvh_quality"});
     scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
@@ -499,6 +500,12 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
                                             std::pair{"balanced", BvhBuildQuality::Balanced},
                                             std::pair{"high", BvhBuildQuality::High}},
                                            scene.quality.bvhQuality);
+    scene.quality.lightCutoff = q.nonNegative("light_cutoff", scene.quality.lightCutoff);
+    scene.quality.seed = q.integer("seed", 0, 0xffffffffu, scene.quality.seed);
+    scene.quality.sampler = parseChoice(q, "sampler",
+                                        {std::pair{"stratified", SamplerKind::Stratified},
+                                         std::pair{"regular", SamplerKind::Regular}, std::pair{"sobol", SamplerKind::Sobol}},
+                                        scene.quality.sampler);
   }
   parseCamera(root, scene);
   scene.background = root.rgb("background", scene.background);

@@ -26,8 +26,14 @@ class AccuracyCliTest : public ::testing::Test {
                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
+    // One Mesa shader cache for these tests' processes, so each cold JIT is paid once; the tests
+    // that measure a cold JIT unset it (then --cache-dir puts Mesa's cache in a fresh folder).
+    setenv("MESA_SHADER_CACHE_DIR", (fs::temp_directory_path() / "vkmarch-cli-test-mesa-cache").c_str(), 1);
   }
-  void TearDown() override { fs::remove_all(dir); }
+  void TearDown() override {
+    fs::remove_all(dir);
+    unsetenv("MESA_SHADER_CACHE_DIR");
+  }
   std::string path(const std::string& name) const { return (dir / name).string(); }
   std::string cache() const { return " --cache-dir " + path("cache"); }
   static nlohmann::json readJson(const std::string& file) { return nlohmann::json::parse(std::ifstream(file)); }
@@ -160,6 +166,7 @@ TEST_F(AccuracyCliTest, CorruptEntriesAreIgnoredAndRebuilt) {
 // A new spp, depth and Warn budget reuse the compiled shader: nothing compiled, and the driver's
 // JIT comes from its cache (a fraction of the first run's).
 TEST_F(AccuracyCliTest, KnobChangesCompileNothing) {
+  unsetenv("MESA_SHADER_CACHE_DIR");
   std::string base = "render " + scenes + "whitted.json --width 32 --height 18 -o " + path("w.png") + " --stats " + path("s.json") + cache();
   ASSERT_EQ(runCli(base + " --spp 1 --max-depth 2").status, 0);
   nlohmann::json first = readJson(path("s.json"));
