@@ -20,6 +20,12 @@ layout(push_constant) uniform PushBlock { DispatchParams params; };
 #if VKM_SDF_STATS
 layout(std430, set = 0, binding = VKM_BINDING_SDF_STATS) buffer SdfStatsBuffer { uvec4 sdfStats[]; };
 #endif
+#if VKM_REFINE_LIST
+layout(std430, set = 0, binding = VKM_BINDING_REFINE_LIST) readonly buffer RefineListBuffer {
+  uint refineCount;
+  uint refinePixels[];
+};
+#endif
 
 // Radiance of one camera sample; counts the rays it traced.
 vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
@@ -53,6 +59,12 @@ void main() {
   uvec2 local = block + gl_LocalInvocationID.xy;
   if (!inTile || local.x >= params.tileWidth || local.y >= params.tileHeight) return;
   uvec2 pixel = uvec2(params.tileX, params.tileY) + local;
+#if VKM_REFINE_LIST
+  // Adaptive antialiasing: the grid enumerates the pixels the contrast test picked.
+  uint slot = pixel.y * VKM_REFINE_ROW + pixel.x;
+  if (slot >= refineCount) return;
+  pixel = uvec2(refinePixels[slot] & 0xffffu, refinePixels[slot] >> 16u);
+#endif
   uint index = pixel.y * scene.imageWidth + pixel.x;
 #if VKM_MULTI_VIEW
   // Grid cells past the views of this frame stay black and trace nothing.

@@ -40,6 +40,10 @@
 #define VKM_BINDING_MESH_AS        21  // accelerationStructureEXT (the ray-query mesh backend)
 #define VKM_BINDING_MESH_NODE_TEXELS     22  // textureBuffer, RGBA32F: BvhNode[] as 4 texels each (VKM_MESH_TEXELS)
 #define VKM_BINDING_MESH_TRIANGLE_TEXELS 23  // textureBuffer, RGBA32F: MeshTriangle[] as 3 texels each
+// Adaptive antialiasing's refinement pass (VKM_REFINE_LIST builds): uint count, then the pixels it
+// shades (x | y << 16), dispatched as a grid VKM_REFINE_ROW wide so refined pixels are dense.
+#define VKM_BINDING_REFINE_LIST 24
+#define VKM_REFINE_ROW 256
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader

@@ -46,6 +46,8 @@ struct CommonOptions {
   std::optional<double> lightCutoff;     // light culling threshold (unset: the scene's)
   std::optional<uint32_t> seed;          // sample-sequence seed (unset: the scene's)
   std::string sampler;                   // stratified | regular | sobol (unset: the scene's)
+  std::optional<double> aaThreshold;     // adaptive antialiasing (unset: the scene's)
+  std::optional<uint32_t> aaSamples;
   bool constantKnobs = false;            // --constant-knobs: spp, depth, SDF steps as spec constants
   std::string shader = "specialized";    // specialized | uber
   CacheOptions cache;

@@ -43,6 +43,12 @@ void CommonOptions::add(CLI::App& app) {
                  "sample pattern in a pixel: stratified (jittered grid), regular (grid centres, as POV-Ray), sobol "
                  "(scrambled low-discrepancy sequence, any count)")
       ->check(CLI::IsMember({"stratified", "regular", "sobol"}));
+  app.add_option("--aa-threshold", aaThreshold,
+                 "adaptive antialiasing: pixels differing from a neighbour by more than this (rgb, display range) get "
+                 "--aa-samples more samples (0: off)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--aa-samples", aaSamples, "adaptive antialiasing: extra samples of a refined pixel")
+      ->check(CLI::Range(1u, 65536u));
   app.add_option("--shader", shader,
                  "specialized (only what the scene uses: fastest frames) or uber (every analytic, light and material "
                  "feature, counts at run time: one pipeline for all such scenes, one JIT)")
@@ -156,6 +162,8 @@ void CommonOptions::applyTo(SceneDesc& scene) const {
     for (LightDesc& l : scene.lights) l.penumbra = *penumbra;
   if (lightCutoff) q.lightCutoff = *lightCutoff;
   if (seed) q.seed = *seed;
+  if (aaThreshold) q.aaThreshold = *aaThreshold;
+  if (aaSamples) q.aaSamples = *aaSamples;
   if (!sampler.empty())
     q.sampler = sampler == "sobol" ? SamplerKind::Sobol : sampler == "regular" ? SamplerKind::Regular : SamplerKind::Stratified;
   if (!bvhQuality.empty())

@@ -42,6 +42,8 @@ struct RenderSettings {
   // The über shader (uberFeatures): every analytic, light and material feature compiled in and
   // counts read at run time, so scenes share one pipeline; slower frames, one JIT for all.
   bool uberShader = false;
+  // The refinement pass of adaptive antialiasing (internal): shades a list of pixels.
+  bool refineList = false;
   // Force the driver's lazy JIT at set-up with a one-workgroup dispatch (SetupStats::jitMs), so
   // frame timings never include it.
   bool warmUp = true;
@@ -65,6 +67,7 @@ struct FrameStats {
   uint64_t secondaryRays = 0;  // shadow, reflected and refracted rays
   uint64_t tracedRays = 0;     // every ray the shader counted
   uint64_t nonFiniteSamples = 0;
+  uint64_t refinedPixels = 0;  // adaptive antialiasing: pixels that got the extra samples
   uint32_t dispatches = 0;
   uint32_t submissions = 0;
   SdfStats sdf;

@@ -75,6 +75,9 @@ struct Renderer::Impl {
   Buffer counters, accumulator, readback;  // readback only where the accumulator is not host-visible
   Buffer views;                            // multi-view cameras
   Buffer sdfStats;                         // per-pixel sphere-tracing counts (settings.sdfStats)
+  Buffer refineList;                       // the refinement pass's pixels (settings.refineList)
+  std::unique_ptr<Renderer> refiner;       // adaptive antialiasing: the refinement pass
+  uint64_t perSampleLoops = 0, loopCap = 0;  // the plan's inputs (refinement passes plan again)
   TimestampPool timestamps;
   std::unique_ptr<ComputeProgram> program;
   FeatureSet features;
@@ -126,6 +129,7 @@ struct Renderer::Impl {
                            ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
     features.constantKnobs = settings.constantKnobs;
     if (settings.uberShader) features = uberFeatures(features);
+    features.refineList = settings.refineList;
     specialization = sceneSpecialization(scene, placed, frame, features);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
@@ -138,7 +142,11 @@ struct Renderer::Impl {
     perSample += uint64_t(scene.sdfObjects.size()) * scene.quality.sdfMaxSteps * (1 + lights);
     perSample += uint64_t(scene.meshInstances.size()) * 512 * (1 + lights);  // BVH nodes and triangles a ray visits
     uint64_t cap = driverLoopIterationCap(ctx.info().driverId, ctx.info().driverInfo);
+    perSampleLoops = perSample;
+    loopCap = cap;
     plan = planDispatches({frame.width, frame.height, frame.samplesPerPixel, settings.tileSize, perSample, cap});
+    // A refinement pass's grid (VKM_REFINE_ROW wide, every pixel at most) sizes its counters.
+    if (settings.refineList) plan = refinePlan(uint32_t(std::min<uint64_t>(uint64_t(frame.width) * frame.height, 1u << 31)));
     if (cap && plan.passes > 1)
       std::fprintf(stderr,
                    "vkmarch: %s ends shader loops after %llu iterations; rendering %u sample(s) per pass in %u passes\n",
@@ -157,6 +165,7 @@ struct Renderer::Impl {
     if (features.multiView) bindings.push_back({VKM_BINDING_VIEWS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     bool countSteps = features.sdfStats && !features.sdfCode.empty();
     if (countSteps) bindings.push_back({VKM_BINDING_SDF_STATS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    if (features.refineList) bindings.push_back({VKM_BINDING_REFINE_LIST, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
                                                static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
                                                specialization, "render");
@@ -196,6 +205,13 @@ struct Renderer::Impl {
                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "SDF step counts");
       program->bindBuffer(VKM_BINDING_SDF_STATS, sdfStats.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     }
+    if (features.refineList) {
+      refineList = Buffer(ctx, (VkDeviceSize(frame.width) * frame.height + 1) * sizeof(uint32_t),
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "refine list");
+      program->bindBuffer(VKM_BINDING_REFINE_LIST, refineList.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+      const uint32_t none = 0;  // an empty list until the first refinement (the warm-up shades nothing)
+      refineList.write(&none, sizeof none);
+    }
     // CPU devices and unified memory: read the accumulator in place; otherwise copy it out.
     if (!accumulator.mapped())
       readback = Buffer(ctx, imageBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback, "readback");
@@ -210,6 +226,88 @@ struct Renderer::Impl {
     VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     VKM_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &fence));
     if (settings.warmUp) setup.jitMs = warmUp();
+    if (scene.quality.aaThreshold > 0 && frame.viewCount == 1 && !settings.refineList) buildRefiner();
+  }
+
+  // Adaptive antialiasing's second pass: the same scene with aaSamples samples of its own (another
+  // seed, so none repeats the first pass's), shading only the pixels of a mask. Ray by ray: a
+  // packet would trace its masked-out rays anyway.
+  void buildRefiner() {
+    SceneDesc extra = scene;
+    extra.quality.aaThreshold = 0;
+    extra.quality.seed = scene.quality.seed ^ 0xadab7ed1u;
+    RenderSettings s = settings;
+    s.width = frame.width;
+    s.height = frame.height;
+    s.samplesPerPixel = scene.quality.aaSamples;
+    s.refineList = true;
+    s.meshPackets = false;
+    s.progress = false;
+    refiner = std::make_unique<Renderer>(ctx, extra, s);
+    const SetupStats& r = refiner->setupStats();
+    setup.compileMs += r.compileMs;
+    setup.pipelineMs += r.pipelineMs;
+    setup.jitMs += r.jitMs;
+  }
+
+  // The dispatches of a refinement pass over `count` listed pixels: a grid VKM_REFINE_ROW wide.
+  DispatchPlan refinePlan(uint32_t count) const {
+    uint32_t rows = std::max(1u, (count + VKM_REFINE_ROW - 1) / VKM_REFINE_ROW);
+    return planDispatches({VKM_REFINE_ROW, rows, frame.samplesPerPixel, settings.tileSize, perSampleLoops, loopCap});
+  }
+
+  // Pixels whose colour (display range, largest rgb difference) differs from one of their four
+  // neighbours' by more than the threshold; returns how many.
+  uint64_t contrastMask(const RenderedImage& image, double threshold, std::vector<uint32_t>& mask) const {
+    const uint32_t w = image.width, h = image.height;
+    mask.assign(size_t(w) * h, 0u);
+    auto value = [&](uint32_t x, uint32_t y, int c) { return std::clamp(image.rgb[(size_t(y) * w + x) * 3 + c], 0.0f, 1.0f); };
+    auto differ = [&](uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(value(x0, y0, c) - value(x1, y1, c)) > threshold) return true;
+      return false;
+    };
+    uint64_t marked = 0;
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) {
+        bool m = (x > 0 && differ(x, y, x - 1, y)) || (x + 1 < w && differ(x, y, x + 1, y)) ||
+                 (y > 0 && differ(x, y, x, y - 1)) || (y + 1 < h && differ(x, y, x, y + 1));
+        mask[size_t(y) * w + x] = m ? 1u : 0u;
+        marked += m;
+      }
+    return marked;
+  }
+
+  // The refinement pass over `image` (the first pass's mean of spp samples): marked pixels become
+  // the mean of all spp + aaSamples samples. Consistent, not unbiased: which pixels get more
+  // samples depends on the first pass's own samples.
+  void refine(RenderedImage& image, FrameStats& stats) {
+    std::vector<uint32_t> mask;
+    stats.refinedPixels = contrastMask(image, scene.quality.aaThreshold, mask);
+    if (stats.refinedPixels == 0) return;
+    std::vector<uint32_t> list{uint32_t(stats.refinedPixels)};
+    for (size_t p = 0; p < mask.size(); ++p)
+      if (mask[p]) list.push_back(uint32_t(p % frame.width) | uint32_t(p / frame.width) << 16);
+    Impl& r = *refiner->impl_;
+    r.refineList.write(list.data(), list.size() * sizeof(uint32_t));
+    FrameStats extra;
+    uint32_t spp = r.frame.samplesPerPixel;
+    RenderedImage more = r.render(r.refinePlan(uint32_t(stats.refinedPixels)).dispatches, spp, spp, extra);
+    const float a = float(frame.samplesPerPixel), b = float(scene.quality.aaSamples), total = a + b;
+    for (size_t p = 0; p < mask.size(); ++p)
+      if (mask[p])
+        for (int c = 0; c < 3; ++c) image.rgb[p * 3 + c] = (image.rgb[p * 3 + c] * a + more.rgb[p * 3 + c] * b) / total;
+    stats.dispatchGpuMs += extra.dispatchGpuMs;
+    stats.dispatchWallMs += extra.dispatchWallMs;
+    stats.readbackMs += extra.readbackMs;
+    stats.frameMs += extra.frameMs;
+    uint64_t cameraRays = stats.refinedPixels * scene.quality.aaSamples;
+    stats.primaryRays += cameraRays;
+    stats.secondaryRays += extra.tracedRays - std::min(extra.tracedRays, cameraRays);
+    stats.tracedRays += extra.tracedRays;
+    stats.nonFiniteSamples += extra.nonFiniteSamples;
+    stats.dispatches += extra.dispatches;
+    stats.submissions += extra.submissions;
   }
 
   // One workgroup of one sample, twice: the first pays the driver's lazy JIT (llvmpipe compiles
@@ -411,6 +509,7 @@ bool Renderer::update(const SceneDesc& next) {
       return false;
   if (features != m.features) return false;
   if (sceneSpecialization(next, placed, m.frame, features) != m.specialization) return false;
+  if (m.refiner || next.quality.aaThreshold > 0) return false;  // the refinement pass is built per scene
   if (imageTextures(next) != m.textureKeys) return false;
   m.lastUploadBytes = m.sceneBuffers->update(next, placed, m.settings.precision, m.frame);
   m.scene = next;
@@ -447,8 +546,11 @@ std::vector<RenderedImage> Renderer::renderViews(std::span<const CameraDesc> cam
 
 RenderedImage Renderer::render(FrameStats* stats) {
   FrameStats local;
+  FrameStats& s = stats ? *stats : local;
   uint32_t spp = impl_->frame.samplesPerPixel;
-  return impl_->render(impl_->plan.dispatches, spp, spp, stats ? *stats : local);
+  RenderedImage image = impl_->render(impl_->plan.dispatches, spp, spp, s);
+  if (impl_->refiner) impl_->refine(image, s);
+  return image;
 }
 
 RenderedImage Renderer::renderSamples(uint32_t begin, uint32_t end, FrameStats* stats) {

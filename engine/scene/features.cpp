@@ -116,6 +116,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_TEXTURES", flag(textures[1] || textures[2] || textures[3] || imageTextures > 0)});
   d.push_back({"VKM_CONSTANT_KNOBS", flag(constantKnobs)});
   d.push_back({"VKM_RUNTIME_COUNTS", flag(runtimeCounts)});
+  d.push_back({"VKM_REFINE_LIST", flag(refineList)});
   return d;
 }
 

@@ -46,6 +46,7 @@ struct FeatureSet {
   bool constantKnobs = false;               // spp, max depth and SDF steps as specialization constants
                                             // (set by the renderer; default: run-time header values)
   bool runtimeCounts = false;               // primitive and light counts from the header (the über shader)
+  bool refineList = false;                  // adaptive antialiasing's refinement pass (set by the renderer)
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"

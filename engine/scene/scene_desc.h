@@ -117,6 +117,10 @@ struct QualityDesc {
   double lightCutoff = 0;           // point and spot lights weaker than this at a point are skipped there (0: never)
   uint32_t seed = 0;                // decorrelates sample sequences: renders with different seeds share no positions
   SamplerKind sampler = SamplerKind::Stratified;  // where a pixel's samples lie
+  // Adaptive antialiasing: pixels whose colour differs from a neighbour's by more than the
+  // threshold (largest of rgb, display range) get aaSamples more samples (0: off).
+  double aaThreshold = 0;
+  uint32_t aaSamples = 16;
 };
 
 // A mesh loaded once however many instances place it.

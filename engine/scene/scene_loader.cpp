@@ -479,7 +479,7 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
   parseImage(root, scene);
   if (root.has("quality")) {
     JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold", "light_cutoff",
-                                           "seed", "sampler",
+                                           "seed", "sampler", "aa_threshold", "aa_samples",
                                            "sdf_threshold_absolute", "sdf_max_distance", "sdf_relaxation",
                                            "sdf_normals", "sdf_bounds", "bvh_quality"});
     scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
@@ -502,6 +502,8 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
                                            scene.quality.bvhQuality);
     scene.quality.lightCutoff = q.nonNegative("light_cutoff", scene.quality.lightCutoff);
     scene.quality.seed = q.integer("seed", 0, 0xffffffffu, scene.quality.seed);
+    scene.quality.aaThreshold = q.nonNegative("aa_threshold", scene.quality.aaThreshold);
+    scene.quality.aaSamples = q.integer("aa_samples", 1, 65536, scene.quality.aaSamples);
     scene.quality.sampler = parseChoice(q, "sampler",
                                         {std::pair{"stratified", SamplerKind::Stratified},
                                          std::pair{"regular", SamplerKind::Regular}, std::pair{"sobol", SamplerKind::Sobol}},

@@ -104,5 +104,44 @@ TEST_F(AccuracyTest, LightCutoffSkipsExactlyTheWeakSamples) {
   EXPECT_EQ(render(zero, {}).rgb, base.rgb);
 }
 
+// Adaptive antialiasing: pixels past the contrast threshold become the mean of the first pass's
+// samples and the refinement pass's (its own seed), exactly; the others keep the first pass's
+// value; a threshold nothing passes refines nothing.
+TEST_F(AccuracyTest, AdaptiveAntialiasingRefinesHighContrastPixelsOnly) {
+  SceneDesc scene = shipped("whitted.json", 80, 45);
+  RenderSettings one;
+  one.samplesPerPixel = 1;
+  RenderedImage first = render(scene, one);
+  SceneDesc extra = scene;
+  extra.quality.seed = scene.quality.seed ^ 0xadab7ed1u;  // the refinement pass's seed
+  RenderSettings sixteen;
+  sixteen.samplesPerPixel = 16;
+  RenderedImage more = render(extra, sixteen);
+
+  SceneDesc adaptive = scene;
+  adaptive.quality.aaThreshold = 0.1;
+  adaptive.quality.aaSamples = 16;
+  FrameStats stats;
+  RenderedImage refined = render(adaptive, one, &stats);
+  ASSERT_GT(stats.refinedPixels, 0u);
+  ASSERT_LT(stats.refinedPixels, uint64_t(80 * 45));
+  uint64_t changed = 0;
+  for (size_t p = 0; p < size_t(80 * 45); ++p) {
+    bool same = true;
+    for (int c = 0; c < 3; ++c) same = same && refined.rgb[p * 3 + c] == first.rgb[p * 3 + c];
+    if (same) continue;
+    ++changed;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_FLOAT_EQ(refined.rgb[p * 3 + c], (first.rgb[p * 3 + c] + 16 * more.rgb[p * 3 + c]) / 17) << "pixel " << p;
+  }
+  EXPECT_LE(changed, stats.refinedPixels);
+  EXPECT_GT(changed, stats.refinedPixels / 2);  // a refined pixel rarely keeps its value exactly
+
+  adaptive.quality.aaThreshold = 1.0;  // no pair of display values differs by more than 1
+  FrameStats none;
+  EXPECT_EQ(render(adaptive, one, &none).rgb, first.rgb);
+  EXPECT_EQ(none.refinedPixels, 0u);
+}
+
 }  // namespace
 }  // namespace vkm::test
