@@ -109,6 +109,7 @@ int runRender(const RenderOptions& opt) {
   // Step counts are a shader variant of their own: only when asked for.
   settings.sdfStats = !scene.sdfObjects.empty() && (!opt.stats.empty() || !opt.aov.empty());
   Renderer renderer(ctx, scene, settings);
+  double toFirstDispatchMs = total.ms();  // start-up: load, device, compile, pipeline, JIT, upload
   FrameStats frame;
   RenderedImage image = renderer.render(&frame);
 
@@ -137,7 +138,7 @@ int runRender(const RenderOptions& opt) {
               ctx.info().name.c_str());
   if (!opt.stats.empty()) {
     RenderReport report{scene.file, ctx.info(), renderer.setupStats(), frame, renderer.width(), renderer.height(),
-                        renderer.samplesPerPixel(), loadMs, encodeMs, total.ms(), choice};
+                        renderer.samplesPerPixel(), loadMs, encodeMs, total.ms(), toFirstDispatchMs, choice};
     writeStatsJson(opt.stats, renderStatsJson(report));
   }
   return validationExitCode(ctx);

@@ -60,6 +60,7 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
         {"dispatch_wall", r.frame.dispatchWallMs},
         {"readback", r.frame.readbackMs},
         {"encode", r.encodeMs},
+        {"to_first_dispatch", r.toFirstDispatchMs},
         {"total", r.totalMs}}},
       {"rays",
        {{"primary", r.frame.primaryRays},

@@ -16,6 +16,7 @@ struct RenderReport {
   FrameStats frame;
   uint32_t width, height, spp;
   double loadMs, encodeMs, totalMs;
+  double toFirstDispatchMs;  // from the command's start to its first frame's dispatch
   nlohmann::json choice;  // --max-error / --budget-ms: the setting chosen (null otherwise)
 };
 

@@ -264,7 +264,7 @@ struct Renderer::Impl {
     auto value = [&](uint32_t x, uint32_t y, int c) { return std::clamp(image.rgb[(size_t(y) * w + x) * 3 + c], 0.0f, 1.0f); };
     auto differ = [&](uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
       for (int c = 0; c < 3; ++c)
-        if (std::abs(value(x0, y0, c) - value(x1, y1, c)) > threshold) return true;
+        if (double(std::abs(value(x0, y0, c) - value(x1, y1, c))) > threshold) return true;
       return false;
     };
     uint64_t marked = 0;

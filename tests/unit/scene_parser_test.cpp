@@ -24,6 +24,22 @@ std::string errorOf(const std::string& json) {
   return "(no error)";
 }
 
+// The speed/accuracy knobs of the quality block, and what a bad value says.
+TEST(SceneParser, ReadsQualityKnobs) {
+  SceneDesc s = parseScene(R"({"objects": [{"type": "sphere"}], "quality": {"sampler": "sobol", "seed": 12,
+    "aa_threshold": 0.1, "aa_samples": 8, "light_cutoff": 0.002}})", "s.json");
+  EXPECT_EQ(s.quality.sampler, SamplerKind::Sobol);
+  EXPECT_EQ(s.quality.seed, 12u);
+  EXPECT_EQ(s.quality.aaThreshold, 0.1);
+  EXPECT_EQ(s.quality.aaSamples, 8u);
+  EXPECT_EQ(s.quality.lightCutoff, 0.002);
+  SceneDesc d = parseScene(R"({"objects": [{"type": "sphere"}]})", "s.json");
+  EXPECT_EQ(d.quality.sampler, SamplerKind::Stratified);
+  EXPECT_EQ(d.quality.aaThreshold, 0.0);
+  EXPECT_NE(errorOf(R"({"quality": {"sampler": "halton"}})").find("/quality/sampler"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"quality": {"light_cutoff": -1}})").find("/quality/light_cutoff"), std::string::npos);
+}
+
 TEST(SceneParser, ReadsFieldsAndDefaults) {
   SceneDesc s = parseScene(R"({"image": {"width": 20, "height": 10, "samples": 4},
     "materials": {"m": {"color": 0.5, "ks": 0.2}},
