@@ -76,11 +76,14 @@ void main() {
 #endif
   uint rays = 0u, nonFinite = 0u;
   vec3r sum = vec3r(0);
-  if (kSamplesPerPixel == 1u) {
-    sum = traceSample(pixel, 0u, rays, nonFinite);
-  } else {
-    for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) sum += traceSample(pixel, s, rays, nonFinite);
-  }
+  // One call site (traceSample is inlined where it is called, and llvmpipe's JIT time grows with
+  // the code). On CPU devices a dispatch traces one sample, with no sample loop: llvmpipe runs a
+  // loop's body with per-lane masks, 40 % slower on spheres.json.
+#if VKM_ONE_SAMPLE_PASS
+  sum = traceSample(pixel, params.sampleBegin, rays, nonFinite);
+#else
+  for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) sum += traceSample(pixel, s, rays, nonFinite);
+#endif
   vec4 previous = params.firstPass != 0u ? vec4(0) : accumulator[index];
   accumulator[index] = previous + vec4(vec3(sum), float(rays));
 #if VKM_SDF_STATS

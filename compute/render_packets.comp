@@ -69,7 +69,12 @@ void main() {
     rays[k] = 0u;
   }
   uint nonFinite = 0u;
+#if VKM_ONE_SAMPLE_PASS
+  {  // one sample a dispatch (CPU devices): no sample loop, as in render.comp
+    uint s = params.sampleBegin;
+#else
   for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) {
+#endif
     Ray camera[N];
     [[unroll]] for (int k = 0; k < N; ++k) {
       camera[k] = cameraRay(samplePosition(pixel[k], s));

@@ -67,6 +67,7 @@ add_library(vkmarch_cli STATIC
   cli/preview_command.cpp
   cli/compare_command.cpp
   cli/trade_command.cpp
+  cli/setting_choice.cpp
   preview/swapchain.cpp
   preview/camera_controller.cpp
   preview/preview_app.cpp)

@@ -152,26 +152,23 @@ vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r 
   vec3r result = ambientTerm(mat);
   vec3r shadowOrigin = shadowRayOrigin(ray, hit, surf, n);
 
-  // One call site of lightContribution (and so of the shadow-ray code) for every light kind: the
-  // driver inlines each call, and on llvmpipe the JIT time grows with the code.
   for (uint l = 0u; l < kLightCount; ++l) {
     Light light = lights[l];
-    uint count = 1u;  // light samples of this light
 #if VKM_HAS_WARN_LIGHT
     // Every grid point is a light of its own, with its own shadow ray: soft shadows. With a
     // sample budget K < N points, the grid is cut into K strata of consecutive points and one
     // point of each, chosen per camera sample, stands for its stratum (weight = stratum size):
-    // unbiased, and the full grid again as samples accumulate.
+    // unbiased, and the full grid again as samples accumulate. One call site of
+    // lightContribution (and so of the shadow-ray code) for every light kind: the driver inlines
+    // each call, and llvmpipe's JIT time grows with the code (whitted.json: 10.9 -> 3.9 s).
     bool warn = light.kind == VKM_LIGHT_WARN;
     uint points = light.gridX * light.gridY, budget = uint(light.cone.z);
     bool wholeGrid = budget == 0u || budget >= points;
-    if (warn) count = wholeGrid ? points : budget;
-#endif
+    uint count = warn ? (wholeGrid ? points : budget) : 1u;
     uint gridI = 0u, gridJ = 0u;  // the whole grid row by row, without a division a point
     for (uint k = 0u; k < count; ++k) {
       LightSample ls;
       real weight = R(1.0);
-#if VKM_HAS_WARN_LIGHT
       if (warn) {
         uint i = gridI, j = gridJ;
         if (!wholeGrid) {
@@ -186,11 +183,16 @@ vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r 
           gridI = 0u;
           ++gridJ;
         }
-      } else
-#endif
+      } else {
         ls = sampleLight(light, surf.position, n);
+      }
       result += weight * lightContribution(light, ls, mat, n, viewDir, shadowOrigin, rays);
     }
+#else
+    // No Warn light: one sample a light, no inner loop (a loop of one costs llvmpipe 30 % on
+    // spheres.json).
+    result += lightContribution(light, sampleLight(light, surf.position, n), mat, n, viewDir, shadowOrigin, rays);
+#endif
   }
   return result;
 }

@@ -87,24 +87,27 @@ void writeParetoPlot(const std::string& path, const TradeResult& result) {
     draw("scene", kScene, 3);
 
     // Labels: every front point, every preset and the scene's own setting.
-    // A label that would land on an earlier one moves down a line.
+    // Labels: the scene's own setting and the presets first, then the front's points from the
+    // fastest; a label that would overlap one already placed is left out (the CSV names them all).
     pls->schr(0, 0.6);
-    std::vector<std::pair<double, double>> placed;
-    const double lineHeight = 0.035 * (y1 - y0), labelWidth = 0.12 * (x1 - x0);
-    for (size_t i = 0; i < result.points.size(); ++i) {
+    struct Box {
+      double x, y, width;
+    };
+    std::vector<Box> placed;
+    const double lineHeight = 0.035 * (y1 - y0), charWidth = 0.0075 * (x1 - x0);
+    std::vector<size_t> order;
+    for (size_t i = 0; i < result.points.size(); ++i)
+      if (result.points[i].group == "scene" || result.points[i].group == "preset") order.push_back(i);
+    for (size_t i : front)
+      if (result.points[i].group != "scene" && result.points[i].group != "preset") order.push_back(i);
+    for (size_t i : order) {
       const TradePoint& p = result.points[i];
-      if (!p.pareto && p.group != "preset" && p.group != "scene") continue;
-      double x = ms[i] + 0.02 * (x1 - x0), y = err[i];
-      // Each move goes a line below the label it hit; the tolerance keeps a label exactly a line
-      // below another from counting as a hit again (rounding), so the search ends.
-      for (size_t tries = 0; tries <= placed.size(); ++tries) {
-        auto hit = std::find_if(placed.begin(), placed.end(), [&](const std::pair<double, double>& q) {
-          return std::abs(q.first - x) < labelWidth && std::abs(q.second - y) < 0.999 * lineHeight;
-        });
-        if (hit == placed.end()) break;
-        y = hit->second - lineHeight;
-      }
-      placed.emplace_back(x, y);
+      double x = ms[i] + 0.015 * (x1 - x0), y = err[i], width = charWidth * double(p.label.size());
+      bool overlaps = std::any_of(placed.begin(), placed.end(), [&](const Box& q) {
+        return x < q.x + q.width && q.x < x + width && std::abs(q.y - y) < lineHeight;
+      });
+      if (overlaps) continue;
+      placed.push_back({x, y, width});
       pls->col0(p.group == "scene" ? kScene : p.group == "preset" ? kPreset : kInk);
       pls->ptex(x, y, 1, 0, 0, p.label.c_str());
     }

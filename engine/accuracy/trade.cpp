@@ -65,8 +65,11 @@ class Sweep {
     point.setupMs = setup.compileMs + setup.pipelineMs + setup.jitMs;
     FrameStats stats;
     RenderedImage out = renderer.render(&stats);  // warm-up frame
+    // Slow settings take fewer timed frames (at least 3, for a median): a sweep stays minutes.
+    uint32_t frames = options_.frames;
+    if (stats.frameMs > 0) frames = std::clamp(uint32_t(2000.0 / stats.frameMs), std::min(3u, frames), frames);
     std::vector<double> dispatch, frame;
-    for (uint32_t i = 0; i < options_.frames; ++i) {
+    for (uint32_t i = 0; i < frames; ++i) {
       out = renderer.render(&stats);
       dispatch.push_back(stats.dispatchGpuMs);
       frame.push_back(stats.frameMs);

@@ -22,7 +22,8 @@ class Context;
 
 struct TradeOptions {
   uint32_t width = 0, height = 0;    // the sweep's image size (0: the scene's)
-  uint32_t frames = 5;               // timed frames a setting (median), after one warm-up frame
+  uint32_t frames = 5;               // timed frames a setting (median), after one warm-up frame; a
+                                     // setting slower than 400 ms a frame takes fewer (at least 3)
   uint32_t referenceSpp = 256;
   std::vector<std::string> knobs;    // empty: every knob the scene uses
   std::string metric = "rmse";       // what the Pareto front and the picks minimise

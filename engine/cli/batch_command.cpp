@@ -1,5 +1,6 @@
 // `vkmarch batch JOB.json`: every render and animation frame of a job on one device.
 #include <cstdio>
+#include <map>
 #include <memory>
 
 #include "batch/batch_runner.h"
@@ -21,6 +22,7 @@ struct BatchCliOptions {
   std::string viewBatching = "auto";
   CacheOptions cache;
   std::string quality, precision;
+  SettingChoice choice;  // --max-error / --budget-ms
 };
 
 int runBatchCommand(const BatchCliOptions& opt) {
@@ -37,6 +39,29 @@ int runBatchCommand(const BatchCliOptions& opt) {
   options.shard = shardFromEnvironment(opt.shard);
   options.resume = opt.resume;
   options.viewBatching = opt.viewBatching;
+  if (opt.choice.maxError >= 0 || opt.choice.budgetMs >= 0) {
+    // One choice a scene file, from its trade table, for all of its frames.
+    Context ctx(ContextOptions{opt.device, validationFromEnvironment()});
+    std::map<std::string, TradePoint> picks;
+    for (FrameTask& f : job.frames) {
+      auto it = picks.find(f.source);
+      if (it == picks.end()) {
+        SettingChoice c = opt.choice;
+        c.scenePath = f.source;
+        SceneDesc probe = f.scene;
+        RenderSettings settings;
+        settings.precision = precision;
+        TradePoint pick;
+        chooseSetting(c, ctx, probe, settings, &pick);
+        it = picks.emplace(f.source, pick).first;
+      }
+      RenderSettings settings;
+      settings.precision = precision;
+      applyTradePoint(it->second, f.scene, settings);
+      if (settings.samplesPerPixel) f.scene.samplesPerPixel = settings.samplesPerPixel;
+      if (settings.precision == Precision::Double) precision = Precision::Double;  // one precision a batch
+    }
+  }
   options.precision = precision;
   options.frameTimeoutSeconds = opt.frameTimeout;
   options.context.device = opt.device;
@@ -87,6 +112,15 @@ Command addBatchCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--quality", opt->quality, "knob preset for every frame: draft, preview, final or reference")
       ->check(CLI::IsMember({"draft", "preview", "final", "reference"}));
+  auto* maxError = sub->add_option("--max-error", opt->choice.maxError,
+                                   "each scene with the fastest measured setting whose error (--metric) is at most this")
+                       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--budget-ms", opt->choice.budgetMs, "each scene with the most accurate measured setting within this")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(maxError);
+  sub->add_option("--metric", opt->choice.metric, "the error --max-error and --budget-ms go by")
+      ->check(CLI::IsMember(errorMetricNames()))
+      ->capture_default_str();
   sub->add_option("--precision", opt->precision, "float (default, or the preset's) or double")
       ->check(CLI::IsMember({"float", "double"}));
   opt->cache.add(*sub);

@@ -1,11 +1,13 @@
 #pragma once
 // The CLI's subcommands. Each registers its options on a CLI11 app and runs when selected.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <functional>
 #include <optional>
 #include <string>
 
+#include "accuracy/trade.h"
 #include "render/render_types.h"
 #include "scene/features.h"
 #include "scene/scene_desc.h"
@@ -70,6 +72,17 @@ Command addBatchCommand(CLI::App& app);
 Command addPreviewCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addTradeCommand(CLI::App& app);
+
+// --max-error / --budget-ms: picks the fastest measured setting within the error bound (or the
+// most accurate within the budget) from the scene's trade table, measuring one first when there is
+// none for this scene, size and device; applies it to scene and settings and says what it chose.
+struct SettingChoice {
+  std::string scenePath;  // empty: the built-in default scene
+  double maxError = -1, budgetMs = -1;
+  std::string metric = "rmse";
+};
+nlohmann::json chooseSetting(const SettingChoice& choice, const Context& ctx, SceneDesc& scene, RenderSettings& settings,
+                             TradePoint* picked = nullptr);
 
 // --size WxH of a sweep (empty: defaultTradeSize).
 void parseTradeSize(const std::string& text, const SceneDesc& scene, uint32_t& width, uint32_t& height);

@@ -13,9 +13,10 @@ Command addPreviewCommand(CLI::App& app) {
   sub->add_option("--width", opt->width, "window width")->check(CLI::Range(16u, 8192u));
   sub->add_option("--height", opt->height, "window height")->check(CLI::Range(16u, 8192u));
   sub->add_option("--device", opt->device, "auto, cpu or a device index")->capture_default_str();
-  sub->add_option("--quality", opt->quality, "1 draft, 2 sixteen samples, 3 the scene's, 4 four times the scene's")
-      ->check(CLI::Range(1, 4))
-      ->capture_default_str();
+  sub->add_option("--quality", opt->preset,
+                  "a preset (draft, preview, final, reference: applied to the scene, as in render) or the starting "
+                  "key: 1 draft, 2 sixteen samples, 3 the scene's (default), 4 four times the scene's")
+      ->check(CLI::IsMember({"1", "2", "3", "4", "draft", "preview", "final", "reference"}));
   sub->add_option("--snapshot", opt->snapshot, "where P writes the accumulated image (.png, .exr, ...)")
       ->capture_default_str();
   sub->add_option("--frames", opt->frames, "render this many frames, then exit (scripted runs)");
@@ -28,7 +29,12 @@ Command addPreviewCommand(CLI::App& app) {
   cache->add(*sub);
   return [opt, cache] {
     cache->apply();
-    return runPreview(*opt);
+    PreviewOptions options = *opt;
+    if (options.preset.size() == 1) {  // a key, 1-4
+      options.quality = options.preset[0] - '0';
+      options.preset.clear();
+    }
+    return runPreview(options);
   };
 }
 

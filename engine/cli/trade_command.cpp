@@ -1,9 +1,11 @@
 // `vkmarch trade SCENE`: the speed/accuracy trade of a scene's knobs, measured, with a report.
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
 
+#include "accuracy/pareto_plot.h"
 #include "accuracy/trade_report.h"
 #include "accuracy/trade_table.h"
 #include "cli/commands.h"
@@ -23,8 +25,33 @@ struct TradeCliOptions {
   std::string metric = "rmse";
   bool noCombinations = false;
   std::string device = "auto";
+  std::string replot;  // a sweep's folder: draw its pareto.png again from its trade.json
   CacheOptions cache;
 };
+
+// --replot DIR: the plot of an earlier sweep, from its trade.json (no rendering).
+int replot(const std::string& folder) {
+  std::string file = (std::filesystem::path(folder) / "trade.json").string();
+  std::ifstream in(file);
+  if (!in) fail(ErrorKind::Input, file + ": cannot read");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    fail(ErrorKind::Input, file + ": not JSON: " + e.what());
+  }
+  TradeResult result;
+  result.scene = j.value("scene", "");
+  result.device = j.value("device", "");
+  result.width = j.value("width", 0u);
+  result.height = j.value("height", 0u);
+  result.metric = j.value("metric", "rmse");
+  result.points = tradePointsFromJson(j);
+  std::string plot = (std::filesystem::path(folder) / "pareto.png").string();
+  writeParetoPlot(plot, result);
+  std::printf("wrote %s (%zu settings)\n", plot.c_str(), result.points.size());
+  return 0;
+}
 
 std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> out;
@@ -35,6 +62,7 @@ std::vector<std::string> splitList(const std::string& text) {
 }
 
 int runTradeCommand(const TradeCliOptions& opt) {
+  if (!opt.replot.empty()) return replot(opt.replot);
   SceneDesc scene = opt.scene.empty() ? defaultScene() : loadScene(opt.scene);
   TradeOptions options;
   options.frames = opt.frames;
@@ -106,6 +134,7 @@ Command addTradeCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--no-combinations", opt->noCombinations, "one knob at a time and the presets only");
   sub->add_option("--device", opt->device, "auto, cpu or a device index")->capture_default_str();
+  sub->add_option("--replot", opt->replot, "draw an earlier sweep's pareto.png again from its trade.json, render nothing");
   opt->cache.add(*sub);
   return [opt] { return runTradeCommand(*opt); };
 }

@@ -19,6 +19,7 @@
 #include "preview/camera_controller.h"
 #include "preview/swapchain.h"
 #include "render/renderer.h"
+#include "scene/quality_preset.h"
 #include "scene/scene_loader.h"
 #include "vulkan/check.h"
 #include "vulkan/context.h"
@@ -113,7 +114,13 @@ uint32_t targetSamples(int quality, const SceneDesc& scene) {
 }  // namespace
 
 int runPreview(const PreviewOptions& options) {
-  SceneDesc scene = options.scene.empty() ? defaultScene() : loadScene(options.scene);
+  // The scene with the quality preset (if any) applied, and the precision the preset asks for.
+  Precision precision = Precision::Float;
+  auto prepare = [&](SceneDesc s) {
+    if (!options.preset.empty()) precision = applyQualityPreset(s, *parseQualityPreset(options.preset));
+    return s;
+  };
+  SceneDesc scene = prepare(options.scene.empty() ? defaultScene() : loadScene(options.scene));
   checkOutputPath(options.snapshot);
   if (!options.screenshot.empty()) checkOutputPath(options.screenshot);
   if (!glfwInit())
@@ -200,6 +207,7 @@ int runPreview(const PreviewOptions& options) {
     fullSettings.height = uint32_t(fbh);
     fullSettings.samplesPerPixel = target;
     fullSettings.progress = false;
+    fullSettings.precision = precision;
     full = std::make_unique<Renderer>(ctx, scene, fullSettings);
     // The draft: a quarter of the pixels, one sample, one bounce, small Warn grids.
     SceneDesc quick = draftScene(scene);
@@ -307,7 +315,7 @@ int runPreview(const PreviewOptions& options) {
       if (mtime != lastMtime) {
         lastMtime = mtime;
         try {
-          SceneDesc next = loadScene(options.scene);
+          SceneDesc next = prepare(loadScene(options.scene));
           bool cameraEdited = next.camera.position != fileCamera.position || next.camera.lookAt != fileCamera.lookAt ||
                               next.camera.fovY != fileCamera.fovY || next.camera.up != fileCamera.up;
           CameraDesc keep = controller.camera();

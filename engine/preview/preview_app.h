@@ -12,6 +12,7 @@ struct PreviewOptions {
   uint32_t width = 0, height = 0; // window size; 0: the scene's, fitted into 960x540
   std::string device = "auto";
   int quality = 3;                // 1 draft, 2 sixteen samples, 3 the scene's samples, 4 four times those
+  std::string preset;             // a quality preset (draft, preview, final, reference) applied to the scene
   // Scripted runs: render `frames` frames then exit, writing what the window shows to `screenshot`.
   uint32_t frames = 0;
   std::string screenshot;

@@ -53,6 +53,7 @@ DispatchPlan planDispatches(const PlanInput& in) {
                                   "(cmake/setup.sh does)");
     samplesPerPass = std::min<uint64_t>(samplesPerPass, budget / std::max<uint64_t>(1, in.loopIterationsPerSample));
   }
+  if (in.maxSamplesPerPass) samplesPerPass = std::min<uint64_t>(samplesPerPass, in.maxSamplesPerPass);
   plan.samplesPerPass = static_cast<uint32_t>(std::max<uint64_t>(1, samplesPerPass));
   plan.passes = (in.samplesPerPixel + plan.samplesPerPass - 1) / plan.samplesPerPass;
   for (uint32_t pass = 0; pass < plan.passes; ++pass) {

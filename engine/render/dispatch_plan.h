@@ -23,6 +23,7 @@ struct PlanInput {
   uint32_t width, height, samplesPerPixel, tileSize;
   uint64_t loopIterationsPerSample;   // upper bound of loop back-edges a sample costs
   uint64_t loopIterationBudget;       // 0: unlimited
+  uint32_t maxSamplesPerPass = 0;     // 0: unlimited; 1: a dispatch a sample (VKM_ONE_SAMPLE_PASS)
 };
 
 DispatchPlan planDispatches(const PlanInput& in);

@@ -130,6 +130,7 @@ struct Renderer::Impl {
     features.constantKnobs = settings.constantKnobs;
     if (settings.uberShader) features = uberFeatures(features);
     features.refineList = settings.refineList;
+    features.oneSamplePass = ctx.info().isCpu();
     specialization = sceneSpecialization(scene, placed, frame, features);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
@@ -144,7 +145,8 @@ struct Renderer::Impl {
     uint64_t cap = driverLoopIterationCap(ctx.info().driverId, ctx.info().driverInfo);
     perSampleLoops = perSample;
     loopCap = cap;
-    plan = planDispatches({frame.width, frame.height, frame.samplesPerPixel, settings.tileSize, perSample, cap});
+    plan = planDispatches(
+        {frame.width, frame.height, frame.samplesPerPixel, settings.tileSize, perSample, cap, samplesPerPass()});
     // A refinement pass's grid (VKM_REFINE_ROW wide, every pixel at most) sizes its counters.
     if (settings.refineList) plan = refinePlan(uint32_t(std::min<uint64_t>(uint64_t(frame.width) * frame.height, 1u << 31)));
     if (cap && plan.passes > 1)
@@ -250,10 +252,14 @@ struct Renderer::Impl {
     setup.jitMs += r.jitMs;
   }
 
+  // At most this many samples a dispatch (0: any): one where the shader has no sample loop.
+  uint32_t samplesPerPass() const { return features.oneSamplePass ? 1u : 0u; }
+
   // The dispatches of a refinement pass over `count` listed pixels: a grid VKM_REFINE_ROW wide.
   DispatchPlan refinePlan(uint32_t count) const {
     uint32_t rows = std::max(1u, (count + VKM_REFINE_ROW - 1) / VKM_REFINE_ROW);
-    return planDispatches({VKM_REFINE_ROW, rows, frame.samplesPerPixel, settings.tileSize, perSampleLoops, loopCap});
+    return planDispatches(
+        {VKM_REFINE_ROW, rows, frame.samplesPerPixel, settings.tileSize, perSampleLoops, loopCap, samplesPerPass()});
   }
 
   // Pixels whose colour (display range, largest rgb difference) differs from one of their four
@@ -499,6 +505,8 @@ bool Renderer::update(const SceneDesc& next) {
   features.meshPackets = m.features.meshPackets;
   features.constantKnobs = m.settings.constantKnobs;
   if (m.settings.uberShader) features = uberFeatures(features);
+  features.refineList = m.features.refineList;
+  features.oneSamplePass = m.features.oneSamplePass;
   // Meshes are built once per renderer: moved or changed instances need a new one.
   if (next.meshes.size() != m.scene.meshes.size() || next.meshInstances.size() != m.scene.meshInstances.size())
     return false;
@@ -559,8 +567,10 @@ RenderedImage Renderer::renderSamples(uint32_t begin, uint32_t end, FrameStats* 
     fail(ErrorKind::Internal, "renderSamples: samples [" + std::to_string(begin) + ", " + std::to_string(end) +
                                   ") outside the frame's " + std::to_string(m.frame.samplesPerPixel));
   std::vector<DispatchRegion> dispatches;
-  for (const DispatchRegion& r : m.plan.dispatches)
-    if (r.firstPass) dispatches.push_back({r.x, r.y, r.width, r.height, begin, end, begin == 0});
+  uint32_t step = m.samplesPerPass() ? m.samplesPerPass() : end - begin;
+  for (uint32_t s = begin; s < end; s += step)
+    for (const DispatchRegion& r : m.plan.dispatches)
+      if (r.firstPass) dispatches.push_back({r.x, r.y, r.width, r.height, s, std::min(end, s + step), s == 0});
   FrameStats local;
   return m.render(dispatches, end - begin, end, stats ? *stats : local);
 }

@@ -117,6 +117,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_CONSTANT_KNOBS", flag(constantKnobs)});
   d.push_back({"VKM_RUNTIME_COUNTS", flag(runtimeCounts)});
   d.push_back({"VKM_REFINE_LIST", flag(refineList)});
+  d.push_back({"VKM_ONE_SAMPLE_PASS", flag(oneSamplePass)});
   return d;
 }
 

@@ -47,6 +47,8 @@ struct FeatureSet {
                                             // (set by the renderer; default: run-time header values)
   bool runtimeCounts = false;               // primitive and light counts from the header (the über shader)
   bool refineList = false;                  // adaptive antialiasing's refinement pass (set by the renderer)
+  bool oneSamplePass = false;               // a dispatch traces one sample, no sample loop (set by the
+                                            // renderer on CPU devices)
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"

@@ -126,6 +126,20 @@ TEST_F(AccuracyCliTest, MaxErrorPickHoldsAgainstAnIndependentReference) {
   }
 }
 
+// A batch takes --quality presets and --max-error picks per scene file, from its trade table.
+TEST_F(AccuracyCliTest, BatchTakesPresetsAndPicks) {
+  std::ofstream(path("job.json")) << R"({"renders": [{"scene": ")" + scenes + R"(spheres.json", "output": "a.exr", "width": 64, "height": 36}]})";
+  CliRun t = runCli("trade " + scenes + "spheres.json --size 64x36 --frames 1 --knobs spp --no-combinations --out " + path("t") + cache());
+  ASSERT_EQ(t.status, 0) << t.output;
+  CliRun pick = runCli("batch " + path("job.json") + " --max-error 0.01" + cache());
+  ASSERT_EQ(pick.status, 0) << pick.output;
+  EXPECT_NE(pick.output.find("chose 'spp="), std::string::npos) << pick.output;
+  ASSERT_EQ(runCli("render " + scenes + "spheres.json --width 64 --height 36 --quality reference --seed 31 -o " + path("r.exr")).status, 0);
+  EXPECT_EQ(runCli("compare " + path("a.exr") + " " + path("r.exr") + " --max-error 0.01").status, 0);
+  CliRun draft = runCli("batch " + path("job.json") + " --quality draft" + cache());
+  EXPECT_EQ(draft.status, 0) << draft.output;
+}
+
 // Four renders start at once on an empty cache folder: all succeed; the next one compiles nothing.
 TEST_F(AccuracyCliTest, ConcurrentProcessesShareTheCache) {
   std::string render = std::string(VKMARCH_EXE) + " render " + scenes + "box.json --width 32 --height 18" + cache();
