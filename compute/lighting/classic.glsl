@@ -189,8 +189,7 @@ vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r 
       result += weight * lightContribution(light, ls, mat, n, viewDir, shadowOrigin, rays);
     }
 #else
-    // No Warn light: one sample a light, no inner loop (a loop of one costs llvmpipe 30 % on
-    // spheres.json).
+    // No Warn light: one sample a light, no inner loop.
     result += lightContribution(light, sampleLight(light, surf.position, n), mat, n, viewDir, shadowOrigin, rays);
 #endif
   }
