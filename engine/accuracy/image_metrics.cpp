@@ -76,6 +76,12 @@ ImageMetrics compareImages(const RenderedImage& test, const RenderedImage& refer
   return m;
 }
 
+HeatMap errorHeatMap(const std::vector<float>& errors, uint32_t width, uint32_t height) {
+  float top = errors.empty() ? 1.0f : *std::max_element(errors.begin(), errors.end());
+  float high = std::pow(10.0f, std::max(-3.0f, std::ceil(std::log10(std::max(top, 1e-30f)))));
+  return drawHeatMap(errors, width, height, {1e-4f, high, true, "|error|"});
+}
+
 std::vector<Region> worstRegions(const std::vector<float>& errors, uint32_t width, uint32_t height, uint32_t size,
                                  uint32_t count) {
   size = std::max(1u, std::min({size, width, height}));

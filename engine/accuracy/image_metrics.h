@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "io/heat_map.h"
 
 namespace vkm {
 
@@ -25,6 +26,10 @@ ImageMetrics compareImages(const RenderedImage& test, const RenderedImage& refer
 
 // Per pixel: the largest |test - reference| of its channels (the heat map's field).
 std::vector<float> pixelErrors(const RenderedImage& test, const RenderedImage& reference);
+
+// The per-pixel error as a heat map: log scale from 1e-4 (below which nothing shows) to the
+// decade of the worst pixel, with a colour bar.
+HeatMap errorHeatMap(const std::vector<float>& pixelErrors, uint32_t width, uint32_t height);
 
 // The `count` size x size windows with the largest summed squared error, not overlapping, worst
 // first (x, y of their top-left corners).

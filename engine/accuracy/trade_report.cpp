@@ -136,9 +136,7 @@ TradeFiles writeTradeReport(const std::string& folder, const TradeResult& r) {
   std::vector<float> errors = pixelErrors(r.sceneImage, r.reference);
   uint32_t size = std::max(8u, std::min(r.width, r.height) / 6);
   std::vector<Region> worst = worstRegions(errors, r.width, r.height, size, 3);
-  float top = errors.empty() ? 1.0f : *std::max_element(errors.begin(), errors.end());
-  float high = std::pow(10.0f, std::max(-3.0f, std::ceil(std::log10(std::max(top, 1e-30f)))));
-  RenderedImage heat = drawHeatMap(errors, r.width, r.height, {1e-4f, high, true, "|error|"}).image;
+  RenderedImage heat = errorHeatMap(errors, r.width, r.height).image;
   writeImage(path("error.png"), heat);
   double totalSquared = 0;
   for (float e : errors) totalSquared += double(e) * double(e);

@@ -26,15 +26,6 @@ struct CompareOptions {
 
 }  // namespace
 
-void writeErrorHeatMap(const std::string& path, const RenderedImage& test, const RenderedImage& reference) {
-  std::vector<float> errors = pixelErrors(test, reference);
-  float top = errors.empty() ? 1.0f : *std::max_element(errors.begin(), errors.end());
-  // Decades from 1e-4 (below which nothing shows) to the worst pixel's.
-  float high = std::pow(10.0f, std::max(-3.0f, std::ceil(std::log10(std::max(top, 1e-30f)))));
-  HeatMap map = drawHeatMap(errors, test.width, test.height, {1e-4f, high, true, "|error|"});
-  writeImage(path, map.image);
-}
-
 namespace {
 
 int runCompare(const CompareOptions& opt) {
@@ -48,7 +39,7 @@ int runCompare(const CompareOptions& opt) {
   std::printf("  pixels over 1e-3: %.4f%%   over 1e-2: %.4f%%   over 0.1: %.4f%%   Yee perceptual: %.4f%% differ\n",
               100 * m.over1e3, 100 * m.over1e2, 100 * m.over1e1, 100 * m.yee);
   if (!opt.heatmap.empty()) {
-    writeErrorHeatMap(opt.heatmap, test, reference);
+    writeImage(opt.heatmap, errorHeatMap(pixelErrors(test, reference), test.width, test.height).image);
     std::printf("wrote %s: per-pixel error (largest channel), log scale\n", opt.heatmap.c_str());
   }
   nlohmann::json j = {{"test", opt.test}, {"reference", opt.reference}, {"metrics", metricsJson(m)}};

@@ -26,8 +26,6 @@ nlohmann::json renderStatsJson(const RenderReport& r);
 nlohmann::json sdfStatsJson(const SdfStats& s, double dispatchMs);
 // Mesh triangles, BVH build and device memory of a renderer (its setup).
 nlohmann::json meshStatsJson(const SetupStats& s);
-// The per-pixel error of `test` as a log-scale heat map with a colour bar.
-void writeErrorHeatMap(const std::string& path, const RenderedImage& test, const RenderedImage& reference);
 // Where the shader came from and the process's compile, cache and pipeline counters.
 nlohmann::json shaderJson(const SetupStats& s);
 // "-" prints to stdout; otherwise written atomically.

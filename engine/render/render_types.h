@@ -76,7 +76,6 @@ struct FrameStats {
 
 struct SetupStats {
   double compileMs = 0;      // GLSL -> SPIR-V (0 when cached)
-  bool spirvCached = false;  // the SPIR-V came from a cache (the process's or the disk's)
   std::string spirvSource;   // "compiled", "memory" or "disk"
   double pipelineMs = 0;     // vkCreateComputePipelines and layouts
   // The driver's JIT: the first dispatch of the new pipeline (one workgroup) minus the same

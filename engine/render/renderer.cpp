@@ -127,10 +127,7 @@ struct Renderer::Impl {
     features.meshTexels = !features.meshRayQuery && useMeshTexels(settings.meshFetch, scene, ctx.info());
     features.meshPackets = settings.meshPackets && packetsFit(features) &&
                            ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
-    features.constantKnobs = settings.constantKnobs;
-    if (settings.uberShader) features = uberFeatures(features);
-    features.refineList = settings.refineList;
-    features.oneSamplePass = ctx.info().isCpu();
+    features = withSettings(features);
     specialization = sceneSpecialization(scene, placed, frame, features);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
@@ -158,7 +155,6 @@ struct Renderer::Impl {
     CompiledShader shader = compileShader(
         {features.meshPackets ? "render_packets.comp" : "render.comp", features.defines(), features.sdfCode});
     setup.compileMs = shader.compileMs;
-    setup.spirvCached = shader.cached;
     setup.spirvSource = shaderOriginName(shader.origin);
     Stopwatch pipelineWatch;
     std::vector<BindingSpec> bindings = sceneBindings(features);
@@ -237,7 +233,7 @@ struct Renderer::Impl {
   void buildRefiner() {
     SceneDesc extra = scene;
     extra.quality.aaThreshold = 0;
-    extra.quality.seed = scene.quality.seed ^ 0xadab7ed1u;
+    extra.quality.seed = refinementSeed(scene.quality.seed);
     RenderSettings s = settings;
     s.width = frame.width;
     s.height = frame.height;
@@ -250,6 +246,15 @@ struct Renderer::Impl {
     setup.compileMs += r.compileMs;
     setup.pipelineMs += r.pipelineMs;
     setup.jitMs += r.jitMs;
+  }
+
+  // What the render settings and the device add to a scene's features (build and update agree).
+  FeatureSet withSettings(FeatureSet f) const {
+    f.constantKnobs = settings.constantKnobs;
+    if (settings.uberShader) f = uberFeatures(f);
+    f.refineList = settings.refineList;
+    f.oneSamplePass = ctx.info().isCpu();
+    return f;
   }
 
   // At most this many samples a dispatch (0: any): one where the shader has no sample loop.
@@ -463,6 +468,8 @@ struct Renderer::Impl {
   }
 };
 
+uint32_t refinementSeed(uint32_t seed) { return seed ^ 0xadab7ed1u; }
+
 bool autoPrefersRayQuery(const DeviceInfo& device) { return device.rayQuery && !device.isCpu(); }
 
 Renderer::Renderer(const Context& ctx, const SceneDesc& scene, const RenderSettings& settings)
@@ -503,10 +510,7 @@ bool Renderer::update(const SceneDesc& next) {
   features.meshRayQuery = m.features.meshRayQuery;
   features.meshTexels = m.features.meshTexels;
   features.meshPackets = m.features.meshPackets;
-  features.constantKnobs = m.settings.constantKnobs;
-  if (m.settings.uberShader) features = uberFeatures(features);
-  features.refineList = m.features.refineList;
-  features.oneSamplePass = m.features.oneSamplePass;
+  features = m.withSettings(features);
   // Meshes are built once per renderer: moved or changed instances need a new one.
   if (next.meshes.size() != m.scene.meshes.size() || next.meshInstances.size() != m.scene.meshInstances.size())
     return false;

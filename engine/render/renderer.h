@@ -17,6 +17,9 @@ struct DeviceInfo;
 // BVH on CPU devices (on lavapipe the BVH, in packets, measured 9x faster than its ray queries).
 bool autoPrefersRayQuery(const DeviceInfo& device);
 
+// The seed of adaptive antialiasing's refinement pass for a scene seed: never the first pass's.
+uint32_t refinementSeed(uint32_t seed);
+
 class Renderer {
  public:
   Renderer(const Context& ctx, const SceneDesc& scene, const RenderSettings& settings);

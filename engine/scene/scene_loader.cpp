@@ -547,7 +547,10 @@ SceneDesc loadScene(const std::string& path) { return sceneFromJson(readJsonFile
 
 std::string sceneIdentity(const std::string& path) {
   if (path.empty()) return "<built-in default scene>\n" + std::string(*findEmbedded(builtin_scenes::embeddedFiles(), "default.json"));
-  return path + "\n" + readJsonFile(path).dump();
+  // The canonical path: the same file named two ways (relative, through "..") is one scene.
+  std::error_code ec;
+  std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+  return (ec ? path : canonical.string()) + "\n" + readJsonFile(path).dump();
 }
 
 SceneDesc defaultScene() {

@@ -60,33 +60,35 @@ TEST_F(AccuracyTest, SeedsDecorrelateSamples) {
   EXPECT_LT(m.rmse, 0.05);  // the same image, differently sampled
 }
 
-// The default run-time knobs against the same knobs as specialization constants: the same
-// pixels, bit for bit.
-TEST_F(AccuracyTest, RuntimeKnobsRenderWhatConstantsRender) {
-  for (const char* name : {"spheres.json", "warn.json", "refraction.json", "textures.json", "sdf.json"}) {
+// Each scene at 2 spp with the default settings and with `variant`: the same pixels, bit for bit.
+void expectSamePixels(std::initializer_list<const char*> names, RenderSettings variant, const char* what) {
+  for (const char* name : names) {
     SceneDesc scene = shipped(name);
-    RenderSettings runtime, constant;
-    runtime.samplesPerPixel = constant.samplesPerPixel = 2;
-    constant.constantKnobs = true;
-    RenderedImage r = render(scene, runtime), c = render(scene, constant);
-    EXPECT_EQ(r.rgb, c.rgb) << name << ": max diff " << compareImages(r, c).maxAbs;
+    RenderSettings base;
+    base.samplesPerPixel = variant.samplesPerPixel = 2;
+    RenderedImage r = render(scene, base), v = render(scene, variant);
+    EXPECT_EQ(r.rgb, v.rgb) << name << ", " << what << ": max diff " << compareImages(r, v).maxAbs;
   }
 }
 
+// The default run-time knobs against the same knobs as specialization constants.
+TEST_F(AccuracyTest, RuntimeKnobsRenderWhatConstantsRender) {
+  RenderSettings constant;
+  constant.constantKnobs = true;
+  expectSamePixels({"spheres.json", "warn.json", "refraction.json", "textures.json", "sdf.json"}, constant,
+                   "specialization constants");
+}
+
 // The über shader against the specialized one, on scenes that share its one pipeline (float, no
-// image textures, no SDF objects: its cold JIT costs about 90 s on lavapipe, so one is enough):
-// the same pixels, bit for bit. (textures.json, with its own über pipeline, measured a largest
-// difference of 3e-8, one float rounding, where LLVM contracts the bigger shader differently.)
+// image textures, no SDF objects: its cold JIT costs 25-90 s on lavapipe, so one is enough).
+// (textures.json, with its own über pipeline, measured a largest difference of 3e-8, one float
+// rounding, where LLVM contracts the bigger shader differently.)
 TEST_F(AccuracyTest, UberShaderRendersWhatSpecializedRenders) {
-  for (const char* name : {"spheres.json", "box.json", "transforms.json", "spot.json", "fresnel.json",
-                           "reflection.json", "refraction.json", "warn.json", "cone.json"}) {
-    SceneDesc scene = shipped(name);
-    RenderSettings specialized, uber;
-    specialized.samplesPerPixel = uber.samplesPerPixel = 2;
-    uber.uberShader = true;
-    RenderedImage r = render(scene, specialized), u = render(scene, uber);
-    EXPECT_EQ(r.rgb, u.rgb) << name << ": max diff " << compareImages(r, u).maxAbs;
-  }
+  RenderSettings uber;
+  uber.uberShader = true;
+  expectSamePixels({"spheres.json", "box.json", "transforms.json", "spot.json", "fresnel.json", "reflection.json",
+                    "refraction.json", "warn.json", "cone.json"},
+                   uber, "über shader");
 }
 
 // Light culling: a cut-off above every light sample's radiance leaves the ambient term alone, as
@@ -113,7 +115,7 @@ TEST_F(AccuracyTest, AdaptiveAntialiasingRefinesHighContrastPixelsOnly) {
   one.samplesPerPixel = 1;
   RenderedImage first = render(scene, one);
   SceneDesc extra = scene;
-  extra.quality.seed = scene.quality.seed ^ 0xadab7ed1u;  // the refinement pass's seed
+  extra.quality.seed = refinementSeed(scene.quality.seed);
   RenderSettings sixteen;
   sixteen.samplesPerPixel = 16;
   RenderedImage more = render(extra, sixteen);

@@ -133,7 +133,8 @@ TEST_F(AccuracyCliTest, BatchTakesPresetsAndPicks) {
   ASSERT_EQ(t.status, 0) << t.output;
   CliRun pick = runCli("batch " + path("job.json") + " --max-error 0.01" + cache());
   ASSERT_EQ(pick.status, 0) << pick.output;
-  EXPECT_NE(pick.output.find("chose 'spp="), std::string::npos) << pick.output;
+  EXPECT_NE(pick.output.find("chose '"), std::string::npos) << pick.output;
+  EXPECT_NE(pick.output.find("(trade table from the cache)"), std::string::npos) << pick.output;
   ASSERT_EQ(runCli("render " + scenes + "spheres.json --width 64 --height 36 --quality reference --seed 31 -o " + path("r.exr")).status, 0);
   EXPECT_EQ(runCli("compare " + path("a.exr") + " " + path("r.exr") + " --max-error 0.01").status, 0);
   CliRun draft = runCli("batch " + path("job.json") + " --quality draft" + cache());
