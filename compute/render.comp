@@ -12,20 +12,12 @@
 #include "lighting/secondary.glsl"
 
 layout(local_size_x = VKM_WORKGROUP_X, local_size_y = VKM_WORKGROUP_Y) in;
-// A storage buffer, not an image: lavapipe stores to a linear buffer several times faster.
-layout(std430, set = 0, binding = VKM_BINDING_OUTPUT) buffer AccumulatorBuffer { vec4 accumulator[]; };
 layout(std430, set = 0, binding = VKM_BINDING_COUNTERS) buffer CounterBuffer { uint counters[]; };
 layout(push_constant) uniform PushBlock { DispatchParams params; };
 #include "common/tile_blocks.glsl"
-#if VKM_SDF_STATS
-layout(std430, set = 0, binding = VKM_BINDING_SDF_STATS) buffer SdfStatsBuffer { uvec4 sdfStats[]; };
-#endif
-#if VKM_REFINE_LIST
-layout(std430, set = 0, binding = VKM_BINDING_REFINE_LIST) readonly buffer RefineListBuffer {
-  uint refineCount;
-  uint refinePixels[];
-};
-#endif
+// The accumulator is a storage buffer, not an image: lavapipe stores to a linear buffer several
+// times faster.
+#include "common/outputs.glsl"
 
 // Radiance of one camera sample; counts the rays it traced.
 vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {

@@ -23,10 +23,10 @@
 
 #define N VKM_PACKET_RAYS
 layout(local_size_x = VKM_WORKGROUP_X, local_size_y = VKM_WORKGROUP_Y / N) in;
-layout(std430, set = 0, binding = VKM_BINDING_OUTPUT) buffer AccumulatorBuffer { vec4 accumulator[]; };
 layout(std430, set = 0, binding = VKM_BINDING_COUNTERS) buffer CounterBuffer { uint counters[]; };
 layout(push_constant) uniform PushBlock { DispatchParams params; };
 #include "common/tile_blocks.glsl"
+#include "common/outputs.glsl"
 
 // Closest hits of the packet's rays: analytic primitives ray by ray, then the mesh as a packet
 // below each ray's analytic hit. Rays of pixels outside the tile (inside[k] false) find nothing.

@@ -16,12 +16,13 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 # GPU tests on lavapipe with validation: intersections, known answers, golden images.
 add_executable(gpu_tests unit/intersection_test.cpp image/known_answer_test.cpp image/golden_test.cpp
   image/full_model_test.cpp image/image_texture_test.cpp robustness/extremes_test.cpp unit/sdf_test.cpp
-  unit/mesh_test.cpp image/accuracy_test.cpp)
+  unit/mesh_test.cpp image/accuracy_test.cpp image/output_buffers_test.cpp)
 target_link_libraries(gpu_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 gtest_discover_tests(gpu_tests DISCOVERY_TIMEOUT 60)
 
 # The CLI as users run it.
-add_executable(cli_tests robustness/bad_input_test.cpp robustness/batch_test.cpp robustness/accuracy_cli_test.cpp)
+add_executable(cli_tests robustness/bad_input_test.cpp robustness/batch_test.cpp robustness/accuracy_cli_test.cpp
+  robustness/hardening_test.cpp)
 target_link_libraries(cli_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 target_compile_definitions(cli_tests PRIVATE VKMARCH_EXE="$<TARGET_FILE:vkmarch>")
 add_dependencies(cli_tests vkmarch)

@@ -203,7 +203,16 @@ struct DispatchParams {
   uint blocksX;          // blocks in a row of the tile
   uint blockCount;       // blocks in the tile
   uint rows;             // y extent of the grid (1 on GPUs)
-  uint pad;
+  // VKM_OUTPUT_ADDRESSES builds (images whose per-pixel buffers exceed maxStorageBufferRange):
+  // device addresses (low, high 32 bits) of the accumulator, the SDF step counts and the
+  // refinement list, instead of their bindings.
+  uint outputLo;
+  uint outputHi;
+  uint sdfStatsLo;
+  uint sdfStatsHi;
+  uint refineLo;
+  uint refineHi;
+  uint pad0;
 };
 
 // Probe passes (tests): one ray in, its closest hit out.

@@ -44,6 +44,9 @@ struct RenderSettings {
   bool uberShader = false;
   // The refinement pass of adaptive antialiasing (internal): shades a list of pixels.
   bool refineList = false;
+  // Per-pixel outputs through device addresses even when bindings would do (tests compare both
+  // ways); images past maxStorageBufferRange always use them.
+  bool outputAddresses = false;
   // Force the driver's lazy JIT at set-up with a one-workgroup dispatch (SetupStats::jitMs), so
   // frame timings never include it.
   bool warmUp = true;

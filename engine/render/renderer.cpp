@@ -116,7 +116,22 @@ struct Renderer::Impl {
                                   info.name + ")");
     if (settings.precision == Precision::Double && !info.shaderFloat64)
       fail(ErrorKind::Device, "double precision needs shaderFloat64, which " + info.name + " lacks");
+    // The per-pixel buffers (16 bytes a pixel): past maxStorageBufferRange they are reached by
+    // device address (outputAddresses), and no buffer may exceed one allocation.
+    uint64_t bytes = accumulatorBytes();
+    auto mib = [](uint64_t b) { return std::to_string((b + (1u << 20) - 1) >> 20) + " MiB"; };
+    std::string image = std::to_string(frame.width) + "x" + std::to_string(frame.height);
+    if (info.maxMemoryAllocationSize && bytes > info.maxMemoryAllocationSize)
+      fail(ErrorKind::Device, scene.file + ": image " + image + " needs a " + mib(bytes) + " accumulator, more than " +
+                                  info.name + " allocates at once (" + mib(info.maxMemoryAllocationSize) + ")");
+    if (bytes > info.maxStorageBufferRange && !info.bufferDeviceAddress)
+      fail(ErrorKind::Device, scene.file + ": image " + image + " needs a " + mib(bytes) + " accumulator; " + info.name +
+                                  " binds at most " + mib(info.maxStorageBufferRange) +
+                                  " (maxStorageBufferRange) and has no bufferDeviceAddress to reach more");
   }
+
+  // The accumulator's size; the SDF step counts take as much, the refinement list a quarter.
+  uint64_t accumulatorBytes() const { return uint64_t(frame.width) * frame.height * 4 * sizeof(float); }
 
   void build() {
     PlacedScene placed = placeScene(scene);
@@ -158,12 +173,13 @@ struct Renderer::Impl {
     setup.spirvSource = shaderOriginName(shader.origin);
     Stopwatch pipelineWatch;
     std::vector<BindingSpec> bindings = sceneBindings(features);
-    bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    bool bound = !features.outputAddresses;  // per-pixel outputs as bindings (else by address)
+    if (bound) bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     bindings.push_back({VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     if (features.multiView) bindings.push_back({VKM_BINDING_VIEWS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     bool countSteps = features.sdfStats && !features.sdfCode.empty();
-    if (countSteps) bindings.push_back({VKM_BINDING_SDF_STATS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-    if (features.refineList) bindings.push_back({VKM_BINDING_REFINE_LIST, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    if (countSteps && bound) bindings.push_back({VKM_BINDING_SDF_STATS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    if (features.refineList && bound) bindings.push_back({VKM_BINDING_REFINE_LIST, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
                                                static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
                                                specialization, "render");
@@ -194,19 +210,21 @@ struct Renderer::Impl {
     counters = Buffer(ctx, counterBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                       MemoryUse::Readback, "ray counters");
     program->bindBuffer(VKM_BINDING_COUNTERS, counters.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    VkDeviceSize imageBytes = VkDeviceSize(frame.width) * frame.height * 4 * sizeof(float);
-    accumulator = Buffer(ctx, imageBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+    VkDeviceSize imageBytes = accumulatorBytes();
+    VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    if (!bound) storage |= VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+    accumulator = Buffer(ctx, imageBytes, storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                          MemoryUse::Device, "accumulator");
-    program->bindBuffer(VKM_BINDING_OUTPUT, accumulator.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    if (bound) program->bindBuffer(VKM_BINDING_OUTPUT, accumulator.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     if (countSteps) {
-      sdfStats = Buffer(ctx, VkDeviceSize(frame.width) * frame.height * 4 * sizeof(uint32_t),
-                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "SDF step counts");
-      program->bindBuffer(VKM_BINDING_SDF_STATS, sdfStats.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+      sdfStats = Buffer(ctx, VkDeviceSize(frame.width) * frame.height * 4 * sizeof(uint32_t), storage,
+                        MemoryUse::Readback, "SDF step counts");
+      if (bound) program->bindBuffer(VKM_BINDING_SDF_STATS, sdfStats.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     }
     if (features.refineList) {
-      refineList = Buffer(ctx, (VkDeviceSize(frame.width) * frame.height + 1) * sizeof(uint32_t),
-                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "refine list");
-      program->bindBuffer(VKM_BINDING_REFINE_LIST, refineList.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+      refineList = Buffer(ctx, (VkDeviceSize(frame.width) * frame.height + 1) * sizeof(uint32_t), storage,
+                          MemoryUse::Upload, "refine list");
+      if (bound) program->bindBuffer(VKM_BINDING_REFINE_LIST, refineList.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
       const uint32_t none = 0;  // an empty list until the first refinement (the warm-up shades nothing)
       refineList.write(&none, sizeof none);
     }
@@ -254,6 +272,7 @@ struct Renderer::Impl {
     if (settings.uberShader) f = uberFeatures(f);
     f.refineList = settings.refineList;
     f.oneSamplePass = ctx.info().isCpu();
+    f.outputAddresses = settings.outputAddresses || accumulatorBytes() > ctx.info().maxStorageBufferRange;
     return f;
   }
 
@@ -344,6 +363,9 @@ struct Renderer::Impl {
     VKM_CHECK(vkBeginCommandBuffer(cmd, &begin));
     if (first == 0) {
       vkCmdFillBuffer(cmd, counters.handle(), 0, VK_WHOLE_SIZE, 0);
+      // A refinement pass writes only its listed pixels; the rest must read as nothing traced
+      // (the frame's ray count sums every pixel), not as a previous pass's or the allocation's bytes.
+      if (features.refineList) vkCmdFillBuffer(cmd, accumulator.handle(), 0, VK_WHOLE_SIZE, 0);
       memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                     VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     }
@@ -360,9 +382,13 @@ struct Renderer::Impl {
         memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
       BlockGrid grid = blockGrid(r.width, r.height, ctx.info().isCpu() ? cpuThreads : 1u);
+      auto lo = [](const Buffer& b) { return static_cast<uint32_t>(b.deviceAddress()); };
+      auto hi = [](const Buffer& b) { return static_cast<uint32_t>(b.deviceAddress() >> 32); };
       gpu::LayoutF::DispatchParams params{r.x,         r.y,        r.width,         r.height,
                                           r.sampleBegin, r.sampleEnd, static_cast<uint32_t>(i), r.firstPass ? 1u : 0u,
-                                          grid.blocksX, grid.blockCount, grid.rows,  0u};
+                                          grid.blocksX, grid.blockCount, grid.rows,
+                                          lo(accumulator), hi(accumulator), lo(sdfStats), hi(sdfStats),
+                                          lo(refineList), hi(refineList), 0u};
       program->pushConstants(cmd, &params, sizeof(params));
       vkCmdDispatch(cmd, grid.columns, grid.rows, 1);
     }

@@ -118,6 +118,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_RUNTIME_COUNTS", flag(runtimeCounts)});
   d.push_back({"VKM_REFINE_LIST", flag(refineList)});
   d.push_back({"VKM_ONE_SAMPLE_PASS", flag(oneSamplePass)});
+  d.push_back({"VKM_OUTPUT_ADDRESSES", flag(outputAddresses)});
   return d;
 }
 
@@ -145,6 +146,7 @@ std::string FeatureSet::describe() const {
   if (shadows) s += " | shadows";
   s += precision == Precision::Double ? " | double" : " | float";
   if (runtimeCounts) s += " | uber";
+  if (outputAddresses) s += " | output(addresses)";
   return s;
 }
 

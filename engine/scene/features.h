@@ -49,6 +49,8 @@ struct FeatureSet {
   bool refineList = false;                  // adaptive antialiasing's refinement pass (set by the renderer)
   bool oneSamplePass = false;               // a dispatch traces one sample, no sample loop (set by the
                                             // renderer on CPU devices)
+  bool outputAddresses = false;             // per-pixel outputs through device addresses (set by the
+                                            // renderer for images past maxStorageBufferRange)
 
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"

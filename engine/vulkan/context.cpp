@@ -94,8 +94,10 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
   VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
   subgroup.pNext = &driver;
+  VkPhysicalDeviceMaintenance3Properties maintenance3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+  maintenance3.pNext = &subgroup;
   VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
-  props.pNext = &subgroup;
+  props.pNext = &maintenance3;
   vkGetPhysicalDeviceProperties2(device, &props);
   VkPhysicalDeviceFeatures features{};
   vkGetPhysicalDeviceFeatures(device, &features);
@@ -137,6 +139,7 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   info.maxImageDimension2D = props.properties.limits.maxImageDimension2D;
   info.maxTexelBufferElements = props.properties.limits.maxTexelBufferElements;
   info.maxStorageBufferRange = props.properties.limits.maxStorageBufferRange;
+  info.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
   int family = pickQueueFamily(instance, device, nullptr);
   if (family >= 0) {
     uint32_t count = 0;

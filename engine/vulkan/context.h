@@ -48,6 +48,7 @@ struct DeviceInfo {
   double timestampPeriodNs = 1.0;
   uint32_t maxImageDimension2D = 0;
   uint64_t maxStorageBufferRange = 0;
+  uint64_t maxMemoryAllocationSize = 0;  // one buffer's memory (VkPhysicalDeviceMaintenance3Properties)
   uint32_t maxTexelBufferElements = 0;
 
   bool isCpu() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
