@@ -34,7 +34,7 @@ real originOffset(Ray ray, real t, vec3r p) {
 real surfaceOffset(Ray ray, Hit hit, vec3r p) {
   real offset = originOffset(ray, hit.t, p);
 #if VKM_HAS_SDF
-  if (hit.primitive >= kSphereCount + kPlaneCount + kBoxCount + kDiskCount + kCylinderCount + kConeCount)
+  if (kindAndIndex(hit.primitive).x == VKM_PRIM_SDF)  // not a mesh hit: mesh ids follow the SDF ids
     offset = max(offset, R(4.0) * sdfThreshold(hit.t * length(ray.direction)));
 #endif
   return offset;

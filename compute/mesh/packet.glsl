@@ -136,7 +136,7 @@ void tracePacketInstance(MeshInstance inst, uint index, Ray rays[VKM_PACKET_RAYS
         vec3 v2 = vec3(VKM_LANE(t.x, 2), VKM_LANE(t.y, 2), VKM_LANE(t.z, 2));
         uint id = floatBitsToUint(VKM_LANE(t.w, 0));
 #if VKM_HAS_BACKFACE_CULLING
-        bool cullBack = (materials[VKM_MESH_INFO(id).material & ~VKM_MESH_FLAT].flags & VKM_MATERIAL_CULL_BACKFACES) != 0u;
+        bool cullBack = backFaceCulled(id, inst.material);
 #endif
         [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
           real tHit;

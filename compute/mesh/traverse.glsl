@@ -31,10 +31,19 @@ bool hitBox(vec3 lo, vec3 hi, WatertightRay r, real tMin, real tMax, out real tE
   return tEnter <= lessOf(lessOf(far.x, far.y), far.z) * VKM_BOX_SLACK && tEnter <= tMax;
 }
 
+#if VKM_HAS_BACKFACE_CULLING
+// Whether a triangle seen from behind is not hit: by its instance's material override where the
+// instance has one (`instanceMaterial`), else by the triangle's own material.
+bool backFaceCulled(uint triangle, uint instanceMaterial) {
+  uint m = instanceMaterial != VKM_NO_MATERIAL ? instanceMaterial : VKM_MESH_INFO(triangle).material & ~VKM_MESH_FLAT;
+  return (materials[m].flags & VKM_MATERIAL_CULL_BACKFACES) != 0u;
+}
+#endif
+
 // The closest hit of one leaf's triangles (anyHit: the first); returns true when it found one
-// below `best`.
-bool intersectLeaf(uint ref, WatertightRay r, real tMin, bool anyHit, inout real best, inout uint triangle,
-                   inout vec2r barycentric) {
+// below `best`. `instanceMaterial`: the instance's material override (back-face culling).
+bool intersectLeaf(uint ref, WatertightRay r, real tMin, bool anyHit, uint instanceMaterial, inout real best,
+                   inout uint triangle, inout vec2r barycentric) {
   uint first = ref & VKM_BVH_FIRST_MASK, count = ((ref >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
   bool found = false;
   for (uint i = first; i < first + count; ++i) {
@@ -45,10 +54,7 @@ bool intersectLeaf(uint ref, WatertightRay r, real tMin, bool anyHit, inout real
     if (!intersectTriangle(r, vec3r(tri.v0.xyz), vec3r(tri.v1.xyz), vec3r(tri.v2.xyz), tMin, best, t, b, front)) continue;
     uint id = floatBitsToUint(tri.v0.w);
 #if VKM_HAS_BACKFACE_CULLING
-    if (!front) {
-      uint m = VKM_MESH_INFO(id).material & ~VKM_MESH_FLAT;
-      if ((materials[m].flags & VKM_MATERIAL_CULL_BACKFACES) != 0u) continue;
-    }
+    if (!front && backFaceCulled(id, instanceMaterial)) continue;
 #endif
     best = t;
     triangle = id;
@@ -60,8 +66,8 @@ bool intersectLeaf(uint ref, WatertightRay r, real tMin, bool anyHit, inout real
 }
 
 // One instance's bottom level: the closest hit below `best` (or any, for shadow rays).
-bool traverseMesh(uint root, WatertightRay r, real tMin, bool anyHit, inout real best, inout uint triangle,
-                  inout vec2r barycentric) {
+bool traverseMesh(uint root, WatertightRay r, real tMin, bool anyHit, uint instanceMaterial, inout real best,
+                  inout uint triangle, inout vec2r barycentric) {
   uint stack[VKM_BVH_STACK_SIZE];
   uint depth = 0u, node = root;
   bool found = false;
@@ -72,12 +78,12 @@ bool traverseMesh(uint root, WatertightRay r, real tMin, bool anyHit, inout real
     bool hitL = hitBox(n.leftMin.xyz, n.leftMax.xyz, r, tMin, best, tl);
     bool hitR = right != VKM_BVH_EMPTY && hitBox(n.rightMin.xyz, n.rightMax.xyz, r, tMin, best, tr);
     if (hitL && (left & VKM_BVH_LEAF) != 0u) {
-      found = intersectLeaf(left, r, tMin, anyHit, best, triangle, barycentric) || found;
+      found = intersectLeaf(left, r, tMin, anyHit, instanceMaterial, best, triangle, barycentric) || found;
       if (found && anyHit) return true;
       hitL = false;
     }
     if (hitR && (right & VKM_BVH_LEAF) != 0u) {
-      found = intersectLeaf(right, r, tMin, anyHit, best, triangle, barycentric) || found;
+      found = intersectLeaf(right, r, tMin, anyHit, instanceMaterial, best, triangle, barycentric) || found;
       if (found && anyHit) return true;
       hitR = false;
     }
@@ -102,7 +108,7 @@ bool traceInstance(uint k, Ray ray, real tMin, bool anyHit, inout Hit hit) {
   WatertightRay local = watertightRay(instancePoint(inst, ray.origin), instanceVector(inst, ray.direction));
   uint triangle = 0u;
   vec2r barycentric = vec2r(0);
-  if (!traverseMesh(inst.root, local, tMin, anyHit, hit.t, triangle, barycentric)) return false;
+  if (!traverseMesh(inst.root, local, tMin, anyHit, inst.material, hit.t, triangle, barycentric)) return false;
   hit.primitive = meshPrimitiveBase() + inst.id;
   hit.triangle = triangle;
   hit.barycentric = barycentric;
@@ -119,10 +125,28 @@ void resolveMeshMaterial(inout Hit hit) {
 bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
 #if VKM_MESH_RAYQUERY
   rayQueryEXT q;
+#if VKM_HAS_BACKFACE_CULLING
+  // Every triangle a candidate (no opaque fast path), so the material decides: a back face of a
+  // culling material is not committed. The facing is the BVH backend's (counter-clockwise side
+  // towards the ray), from the triangle in object space, whatever the driver's winding rule.
+  uint flags = gl_RayFlagsNoOpaqueEXT | (anyHit ? gl_RayFlagsTerminateOnFirstHitEXT : 0u);
+  rayQueryInitializeEXT(q, meshAccel, flags, 0xffu, vec3(ray.origin), float(tMin), vec3(ray.direction), float(hit.t));
+  while (rayQueryProceedEXT(q)) {
+    if (rayQueryGetIntersectionTypeEXT(q, false) != gl_RayQueryCandidateIntersectionTriangleEXT) continue;
+    MeshInstance candidate = meshInstances[uint(rayQueryGetIntersectionInstanceCustomIndexEXT(q, false))];
+    uint triangle = candidate.firstTriangle + uint(rayQueryGetIntersectionPrimitiveIndexEXT(q, false));
+    MeshTriangleInfo info = VKM_MESH_INFO(triangle);
+    vec3 a = VKM_MESH_VERTEX(info.v0).positionU.xyz, b = VKM_MESH_VERTEX(info.v1).positionU.xyz,
+         c = VKM_MESH_VERTEX(info.v2).positionU.xyz;
+    bool front = dot(cross(b - a, c - a), rayQueryGetIntersectionObjectRayDirectionEXT(q, false)) < 0.0;
+    if (front || !backFaceCulled(triangle, candidate.material)) rayQueryConfirmIntersectionEXT(q);
+  }
+#else
   uint flags = gl_RayFlagsOpaqueEXT | (anyHit ? gl_RayFlagsTerminateOnFirstHitEXT : 0u);
   rayQueryInitializeEXT(q, meshAccel, flags, 0xffu, vec3(ray.origin), float(tMin), vec3(ray.direction), float(hit.t));
   while (rayQueryProceedEXT(q)) {
   }
+#endif
   if (rayQueryGetIntersectionTypeEXT(q, true) != gl_RayQueryCommittedIntersectionTriangleEXT) return false;
   uint id = uint(rayQueryGetIntersectionInstanceCustomIndexEXT(q, true));
   MeshInstance inst = meshInstances[id];

@@ -3,7 +3,7 @@
 // than 2e-3 (absolute, linear); the test fails when more than 0.05% of pixels fail or any differs
 // by more than 0.05. A failure writes the image, the reference and their difference next to the
 // build. VKMARCH_UPDATE_REFERENCES=1 rewrites the references instead (an explicit act, reviewed in
-// the diff).
+// the diff); each records the device and driver that produced it.
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
@@ -36,7 +36,14 @@ TEST_P(GoldenTest, MatchesReference) {
 
   const char* update = std::getenv("VKMARCH_UPDATE_REFERENCES");
   if (update && std::string(update) == "1") {
-    writeImage(reference, image);
+    // The reference records what produced it: a failure on another driver reads as such.
+    OIIO::ImageSpec refSpec(int(image.width), int(image.height), 3, OIIO::TypeDesc::FLOAT);
+    refSpec.attribute("vkmarch:device", gpu().info().name);
+    refSpec.attribute("vkmarch:driver", gpu().info().driverInfo);
+    refSpec.attribute("vkmarch:settings", "float, " + std::to_string(std::min(scene.samplesPerPixel, 2u)) + " spp, " +
+                                              std::to_string(image.width) + "x" + std::to_string(image.height));
+    OIIO::ImageBuf out(refSpec, image.rgb.data());
+    ASSERT_TRUE(out.write(reference)) << out.geterror();
     GTEST_SKIP() << "reference written: " << reference;
   }
   ASSERT_TRUE(std::filesystem::exists(reference)) << reference << " is missing; run with VKMARCH_UPDATE_REFERENCES=1";
@@ -56,7 +63,9 @@ TEST_P(GoldenTest, MatchesReference) {
     OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(got, ref);
     diff.write((outDir / (name + "-difference.exr")).string());
   }
-  EXPECT_TRUE(ok) << name << ": " << result.nwarn << " pixels over " << kPixelTolerance << ", " << result.nfail
+  std::string producedBy = ref.spec().get_string_attribute("vkmarch:driver", "an unrecorded driver");
+  EXPECT_TRUE(ok) << name << " (reference from " << producedBy << ", this run on " << gpu().info().driverInfo
+                  << "): " << result.nwarn << " pixels over " << kPixelTolerance << ", " << result.nfail
                   << " over " << kFailTolerance << ", max error " << result.maxerror << " at (" << result.maxx << ", "
                   << result.maxy << "); images written to " << outDir;
 }

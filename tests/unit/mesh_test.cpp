@@ -166,23 +166,53 @@ TEST_F(MeshTest, RaysThroughSharedEdgesAndVerticesNeverMiss) {
   }
 }
 
-TEST_F(MeshTest, BackFacesAreCulledPerMaterial) {
-  for (bool cull : {false, true}) {
-    SceneDesc scene = parseScene(std::string(R"({"materials": {"m": {"backfaces": ")") + (cull ? "cull" : "show") + "\"}}}",
-                                 "<test>");
-    auto tri = std::make_shared<TriangleMesh>();
-    tri->positions = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};  // counter-clockwise seen from +z
-    tri->triangles = {{0, 1, 2}};
-    tri->triangleMaterial = {0};
-    tri->materials.emplace_back();
-    addMesh(scene, tri, {glm::dmat4(1.0)}, 1u);
-    std::vector<ProbeResult> got = probe(scene, {{{0, 0, 2}, {0, 0, -1}}, {{0, 0, -2}, {0, 0, 1}}}, Precision::Float);
-    EXPECT_TRUE(got[0].hit) << "the front face";
-    EXPECT_EQ(got[1].hit, !cull) << "the back face, cull " << cull;
-    if (got[0].hit) {
-      EXPECT_NEAR(got[0].normal.z, 1.0, 1e-6) << "flat: the face normal";
+// Back faces are culled by the material that shades the hit: the instance's override where it
+// has one, else the triangle's own. Every combination, on both mesh backends.
+TEST_F(MeshTest, BackFacesAreCulledByTheShadingMaterial) {
+  SceneDesc base = parseScene(R"({"materials": {"show": {"backfaces": "show"}, "cull": {"backfaces": "cull"}}})", "<test>");
+  auto index = [&](const std::string& name) {
+    for (uint32_t i = 0; i < base.materials.size(); ++i)
+      if (base.materials[i].name == name) return i;
+    ADD_FAILURE() << "no material " << name;
+    return 0u;
+  };
+  const uint32_t show = index("show"), cull = index("cull");
+  ASSERT_FALSE(base.materials[show].cullBackFaces);
+  ASSERT_TRUE(base.materials[cull].cullBackFaces);
+  struct Case {
+    uint32_t triangleMaterial;
+    std::optional<uint32_t> instanceMaterial;
+    bool backHit;
+  };
+  const Case cases[] = {{show, std::nullopt, true}, {cull, std::nullopt, false}, {show, cull, false}, {cull, show, true}};
+  std::vector<bool> backends{false};
+  if (gpu().info().rayQuery) backends.push_back(true);
+  for (bool rayQuery : backends)
+    for (const Case& c : cases) {
+      SCOPED_TRACE(std::string(rayQuery ? "ray query" : "bvh") + ", triangle material " + std::to_string(c.triangleMaterial) +
+                   ", instance override " + (c.instanceMaterial ? std::to_string(*c.instanceMaterial) : "none"));
+      SceneDesc scene = base;
+      auto tri = std::make_shared<TriangleMesh>();
+      tri->positions = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};  // counter-clockwise seen from +z
+      tri->triangles = {{0, 1, 2}};
+      tri->triangleMaterial = {0};
+      tri->materials.emplace_back();
+      MeshDesc d;
+      d.mesh = tri;
+      d.materials = {c.triangleMaterial};
+      scene.meshes.push_back(d);
+      MeshInstanceDesc inst;
+      inst.mesh = 0;
+      inst.material = c.instanceMaterial;
+      scene.meshInstances.push_back(inst);
+      std::vector<ProbeResult> got =
+          probe(scene, {{{0, 0, 2}, {0, 0, -1}}, {{0, 0, -2}, {0, 0, 1}}}, Precision::Float, rayQuery);
+      EXPECT_TRUE(got[0].hit) << "the front face";
+      EXPECT_EQ(got[1].hit, c.backHit) << "the back face";
+      if (got[0].hit) {
+        EXPECT_NEAR(got[0].normal.z, 1.0, 1e-6) << "flat: the face normal";
+      }
     }
-  }
 }
 
 TEST_F(MeshTest, RayQueryBackendAgreesWithTheBvh) {
