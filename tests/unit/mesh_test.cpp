@@ -394,6 +394,32 @@ TEST_F(MeshTest, TexelAndAddressFetchesRenderTheSameImage) {
   EXPECT_GT(covered, images[0].size() / 3 / 10);  // the meshes are in the picture
 }
 
+// Secondary rays leave a mesh hit by the mesh's own offset, whatever else the scene holds: an SDF
+// object out of sight (under the ground) leaves every pixel as it was. Mesh ids follow the SDF
+// ids, and a test by id once gave mesh hits the SDF's larger offset (one pixel of the knot read
+// 0.046 with the SDF object, 0.208 without).
+TEST_F(MeshTest, AnSdfObjectElsewhereLeavesMeshShadingAlone) {
+  SceneDesc scene = loadScene(sourcePath("../scenes/mixed.json"));
+  scene.sdfObjects.clear();
+  SceneDesc hidden = parseScene(R"({"objects": [{"type": "sdf", "shape": {"type": "sphere", "radius": 0.01,
+                                   "transform": {"translate": [0, -500, 0]}}}]})", "<test>");
+  SceneDesc withSdf = scene;
+  withSdf.sdfObjects = hidden.sdfObjects;
+  RenderSettings settings;
+  settings.progress = false;
+  settings.width = 160, settings.height = 90;
+  settings.meshPackets = false;  // both ray by ray (a scene with SDF objects is)
+  std::vector<float> a = Renderer(gpu(), scene, settings).render().rgb, b = Renderer(gpu(), withSdf, settings).render().rgb;
+  ASSERT_EQ(a.size(), b.size());
+  size_t differ = 0;
+  float worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    differ += std::abs(a[i] - b[i]) > 1e-3f;
+    worst = std::max(worst, std::abs(a[i] - b[i]));
+  }
+  EXPECT_EQ(differ, 0u) << "largest difference " << worst;
+}
+
 // 2.9 million triangles: 139 MB of triangles alone, past maxStorageBufferRange (128 MiB); the
 // arrays are read as texel buffers (8.7M texels) or through device addresses.
 class LargeMeshTest : public MeshTest, public ::testing::WithParamInterface<MeshFetch> {};
