@@ -24,6 +24,7 @@ add_library(engine STATIC
   scene/sdf.cpp
   scene/quality_preset.cpp
   mesh/mesh_loader.cpp
+  mesh/mesh_file_checks.cpp
   mesh/mesh_generator.cpp
   mesh/bvh.cpp
   gpu/mesh_packing.cpp
@@ -59,6 +60,7 @@ target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)
 
 add_library(vkmarch_cli STATIC
   cli/common_options.cpp
+  cli/number_checks.cpp
   cli/stats_json.cpp
   cli/render_command.cpp
   cli/bench_command.cpp

@@ -115,7 +115,10 @@ void writeParetoPlot(const std::string& path, const TradeResult& result) {
     pls->col0(kInk);
     pls->mtex("t", -1.5, 0.98, 1.0, "grey: one knob, blue: combinations, green: presets, red: the scene's own, orange: front");
   }  // the stream's destructor finishes the file
-  if (!std::filesystem::exists(temp)) fail(ErrorKind::Internal, path + ": PLplot wrote no image (pngcairo driver missing?)");
+  if (!std::filesystem::exists(temp)) {
+    discardTemporary(temp);
+    fail(ErrorKind::Internal, path + ": PLplot wrote no image (pngcairo driver missing?)");
+  }
   commitTemporary(temp, path);
 }
 

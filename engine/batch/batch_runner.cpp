@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -18,6 +19,7 @@
 
 #include "core/error.h"
 #include "core/timer.h"
+#include "io/atomic_file.h"
 #include "io/image_writer.h"
 #include "io/progress.h"
 #include "render/renderer.h"
@@ -25,20 +27,29 @@
 namespace vkm {
 namespace {
 
-std::optional<long> envNumber(const char* name) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return std::nullopt;
+// A whole decimal integer, or nothing when it is not one or does not fit 64 bits.
+std::optional<long long> parseInteger(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  errno = 0;
   char* end = nullptr;
-  long n = std::strtol(v, &end, 10);
-  if (*end) fail(ErrorKind::Input, std::string(name) + "=" + v + ": expected an integer");
+  long long n = std::strtoll(text.c_str(), &end, 10);
+  if (*end || errno == ERANGE) return std::nullopt;
   return n;
 }
 
-Shard checkedShard(long index, long count, const std::string& source) {
+std::optional<long long> envNumber(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return std::nullopt;
+  std::optional<long long> n = parseInteger(v);
+  if (!n) fail(ErrorKind::Input, std::string(name) + "=" + v + ": expected an integer (64 bits)");
+  return n;
+}
+
+Shard checkedShard(long long index, long long count, const std::string& source) {
   if (count < 1 || index < 0 || index >= count)
     fail(ErrorKind::Input, source + ": shard " + std::to_string(index) + " of " + std::to_string(count) +
                                " is out of range (need 0 <= i < N)");
-  return {static_cast<uint32_t>(index), static_cast<uint32_t>(count)};
+  return {static_cast<uint64_t>(index), static_cast<uint64_t>(count)};
 }
 
 // The watchdog: a frame past its deadline cannot be interrupted on a software device (there is
@@ -100,7 +111,14 @@ class Writer {
     unsigned n = std::clamp(std::thread::hardware_concurrency(), 1u, 4u);
     for (unsigned i = 0; i < n; ++i) threads_.emplace_back([this] { run(); });
   }
-  ~Writer() { close(); }
+  // Joins the threads; a failure not yet reported by push or close is dropped here (a destructor
+  // must not throw: it runs while another error unwinds the batch).
+  ~Writer() {
+    try {
+      close();
+    } catch (...) {
+    }
+  }
   void push(const std::string& path, RenderedImage image, size_t record) {
     std::unique_lock lock(mutex_);
     room_.wait(lock, [&] { return queue_.size() < kMaxWaiting || error_; });
@@ -172,17 +190,18 @@ class Writer {
 
 Shard shardFromEnvironment(const std::string& flag) {
   if (!flag.empty()) {
-    long i = 0, n = 0;
-    char tail = 0;
-    if (std::sscanf(flag.c_str(), "%ld/%ld%c", &i, &n, &tail) != 2)
-      fail(ErrorKind::Input, "--shard " + flag + ": expected i/N, e.g. 0/4");
-    return checkedShard(i, n, "--shard " + flag);
+    size_t slash = flag.find('/');
+    std::optional<long long> i = slash == std::string::npos ? std::nullopt : parseInteger(flag.substr(0, slash));
+    std::optional<long long> n = slash == std::string::npos ? std::nullopt : parseInteger(flag.substr(slash + 1));
+    if (!i || !n) fail(ErrorKind::Input, "--shard " + flag + ": expected i/N (integers), e.g. 0/4");
+    return checkedShard(*i, *n, "--shard " + flag);
   }
   if (auto id = envNumber("SLURM_ARRAY_TASK_ID")) {
     auto count = envNumber("SLURM_ARRAY_TASK_COUNT");
     if (!count) fail(ErrorKind::Input, "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not");
-    long min = envNumber("SLURM_ARRAY_TASK_MIN").value_or(0);
-    return checkedShard(*id - min, *count, "SLURM_ARRAY_TASK_ID");
+    long long min = envNumber("SLURM_ARRAY_TASK_MIN").value_or(0), index = 0;
+    if (__builtin_sub_overflow(*id, min, &index)) index = -1;  // out of range either way
+    return checkedShard(index, *count, "SLURM_ARRAY_TASK_ID");
   }
   if (auto index = envNumber("JOB_COMPLETION_INDEX")) {
     auto count = envNumber("VKMARCH_SHARD_COUNT");
@@ -193,11 +212,12 @@ Shard shardFromEnvironment(const std::string& flag) {
   return {};
 }
 
-bool outputComplete(const std::string& path) {
+bool outputComplete(const std::string& path, uint32_t width, uint32_t height) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return false;
   OIIO::ImageBuf image(path);
-  return image.read(0, 0, true, OIIO::TypeDesc::FLOAT) && image.spec().width > 0;
+  return image.read(0, 0, true, OIIO::TypeDesc::FLOAT) && image.spec().width == int(width) &&
+         image.spec().height == int(height);
 }
 
 std::string fileChecksum(const std::string& path) {
@@ -219,7 +239,16 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
   std::vector<const FrameTask*> mine;
   for (const FrameTask& t : job.frames)
     if (t.index % options.shard.count == options.shard.index) mine.push_back(&t);
-  // Check every output path before any work.
+  // Check every output path before any work, and before making any folder: first the formats and
+  // that each missing folder can be made (its nearest existing ancestor is a writable folder),
+  // then the folders, then every path as a whole.
+  for (const FrameTask* t : mine) {
+    checkOutputFormat(t->output);
+    std::filesystem::path ancestor = std::filesystem::path(t->output).parent_path();
+    std::error_code ec;
+    while (!ancestor.empty() && !std::filesystem::exists(ancestor, ec)) ancestor = ancestor.parent_path();
+    checkWritablePath((ancestor.empty() ? std::filesystem::path(".") : ancestor) / "x");
+  }
   for (const FrameTask* t : mine) {
     std::filesystem::path parent = std::filesystem::path(t->output).parent_path();
     std::error_code ec;
@@ -248,10 +277,10 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
     uint64_t pixels = uint64_t(t->scene.width) * t->scene.height;
     uint32_t capacity = static_cast<uint32_t>(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(pixels, 1), 1, 256));
     if (batchViews && t->views >= 0 && pixels <= 256 * 256 && capacity > 1 &&
-        !(options.resume && outputComplete(t->output))) {
+        !(options.resume && outputComplete(t->output, t->scene.width, t->scene.height))) {
       std::vector<const FrameTask*> group{t};
       while (group.size() < capacity && ti + 1 < mine.size() && mine[ti + 1]->views == t->views &&
-             !(options.resume && outputComplete(mine[ti + 1]->output)))
+             !(options.resume && outputComplete(mine[ti + 1]->output, mine[ti + 1]->scene.width, mine[ti + 1]->scene.height)))
         group.push_back(mine[++ti]);
       watchdog.start(t->label + " and " + std::to_string(group.size() - 1) + " more views");
       Stopwatch watch;
@@ -283,7 +312,7 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
       progress.update(done);
       continue;
     }
-    if (options.resume && outputComplete(t->output)) {
+    if (options.resume && outputComplete(t->output, t->scene.width, t->scene.height)) {
       record.skipped = true;
       record.checksum = fileChecksum(t->output);
       ++result.skipped;
@@ -313,6 +342,7 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
   progress.finish();
   for (auto [i, sum] : writer.checksums()) result.frames[i].checksum = sum;
   result.seconds = total.ms() * 1e-3;
+  result.validationMessages = ctx.validationMessages();
   return result;
 }
 

@@ -14,7 +14,7 @@
 namespace vkm {
 
 struct Shard {
-  uint32_t index = 0, count = 1;  // frames whose index % count == index
+  uint64_t index = 0, count = 1;  // frames whose index % count == index (64 bits: counts are user numbers)
 };
 
 // --shard i/N, else SLURM_ARRAY_TASK_ID (minus SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT,
@@ -49,12 +49,14 @@ struct BatchResult {
   uint32_t rendered = 0, skipped = 0, renderers = 0;
   uint32_t batchedDispatches = 0;  // multi-view frames
   double seconds = 0;
+  uint64_t validationMessages = 0;  // from the Vulkan validation layer, when it is on
 };
 
 BatchResult runBatch(const JobDesc& job, const BatchOptions& options);
 
-// True when `path` holds a complete image that OpenImageIO reads to the end.
-bool outputComplete(const std::string& path);
+// True when `path` holds a complete width x height image that OpenImageIO reads to the end (an
+// earlier render of another size is not the frame).
+bool outputComplete(const std::string& path, uint32_t width, uint32_t height);
 std::string fileChecksum(const std::string& path);
 
 }  // namespace vkm

@@ -7,6 +7,7 @@
 
 #include "batch/keyframes.h"
 #include "core/error.h"
+#include "io/atomic_file.h"
 #include "scene/json_reader.h"
 #include "scene/scene_loader.h"
 
@@ -68,11 +69,24 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
   SceneDesc base = sceneFile(scenes, scenePath);
   applyImageOverrides(a, base);
   const Json& range = a.raw("frames");
-  if (!range.is_array() || range.size() != 2 || !range[0].is_number_integer() || !range[1].is_number_integer() ||
-      range[0].get<int64_t>() > range[1].get<int64_t>())
-    a.fail("frames", "expected [first, last] integers with first <= last");
-  int64_t first = range[0].get<int64_t>(), last = range[1].get<int64_t>();
-  if (last - first >= 1000000) a.fail("frames", "more than a million frames");
+  // Frame numbers within +-kMaxFrameNumber: exact as doubles (keyframe interpolation), and the
+  // loop over them cannot overflow.
+  auto frameNumber = [&](size_t i) -> int64_t {
+    const Json& v = range[i];
+    bool ok = v.is_number_integer() && !(v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(kMaxFrameNumber)) &&
+              v.get<int64_t>() >= -kMaxFrameNumber && v.get<int64_t>() <= kMaxFrameNumber;
+    if (!ok)
+      a.fail("frames", "expected [first, last] integers with first <= last, each within +-" +
+                           std::to_string(kMaxFrameNumber));
+    return v.get<int64_t>();
+  };
+  if (!range.is_array() || range.size() != 2) a.fail("frames", "expected [first, last] integers with first <= last");
+  int64_t first = frameNumber(0), last = frameNumber(1);
+  if (first > last) a.fail("frames", "expected [first, last] integers with first <= last");
+  if (last - first >= kMaxAnimationFrames)
+    a.fail("frames", "more than " + std::to_string(kMaxAnimationFrames) + " frames in one animation");
+  if (job.frames.size() + size_t(last - first + 1) > kMaxJobFrames)
+    a.fail("frames", "the job would have more than " + std::to_string(kMaxJobFrames) + " frames");
   std::string pattern = a.string("output");
   if (first != last) formatFramePath(pattern, first, job.file, a.pointer("output"));  // checks the pattern
 
@@ -133,8 +147,11 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
     if (!positions.empty()) cam.position = interpolate(positions, x);
     if (!targets.empty()) cam.lookAt = interpolate(targets, x);
     if (!fovs.empty()) cam.fovY = interpolate(fovs, x);
-    if (!(glm::length(cam.lookAt - cam.position) > 0))
+    glm::dvec3 view = cam.lookAt - cam.position;
+    if (!(glm::length(view) > 0))
       a.fail("camera", "at frame " + std::to_string(f) + " the camera position meets look_at");
+    if (!(glm::length(glm::cross(view / glm::length(view), cam.up)) > 1e-9))
+      a.fail("camera", "at frame " + std::to_string(f) + " the camera looks along its up direction");
     for (const LightTrack& t : lightTracks) {
       LightDesc& l = task.scene.lights[t.light];
       if (!t.positions.empty()) l.position = interpolate(t.positions, x);
@@ -156,8 +173,8 @@ std::string formatFramePath(const std::string& pattern, int64_t frame, const std
     size_t end = at + 1;
     int width = 0;
     bool zero = end < pattern.size() && pattern[end] == '0';
-    while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end])))
-      width = width * 10 + (pattern[end++] - '0');
+    while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end])) && width <= 12)
+      width = width * 10 + (pattern[end++] - '0');  // stops past 12: no overflow
     if (end < pattern.size() && pattern[end] == 'd' && width <= 12 && pattern.find('%', end) == std::string::npos) {
       std::string number = std::to_string(frame);
       if (int(number.size()) < width) number.insert(0, size_t(width) - number.size(), zero ? '0' : ' ');
@@ -199,7 +216,7 @@ JobDesc jobFromJson(const Json& json, const std::string& file) {
   // Two frames writing one file would lose one of them.
   std::map<std::string, std::string> outputs;
   for (const FrameTask& t : job.frames)
-    if (auto [it, fresh] = outputs.emplace(t.output, t.label); !fresh)
+    if (auto [it, fresh] = outputs.emplace(fileIdentity(t.output), t.label); !fresh)
       failAt(job.file, t.label, "writes " + t.output + ", which " + it->second + " writes too");
   return job;
 }

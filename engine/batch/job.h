@@ -10,6 +10,11 @@
 
 namespace vkm {
 
+// Limits checked while a job is read, before any frame is expanded.
+inline constexpr int64_t kMaxFrameNumber = 1000000000000000;  // |frame| <= 1e15: exact as a double
+inline constexpr int64_t kMaxAnimationFrames = 1000000;       // frames in one animation
+inline constexpr size_t kMaxJobFrames = 1000000;              // frames in a whole job
+
 struct FrameTask {
   uint32_t index;       // position in the job's frame list (shards pick by it)
   std::string output;   // resolved path

@@ -5,6 +5,7 @@
 
 #include "batch/batch_runner.h"
 #include "cli/commands.h"
+#include "cli/number_checks.h"
 #include "cli/stats_json.h"
 #include "io/atomic_file.h"
 #include "scene/quality_preset.h"
@@ -70,9 +71,10 @@ int runBatchCommand(const BatchCliOptions& opt) {
   BatchResult result = runBatch(job, options);
   double renderSeconds = 0;
   for (const FrameRecord& f : result.frames) renderSeconds += f.ms * 1e-3;
-  std::printf("batch %s: shard %u/%u, %u frames rendered, %u already complete (resume), %u renderer(s), "
+  std::printf("batch %s: shard %llu/%llu, %u frames rendered, %u already complete (resume), %u renderer(s), "
               "%u multi-view frame(s), %.2f s\n",
-              opt.job.c_str(), options.shard.index, options.shard.count, result.rendered, result.skipped,
+              opt.job.c_str(), static_cast<unsigned long long>(options.shard.index),
+              static_cast<unsigned long long>(options.shard.count), result.rendered, result.skipped,
               result.renderers, result.batchedDispatches, result.seconds);
   std::printf("  %.1f images/s overall (encoding and writing included), %.1f images/s rendering alone\n",
               result.seconds > 0 ? result.rendered / result.seconds : 0.0,
@@ -89,7 +91,7 @@ int runBatchCommand(const BatchCliOptions& opt) {
                                  {"seconds", result.seconds},
                                  {"frames", frames}});
   }
-  return 0;
+  return validationExitCode(result.validationMessages);
 }
 
 }  // namespace
@@ -103,7 +105,7 @@ Command addBatchCommand(CLI::App& app) {
                   "JOB_COMPLETION_INDEX/VKMARCH_SHARD_COUNT, else all)");
   sub->add_flag("--resume", opt->resume, "skip frames whose output file is already complete");
   sub->add_option("--frame-timeout", opt->frameTimeout, "seconds a frame may take before the batch stops")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(finiteRange(0.0, 1e9));
   sub->add_option("--summary", opt->summary, "write a JSON summary (per frame: output, ms, rays, checksum)");
   sub->add_option("--device", opt->device, "auto, cpu or a device index");
   sub->add_option("--view-batching", opt->viewBatching,
@@ -114,9 +116,9 @@ Command addBatchCommand(CLI::App& app) {
       ->check(CLI::IsMember({"draft", "preview", "final", "reference"}));
   auto* maxError = sub->add_option("--max-error", opt->choice.maxError,
                                    "each scene with the fastest measured setting whose error (--metric) is at most this")
-                       ->check(CLI::NonNegativeNumber);
+                       ->check(nonNegativeNumber());
   sub->add_option("--budget-ms", opt->choice.budgetMs, "each scene with the most accurate measured setting within this")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->excludes(maxError);
   sub->add_option("--metric", opt->choice.metric, "the error --max-error and --budget-ms go by")
       ->check(CLI::IsMember(errorMetricNames()))

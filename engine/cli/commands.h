@@ -89,5 +89,6 @@ void parseTradeSize(const std::string& text, const SceneDesc& scene, uint32_t& w
 
 // Non-zero when validation was fatal and saw messages (VKMARCH_VALIDATION=fatal).
 int validationExitCode(const Context& ctx);
+int validationExitCode(uint64_t messages);
 
 }  // namespace vkm::cli

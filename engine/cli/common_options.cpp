@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "cache/disk_cache.h"
+#include "cli/number_checks.h"
 #include "scene/quality_preset.h"
 
 #include "cli/commands.h"
@@ -37,7 +38,7 @@ void CommonOptions::add(CLI::App& app) {
   app.add_option("--light-cutoff", lightCutoff,
                  "light culling: a point, spot or Warn light sample weaker than this (attenuated, max rgb) is "
                  "skipped with its shadow ray (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   app.add_option("--seed", seed, "sample-sequence seed: renders with different seeds share no sample positions");
   app.add_option("--sampler", sampler,
                  "sample pattern in a pixel: stratified (jittered grid), regular (grid centres, as POV-Ray), sobol "
@@ -46,7 +47,7 @@ void CommonOptions::add(CLI::App& app) {
   app.add_option("--aa-threshold", aaThreshold,
                  "adaptive antialiasing: pixels differing from a neighbour by more than this (rgb, display range) get "
                  "--aa-samples more samples (0: off)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finiteRange(0.0, 1.0));
   app.add_option("--aa-samples", aaSamples, "adaptive antialiasing: extra samples of a refined pixel")
       ->check(CLI::Range(1u, 65536u));
   app.add_option("--shader", shader,
@@ -73,23 +74,23 @@ void CommonOptions::add(CLI::App& app) {
   app.add_option("--max-depth", maxDepth, "secondary bounces per camera ray (reflection, refraction)")
       ->check(CLI::Range(0, VKM_RAY_STACK_SIZE - 1));
   app.add_option("--min-contribution", minContribution, "secondary rays weighing less are not traced")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finiteRange(0.0, 1.0));
   app.add_option("--sdf-max-steps", sdfMaxSteps, "sphere-tracing steps per ray and SDF object")
       ->check(CLI::Range(1u, 1u << 20));
   app.add_option("--sdf-threshold", sdfThreshold, "SDF hit threshold relative to the distance t (pixel footprint)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_option("--sdf-threshold-absolute", sdfThresholdAbsolute, "SDF hit threshold floor in world units")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   app.add_option("--sdf-max-distance", sdfMaxDistance, "sphere tracing stops this far along a ray")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_option("--sdf-relaxation", sdfRelaxation, "over-relaxation omega of enhanced sphere tracing, [1, 2) (1: plain)")
-      ->check(CLI::Range(1.0, 1.999));
+      ->check(finiteRange(1.0, 1.999));
   app.add_option("--sdf-normals", sdfNormals, "SDF normals: tetrahedron (4 evaluations) or central (6)")
       ->check(CLI::IsMember({"tetrahedron", "central"}));
   app.add_option("--sdf-bounds", sdfBounds, "march only inside each SDF object's bounding sphere: on or off")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--penumbra", penumbra, "K: every light casts soft SDF shadows with penumbra factor K (0: hard)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   app.add_option("--mesh-backend", meshBackend,
                  "mesh traversal: bvh (the project's), rayquery (the driver's acceleration structures), auto")
       ->check(CLI::IsMember({"auto", "bvh", "rayquery"}))
@@ -170,11 +171,13 @@ void CommonOptions::applyTo(SceneDesc& scene) const {
     q.bvhQuality = bvhQuality == "fast" ? BvhBuildQuality::Fast : bvhQuality == "high" ? BvhBuildQuality::High : BvhBuildQuality::Balanced;
 }
 
-int validationExitCode(const Context& ctx) {
-  if (validationFromEnvironment() != Validation::Fatal || ctx.validationMessages() == 0) return 0;
+int validationExitCode(uint64_t messages) {
+  if (validationFromEnvironment() != Validation::Fatal || messages == 0) return 0;
   std::fprintf(stderr, "vkmarch: %llu validation message(s) (VKMARCH_VALIDATION=fatal)\n",
-               static_cast<unsigned long long>(ctx.validationMessages()));
+               static_cast<unsigned long long>(messages));
   return 5;
 }
+
+int validationExitCode(const Context& ctx) { return validationExitCode(ctx.validationMessages()); }
 
 }  // namespace vkm::cli

@@ -8,6 +8,7 @@
 #include "accuracy/image_metrics.h"
 #include "accuracy/trade_table.h"
 #include "cli/commands.h"
+#include "cli/number_checks.h"
 #include "cli/stats_json.h"
 #include "core/error.h"
 #include "io/heat_map.h"
@@ -65,7 +66,7 @@ Command addCompareCommand(CLI::App& app) {
   sub->add_option("reference", opt->reference, "the reference image, same size")->required();
   sub->add_option("--json", opt->json, "write the metrics as JSON (- for stdout)");
   sub->add_option("--heatmap", opt->heatmap, "write the per-pixel error as a log-scale heat map with a colour bar");
-  sub->add_option("--max-error", opt->maxError, "exit 2 unless the metric is at most this")->check(CLI::NonNegativeNumber);
+  sub->add_option("--max-error", opt->maxError, "exit 2 unless the metric is at most this")->check(nonNegativeNumber());
   sub->add_option("--metric", opt->metric, "the metric --max-error bounds")
       ->check(CLI::IsMember(errorMetricNames()))
       ->capture_default_str();

@@ -3,11 +3,16 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "cli/commands.h"
+#include "cli/number_checks.h"
 #include "core/error.h"
+#include "core/text.h"
+#include "io/atomic_file.h"
 
 int main(int argc, char** argv) {
+  vkm::removeTemporariesOnSignals();  // an interrupted render leaves no partial file
   CLI::App app{"vkmarch: classic-illumination ray marcher on Vulkan compute (lavapipe or a GPU)"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", "vkmarch 0.1.0");
@@ -20,8 +25,12 @@ int main(int argc, char** argv) {
   vkm::cli::Command trade = vkm::cli::addTradeCommand(app);
   try {
     app.parse(argc, argv);
+    vkm::cli::checkFiniteOptions(app);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // As every vkmarch error: one line, exit status 1.
+    std::fprintf(stderr, "vkmarch: error: %s (see --help)\n", vkm::printable(vkm::cli::oneLine(e)).c_str());
+    return static_cast<int>(vkm::ErrorKind::Input);
   }
   try {
     if (app.got_subcommand("bench")) return bench();
@@ -34,10 +43,12 @@ int main(int argc, char** argv) {
     std::printf("%s", app.help().c_str());
     return 0;
   } catch (const vkm::Error& e) {
-    std::fprintf(stderr, "vkmarch: error: %s\n", e.what());
+    // User text inside a message cannot split it; an internal error keeps its lines (compiler logs).
+    std::string message = e.kind() == vkm::ErrorKind::Internal ? e.what() : vkm::printable(e.what());
+    std::fprintf(stderr, "vkmarch: error: %s\n", message.c_str());
     return e.exitCode();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vkmarch: internal error: %s\n", e.what());
+    std::fprintf(stderr, "vkmarch: internal error: %s\n", vkm::printable(e.what()).c_str());
     return static_cast<int>(vkm::ErrorKind::Internal);
   }
 }

@@ -4,9 +4,11 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/number_checks.h"
 #include "cli/stats_json.h"
 #include "core/error.h"
 #include "core/timer.h"
+#include "io/atomic_file.h"
 #include "io/image_writer.h"
 #include "io/step_heat_map.h"
 #include "render/renderer.h"
@@ -39,6 +41,17 @@ int runRender(const RenderOptions& opt) {
   checkOutputPath(opt.output);
   if (!opt.stats.empty() && opt.stats != "-") checkStatsPath(opt.stats);
   if (!opt.aov.empty()) checkOutputPath(stepImagePath(opt));
+  // No file is written twice, and no input is overwritten.
+  std::vector<std::pair<std::string, std::string>> files{{"--output", opt.output}};
+  if (!opt.stats.empty() && opt.stats != "-") files.push_back({"--stats", opt.stats});
+  if (!opt.aov.empty()) files.push_back({"--aov-output", stepImagePath(opt)});
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (!opt.scene.empty() && fileIdentity(files[i].second) == fileIdentity(opt.scene))
+      fail(ErrorKind::Input, files[i].second + ": " + files[i].first + " would overwrite the scene file");
+    for (size_t j = 0; j < i; ++j)
+      if (fileIdentity(files[i].second) == fileIdentity(files[j].second))
+        fail(ErrorKind::Input, files[i].second + ": " + files[i].first + " and " + files[j].first + " name the same file");
+  }
 
   Stopwatch loadWatch;
   SceneDesc scene = opt.scene.empty() ? defaultScene() : loadScene(opt.scene);
@@ -96,7 +109,7 @@ Command addRenderCommand(CLI::App& app) {
   auto opt = std::make_shared<RenderOptions>();
   CLI::App* sub = app.add_subcommand("render", "render a scene to an image (the built-in default scene without one)");
   sub->add_option("scene", opt->scene, "scene JSON file (see scenes/README.md)");
-  sub->add_option("-o,--output", opt->output, "output image: .exr .hdr .pfm (linear float) or .png .jpg (sRGB)")
+  sub->add_option("-o,--output", opt->output, "output image: .exr .hdr (linear float; .pfm where OpenImageIO has its writer, not in Debian 12) or .png .jpg (sRGB)")
       ->capture_default_str();
   sub->add_option("--stats", opt->stats, "write timings and ray counts as JSON to this file (- for stdout)");
   sub->add_option("--aov", opt->aov, "steps: also write the sphere-tracing steps per pixel (a heat map with a colour bar)")
@@ -106,9 +119,9 @@ Command addRenderCommand(CLI::App& app) {
   auto* maxError = sub->add_option("--max-error", opt->maxError,
                                    "render with the fastest measured setting whose error (--metric) is at most this "
                                    "(from the scene's trade table; measured first when there is none)")
-                       ->check(CLI::NonNegativeNumber);
+                       ->check(nonNegativeNumber());
   sub->add_option("--budget-ms", opt->budgetMs, "render with the most accurate measured setting within this dispatch time")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->excludes(maxError);
   sub->add_option("--metric", opt->metric, "the error --max-error and --budget-ms go by")
       ->check(CLI::IsMember(errorMetricNames()))

@@ -11,4 +11,8 @@ size_t editDistance(std::string_view a, std::string_view b);
 // The candidate nearest to `word`, or "" when none is plausibly a typo of it.
 std::string nearestWord(std::string_view word, std::span<const std::string_view> candidates);
 
+// `text` safe to print as part of one line: control characters (newlines, tabs, escapes) become
+// C escapes, so a name or key from a file can neither split a message nor forge another line.
+std::string printable(std::string_view text);
+
 }  // namespace vkm

@@ -90,6 +90,9 @@ PackedMeshes packMeshes(const SceneDesc& scene) {
   uint32_t vertexBase = 0, triangleBase = 0, nodeBase = 0;
   for (const MeshDesc& desc : scene.meshes) {
     const TriangleMesh& mesh = *desc.mesh;
+    for (const glm::uvec3& tri : mesh.triangles)
+      if (std::max({tri.x, tri.y, tri.z}) >= mesh.positions.size())
+        fail(ErrorKind::Input, mesh.source + ": a triangle uses a vertex the mesh does not have");
     std::vector<Aabb> boxes(mesh.triangles.size());
     Aabb meshBounds;
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -117,15 +120,22 @@ PackedMeshes packMeshes(const SceneDesc& scene) {
                                    f4(mesh.positions[tri.z])};
       appendBytes(out.triangles, g);
     }
+    // A triangle with a vertex without a usable normal (zero, or not finite in the file) is
+    // shaded flat: interpolating towards it would bend the normal.
+    auto usable = [&](uint32_t v) {
+      const glm::vec3& n = mesh.normals[v];
+      return std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && glm::dot(n, n) > 0;
+    };
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
       const glm::uvec3& tri = mesh.triangles[t];
-      uint32_t material = desc.materials[mesh.triangleMaterial[t]] | (flat ? VKM_MESH_FLAT : 0u);
+      bool triangleFlat = flat || !usable(tri.x) || !usable(tri.y) || !usable(tri.z);
+      uint32_t material = desc.materials[mesh.triangleMaterial[t]] | (triangleFlat ? VKM_MESH_FLAT : 0u);
       appendBytes(out.infos, gpu::LayoutF::MeshTriangleInfo{vertexBase + tri.x, vertexBase + tri.y, vertexBase + tri.z, material});
       for (int k = 0; k < 3; ++k) appendBytes(out.indices, tri[k]);
     }
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];
-      glm::vec3 n = flat ? glm::vec3(0) : mesh.normals[v];
+      glm::vec3 n = flat || !usable(uint32_t(v)) ? glm::vec3(0) : mesh.normals[v];
       appendBytes(out.vertices, gpu::LayoutF::MeshVertex{f4(mesh.positions[v], uv.x), f4(n, uv.y)});
     }
     vertexBase += static_cast<uint32_t>(mesh.positions.size());

@@ -9,7 +9,16 @@ void writeFileAtomically(const std::string& path, const std::string& text);
 std::string temporaryPathFor(const std::string& path);
 // Renames the finished temporary file onto `path`; removes it and throws on failure.
 void commitTemporary(const std::string& temp, const std::string& path);
-// Throws Error(Input) when the file's folder does not exist or is not writable.
+// The file `path` names, however it is spelled (relative or absolute, through symlinks, `..`):
+// for telling whether two outputs, or an output and an input, are the same file.
+std::string fileIdentity(const std::string& path);
+// Removes a temporary that will not be committed.
+void discardTemporary(const std::string& temp);
+// SIGINT, SIGTERM and SIGHUP remove every temporary being written, then end the process as that
+// signal would (status 128 + signal), after one line on stderr.
+void removeTemporariesOnSignals();
+// Throws Error(Input) when the file's folder does not exist or is not writable, or its name is
+// longer than a file name can be.
 void checkWritablePath(const std::string& path);
 
 }  // namespace vkm

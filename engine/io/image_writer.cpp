@@ -1,6 +1,7 @@
 #include "io/image_writer.h"
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
@@ -22,14 +23,23 @@ std::string lowerExtension(const std::string& path) {
 
 }  // namespace
 
-ImageEncoding checkOutputPath(const std::string& path) {
+ImageEncoding checkOutputFormat(const std::string& path) {
   std::string ext = lowerExtension(path);
   ImageEncoding encoding;
   if (ext == ".exr" || ext == ".hdr" || ext == ".pfm") encoding = ImageEncoding::LinearFloat;
   else if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") encoding = ImageEncoding::Srgb8;
   else
     fail(ErrorKind::Input, path + ": unsupported output format '" + (ext.empty() ? std::string("(none)") : ext) +
-                               "' (use .exr, .hdr or .pfm for linear float, .png or .jpg for sRGB 8-bit)");
+                               "' (use .exr or .hdr for linear float, .png or .jpg for sRGB 8-bit)");
+  // The format's writer must exist in this OpenImageIO build (Debian's has no PFM writer), known
+  // now rather than after the render.
+  if (!OIIO::ImageOutput::create(path))
+    fail(ErrorKind::Input, path + ": this OpenImageIO build cannot write '" + ext + "' files (use .exr or .hdr for linear float)");
+  return encoding;
+}
+
+ImageEncoding checkOutputPath(const std::string& path) {
+  ImageEncoding encoding = checkOutputFormat(path);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(ErrorKind::Input, path + ": is a directory");
   checkWritablePath(path);
@@ -53,8 +63,7 @@ void writeImage(const std::string& path, const RenderedImage& image) {
   }
   std::string temp = temporaryPathFor(path);
   if (!out.write(temp)) {
-    std::error_code ec;
-    std::filesystem::remove(temp, ec);
+    discardTemporary(temp);
     fail(ErrorKind::Input, path + ": cannot write image: " + out.geterror());
   }
   commitTemporary(temp, path);

@@ -9,8 +9,10 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "core/error.h"
+#include "mesh/mesh_file_checks.h"
 
 namespace vkm {
 namespace {
@@ -29,9 +31,20 @@ void mapTexture(const aiMaterial& m, aiTextureType type, const std::filesystem::
   d.texture.file = (folder / file).lexically_normal().string();
 }
 
+// A material value read from a model file: finite, and within [lo, hi].
+void checkMaterialValue(const std::string& path, const MaterialDesc& d, const char* key, double v, double lo, double hi) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return;
+  std::ostringstream s;
+  s << path << ": material '" << d.name << "': " << key << " must be a number in [" << lo << ", " << hi << "], got " << v;
+  fail(ErrorKind::Input, s.str());
+}
+void checkMaterialColor(const std::string& path, const MaterialDesc& d, const char* key, glm::dvec3 c) {
+  for (int i = 0; i < 3; ++i) checkMaterialValue(path, d, key, c[i], 0, 1e6);
+}
+
 // OBJ/MTL and other Phong-style files: Kd -> C (k_d 1), Ka -> k_a (relative to Kd), Ks -> S (k_s 1),
 // Ns -> n, d -> k_t = 1 - d, Ni -> ior, map_Kd -> an image texture.
-MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& folder) {
+MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& folder, const std::string& path) {
   MaterialDesc d;
   aiString name;
   if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) d.name = name.C_Str();
@@ -39,6 +52,9 @@ MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& f
   m.Get(AI_MATKEY_COLOR_DIFFUSE, kd);
   m.Get(AI_MATKEY_COLOR_AMBIENT, ka);
   m.Get(AI_MATKEY_COLOR_SPECULAR, ks);
+  checkMaterialColor(path, d, "Kd (diffuse colour)", rgb(kd));
+  checkMaterialColor(path, d, "Ka (ambient colour)", rgb(ka));
+  checkMaterialColor(path, d, "Ks (specular colour)", rgb(ks));
   d.color = rgb(kd);
   d.kd = 1;
   double diffuse = maxComponent(d.color);
@@ -47,9 +63,18 @@ MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& f
   d.specularColor = rgb(ks);
   d.ks = maxComponent(d.specularColor) > 0 ? 1 : 0;
   float shininess = 0, opacity = 1, ior = 1.5f;
-  if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && shininess > 0) d.shininess = shininess;
-  if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS) d.kt = std::clamp(1.0 - double(opacity), 0.0, 1.0);
-  if (m.Get(AI_MATKEY_REFRACTI, ior) == AI_SUCCESS && ior > 0) d.ior = ior;
+  if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS) {
+    checkMaterialValue(path, d, "Ns (shininess)", shininess, 0, 1e30);
+    if (shininess > 0) d.shininess = shininess;
+  }
+  if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS) {
+    checkMaterialValue(path, d, "d (opacity)", opacity, 0, 1);
+    d.kt = 1.0 - double(opacity);
+  }
+  if (m.Get(AI_MATKEY_REFRACTI, ior) == AI_SUCCESS) {
+    checkMaterialValue(path, d, "Ni (index of refraction)", ior, 0, 100);
+    if (ior > 0) d.ior = ior;
+  }
   mapTexture(m, aiTextureType_DIFFUSE, folder, d);
   return d;
 }
@@ -57,13 +82,16 @@ MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& f
 // glTF's metallic-roughness onto the classic model: C = base (1 - metallic), k_d 1, k_a 0.1;
 // Schlick's W with F0 = mix(0.04, base, metallic) and k_s 1; the Blinn exponent equivalent to the
 // roughness (alpha = roughness^2, n = 2 / alpha^2 - 2); k_t = 1 - alpha for blended materials.
-MaterialDesc gltfMaterial(const aiMaterial& m, const std::filesystem::path& folder) {
-  MaterialDesc d = classicMaterial(m, folder);
+MaterialDesc gltfMaterial(const aiMaterial& m, const std::filesystem::path& folder, const std::string& path) {
+  MaterialDesc d = classicMaterial(m, folder, path);
   aiColor4D base(1, 1, 1, 1);
   if (m.Get(AI_MATKEY_BASE_COLOR, base) != AI_SUCCESS) m.Get(AI_MATKEY_COLOR_DIFFUSE, base);
   float metallic = 1, roughness = 1;
   m.Get(AI_MATKEY_METALLIC_FACTOR, metallic);
   m.Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness);
+  for (int i = 0; i < 4; ++i) checkMaterialValue(path, d, "baseColorFactor", base[i], 0, 1e6);
+  checkMaterialValue(path, d, "metallicFactor", metallic, 0, 1);
+  checkMaterialValue(path, d, "roughnessFactor", roughness, 0, 1);
   glm::dvec3 baseColor(base.r, base.g, base.b);
   d.color = baseColor * (1.0 - double(metallic));
   d.kd = 1;
@@ -90,9 +118,10 @@ MaterialDesc gltfMaterial(const aiMaterial& m, const std::filesystem::path& fold
 TriangleMesh loadMesh(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(ErrorKind::Input, path + ": no such mesh file");
+  checkMeshFile(path);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)
     fail(ErrorKind::Input, path + ": cannot read the mesh: " + importer.GetErrorString());
@@ -104,7 +133,7 @@ TriangleMesh loadMesh(const std::string& path) {
   TriangleMesh mesh;
   mesh.source = path;
   for (unsigned i = 0; i < scene->mNumMaterials; ++i)
-    mesh.materials.push_back(gltf ? gltfMaterial(*scene->mMaterials[i], folder) : classicMaterial(*scene->mMaterials[i], folder));
+    mesh.materials.push_back(gltf ? gltfMaterial(*scene->mMaterials[i], folder, path) : classicMaterial(*scene->mMaterials[i], folder, path));
   if (mesh.materials.empty()) mesh.materials.emplace_back();
   bool anyNormals = false, anyUvs = false;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -128,6 +157,10 @@ TriangleMesh loadMesh(const std::string& path) {
     for (unsigned f = 0; f < am.mNumFaces; ++f) {
       const aiFace& face = am.mFaces[f];
       if (face.mNumIndices != 3) continue;
+      for (unsigned k = 0; k < 3; ++k)
+        if (face.mIndices[k] >= am.mNumVertices)
+          fail(ErrorKind::Input, path + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) + " uses vertex " +
+                                     std::to_string(face.mIndices[k]) + " of " + std::to_string(am.mNumVertices));
       mesh.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
       mesh.triangleMaterial.push_back(material);
     }

@@ -80,7 +80,10 @@ void writeScreenshot(const std::string& path, const std::vector<uint8_t>& pixels
   spec.attribute("oiio:ColorSpace", "sRGB");
   OIIO::ImageBuf buf(spec, rgb.data());
   std::string temp = temporaryPathFor(path);
-  if (!buf.write(temp)) fail(ErrorKind::Input, path + ": cannot write screenshot: " + buf.geterror());
+  if (!buf.write(temp)) {
+    discardTemporary(temp);
+    fail(ErrorKind::Input, path + ": cannot write screenshot: " + buf.geterror());
+  }
   commitTemporary(temp, path);
 }
 

@@ -34,7 +34,19 @@ OIIO::ImageBuf loadLinearRgba(const std::string& file, const std::string& where,
   float fill[4] = {0, 0, 0, 1};
   OIIO::ImageBuf rgba = OIIO::ImageBufAlgo::channels(linear, 4, order, fill);
   if (rgba.has_error()) fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + rgba.geterror());
-  return rgba;
+  // Texels go to the device as half floats: a value past the half range (65504) would become
+  // infinity there and a black pixel; it is clamped to it, and a texel that is not a number, or
+  // negative, is refused.
+  OIIO::ImageBufAlgo::PixelStats stats = OIIO::ImageBufAlgo::computePixelStats(rgba);
+  for (int c = 0; c < 4; ++c)
+    if (stats.nancount[size_t(c)] > 0 || stats.infcount[size_t(c)] > 0 || stats.min[size_t(c)] < 0)
+      fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + file + ": texels must be finite and not negative (" +
+                                 std::to_string(stats.nancount[size_t(c)] + stats.infcount[size_t(c)]) +
+                                 " not finite in channel " + std::to_string(c) + ", minimum " +
+                                 std::to_string(stats.min[size_t(c)]) + ")");
+  OIIO::ImageBuf clamped = OIIO::ImageBufAlgo::clamp(rgba, 0.0f, 65504.0f);
+  if (clamped.has_error()) fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + clamped.geterror());
+  return clamped;
 }
 
 void imageBarrier(VkCommandBuffer cmd, VkImage image, uint32_t level, uint32_t levels, VkImageLayout from,

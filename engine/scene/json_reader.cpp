@@ -105,6 +105,7 @@ double JsonObject::number(std::string_view key, std::optional<double> fallback) 
   if (!j->is_number()) fail(key, "expected a number, got " + jsonTypeName(*j));
   double v = j->get<double>();
   if (!std::isfinite(v)) fail(key, "must be finite");
+  if (std::abs(v) > kMaxSceneMagnitude) fail(key, "beyond the float range (magnitude at most 3.4e38), got " + formatNumber(v));
   return v;
 }
 
@@ -167,6 +168,9 @@ glm::dvec3 JsonObject::vec3(std::string_view key, std::optional<glm::dvec3> fall
     if (!e.is_number()) failAt(file_, pointer(key) + "/" + std::to_string(i), "expected a number, got " + jsonTypeName(e));
     v[i] = e.get<double>();
     if (!std::isfinite(v[i])) failAt(file_, pointer(key) + "/" + std::to_string(i), "must be finite");
+    if (std::abs(v[i]) > kMaxSceneMagnitude)
+      failAt(file_, pointer(key) + "/" + std::to_string(i),
+             "beyond the float range (magnitude at most 3.4e38), got " + formatNumber(v[i]));
   }
   return v;
 }

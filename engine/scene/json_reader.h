@@ -60,4 +60,10 @@ class JsonObject {
 std::string jsonTypeName(const Json& j);
 std::string formatNumber(double v);
 
+// Scene numbers reach the shader as float in float builds: a magnitude beyond the float range
+// is refused where it is read (not rendered as infinity), and a transform's scale, whose inverse
+// the shader uses too, must lie in [kMinScale, kMaxScale].
+inline constexpr double kMaxSceneMagnitude = 3.4028234663852886e38;  // FLT_MAX
+inline constexpr double kMinScale = 1e-30, kMaxScale = 1e30;
+
 }  // namespace vkm

@@ -167,8 +167,12 @@ glm::dmat4 parseTransform(const JsonObject& obj) {
   glm::dvec3 scale(1.0);
   if (t.has("scale") && t.raw("scale").is_number()) scale = glm::dvec3(t.number("scale"));
   else scale = t.vec3("scale", glm::dvec3(1.0));
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 3; ++i) {
     if (scale[i] == 0) t.fail("scale", "a zero scale collapses the object; components must be non-zero");
+    if (std::abs(scale[i]) < kMinScale || std::abs(scale[i]) > kMaxScale)
+      t.fail("scale", "component magnitudes must be in [1e-30, 1e30] (the shader uses the inverse too), got " +
+                          formatNumber(scale[i]));
+  }
   glm::dvec3 rotate = t.vec3("rotate", glm::dvec3(0.0));
   glm::dvec3 translate = t.vec3("translate", glm::dvec3(0.0));
   glm::dmat4 m = glm::translate(glm::dmat4(1.0), translate);
@@ -349,6 +353,10 @@ bool attenuationPositive(glm::dvec3 a) {
 
 glm::dvec3 parseAttenuation(const JsonObject& o) {
   glm::dvec3 a = o.vec3("attenuation", glm::dvec3(1, 0, 0));
+  for (int i = 0; i < 3; ++i)
+    if (a[i] != 0 && std::abs(a[i]) < 1.1754943508222875e-38)  // FLT_MIN: it would be 0 in the shader
+      failAt(o.file(), o.pointer("attenuation") + "/" + std::to_string(i),
+             "below the float range (non-zero magnitudes must be at least 1.2e-38), got " + formatNumber(a[i]));
   if (!attenuationPositive(a))
     o.fail("attenuation", "a0 + a1*d + a2*d^2 must be positive for every distance d >= 0 (needs a0 > 0, a2 >= 0, "
                           "and a1^2 < 4*a0*a2 when a1 < 0); got [" +
@@ -417,7 +425,7 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
     if (o.has("grid")) {
       const Json& g = o.raw("grid");
       if (!g.is_array() || g.size() != 2 || !g[0].is_number_unsigned() || !g[1].is_number_unsigned() ||
-          g[0].get<uint32_t>() < 1 || g[1].get<uint32_t>() < 1 || g[0].get<uint32_t>() > 64 || g[1].get<uint32_t>() > 64)
+          g[0].get<uint64_t>() < 1 || g[1].get<uint64_t>() < 1 || g[0].get<uint64_t>() > 64 || g[1].get<uint64_t>() > 64)
         o.fail("grid", "expected [nx, ny], each an integer in [1, 64]");
       l.grid = {g[0].get<uint32_t>(), g[1].get<uint32_t>()};
     }
@@ -516,6 +524,7 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
   if (root.has("objects")) {
     const Json& objects = root.raw("objects");
     std::map<std::string, uint32_t> meshCache;  // one load per file or generator, however many instances
+    uint32_t sdfNodes = 0;
     if (!objects.is_array()) root.fail("objects", "expected an array, got " + jsonTypeName(objects));
     for (size_t i = 0; i < objects.size(); ++i) {
       std::string pointer = root.pointer("objects") + "/" + std::to_string(i);
@@ -525,7 +534,7 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
         SdfObjectDesc d;
         d.where = pointer;
         d.material = materialIndex(sdf, scene);
-        d.root = parseSdfNode(sdf.raw("shape"), sdf.pointer("shape"), scene.file);
+        d.root = parseSdfNode(sdf.raw("shape"), sdf.pointer("shape"), scene.file, sdfNodes);
         d.stepScale = sdf.positive("step_scale", 1.0);
         if (d.stepScale > 1) sdf.fail("step_scale", "must be in (0, 1]: larger steps would overshoot, got " + formatNumber(d.stepScale));
         d.stepScale = sdfStepScale(d, scene.file);  // with what its deformations and displacements need

@@ -32,6 +32,8 @@ glm::dmat4 parseNodeTransform(const JsonObject& o) {
   if (!o.has("transform")) return glm::dmat4(1.0);
   JsonObject t = o.object("transform", {"translate", "rotate", "scale"});
   double scale = t.positive("scale", 1.0);  // uniform: distances stay exact
+  if (scale < kMinScale || scale > kMaxScale)
+    t.fail("scale", "must be in [1e-30, 1e30] (the shader uses the inverse too), got " + formatNumber(scale));
   glm::dvec3 rotate = t.vec3("rotate", glm::dvec3(0)), translate = t.vec3("translate", glm::dvec3(0));
   glm::dmat4 m = glm::translate(glm::dmat4(1.0), translate);
   m = glm::rotate(m, glm::radians(rotate.z), glm::dvec3(0, 0, 1));
@@ -244,7 +246,14 @@ double smoothUnion(double a, double b, double k) {
 
 }  // namespace
 
-SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::string& file) {
+namespace {
+
+SdfNode parseNode(const Json& node, const std::string& pointer, const std::string& file, uint32_t depth,
+                  uint32_t& sceneNodes) {
+  if (depth > kMaxSdfDepth)
+    failAt(file, pointer, "SDF tree nested deeper than " + std::to_string(kMaxSdfDepth) + " nodes");
+  if (++sceneNodes > kMaxSdfNodes)
+    failAt(file, pointer, "more than " + std::to_string(kMaxSdfNodes) + " SDF nodes in the scene");
   if (!node.is_object()) failAt(file, pointer, "expected an SDF node object, got " + jsonTypeName(node));
   if (!node.contains("type") || !node["type"].is_string()) failAt(file, pointer + "/type", "required: the node's type");
   std::string type = node["type"].get<std::string>();
@@ -304,7 +313,7 @@ SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::st
   }
   if (n.isUnary()) {
     if (!o.has("child")) o.fail("child", "required: the node this one deforms or displaces");
-    n.children.push_back(parseSdfNode(o.raw("child"), o.pointer("child"), file));
+    n.children.push_back(parseNode(o.raw("child"), o.pointer("child"), file, depth + 1, sceneNodes));
   }
   // Edge lengths: one number for a cube, or [x, y, z].
   auto boxSize = [&] {
@@ -374,10 +383,17 @@ SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::st
       const Json& children = o.raw("children");
       if (!children.is_array() || children.size() < 2) o.fail("children", "an operation needs at least two children");
       for (size_t i = 0; i < children.size(); ++i)
-        n.children.push_back(parseSdfNode(children[i], o.pointer("children") + "/" + std::to_string(i), file));
+        n.children.push_back(
+            parseNode(children[i], o.pointer("children") + "/" + std::to_string(i), file, depth + 1, sceneNodes));
     }
   }
   return n;
+}
+
+}  // namespace
+
+SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::string& file, uint32_t& sceneNodes) {
+  return parseNode(node, pointer, file, 1, sceneNodes);
 }
 
 BoundingSphere sdfBound(const SdfNode& n) {

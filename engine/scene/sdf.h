@@ -66,8 +66,13 @@ struct BoundingSphere {
   double radius = -1;              // < 0: unbounded
 };
 
-// Parses the "shape" tree of an SDF object.
-SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::string& file);
+// Limits on SDF trees, checked while parsing: a tree's generated shader code grows with its nodes
+// (and llvmpipe's JIT with the code), and the CPU passes over a tree recurse.
+inline constexpr uint32_t kMaxSdfDepth = 32;   // nodes on the path from a shape's root to a leaf
+inline constexpr uint32_t kMaxSdfNodes = 256;  // nodes in a scene, every SDF object's together
+
+// Parses the "shape" tree of an SDF object; `sceneNodes` counts the scene's SDF nodes so far.
+SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::string& file, uint32_t& sceneNodes);
 
 BoundingSphere sdfBound(const SdfNode& node);
 

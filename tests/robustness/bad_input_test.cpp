@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "support/cli_run.h"
+#include "support/cli_fixture.h"
 
 namespace {
 
@@ -14,33 +14,7 @@ namespace fs = std::filesystem;
 using vkm::test::CliRun;
 CliRun run(const std::string& args, const std::string& env = "") { return vkm::test::runCli(args, env); }
 
-class BadInputTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("vkmarch-bad-input-" + std::to_string(getpid()));
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-
-  std::string scene(const std::string& name, const std::string& text) {
-    fs::path p = dir / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-
-  // Runs a render that must fail with `message`, exit status `status`, and leave no file.
-  void expectFailure(const std::string& args, const std::string& message, int status = 1, const std::string& env = "") {
-    fs::path out = dir / "out.png";
-    CliRun r = run(args + " -o " + out.string(), env);
-    EXPECT_EQ(r.status, status) << r.output;
-    EXPECT_NE(r.output.find(message), std::string::npos) << "expected '" << message << "' in:\n" << r.output;
-    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line of message:\n" << r.output;
-    for (const auto& e : fs::directory_iterator(dir))
-      EXPECT_EQ(e.path().extension(), ".json") << "left behind: " << e.path();
-  }
-
-  fs::path dir;
-};
+using BadInputTest = vkm::test::CliFixture;
 
 const char* kGood = R"({"image": {"width": 16, "height": 8}, "objects": [{"type": "sphere"}]})";
 

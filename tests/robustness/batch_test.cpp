@@ -6,6 +6,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -121,8 +122,22 @@ TEST_F(BatchTest, ResumeSkipsCompleteFramesAndRedoesBrokenOnes) {
     EXPECT_EQ(f["skipped"].get<bool>(), !redone) << out;
     // The summary matches the files on disk.
     EXPECT_EQ(f["checksum"].get<std::string>(), fileChecksum(out)) << out;
-    EXPECT_TRUE(outputComplete(out)) << out;
+    EXPECT_TRUE(outputComplete(out, 48, 32)) << out;
+    EXPECT_FALSE(outputComplete(out, 32, 48)) << "an image of another size is not the frame: " << out;
   }
+}
+
+TEST_F(BatchTest, ResumeRedoesAFrameOfAnotherSize) {
+  std::string small = file("small.json", animationJob(scenes, 2, "png"));
+  ASSERT_EQ(runCli("batch " + small).status, 0);
+  std::string job = animationJob(scenes, 2, "png");
+  job.replace(job.find("\"width\": 48"), std::string("\"width\": 48").size(), "\"width\": 40");
+  CliRun r = runCli("batch " + file("job.json", job) + " --resume");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 frames rendered, 0 already complete"), std::string::npos) << r.output;
+  OIIO::ImageBuf frame((dir / "frames" / "f_001.png").string());
+  ASSERT_TRUE(frame.read());
+  EXPECT_EQ(frame.spec().width, 40);
 }
 
 TEST_F(BatchTest, WatchdogStopsARunawayFrame) {
@@ -132,6 +147,123 @@ TEST_F(BatchTest, WatchdogStopsARunawayFrame) {
   EXPECT_EQ(r.status, 6) << r.output;
   EXPECT_NE(r.output.find("ran past --frame-timeout 0.5 s"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "slow.exr"));
+}
+
+TEST_F(BatchTest, HugeShardCountsAreNotCutTo32Bits) {
+  std::string job = file("job.json", animationJob(scenes, 3, "png"));
+  CliRun r = runCli("batch " + job + " --shard 0/4294967296");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("shard 0/4294967296, 1 frames rendered"), std::string::npos) << r.output;
+  CliRun slurm = runCli("batch " + job, "SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=4294967297");
+  ASSERT_EQ(slurm.status, 0) << slurm.output;
+  EXPECT_NE(slurm.output.find("shard 1/4294967297, 1 frames rendered"), std::string::npos) << slurm.output;
+  for (std::string bad : {"0/99999999999999999999", "0/0", "x/4", "-1/4"}) {
+    CliRun b = runCli("batch " + job + " --shard " + bad);
+    EXPECT_EQ(b.status, 1) << bad << ": " << b.output;
+    EXPECT_EQ(std::count(b.output.begin(), b.output.end(), '\n'), 1) << b.output;
+  }
+  CliRun env = runCli("batch " + job, "SLURM_ARRAY_TASK_ID=99999999999999999999 SLURM_ARRAY_TASK_COUNT=4");
+  EXPECT_EQ(env.status, 1) << env.output;
+  EXPECT_NE(env.output.find("expected an integer (64 bits)"), std::string::npos) << env.output;
+}
+
+TEST_F(BatchTest, FrameNumbersAndPatternsAreBounded) {
+  auto job = [&](const std::string& frames, const std::string& output = "f_%03d.png") {
+    return file("job.json", R"({"animations": [{"scene": ")" + scenes + R"(sphere.json", "output": ")" + output +
+                                R"(", "frames": )" + frames + "}]}");
+  };
+  struct Case {
+    std::string frames, output, message;
+  };
+  const Case cases[] = {
+      {"[9223372036854775806, 9223372036854775807]", "f_%03d.png", "each within +-1000000000000000"},
+      {"[-9223372036854775808, 0]", "f_%03d.png", "each within +-1000000000000000"},
+      {"[0, 18446744073709551615]", "f_%03d.png", "each within +-1000000000000000"},
+      {"[0, 2000000]", "f_%03d.png", "more than 1000000 frames in one animation"},
+      {"[0, 3]", "f_%4294967297d.png", "an animation's output needs one frame number such as %04d"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.frames + " " + c.output);
+    auto start = std::chrono::steady_clock::now();
+    CliRun r = runCli("batch " + job(c.frames, c.output));
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+  }
+}
+
+TEST_F(BatchTest, AnimatedCameraLookingAlongUpIsRefused) {
+  std::string job = file("job.json", R"({"animations": [{"scene": ")" + scenes + R"(sphere.json",
+    "output": "f_%d.png", "frames": [0, 2], "camera": [{"frame": 0, "position": [0, 5, 0.001], "look_at": [0, 0, 0]},
+    {"frame": 2, "position": [0, 5, 0], "look_at": [0, 0, 0]}]}]})");
+  CliRun r = runCli("batch " + job);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("at frame 2 the camera looks along its up direction"), std::string::npos) << r.output;
+}
+
+TEST_F(BatchTest, OneFileReachedTwoWaysIsOneOutput) {
+  fs::create_directories(dir / "out");
+  fs::create_directory_symlink(dir / "out", dir / "link");
+  std::string job = file("job.json", R"({"renders": [{"scene": ")" + scenes + R"(sphere.json", "output": "out/a.png"},
+    {"scene": ")" + scenes + R"(sphere.json", "output": ")" + (dir / "link" / "a.png").string() + R"("}]})");
+  CliRun r = runCli("batch " + job);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("/renders/1: writes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("which /renders/0 writes too"), std::string::npos) << r.output;
+}
+
+TEST_F(BatchTest, NoFolderIsMadeForAJobThatFailsItsChecks) {
+  std::string job = file("job.json", R"({"renders": [{"scene": ")" + scenes + R"(sphere.json", "output": "new/deep/a.png"},
+    {"scene": ")" + scenes + R"(sphere.json", "output": "b.bmpx"}]})");
+  CliRun r = runCli("batch " + job);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("unsupported output format '.bmpx'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "new"));
+}
+
+TEST_F(BatchTest, AFailedWriteEndsTheBatchWithAnErrorNotAnAbort) {
+  // The output folder is replaced by a file 0.4 s after the batch made and checked it, so every
+  // write fails; a frame (over a second here) takes long enough for that to happen first.
+  std::string job = file("job.json", R"({"animations": [{"scene": ")" + scenes + R"(whitted.json",
+    "output": "frames/f_%d.png", "frames": [0, 2], "width": 640, "height": 360, "samples": 4}]})");
+  std::string frames = (dir / "frames").string();
+  std::string saboteur =
+      "(while [ ! -d " + frames + " ]; do sleep 0.02; done; sleep 0.4; rm -rf " + frames + "; touch " + frames + ") &";
+  CliRun r = runCli("batch " + job, "", saboteur);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("vkmarch: error: " + frames + "/f_0.png: folder '" + frames + "' does not exist"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("terminate"), std::string::npos) << r.output;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left behind: " << e.path();
+}
+
+TEST_F(BatchTest, SignalsRemoveTheTemporariesInFlight) {
+  // Many small frames: the writer threads are writing most of the time.
+  std::string job = file("job.json", animationJob(scenes, 5000, "exr"));
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    fs::remove_all(dir / "frames");
+    // SIGTERM once 20 frames are written (about 1 ms each), long before the 5000th.
+    std::string folder = (dir / "frames").string();
+    std::string command = std::string("VKMARCH_VALIDATION=fatal ") + VKMARCH_EXE + " batch " + job +
+                          " 2>&1 & pid=$!; while [ $(ls " + folder + " 2>/dev/null | wc -l) -lt 20 ]; do sleep 0.02; done;" +
+                          " kill -TERM $pid; wait $pid; echo status=$?";
+    FILE* pipe = popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    CliRun r{0, ""};
+    char buffer[4096];
+    while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) r.output.append(buffer, n);
+    pclose(pipe);
+    EXPECT_NE(r.output.find("vkmarch: terminated (SIGTERM); unfinished output files removed"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("status=143"), std::string::npos) << r.output;
+    size_t frames = 0;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left behind: " << e.path();
+      frames += e.path().extension() == ".exr";
+    }
+    EXPECT_GT(frames, 0u) << "the batch was stopped while it was writing";
+  }
 }
 
 TEST(JobParsing, ErrorsNameTheJsonPath) {

@@ -13,9 +13,10 @@ struct CliRun {
   std::string output;
 };
 
-// `env` is prepended to the command line (VAR=value ...); validation is fatal unless env says otherwise.
-inline CliRun runCli(const std::string& args, const std::string& env = "") {
-  std::string command = "VKMARCH_VALIDATION=fatal " + env + " " + VKMARCH_EXE + " " + args + " 2>&1";
+// `env` is prepended to the command line (VAR=value ...); validation is fatal unless env says
+// otherwise. `shell` runs in the same shell first (e.g. "ulimit -f 8;").
+inline CliRun runCli(const std::string& args, const std::string& env = "", const std::string& shell = "") {
+  std::string command = shell + " VKMARCH_VALIDATION=fatal " + env + " " + VKMARCH_EXE + " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer;

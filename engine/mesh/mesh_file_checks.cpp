@@ -1,0 +1,142 @@
+#include "mesh/mesh_file_checks.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "core/error.h"
+
+namespace vkm {
+namespace {
+
+[[noreturn]] void bad(const std::string& path, const std::string& reason) {
+  fail(ErrorKind::Input, path + ": " + reason);
+}
+
+uint32_t le32(const unsigned char* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
+
+// Binary glTF: a 12-byte header (magic, version 2, total length), then chunks of (length, type,
+// data); every length must fit in the file.
+void checkGlb(const std::string& path, std::ifstream& in, uint64_t size) {
+  unsigned char header[12];
+  if (size < 12 || !in.read(reinterpret_cast<char*>(header), 12)) bad(path, "truncated binary glTF (no 12-byte header)");
+  if (std::memcmp(header, "glTF", 4) != 0) bad(path, "not a binary glTF file (no 'glTF' magic)");
+  if (le32(header + 4) != 2) bad(path, "binary glTF version " + std::to_string(le32(header + 4)) + " (only 2 is read)");
+  if (le32(header + 8) != size)
+    bad(path, "binary glTF header says " + std::to_string(le32(header + 8)) + " bytes, the file has " + std::to_string(size));
+  uint64_t at = 12;
+  while (at < size) {
+    unsigned char chunk[8];
+    if (size - at < 8 || !in.seekg(std::streamoff(at)) || !in.read(reinterpret_cast<char*>(chunk), 8))
+      bad(path, "truncated binary glTF chunk header at byte " + std::to_string(at));
+    uint64_t length = le32(chunk);
+    if (length > size - at - 8)
+      bad(path, "binary glTF chunk at byte " + std::to_string(at) + " claims " + std::to_string(length) +
+                    " bytes, past the end of the file");
+    at += 8 + length;
+  }
+}
+
+size_t plyTypeSize(const std::string& type) {
+  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+  if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" || type == "float32")
+    return 4;
+  if (type == "double" || type == "float64") return 8;
+  return 0;
+}
+
+// PLY: the header (text up to "end_header") must end within its first MiB, and the body must be
+// large enough for every element the header declares: in a text file a line each, in a binary
+// file each element's fixed properties and list counts (lists may be empty). A truncated body
+// reaches Assimp's post-processing as faces without indices, where it aborts.
+void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
+  constexpr size_t kMaxHeader = 1 << 20;
+  std::string head(std::min<uint64_t>(size, kMaxHeader), '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  head.resize(size_t(in.gcount()));
+  if (head.rfind("ply", 0) != 0) bad(path, "not a PLY file (no 'ply' magic)");
+  size_t end = head.find("end_header");
+  if (end == std::string::npos) bad(path, "PLY header has no 'end_header' within its first MiB (truncated or corrupt)");
+  size_t newline = head.find('\n', end);
+  uint64_t bodyStart = newline == std::string::npos ? size : newline + 1;
+  uint64_t body = size - bodyStart;
+
+  std::istringstream lines(head.substr(0, end));
+  std::string line, format;
+  struct Element {
+    std::string name;
+    uint64_t count = 0, minBytes = 0;
+  };
+  std::vector<Element> elements;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "format") {
+      words >> format;
+    } else if (keyword == "element") {
+      Element e;
+      std::string count;
+      words >> e.name >> count;
+      if (count.empty() || count.size() > 18 ||
+          !std::all_of(count.begin(), count.end(), [](unsigned char c) { return std::isdigit(c); }))
+        bad(path, "PLY element '" + e.name + "' has count '" + count + "' (expected a non-negative integer)");
+      e.count = std::stoull(count);
+      elements.push_back(e);
+    } else if (keyword == "property" && !elements.empty()) {
+      std::string type;
+      words >> type;
+      if (type == "list") words >> type;  // the list's count type: the least an entry takes
+      size_t bytes = plyTypeSize(type);
+      if (bytes == 0) bad(path, "PLY property type '" + type + "' is not a PLY type");
+      elements.back().minBytes += bytes;
+    }
+  }
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+    bad(path, "PLY format '" + format + "' (expected ascii, binary_little_endian or binary_big_endian)");
+
+  uint64_t needed = 0;  // lines (text) or bytes (binary)
+  for (const Element& e : elements) {
+    uint64_t each = format == "ascii" ? 1 : e.minBytes;
+    if (each != 0 && e.count > (uint64_t(1) << 62) / each) bad(path, "PLY element '" + e.name + "' count overflows");
+    needed += e.count * each;
+    if (needed > (uint64_t(1) << 62)) bad(path, "PLY element counts overflow");
+  }
+  uint64_t have = body;
+  if (format == "ascii") {
+    have = 0;  // lines with something on them
+    in.clear();
+    in.seekg(std::streamoff(bodyStart));
+    std::string l;
+    while (have < needed && std::getline(in, l))
+      if (l.find_first_not_of(" \t\r") != std::string::npos) ++have;
+  }
+  if (have < needed)
+    bad(path, "PLY body truncated: the header declares " + std::to_string(needed) +
+                  (format == "ascii" ? " lines" : " bytes at least") + ", the file has " + std::to_string(have));
+}
+
+}  // namespace
+
+void checkMeshFile(const std::string& path) {
+  std::error_code ec;
+  uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec) bad(path, "cannot read the mesh: " + ec.message());
+  if (size > kMaxMeshFileBytes)
+    bad(path, "mesh file of " + std::to_string(size >> 20) + " MiB, more than the " + std::to_string(kMaxMeshFileBytes >> 20) +
+                  " MiB limit");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) bad(path, "cannot read the mesh: " + std::string(std::strerror(errno)));
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".glb") checkGlb(path, in, size);
+  if (ext == ".ply") checkPly(path, in, size);
+}
+
+}  // namespace vkm
