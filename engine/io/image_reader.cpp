@@ -1,15 +1,60 @@
 #include "io/image_reader.h"
 
 #include <OpenImageIO/imagebufalgo.h>
+#include <unistd.h>
+
+#include <cstdio>
 
 #include "core/error.h"
 
 namespace vkm {
+namespace {
+
+// Holds the process's stderr on /dev/null for its lifetime: image libraries (libpng) print their
+// own messages there before OpenImageIO reports the same reason to us, which we report once.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = dup(STDERR_FILENO);
+    FILE* null = std::fopen("/dev/null", "w");
+    if (saved_ >= 0 && null) dup2(fileno(null), STDERR_FILENO);
+    if (null) std::fclose(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      dup2(saved_, STDERR_FILENO);
+      close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+// An OpenImageIO error as one clause (its messages may span lines).
+std::string oneLine(std::string text) {
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at)) text.replace(at, 1, "; ");
+  return text;
+}
+
+}  // namespace
 
 OIIO::ImageBuf readLinearImage(const std::string& file) {
-  OIIO::ImageBuf src(file);
-  if (!src.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-    fail(ErrorKind::Input, "cannot read image '" + file + "': " + src.geterror());
+  OIIO::ImageBuf src;
+  std::string error;
+  {
+    // libpng prints while reading and again when a failed file is closed: the whole attempt.
+    QuietStderr quiet;
+    OIIO::ImageBuf attempt(file);
+    if (attempt.read(0, 0, true, OIIO::TypeDesc::FLOAT)) src = std::move(attempt);
+    else error = oneLine(attempt.geterror());
+  }
+  if (!error.empty() || !src.initialized()) fail(ErrorKind::Input, "cannot read image '" + file + "': " + error);
   std::string space = src.spec().get_string_attribute("oiio:ColorSpace", "");
   bool srgb = space == "sRGB" || (space.empty() && src.spec().format == OIIO::TypeDesc::UINT8);
   if (!srgb) return src;

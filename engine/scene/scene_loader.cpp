@@ -250,6 +250,8 @@ void parseMeshObject(const Json& node, const std::string& pointer, SceneDesc& sc
       mesh.materials.push_back(static_cast<uint32_t>(scene.materials.size()));
       scene.materials.push_back(m);
       scene.materials.back().name = std::filesystem::path(mesh.source).filename().string() + "#" + m.name;
+      // A texture the file names is reported at the object that loads the file (POINTER/file).
+      if (m.texture.kind == TextureKind::Image) scene.materials.back().texture.where = pointer;
     }
     mesh.mesh = std::move(loaded);
     instance.mesh = static_cast<uint32_t>(scene.meshes.size());

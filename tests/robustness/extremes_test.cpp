@@ -68,8 +68,8 @@ TEST_F(ExtremesTest, HugeShininessAndLightOnTheSurface) {
   })", "<test>");
   FrameStats stats;
   RenderedImage image = renderScene(scene, Precision::Float, 0, &stats);
+  // The shader's own count, before it writes a non-finite sample as 0 (the image cannot show one).
   EXPECT_EQ(stats.nonFiniteSamples, 0u);
-  for (float v : image.rgb) EXPECT_TRUE(std::isfinite(v));
   // A light in the plane grazes every point (N.L = 0): only ambient. The pixel at the light's foot
   // point sees it at distance 0 and takes the limit along the normal: ambient + k_d I / a0 + the
   // specular peak (R.V = 1 there only in the limit; any value in [0, k_s] is right).

@@ -164,6 +164,23 @@ TEST_F(HardeningTest, TexelsPastTheHalfFloatRangeAreClampedNotBlack) {
   EXPECT_NEAR(centre[0], 65504.0f, 1.0f) << "the half-float maximum, not infinity written as black";
 }
 
+TEST_F(HardeningTest, ACorruptTextureIsOneMessage) {
+  // A PNG cut after its first chunks: libpng's own complaint is not printed besides ours.
+  std::ifstream in(std::string(VKMARCH_TEST_SOURCE_DIR) + "/../scenes/textures/tiles.png", std::ios::binary);
+  std::string png(std::istreambuf_iterator<char>(in), {});
+  scene("cut.png", png.substr(0, 200));
+  expectFailure("render " + scene("a.json", "{" + kImage + R"(, "materials": {"t": {"texture": {"type": "image", "file": "cut.png"}}},
+                  "objects": [{"type": "sphere", "material": "t"}]})"),
+                "a.json: /materials/t/texture/file: cannot read image", 1, "", {".png"});
+}
+
+TEST_F(HardeningTest, AMeshFilesTextureErrorNamesTheObject) {
+  scene("m.mtl", "newmtl paint\nKd 1 1 1\nmap_Kd missing.png\n");
+  scene("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl paint\nf 1/1 2/2 3/3\n");
+  expectFailure("render " + scene("a.json", meshScene("m.obj")), "a.json: /objects/0/file: cannot read image", 1, "",
+                {".obj", ".mtl"});
+}
+
 TEST_F(HardeningTest, OutputFormatWithoutAWriterIsRefusedBeforeRendering) {
   CliRun r = runCli("render " + scene("a.json", "{" + kImage + R"(, "objects": [{"type": "sphere"}]})") + " -o " +
                     (dir / "o.pfm").string());

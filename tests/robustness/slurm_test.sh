@@ -69,10 +69,13 @@ for _ in $(seq 1 600); do  # poll quickly: sbatch --wait sleeps for many seconds
   sleep 0.1
 done
 [ -z "$(squeue -h -j "$job")" ] || { echo "slurm_test: the job array did not finish in 60 s"; exit 1; }
-for a in 0 1 2 3; do grep -q "shard $a/4" "$work/task_$a.log" || { echo "slurm_test: task $a did not run shard $a/4"; cat "$work/task_$a.log"; exit 1; }; done
+for a in 0 1 2 3; do
+  grep -q "shard $a/4" "$work/task_$a.log" || { echo "slurm_test: task $a did not run shard $a/4"; cat "$work/task_$a.log"; exit 1; }
+  if grep -q "validation message" "$work/task_$a.log"; then echo "slurm_test: task $a had validation messages"; cat "$work/task_$a.log"; exit 1; fi
+done
 mv frames slurm-frames
 
-"$vkmarch" batch "$work/job.json" >/dev/null 2>&1   # the same job, locally, unsharded
+"$vkmarch" batch "$work/job.json" > local.log 2>&1 || { echo "slurm_test: the local batch failed"; cat local.log; exit 1; }  # the same job, unsharded
 count=$(ls slurm-frames | wc -l)
 [ "$count" -eq 12 ] || { echo "slurm_test: the array wrote $count frames, expected 12"; exit 1; }
 for f in frames/*.png; do

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "core/error.h"
 #include "mesh/mesh_generator.h"
@@ -62,7 +63,23 @@ TEST_F(MeshLoaderTest, EveryFormatLoadsTheSameMesh) {
     EXPECT_LT(glm::length(lo - klo) + glm::length(hi - khi), 1e-4f) << f.file;
     // Smooth normals survive: each vertex normal near the generator's at the same position.
     if (!got.normals.empty()) {
-      EXPECT_NEAR(glm::length(got.normals[0]), 1.0f, 1e-3f) << f.file;
+      // The generator's normal at each position (quantized to 1e-4; the knot's vertices are
+      // farther apart), looked up for every loaded vertex.
+      auto key = [](glm::vec3 p) {
+        glm::ivec3 q = glm::ivec3(glm::round(p * 1e4f));
+        return std::to_string(q.x) + "," + std::to_string(q.y) + "," + std::to_string(q.z);
+      };
+      std::map<std::string, glm::vec3> expected;
+      for (size_t v = 0; v < knot.positions.size(); ++v) expected[key(knot.positions[v])] = knot.normals[v];
+      size_t matched = 0, agree = 0;
+      for (size_t v = 0; v < got.positions.size(); ++v) {
+        auto it = expected.find(key(got.positions[v]));
+        if (it == expected.end()) continue;
+        ++matched;
+        agree += glm::dot(glm::normalize(got.normals[v]), glm::normalize(it->second)) > 0.999f;
+      }
+      EXPECT_GT(matched, got.positions.size() * 99 / 100) << f.file;
+      EXPECT_EQ(agree, matched) << f.file;
     }
   }
 }

@@ -1,8 +1,10 @@
 // Signed-distance objects, on the device through the scene's generated code: distances against
 // the formulas (exact primitives to 1e-5), the Lipschitz bound for every node and operation, the
-// ellipsoid never overestimating, a traced SDF sphere against the analytic one, and a graceful step
-// limit.
+// ellipsoid never overestimating, the cone and hexagonal prism against plain geometry, a traced SDF
+// sphere against the analytic one, and a graceful step limit.
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "core/error.h"
@@ -91,6 +93,55 @@ TEST_F(SdfTest, EveryNodeIsOneLipschitz) {
   }
 }
 
+// The cone and the hexagonal prism against plain geometry, not their shader formulas: the exact
+// distance to the solid's surface (the nearest point of its boundary), negative inside. The cone
+// (base radius r at y = -h/2, apex at y = h/2) is a triangle turned about the y axis, so in the
+// (radial, y) half-plane its distance is the distance to the base and slant segments; the prism's
+// hexagon (apothem r, flat sides facing +-z) extruded over |y| <= h/2 is convex.
+TEST_F(SdfTest, ConeAndHexPrismMatchGeometricDistances) {
+  auto segment = [](glm::dvec2 p, glm::dvec2 a, glm::dvec2 b) {
+    glm::dvec2 ab = b - a;
+    double t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
+    return glm::length(p - (a + t * ab));
+  };
+  const double r = 0.6, h = 1.2;
+  auto cone = [&](glm::dvec3 p) {
+    glm::dvec2 q(std::hypot(p.x, p.z), p.y);
+    double d = std::min(segment(q, {0, -h / 2}, {r, -h / 2}), segment(q, {r, -h / 2}, {0, h / 2}));
+    bool inside = q.y >= -h / 2 && q.y <= h / 2 && q.x <= r * (h / 2 - q.y) / h;
+    return inside ? -d : d;
+  };
+  const double apothem = 0.5, height = 1.0, circumradius = apothem / std::cos(glm::radians(30.0));
+  auto prism = [&](glm::dvec3 p) {
+    glm::dvec2 q(p.x, p.z);
+    double edge = 1e30;
+    bool inHexagon = true;
+    for (int k = 0; k < 6; ++k) {
+      double a0 = glm::radians(60.0 * k), a1 = glm::radians(60.0 * (k + 1)), am = 0.5 * (a0 + a1);
+      glm::dvec2 v0 = circumradius * glm::dvec2(std::cos(a0), std::sin(a0)), v1 = circumradius * glm::dvec2(std::cos(a1), std::sin(a1));
+      edge = std::min(edge, segment(q, v0, v1));
+      inHexagon = inHexagon && glm::dot(q, glm::dvec2(std::cos(am), std::sin(am))) <= apothem;
+    }
+    double dy = std::abs(p.y) - height / 2;
+    if (inHexagon && dy <= 0) return -std::min(edge, -dy);
+    double dxz = inHexagon ? 0.0 : edge;
+    return std::hypot(dxz, std::max(dy, 0.0));
+  };
+  struct Shape {
+    std::string json;
+    std::function<double(glm::dvec3)> distance;
+  };
+  const Shape shapes[] = {{R"({"type": "cone", "radius": 0.6, "height": 1.2})", cone},
+                          {R"({"type": "hex_prism", "radius": 0.5, "height": 1.0})", prism}};
+  for (const Shape& shape : shapes) {
+    SceneDesc scene = sdfScene(shape.json);
+    std::vector<glm::dvec3> points = randomPoints(17, 500, 1.5);
+    std::vector<double> got = probeSdf(scene, 0, points, Precision::Double);
+    for (size_t i = 0; i < points.size(); ++i)
+      ASSERT_NEAR(got[i], shape.distance(points[i]), 1e-9) << shape.json << " point " << i;
+  }
+}
+
 // The ellipsoid's distance is a bound: never more than the distance to the nearest surface point.
 TEST_F(SdfTest, EllipsoidBoundNeverOverestimates) {
   glm::dvec3 radii(1.2, 0.5, 0.8);
@@ -145,9 +196,22 @@ TEST_F(SdfTest, StepLimitIsGraceful) {
   scene.height = 54;
   scene.quality.sdfMaxSteps = 2;  // far too few: most rays end at the limit
   FrameStats stats;
-  RenderedImage image = renderScene(scene, Precision::Float, 1, &stats);
+  RenderedImage image = renderScene(scene, Precision::Float, 1, &stats, true);
+  // The limit is hit (the case under test happens), no sample is non-finite (the shader's count,
+  // before it writes such a sample as 0), and a march at its limit is a miss: where it ends, the
+  // scene looks as it does without its SDF objects (the ground, the sky, unshadowed), not a hole.
+  EXPECT_GT(stats.sdf.stepLimitHits, uint64_t(image.width) * image.height / 4);
   EXPECT_EQ(stats.nonFiniteSamples, 0u);
-  for (float v : image.rgb) ASSERT_TRUE(std::isfinite(v));
+  SceneDesc without = scene;
+  without.sdfObjects.clear();
+  RenderedImage plain = renderScene(without, Precision::Float, 1);
+  size_t same = 0, pixels = size_t(image.width) * image.height;
+  for (size_t p = 0; p < pixels; ++p) {
+    bool equal = true;
+    for (int c = 0; c < 3; ++c) equal = equal && std::abs(image.rgb[3 * p + c] - plain.rgb[3 * p + c]) < 1e-4f;
+    same += equal;
+  }
+  EXPECT_GT(same, pixels / 2);
 }
 
 
