@@ -11,6 +11,7 @@ packages=(
   libglm-dev libglfw3-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libassimp-dev libembree-dev fonts-dejavu-core
   libplplot-dev plplot-driver-cairo
+  clang libclang-rt-14-dev
   xvfb x11-apps
   slurm-wlm munge
 )

@@ -33,7 +33,7 @@ add_test(NAME slurm_job_array
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/robustness/slurm_test.sh" "$<TARGET_FILE:vkmarch>"
                  "${PROJECT_SOURCE_DIR}/scenes")
 set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 180
-                     ENVIRONMENT "VKMARCH_VALIDATION=0")
+                     ENVIRONMENT "VKMARCH_VALIDATION=fatal")
 
 # The preview window under Xvfb: converged screenshot == render, resize, hot reload.
 add_test(NAME preview_window

@@ -45,10 +45,9 @@ const char* vkResultName(VkResult result) {
   }
 }
 
-void vkCheckFailed(VkResult result, const char* call, std::source_location where) {
+void vkCheckFailed(VkResult result, const char* call, const char* file, int line) {
   fail(ErrorKind::Internal, std::string("Vulkan call failed: ") + call + " returned " + vkResultName(result) + " (" +
-                                std::filesystem::path(where.file_name()).filename().string() + ":" +
-                                std::to_string(where.line()) + ")");
+                                std::filesystem::path(file).filename().string() + ":" + std::to_string(line) + ")");
 }
 
 }  // namespace vkm

@@ -3,19 +3,19 @@
 // location and the result. It never compiles out.
 #include <vulkan/vulkan.h>
 
-#include <source_location>
 #include <string>
 
 namespace vkm {
 
 const char* vkResultName(VkResult result);
 
-void vkCheckFailed(VkResult result, const char* call, std::source_location where);
+void vkCheckFailed(VkResult result, const char* call, const char* file, int line);
 
-inline void vkCheck(VkResult result, const char* call, std::source_location where = std::source_location::current()) {
-  if (result != VK_SUCCESS) vkCheckFailed(result, call, where);
+inline void vkCheck(VkResult result, const char* call, const char* file, int line) {
+  if (result != VK_SUCCESS) vkCheckFailed(result, call, file, line);
 }
 
 }  // namespace vkm
 
-#define VKM_CHECK(call) ::vkm::vkCheck((call), #call)
+// The call site by __FILE__/__LINE__ (std::source_location needs clang 15; the fuzz build uses 14).
+#define VKM_CHECK(call) ::vkm::vkCheck((call), #call, __FILE__, __LINE__)
