@@ -99,7 +99,7 @@ void main() {
       [[unroll]] for (int k = 0; k < N; ++k) {
         if (!shaded[k]) continue;
         cameraHitShading(camera[k], hit[k], surf[k], viewDir[k], n[k], mat[k]);
-        radiance[k] = ambientTerm(mat[k]);
+        radiance[k] = unlitTerm(mat[k], n[k]);
         shadowOrigin[k] = shadowRayOrigin(camera[k], hit[k], surf[k], n[k]);
       }
 
@@ -126,7 +126,7 @@ void main() {
             ++rays[k];
             real segment = shadowSegment(ls[k], shadowOrigin[k]);
             shadow[k] = Ray(shadowOrigin[k], ls[k].toLight);
-            lit[k] = !traceAny(shadow[k], R(0.0), segment);  // analytic occluders
+            lit[k] = !traceAnyOf(shadow[k], R(0.0), segment, true, l);  // analytic occluders
             tMax[k] = lit[k] ? segment : R(-1.0);
           }
           bool occluded[N];

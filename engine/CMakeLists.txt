@@ -22,6 +22,7 @@ add_library(engine STATIC
   scene/placement.cpp
   scene/features.cpp
   scene/sdf.cpp
+  scene/light_shapes.cpp
   scene/quality_preset.cpp
   mesh/mesh_loader.cpp
   mesh/mesh_file_checks.cpp

@@ -1,8 +1,9 @@
 // The classic illumination model at one surface point:
-//   I = C k_a I_a + sum_l f_att,l vis_l I_l (C k_d max(N.L, 0) + S W(theta) lobe^n)
-// with C the diffuse colour, S the specular colour, lobe = max(R.V, 0) (Phong, R the mirror
-// direction of L about N) or max(N.H, 0) (Blinn), and W(theta) = k_s or k_s F(theta) at the light's
-// incidence theta (fresnel.glsl). A light contributes only where N.L > 0. vis is 0 or 1 for opaque
+//   I = E + C k_a I_a + sum_l f_att,l vis_l I_l (C k_d max(N.L, 0) + S W(theta) lobe^n)
+// with E the surface's emission (0 but for emissive materials and lights' shapes; it lights
+// nothing else), C the diffuse colour, S the specular colour, lobe = max(R.V, 0) (Phong, R the
+// mirror direction of L about N) or max(N.H, 0) (Blinn), and W(theta) = k_s or k_s F(theta) at the
+// light's incidence theta (fresnel.glsl). A light contributes only where N.L > 0. vis is 0 or 1 for opaque
 // occluders; transparent occluders pass k_t of the light at each crossing.
 #ifndef VKM_CLASSIC_GLSL
 #define VKM_CLASSIC_GLSL
@@ -40,15 +41,15 @@ real surfaceOffset(Ray ray, Hit hit, vec3r p) {
   return offset;
 }
 
-// What reaches a surface point of everything a light sends along the shadow segment (0, tMax);
-// `sdf` false leaves the SDF objects to the soft shadows.
-vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, inout uint rays) {
+// What reaches a surface point of everything light `light` sends along the shadow segment
+// (0, tMax); `sdf` false leaves the SDF objects to the soft shadows.
+vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, uint light, inout uint rays) {
   ++rays;
 #if VKM_HAS_TRANSPARENCY
   // Cross transparent occluders one by one, multiplying by their k_t; an opaque one ends it.
   vec3r transmitted = vec3r(1);
   for (uint crossing = 0u; crossing < 16u; ++crossing) {
-    Hit hit = traceClosestOf(ray, R(0.0), tMax, sdf);
+    Hit hit = traceClosestOf(ray, R(0.0), tMax, sdf, light);
     if (hit.primitive == VKM_NO_HIT) return transmitted;
 #if VKM_HAS_TEXTURES
     real kt = real(surfaceMaterial(surfaceAt(ray, hit), R(0.0), R(1.0)).diffuseShine.w);  // k_t may be textured
@@ -66,7 +67,7 @@ vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, inout uint rays) {
   }
   return vec3r(0);
 #else
-  return traceAnyOf(ray, R(0.0), tMax, sdf) ? vec3r(0) : vec3r(1);
+  return traceAnyOf(ray, R(0.0), tMax, sdf, light) ? vec3r(0) : vec3r(1);
 #endif
 }
 
@@ -80,9 +81,16 @@ void cameraHitShading(Ray ray, Hit hit, out Surface surf, out vec3r viewDir, out
   mat = surfaceMaterial(surf, hit.t * real(scene.quality.y), dot(n, viewDir));
 }
 
-// The ambient term C k_a I_a.
-vec3r ambientTerm(Material mat) {
-  return vec3r(mat.colorAmbient.rgb) * real(mat.colorAmbient.w) * vec3r(scene.ambient.rgb);
+// What a hit gives before any light: the ambient term C k_a I_a, plus the emission E where the
+// surface emits towards the viewer (`n` faces the viewer; a one-sided emitter glows on the side
+// whose normal is optics.yzw).
+vec3r unlitTerm(Material mat, vec3r n) {
+  vec3r term = vec3r(mat.colorAmbient.rgb) * real(mat.colorAmbient.w) * vec3r(scene.ambient.rgb);
+#if VKM_HAS_EMISSION
+  vec3r side = vec3r(mat.optics.yzw);
+  if (side == vec3r(0) || dot(n, side) > R(0.5)) term += vec3r(mat.emission.rgb);
+#endif
+  return term;
 }
 
 // Where a hit's shadow rays start: off the surface along `n`, the normal facing the viewer.
@@ -122,8 +130,8 @@ bool lightSampleCounts(LightSample ls, real nDotL) {
   return nDotL > R(0.0) && maxComponent(ls.radiance) > real(scene.cutoffs.y);
 }
 
-// One light sample's diffuse and specular contribution, shadowed.
-vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3r viewDir, vec3r shadowOrigin,
+// One light sample's diffuse and specular contribution, shadowed (`l`: the light's index).
+vec3r lightContribution(Light light, uint l, LightSample ls, Material mat, vec3r n, vec3r viewDir, vec3r shadowOrigin,
                         inout uint rays) {
   real nDotL = dot(n, ls.toLight);
   if (!lightSampleCounts(ls, nDotL)) return vec3r(0);
@@ -135,11 +143,11 @@ vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3
 #if VKM_HAS_SOFT_SHADOWS
     // Soft shadows: SDF objects darken by how closely the shadow ray passes them (opaque).
     real penumbra = real(light.position.w);
-    radiance *= shadowTransmittance(shadowRay, tMax, penumbra <= R(0.0), rays);
+    radiance *= shadowTransmittance(shadowRay, tMax, penumbra <= R(0.0), l, rays);
     for (uint i = 0u; penumbra > R(0.0) && i < kSdfCount && radiance != vec3r(0); ++i)
       radiance *= sdfSoftVisibility(i, shadowRay, R(0.0), tMax, penumbra);
 #else
-    radiance *= shadowTransmittance(shadowRay, tMax, true, rays);
+    radiance *= shadowTransmittance(shadowRay, tMax, true, l, rays);
 #endif
     if (radiance == vec3r(0)) return vec3r(0);
   }
@@ -149,7 +157,7 @@ vec3r lightContribution(Light light, LightSample ls, Material mat, vec3r n, vec3
 
 // The local (direct) term at a hit. `n` faces the viewer; adds the shadow rays it traces to `rays`.
 vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r viewDir, inout uint rays) {
-  vec3r result = ambientTerm(mat);
+  vec3r result = unlitTerm(mat, n);
   vec3r shadowOrigin = shadowRayOrigin(ray, hit, surf, n);
 
   for (uint l = 0u; l < kLightCount; ++l) {
@@ -186,11 +194,11 @@ vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r 
       } else {
         ls = sampleLight(light, surf.position, n);
       }
-      result += weight * lightContribution(light, ls, mat, n, viewDir, shadowOrigin, rays);
+      result += weight * lightContribution(light, l, ls, mat, n, viewDir, shadowOrigin, rays);
     }
 #else
     // No Warn light: one sample a light, no inner loop.
-    result += lightContribution(light, sampleLight(light, surf.position, n), mat, n, viewDir, shadowOrigin, rays);
+    result += lightContribution(light, l, sampleLight(light, surf.position, n), mat, n, viewDir, shadowOrigin, rays);
 #endif
   }
   return result;

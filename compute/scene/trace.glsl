@@ -47,19 +47,31 @@ VKM_DEFINE_HIT(hitCylinder, intersectCylinder, cylinders, VKM_XFORM_CYLINDER)
 VKM_DEFINE_HIT(hitCone, intersectCone, cones, VKM_XFORM_CONE)
 #endif
 
+// Whether record `id` is out of the way of a ray: a shadow ray of light `shadowOf` passes that
+// light's shape, and every shadow ray passes a shape that casts no shadows (VKM_ANY_LIGHT).
+#if VKM_HAS_LIGHT_SHAPES
+#define VKM_PASSES(id, shadowOf) \
+  (shadowOf != VKM_NOT_SHADOW_RAY && (primitives[id].shadowLight == shadowOf || primitives[id].shadowLight == VKM_ANY_LIGHT))
+#else
+#define VKM_PASSES(id, shadowOf) false
+#endif
+
 // Loops over one kind's records; `base` advances past the kind either way.
 #define VKM_CLOSEST_LOOP(HIT, COUNT) \
   for (uint i = 0u; i < COUNT; ++i) { \
+    if (VKM_PASSES(base + i, shadowOf)) continue; \
     real t = HIT(i, base, ray, tMin, hit.t); \
     if (t < hit.t) { hit.t = t; hit.primitive = base + i; hit.material = primitives[base + i].material; } \
   }
 #define VKM_ANY_LOOP(HIT, COUNT) \
   for (uint i = 0u; i < COUNT; ++i) { \
+    if (VKM_PASSES(base + i, shadowOf)) continue; \
     if (HIT(i, base, ray, tMin, tMax) < tMax) return true; \
   }
 
-// `sdf` false leaves the SDF objects out (soft shadows march them on their own).
-Hit traceClosestOf(Ray ray, real tMin, real tMax, bool sdf) {
+// `sdf` false leaves the SDF objects out (soft shadows march them on their own); `shadowOf`: the
+// light a shadow ray is traced towards, or VKM_NOT_SHADOW_RAY.
+Hit traceClosestOf(Ray ray, real tMin, real tMax, bool sdf, uint shadowOf) {
   Hit hit = VKM_MISS(tMax);
   uint base = 0u;
 #if VKM_HAS_SPHERE
@@ -97,10 +109,11 @@ Hit traceClosestOf(Ray ray, real tMin, real tMax, bool sdf) {
 #endif
   return hit;
 }
-Hit traceClosest(Ray ray, real tMin, real tMax) { return traceClosestOf(ray, tMin, tMax, true); }
+Hit traceClosest(Ray ray, real tMin, real tMax) { return traceClosestOf(ray, tMin, tMax, true, VKM_NOT_SHADOW_RAY); }
 
-// True when anything lies on the open segment (tMin, tMax) of the ray.
-bool traceAnyOf(Ray ray, real tMin, real tMax, bool sdf) {
+// True when anything lies on the open segment (tMin, tMax) of the ray (for a shadow ray of light
+// `shadowOf`: anything but what that light's shadow rays pass).
+bool traceAnyOf(Ray ray, real tMin, real tMax, bool sdf, uint shadowOf) {
   uint base = 0u;
 #if VKM_HAS_SPHERE
   VKM_ANY_LOOP(hitSphere, kSphereCount)
@@ -135,6 +148,6 @@ bool traceAnyOf(Ray ray, real tMin, real tMax, bool sdf) {
 #endif
   return false;
 }
-bool traceAny(Ray ray, real tMin, real tMax) { return traceAnyOf(ray, tMin, tMax, true); }
+bool traceAny(Ray ray, real tMin, real tMax) { return traceAnyOf(ray, tMin, tMax, true, VKM_NOT_SHADOW_RAY); }
 
 #endif

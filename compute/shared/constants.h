@@ -124,6 +124,10 @@
 
 // Sentinels.
 #define VKM_NO_TRANSFORM 0xffffffffu
+// Primitive::shadowLight, and the light a trace is a shadow ray of.
+#define VKM_NO_LIGHT       0xffffffffu  // an ordinary occluder
+#define VKM_ANY_LIGHT      0xfffffffeu  // casts no shadows: every light's shadow rays pass it
+#define VKM_NOT_SHADOW_RAY 0xfffffffdu  // a camera, reflected or refracted ray
 #define VKM_NO_HIT       0xffffffffu
 
 // Counters, per dispatch slot (one slot a dispatch keeps every counter far below 2^32). Rays are

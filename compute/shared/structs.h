@@ -7,10 +7,15 @@
 
 // One entry per primitive, sorted by kind; `index` selects the record in that kind's array.
 struct Primitive {
-  uint kind;       // VKM_PRIM_*
-  uint index;      // into the kind's array (Sphere[], Plane[], ...)
-  uint material;   // into Material[]
-  uint transform;  // into Transform[], or VKM_NO_TRANSFORM when the record is in world space
+  uint kind;         // VKM_PRIM_*
+  uint index;        // into the kind's array (Sphere[], Plane[], ...)
+  uint material;     // into Material[]
+  uint transform;    // into Transform[], or VKM_NO_TRANSFORM when the record is in world space
+  uint shadowLight;  // the light whose shape it is (its shadow rays pass), VKM_ANY_LIGHT (it casts
+                     // no shadows), or VKM_NO_LIGHT (an ordinary occluder)
+  uint pad0;
+  uint pad1;
+  uint pad2;
 };
 
 // Geometry records. A record is in world space, or in object space when its Primitive names a
@@ -59,13 +64,14 @@ struct Material {
   real4 colorAmbient;    // rgb diffuse colour C, w k_a
   real4 specularKs;      // rgb specular colour S, w k_s
   real4 diffuseShine;    // x k_d, y shininess n, z k_r (mirror reflection), w k_t (transparency)
-  real4 optics;          // x index of refraction, yzw unused
+  real4 optics;          // x index of refraction, yzw the unit normal of the one side that emits (0: all)
   real4 fresnelF0;       // rgb F0 of Schlick's approximation
   real4 conductorN;      // rgb real part n of a conductor's complex index of refraction
   real4 conductorK;      // rgb imaginary part k
   real4 absorption;      // rgb Beer-Lambert absorption coefficient per unit length inside
   real4 textureColor;    // rgb the colour where t = 1 (diffuse target), w unused
   real4 textureScale;    // xy pattern cells per unit of u and v, zw offset of (u, v)
+  real4 emission;        // rgb E, the radiance the surface adds where a ray sees it; w unused
 };
 
 struct Light {

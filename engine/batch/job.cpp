@@ -8,6 +8,7 @@
 #include "batch/keyframes.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "scene/light_shapes.h"
 #include "scene/json_reader.h"
 #include "scene/scene_loader.h"
 
@@ -159,6 +160,7 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
     }
     for (const ObjectTrack& t : objectTracks)
       if (!t.centers.empty()) task.scene.primitives[t.object].center = interpolate(t.centers, x);
+    if (!lightTracks.empty()) placeLightShapes(task.scene);  // shapes follow their lights
     if (lightTracks.empty() && objectTracks.empty()) task.views = animation;  // only the camera moves
     task.output = resolve(job.file, first == last ? pattern : formatFramePath(pattern, f, job.file, a.pointer("output")));
     job.frames.push_back(std::move(task));

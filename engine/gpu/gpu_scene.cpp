@@ -74,7 +74,12 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   uint32_t transformCount = 0;
   for (const PlacedPrimitive& p : placed.primitives) {
     auto kind = static_cast<size_t>(p.kind);
-    typename L::Primitive prim{static_cast<uint32_t>(kind), next[kind]++, p.material, VKM_NO_TRANSFORM};
+    const PrimitiveDesc& desc = scene.primitives[p.source];
+    uint32_t shadowLight = !desc.castsShadows                                  ? VKM_ANY_LIGHT
+                           : desc.shapeOfLight != PrimitiveDesc::kNotALightShape ? desc.shapeOfLight
+                                                                                 : VKM_NO_LIGHT;
+    typename L::Primitive prim{static_cast<uint32_t>(kind), next[kind]++, p.material, VKM_NO_TRANSFORM, shadowLight,
+                               0u, 0u, 0u};
     if (p.objectFromWorld) {
       prim.transform = transformCount++;
       glm::dmat4 m = glm::transpose(*p.objectFromWorld);  // rows of objectFromWorld as columns
@@ -116,7 +121,8 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     g.colorAmbient = r4<L>(m.color, m.ka);
     g.specularKs = r4<L>(m.specularColor, m.ks);
     g.diffuseShine = r4<L>(glm::dvec3(m.kd, m.shininess, m.kr), m.kt);
-    g.optics = r4<L>(glm::dvec3(m.ior, 0, 0));
+    g.optics = r4<L>(glm::dvec3(m.ior, m.emissionSide.x, m.emissionSide.y), m.emissionSide.z);
+    g.emission = r4<L>(m.emission);
     g.fresnelF0 = r4<L>(m.f0);
     g.conductorN = r4<L>(m.conductorN);
     g.conductorK = r4<L>(m.conductorK);

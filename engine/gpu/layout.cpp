@@ -8,8 +8,8 @@ template <typename L>
 constexpr bool checkLayout() {
   constexpr size_t r4 = sizeof(typename L::real4);  // 16 or 32
   using P = typename L::Primitive;
-  static_assert(sizeof(P) == 16 && offsetof(P, kind) == 0 && offsetof(P, index) == 4 &&
-                offsetof(P, material) == 8 && offsetof(P, transform) == 12);
+  static_assert(sizeof(P) == 32 && offsetof(P, kind) == 0 && offsetof(P, index) == 4 &&
+                offsetof(P, material) == 8 && offsetof(P, transform) == 12 && offsetof(P, shadowLight) == 16);
   static_assert(sizeof(typename L::Sphere) == r4);
   static_assert(sizeof(typename L::Plane) == r4);
   static_assert(sizeof(typename L::Box) == 2 * r4 && offsetof(typename L::Box, boxMax) == r4);
@@ -29,7 +29,7 @@ constexpr bool checkLayout() {
                 offsetof(M, fresnelF0) == m0 + 4 * r4 && offsetof(M, conductorN) == m0 + 5 * r4 &&
                 offsetof(M, conductorK) == m0 + 6 * r4 && offsetof(M, absorption) == m0 + 7 * r4 &&
                 offsetof(M, textureColor) == m0 + 8 * r4 && offsetof(M, textureScale) == m0 + 9 * r4 &&
-                sizeof(M) == m0 + 10 * r4);
+                offsetof(M, emission) == m0 + 10 * r4 && sizeof(M) == m0 + 11 * r4);
   // Light: four uints, then real4s aligned to their own size (16 bytes of padding with doubles).
   using Li = typename L::Light;
   static_assert(offsetof(Li, kind) == 0 && offsetof(Li, flags) == 4 && offsetof(Li, gridX) == 8 &&

@@ -26,6 +26,7 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     if (used && m.cullBackFaces && !scene.meshInstances.empty()) f.backfaceCulling = true;
     if (!used) continue;
     f.blinn = f.blinn || (m.specularModel == SpecularModel::Blinn && m.ks > 0);
+    f.emission = f.emission || m.emission != glm::dvec3(0);
     f.fresnel[static_cast<size_t>(m.fresnel)] = true;
     bool deep = scene.quality.maxDepth > 0;
     f.reflection = f.reflection || (deep && m.kr > 0);
@@ -33,6 +34,8 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
     if (m.texture.kind != TextureKind::Image) f.textures[static_cast<size_t>(m.texture.kind)] = true;
     f.absorption = f.absorption || (m.kt > 0 && (m.absorption.x > 0 || m.absorption.y > 0 || m.absorption.z > 0));
   }
+  for (const PrimitiveDesc& p : scene.primitives)
+    f.lightShapes = f.lightShapes || p.shapeOfLight != PrimitiveDesc::kNotALightShape || !p.castsShadows;
   f.imageTextures = static_cast<uint32_t>(imageTextures(scene).size());
   if (!scene.sdfObjects.empty()) {
     f.sdfCode = generateSdfCode(scene.sdfObjects);
@@ -62,7 +65,7 @@ FeatureSet uberFeatures(FeatureSet f) {
   f.primitiveKinds.fill(true);
   f.transformedKinds.fill(true);
   f.pointLights = f.directionalLights = f.spotLights = f.warnLights = true;
-  f.blinn = true;
+  f.blinn = f.emission = f.lightShapes = true;
   f.fresnel.fill(true);
   f.reflection = f.transparency = f.absorption = true;
   f.textures.fill(true);
@@ -103,6 +106,8 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_WARN_LIGHT", flag(warnLights)});
   d.push_back({"VKM_HAS_SHADOWS", flag(shadows)});
   d.push_back({"VKM_HAS_BLINN", flag(blinn)});
+  d.push_back({"VKM_HAS_EMISSION", flag(emission)});
+  d.push_back({"VKM_HAS_LIGHT_SHAPES", flag(lightShapes)});
   d.push_back({"VKM_HAS_FRESNEL_SCHLICK", flag(fresnel[1])});
   d.push_back({"VKM_HAS_FRESNEL_DIELECTRIC", flag(fresnel[2])});
   d.push_back({"VKM_HAS_FRESNEL_CONDUCTOR", flag(fresnel[3])});
@@ -134,6 +139,8 @@ std::string FeatureSet::describe() const {
   if (spotLights) s += " spot";
   if (warnLights) s += " warn";
   if (blinn) s += " | blinn";
+  if (emission) s += " | emission";
+  if (lightShapes) s += " | light shapes";
   if (fresnel[1] || fresnel[2] || fresnel[3]) s += " | fresnel";
   if (reflection) s += " | reflection";
   if (transparency) s += absorption ? " | transparency+absorption" : " | transparency";

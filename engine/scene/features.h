@@ -22,6 +22,8 @@ struct FeatureSet {
   bool spotLights = false;
   bool warnLights = false;
   bool blinn = false;                       // some material uses (N.H)^n
+  bool emission = false;                    // some material emits (E > 0)
+  bool lightShapes = false;                 // some primitive is a light's shape or casts no shadows
   std::array<bool, 4> fresnel{};            // W(theta) kinds used, indexed by FresnelMode
   bool reflection = false;                  // some k_r > 0 (and max_depth > 0)
   bool transparency = false;                // some k_t > 0

@@ -56,6 +56,8 @@ struct MaterialDesc {
   glm::dvec3 absorption{0.0};               // Beer-Lambert coefficient inside, per unit length
   TextureDesc texture;
   bool cullBackFaces = false;               // mesh triangles seen from behind are not hit
+  glm::dvec3 emission{0.0};                 // E: radiance the surface adds where a ray sees it
+  glm::dvec3 emissionSide{0.0};             // unit normal of the one side that emits (0: every side)
 };
 
 enum class PrimitiveKind : uint32_t { Sphere, Plane, Box, Disk, Cylinder, Cone };
@@ -75,9 +77,27 @@ struct PrimitiveDesc {
   double topRadius = 0;             // cone
   double height = 1;                // cylinder, cone
   glm::dmat4 worldFromObject{1.0};
+  // A light's shape (LightDesc::shape): the shadow rays of that light pass through it, and those
+  // of every light when it casts no shadows.
+  uint32_t shapeOfLight = kNotALightShape;
+  bool castsShadows = true;
+  static constexpr uint32_t kNotALightShape = 0xffffffffu;
 };
 
 enum class LightKind : uint32_t { Point, Directional, Spot, Warn };
+
+enum class LightShapeKind : uint32_t { None, Sphere, Disk, Panel };
+
+struct LightShapeDesc {
+  LightShapeKind kind = LightShapeKind::None;
+  double radius = 0.1;              // sphere, disk
+  bool twoSided = false;            // disk, panel: both sides emit (else the side the light faces)
+  bool castsShadows = true;         // on the other lights' shadow rays
+  // A material of the scene's for the shape to reflect other lights with (its emission is the
+  // light's intensity either way); none: the shape only emits.
+  std::optional<uint32_t> material;
+  uint32_t primitive = 0;           // its index in SceneDesc::primitives (set by addLightShapes)
+};
 
 struct LightDesc {
   LightKind kind = LightKind::Point;
@@ -97,6 +117,9 @@ struct LightDesc {
   glm::dvec3 flapMin{-1e30}, flapMax{1e30};  // in the light's frame: x along right, z along direction
   bool castsShadows = true;
   double penumbra = 0;              // > 0: soft shadows from SDF occluders, penumbra factor k (larger: harder)
+  // What a camera or mirror sees of the light: nothing by default; a sphere or disk (point and spot
+  // lights) or the emitter panel (Warn), added to the scene as a primitive that emits.
+  LightShapeDesc shape;
 };
 
 enum class SdfNormals : uint32_t { Tetrahedron, Central };

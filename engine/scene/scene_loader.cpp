@@ -14,6 +14,7 @@
 #include "core/embedded_files.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "scene/light_shapes.h"
 #include "shared/constants.h"
 
 namespace vkm {
@@ -97,6 +98,9 @@ MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
   d.kr = m.nonNegative("kr", d.kr);
   d.kt = m.nonNegative("kt", d.kt);
   d.absorption = m.rgb("absorption", d.absorption);
+  d.emission = m.rgb("emission", d.emission);
+  for (int i = 0; i < 3; ++i)
+    if (d.emission[i] < 0) m.fail("emission", "radiance must not be negative, got " + formatNumber(d.emission[i]));
   if (m.has("texture")) {
     JsonObject t = m.object("texture", {"type", "target", "color", "scale", "offset", "file", "filter", "wrap"});
     TextureDesc& tex = d.texture;
@@ -154,7 +158,7 @@ void parseMaterials(const JsonObject& root, SceneDesc& scene) {
   for (const auto& [name, value] : mats.items()) {
     JsonObject m(value, root.pointer("materials") + "/" + name, root.file(),
                  {"color", "specular_color", "ka", "kd", "ks", "shininess", "specular_model", "fresnel", "f0",
-                  "conductor_n", "conductor_k", "ior", "kr", "kt", "absorption", "texture", "backfaces"});
+                  "conductor_n", "conductor_k", "ior", "kr", "kt", "absorption", "texture", "backfaces", "emission"});
     if (name == "default") scene.materials[0] = parseMaterial(m, name);
     else scene.materials.push_back(parseMaterial(m, name));
   }
@@ -366,20 +370,46 @@ glm::dvec3 parseAttenuation(const JsonObject& o) {
   return a;
 }
 
+// A light's "shape": {"type": sphere|disk (point, spot) or panel (warn), "radius", "two_sided",
+// "shadows", "material"}.
+LightShapeDesc parseLightShape(const JsonObject& light, LightKind kind, const SceneDesc& scene) {
+  LightShapeDesc shape;
+  if (!light.has("shape")) return shape;
+  JsonObject o = light.object("shape", {"type", "radius", "two_sided", "shadows", "material"});
+  if (o.has("material")) shape.material = materialIndex(o, scene);
+  if (kind == LightKind::Warn) {
+    shape.kind = parseChoice(o, "type", {std::pair{"panel", LightShapeKind::Panel}}, LightShapeKind::Panel);
+    if (o.has("radius")) o.fail("radius", "a Warn light's panel is its emitter rectangle (size), it has no radius");
+  } else {
+    shape.kind = parseChoice(o, "type", {std::pair{"sphere", LightShapeKind::Sphere}, std::pair{"disk", LightShapeKind::Disk}},
+                             LightShapeKind::Sphere);
+    if (shape.kind == LightShapeKind::Disk && kind == LightKind::Point)
+      o.fail("type", "a point light has no direction for a disk to face: use a sphere");
+    shape.radius = o.positive("radius", shape.radius);
+  }
+  shape.twoSided = o.boolean("two_sided", false);
+  if (shape.twoSided && shape.kind == LightShapeKind::Sphere) o.fail("two_sided", "a sphere has no sides");
+  shape.castsShadows = o.boolean("shadows", true);
+  return shape;
+}
+
 LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDesc& scene) {
   if (!node.is_object()) failAt(scene.file, pointer, "expected an object, got " + jsonTypeName(node));
   std::string type = node.contains("type") && node["type"].is_string() ? node["type"].get<std::string>() : "";
   LightDesc l;
   l.where = pointer;
   if (type == "point") {
-    JsonObject o(node, pointer, scene.file, {"type", "position", "intensity", "attenuation", "shadows", "penumbra"});
+    JsonObject o(node, pointer, scene.file,
+                 {"type", "position", "intensity", "attenuation", "shadows", "penumbra", "shape"});
     l.kind = LightKind::Point;
+    l.shape = parseLightShape(o, l.kind, scene);
     l.position = o.vec3("position");
     l.intensity = o.rgb("intensity", glm::dvec3(1.0));
     l.attenuation = parseAttenuation(o);
     l.castsShadows = o.boolean("shadows", true);
     l.penumbra = o.nonNegative("penumbra", 0.0);
   } else if (type == "directional") {
+    if (node.contains("shape")) failAt(scene.file, pointer + "/shape", "a directional light is infinitely far: it has no shape");
     JsonObject o(node, pointer, scene.file, {"type", "direction", "intensity", "shadows", "penumbra"});
     l.kind = LightKind::Directional;
     l.direction = o.direction("direction");
@@ -388,8 +418,10 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
     l.penumbra = o.nonNegative("penumbra", 0.0);
   } else if (type == "spot") {
     JsonObject o(node, pointer, scene.file,
-                 {"type", "position", "direction", "intensity", "attenuation", "angle", "exponent", "shadows", "penumbra"});
+                 {"type", "position", "direction", "intensity", "attenuation", "angle", "exponent", "shadows", "penumbra",
+                  "shape"});
     l.kind = LightKind::Spot;
+    l.shape = parseLightShape(o, l.kind, scene);
     l.position = o.vec3("position");
     l.direction = o.direction("direction");
     l.intensity = o.rgb("intensity", glm::dvec3(1.0));
@@ -403,8 +435,9 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
   } else if (type == "warn") {
     JsonObject o(node, pointer, scene.file,
                  {"type", "position", "direction", "right", "size", "intensity", "attenuation", "exponent", "cutoff",
-                  "grid", "samples", "flaps", "shadows", "penumbra"});
+                  "grid", "samples", "flaps", "shadows", "penumbra", "shape"});
     l.kind = LightKind::Warn;
+    l.shape = parseLightShape(o, l.kind, scene);
     l.position = o.vec3("position");
     l.direction = o.direction("direction");
     glm::dvec3 right = o.vec3("right", std::abs(l.direction.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1));
@@ -549,6 +582,7 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
     }
   }
   parseArray(root, "lights", scene, parseLight, scene.lights);
+  addLightShapes(scene);
   return scene;
 }
 

@@ -73,7 +73,7 @@ TEST_P(GoldenTest, MatchesReference) {
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenTest,
                          ::testing::Values("default", "spheres", "sphere", "plane", "box", "disk", "cylinder", "cone",
                                            "transforms", "spot", "warn", "reflection", "refraction", "fresnel",
-                                           "textures", "whitted", "sdf", "sdf_showcase", "mesh", "mixed"),
+                                           "textures", "whitted", "sdf", "sdf_showcase", "mesh", "mixed", "room"),
                          [](const auto& param) { return param.param; });
 
 }  // namespace
