@@ -74,10 +74,19 @@ void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
     uint64_t count = 0, minBytes = 0;
   };
   std::vector<Element> elements;
+  bool first = true;
   while (std::getline(lines, line)) {
     std::istringstream words(line);
     std::string keyword;
     words >> keyword;
+    if (first) {  // the "ply" magic line
+      first = false;
+      continue;
+    }
+    if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
+    if (keyword != "format" && keyword != "element" && keyword != "property")
+      bad(path, "PLY header line '" + line.substr(0, 40) + "' is not a PLY header keyword");
+    if (keyword == "property" && elements.empty()) bad(path, "PLY property before any element");
     if (keyword == "format") {
       words >> format;
     } else if (keyword == "element") {
@@ -89,15 +98,20 @@ void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
         bad(path, "PLY element '" + e.name + "' has count '" + count + "' (expected a non-negative integer)");
       e.count = std::stoull(count);
       elements.push_back(e);
-    } else if (keyword == "property" && !elements.empty()) {
-      std::string type;
+    } else if (keyword == "property") {
+      std::string type, itemType;
       words >> type;
-      if (type == "list") words >> type;  // the list's count type: the least an entry takes
+      if (type == "list") {
+        words >> type >> itemType;  // the list's count type is the least an entry takes
+        if (plyTypeSize(itemType) == 0) bad(path, "PLY list item type '" + itemType + "' is not a PLY type");
+      }
       size_t bytes = plyTypeSize(type);
       if (bytes == 0) bad(path, "PLY property type '" + type + "' is not a PLY type");
       elements.back().minBytes += bytes;
     }
   }
+  for (const Element& e : elements)
+    if (e.minBytes == 0) bad(path, "PLY element '" + e.name + "' has no properties");
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
     bad(path, "PLY format '" + format + "' (expected ascii, binary_little_endian or binary_big_endian)");
 

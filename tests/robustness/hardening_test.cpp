@@ -92,6 +92,10 @@ TEST_F(HardeningTest, CorruptPlyFilesAreRefused) {
       {"truncated_body", ply(kTriangleHeader, "0 0 0\n1 0"), "PLY body truncated"},
       {"huge_count", ply("element vertex 4000000000\nproperty float x\n", "0\n"), "PLY body truncated"},
       {"bad_count", ply("element vertex -3\nproperty float x\n", "0\n"), "has count '-3'"},
+      // Found by the mesh fuzzer: Assimp reads an element without properties forever.
+      {"element_without_properties", ply("element face 1\n", "x\n"), "PLY element 'face' has no properties"},
+      {"stray_header_line", ply("element vertex 1\nproperty float x\nplyperty float y\n", "0\n"),
+       "PLY header line 'plyperty float y' is not a PLY header keyword"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
