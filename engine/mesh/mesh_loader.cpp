@@ -121,10 +121,25 @@ TriangleMesh loadMesh(const std::string& path) {
   checkMeshFile(path);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                     aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  // Read and validated first; post-processed only after the faces are checked: Assimp's loaders
+  // can leave a mesh's primitive types at odds with its faces (a fuzzed binary PLY), and its
+  // triangulation aborts the process on that (an assertion in Debian's build).
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
   if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)
     fail(ErrorKind::Input, path + ": cannot read the mesh: " + importer.GetErrorString());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    aiMesh& am = *scene->mMeshes[m];
+    unsigned types = 0;
+    for (unsigned f = 0; f < am.mNumFaces; ++f) {
+      unsigned n = am.mFaces[f].mNumIndices;
+      if (n == 0) fail(ErrorKind::Input, path + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) + " has no vertex");
+      types |= n == 1 ? aiPrimitiveType_POINT : n == 2 ? aiPrimitiveType_LINE : n == 3 ? aiPrimitiveType_TRIANGLE : aiPrimitiveType_POLYGON;
+    }
+    am.mPrimitiveTypes = types;
+  }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (!scene || !scene->mRootNode) fail(ErrorKind::Input, path + ": cannot read the mesh: " + importer.GetErrorString());
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   bool gltf = ext == ".gltf" || ext == ".glb";
