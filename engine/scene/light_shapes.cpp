@@ -58,7 +58,6 @@ void addLightShapes(SceneDesc& scene) {
       m.ka = m.kd = m.ks = 0;
     }
     m.name = (light.shape.material ? m.name + " " : std::string()) + "(shape of light " + std::to_string(l) + ")";
-    m.emission = light.intensity;
     bool oneSided = light.shape.kind != LightShapeKind::Sphere && !light.shape.twoSided;
     m.emissionSide = oneSided ? light.direction : glm::dvec3(0);
     scene.materials.push_back(m);
@@ -74,8 +73,12 @@ void addLightShapes(SceneDesc& scene) {
 }
 
 void placeLightShapes(SceneDesc& scene) {
-  for (const LightDesc& light : scene.lights)
-    if (light.shape.kind != LightShapeKind::None) place(light, scene.primitives[light.shape.primitive]);
+  for (const LightDesc& light : scene.lights) {
+    if (light.shape.kind == LightShapeKind::None) continue;
+    PrimitiveDesc& p = scene.primitives[light.shape.primitive];
+    place(light, p);
+    scene.materials[p.material].emission = light.intensity;  // the shape shows the light's intensity
+  }
 }
 
 }  // namespace vkm

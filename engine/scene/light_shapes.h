@@ -11,7 +11,8 @@ namespace vkm {
 // Adds a material and a primitive for every light that has a shape (the loader, once).
 void addLightShapes(SceneDesc& scene);
 
-// Places every shape from its light again (after a light moved: animation keys).
+// Places every shape from its light again, and sets its emission to the light's intensity (after
+// a light moved or changed: animation keys).
 void placeLightShapes(SceneDesc& scene);
 
 }  // namespace vkm

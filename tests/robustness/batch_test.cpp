@@ -266,6 +266,22 @@ TEST_F(BatchTest, SignalsRemoveTheTemporariesInFlight) {
   }
 }
 
+// A light's shape follows its light through an animation: position and, as its emission, intensity.
+TEST_F(BatchTest, LightShapesFollowTheirLights) {
+  file("lamp.json", R"({"objects": [{"type": "plane"}],
+    "lights": [{"type": "point", "position": [0, 1, 0], "intensity": 1, "shape": {"type": "sphere", "radius": 0.2}}]})");
+  JobDesc job = parseJob(R"({"animations": [{"scene": "lamp.json", "output": "f_%d.png", "frames": [0, 2],
+    "lights": [{"light": 0, "keys": [{"frame": 0, "position": [0, 1, 0], "intensity": 1},
+                                     {"frame": 2, "position": [2, 1, 0], "intensity": 0.5}]}]}]})",
+                         (dir / "job.json").string());
+  ASSERT_EQ(job.frames.size(), 3u);
+  const SceneDesc& last = job.frames[2].scene;
+  const PrimitiveDesc& shape = last.primitives[last.lights[0].shape.primitive];
+  EXPECT_EQ(shape.center, glm::dvec3(2, 1, 0));
+  EXPECT_EQ(last.materials[shape.material].emission, glm::dvec3(0.5));
+  EXPECT_EQ(shape.shapeOfLight, 0u);
+}
+
 TEST(JobParsing, ErrorsNameTheJsonPath) {
   auto errorOf = [](const std::string& text) {
     try {
