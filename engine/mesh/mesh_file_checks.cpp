@@ -60,29 +60,40 @@ void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
   std::string head(std::min<uint64_t>(size, kMaxHeader), '\0');
   in.read(head.data(), std::streamsize(head.size()));
   head.resize(size_t(in.gcount()));
-  if (head.rfind("ply", 0) != 0) bad(path, "not a PLY file (no 'ply' magic)");
-  size_t end = head.find("end_header");
-  if (end == std::string::npos) bad(path, "PLY header has no 'end_header' within its first MiB (truncated or corrupt)");
-  size_t newline = head.find('\n', end);
-  uint64_t bodyStart = newline == std::string::npos ? size : newline + 1;
-  uint64_t body = size - bodyStart;
-
-  std::istringstream lines(head.substr(0, end));
-  std::string line, format;
+  // The header line by line, as the PLY grammar has it: "ply" alone on the first line, printable
+  // text, and "end_header" alone on the last (not merely somewhere in a comment).
   struct Element {
     std::string name;
     uint64_t count = 0, minBytes = 0;
   };
   std::vector<Element> elements;
-  bool first = true;
-  while (std::getline(lines, line)) {
+  std::string format;
+  size_t at = 0, lineNumber = 0;
+  uint64_t bodyStart = 0;
+  bool ended = false;
+  while (!ended) {
+    size_t newline = head.find('\n', at);
+    if (newline == std::string::npos)
+      bad(path, "PLY header has no 'end_header' line within its first MiB (truncated or corrupt)");
+    std::string line = head.substr(at, newline - at);
+    at = newline + 1;
+    ++lineNumber;
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+    for (char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+        bad(path, "PLY header line " + std::to_string(lineNumber) + " holds a control character (corrupt header)");
+    if (lineNumber == 1) {
+      if (line != "ply") bad(path, "not a PLY file (the first line is not 'ply')");
+      continue;
+    }
+    if (line == "end_header") {
+      ended = true;
+      bodyStart = at;
+      continue;
+    }
     std::istringstream words(line);
     std::string keyword;
     words >> keyword;
-    if (first) {  // the "ply" magic line
-      first = false;
-      continue;
-    }
     if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
     if (keyword != "format" && keyword != "element" && keyword != "property")
       bad(path, "PLY header line '" + line.substr(0, 40) + "' is not a PLY header keyword");
@@ -122,7 +133,7 @@ void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
     needed += e.count * each;
     if (needed > (uint64_t(1) << 62)) bad(path, "PLY element counts overflow");
   }
-  uint64_t have = body;
+  uint64_t body = size - bodyStart, have = body;
   if (format == "ascii") {
     have = 0;  // lines with something on them
     in.clear();
