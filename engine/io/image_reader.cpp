@@ -3,6 +3,8 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 
 #include "core/error.h"
@@ -51,8 +53,20 @@ OIIO::ImageBuf readLinearImage(const std::string& file) {
     // libpng prints while reading and again when a failed file is closed: the whole attempt.
     QuietStderr quiet;
     OIIO::ImageBuf attempt(file);
-    if (attempt.read(0, 0, true, OIIO::TypeDesc::FLOAT)) src = std::move(attempt);
-    else error = oneLine(attempt.geterror());
+    // The header first: a small file may claim a huge image, and reading it would allocate that.
+    const OIIO::ImageSpec& spec = attempt.spec();
+    uint64_t bytes = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0)) *
+                     uint64_t(std::max(spec.nchannels, 0)) * sizeof(float);
+    if (attempt.has_error())
+      error = oneLine(attempt.geterror());
+    else if (spec.width > kMaxImageSide || spec.height > kMaxImageSide || bytes > kMaxImageBytes)
+      error = "an image of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+              std::to_string(spec.nchannels) + " is past the limit (" + std::to_string(kMaxImageSide) +
+              " pixels a side, " + std::to_string(kMaxImageBytes >> 30) + " GiB as float)";
+    else if (attempt.read(0, 0, true, OIIO::TypeDesc::FLOAT))
+      src = std::move(attempt);
+    else
+      error = oneLine(attempt.geterror());
   }
   if (!error.empty() || !src.initialized()) fail(ErrorKind::Input, "cannot read image '" + file + "': " + error);
   std::string space = src.spec().get_string_attribute("oiio:ColorSpace", "");

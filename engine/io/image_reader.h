@@ -2,11 +2,17 @@
 // Reads image files as linear float: sRGB-encoded files (PNG, JPEG) are decoded.
 #include <OpenImageIO/imagebuf.h>
 
+#include <cstdint>
 #include <string>
 
 #include "core/image.h"
 
 namespace vkm {
+
+// Images larger than this are refused from their header, before any pixel is read (a texture
+// past the device's maxImageDimension2D is refused later anyway; this bounds the allocation).
+inline constexpr int kMaxImageSide = 65536;
+inline constexpr uint64_t kMaxImageBytes = uint64_t(4) << 30;
 
 // All channels, linear; throws Error(Input) "cannot read image 'FILE': reason".
 OIIO::ImageBuf readLinearImage(const std::string& file);

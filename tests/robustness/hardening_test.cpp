@@ -178,6 +178,16 @@ TEST_F(HardeningTest, ACorruptTextureIsOneMessage) {
                 "a.json: /materials/t/texture/file: cannot read image", 1, "", {".png"});
 }
 
+TEST_F(HardeningTest, ATextureClaimingAHugeImageIsRefusedFromItsHeader) {
+  // A 20-byte PNM file whose header claims 100000 x 100000 pixels (120 GB as float).
+  scene("huge.ppm", "P6\n100000 100000\n255\nabc");
+  auto start = std::chrono::steady_clock::now();
+  expectFailure("render " + scene("a.json", "{" + kImage + R"(, "materials": {"t": {"texture": {"type": "image", "file": "huge.ppm"}}},
+                  "objects": [{"type": "sphere", "material": "t"}]})"),
+                "an image of 100000x100000x3 is past the limit", 1, "", {".ppm"});
+  EXPECT_LT(seconds(start), 10.0);
+}
+
 TEST_F(HardeningTest, AMeshFilesTextureErrorNamesTheObject) {
   scene("m.mtl", "newmtl paint\nKd 1 1 1\nmap_Kd missing.png\n");
   scene("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl paint\nf 1/1 2/2 3/3\n");
