@@ -20,7 +20,7 @@ layout(push_constant) uniform PushBlock { DispatchParams params; };
 #include "common/outputs.glsl"
 
 // Radiance of one camera sample; counts the rays it traced.
-vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
+vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite, inout uint clamped) {
   gSampleSeed = pcgHash(pixel.x ^ pcgHash(pixel.y ^ pcgHash(seededSample(s, scene.seed))));
   Ray ray = cameraRay(samplePosition(pixel, s));
   ++rays;
@@ -38,10 +38,7 @@ vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite) {
     radiance = shadeClassic(ray, hit, surf, mat, n, viewDir, rays);
   }
 #endif
-  if (any(isnan(radiance)) || any(isinf(radiance))) {
-    radiance = vec3r(0);
-    ++nonFinite;
-  }
+  if (any(isnan(radiance)) || any(isinf(radiance))) radiance = storableRadiance(radiance, nonFinite, clamped);
   return radiance;
 }
 
@@ -66,22 +63,27 @@ void main() {
     return;
   }
 #endif
-  uint rays = 0u, nonFinite = 0u;
+  uint rays = 0u, nonFinite = 0u, clamped = 0u;
   vec3r sum = vec3r(0);
   // One call site (traceSample is inlined where it is called, and llvmpipe's JIT time grows with
   // the code). On CPU devices a dispatch traces one sample, with no sample loop: llvmpipe runs a
   // loop's body with per-lane masks, 40 % slower on spheres.json.
 #if VKM_ONE_SAMPLE_PASS
-  sum = traceSample(pixel, params.sampleBegin, rays, nonFinite);
+  sum = traceSample(pixel, params.sampleBegin, rays, nonFinite, clamped);
 #else
-  for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) sum += traceSample(pixel, s, rays, nonFinite);
+  for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) sum += traceSample(pixel, s, rays, nonFinite, clamped);
 #endif
   vec4 previous = params.firstPass != 0u ? vec4(0) : accumulator[index];
-  accumulator[index] = previous + vec4(vec3(sum), float(rays));
+  accumulator[index] = storableSum(previous + vec4(vec3(sum), float(rays)), clamped);
 #if VKM_SDF_STATS
   uvec4 counted = params.firstPass != 0u ? uvec4(0) : sdfStats[index];
   sdfStats[index] = uvec4(counted.x + gSdfSteps, counted.y + gSdfMarches, counted.z + gSdfLimitHits,
                           max(counted.w, gSdfMaxSteps));
 #endif
   if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);
+  if (clamped != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_CLAMPED], clamped);
+#if VKM_HAS_SDF
+  if (gSdfOvershoots != 0u)
+    atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_SDF_OVERSHOOTS], gSdfOvershoots);
+#endif
 }

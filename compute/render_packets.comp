@@ -68,7 +68,7 @@ void main() {
     sum[k] = vec3r(0);
     rays[k] = 0u;
   }
-  uint nonFinite = 0u;
+  uint nonFinite = 0u, clamped = 0u;
 #if VKM_ONE_SAMPLE_PASS
   {  // one sample a dispatch (CPU devices): no sample loop, as in render.comp
     uint s = params.sampleBegin;
@@ -143,8 +143,10 @@ void main() {
 
     [[unroll]] for (int k = 0; k < N; ++k) {
       if (any(isnan(radiance[k])) || any(isinf(radiance[k]))) {
-        radiance[k] = vec3r(0);
-        nonFinite += inside[k] ? 1u : 0u;
+        uint bad = 0u, over = 0u;
+        radiance[k] = storableRadiance(radiance[k], bad, over);
+        nonFinite += inside[k] ? bad : 0u;
+        clamped += inside[k] ? over : 0u;
       }
       sum[k] += radiance[k];
     }
@@ -153,7 +155,8 @@ void main() {
     if (!inside[k]) continue;
     uint index = pixel[k].y * scene.imageWidth + pixel[k].x;
     vec4 previous = params.firstPass != 0u ? vec4(0) : accumulator[index];
-    accumulator[index] = previous + vec4(vec3(sum[k]), float(rays[k]));
+    accumulator[index] = storableSum(previous + vec4(vec3(sum[k]), float(rays[k])), clamped);
   }
   if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);
+  if (clamped != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_CLAMPED], clamped);
 }

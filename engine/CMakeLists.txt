@@ -20,6 +20,7 @@ add_library(engine STATIC
   scene/json_reader.cpp
   scene/scene_loader.cpp
   scene/placement.cpp
+  scene/camera_relative.cpp
   scene/features.cpp
   scene/sdf.cpp
   scene/light_shapes.cpp

@@ -27,15 +27,16 @@ real intersectBox(Ray ray, Box box, real tMin, real tMax) {
   return tMax;
 }
 
-// The normal of the face the point lies on: the axis where p is relatively closest to a face.
+// The normal of the face the point lies on: the face nearest to it in world distance (no
+// relative measure, so a box 1e-9 thick still has its top face on top).
 vec3r boxNormal(Box box, vec3r p) {
-  vec3r center = R(0.5) * vec3r(box.boxMax.xyz + box.boxMin.xyz);
-  vec3r halfSize = R(0.5) * vec3r(box.boxMax.xyz - box.boxMin.xyz);
-  vec3r q = (p - center) / max(halfSize, vec3r(VKM_REAL_EPSILON * maxComponent(halfSize)));
-  vec3r a = abs(q);
-  if (a.x >= a.y && a.x >= a.z) return vec3r(sign(q.x), 0, 0);
-  if (a.y >= a.z) return vec3r(0, sign(q.y), 0);
-  return vec3r(0, 0, sign(q.z));
+  vec3r lo = vec3r(box.boxMin.xyz), hi = vec3r(box.boxMax.xyz);
+  vec3r toLo = abs(p - lo), toHi = abs(hi - p);
+  vec3r a = min(toLo, toHi);
+  vec3r s = mix(vec3r(1), vec3r(-1), lessThan(toLo, toHi));
+  if (a.x <= a.y && a.x <= a.z) return vec3r(s.x, 0, 0);
+  if (a.y <= a.z) return vec3r(0, s.y, 0);
+  return vec3r(0, 0, s.z);
 }
 
 #endif

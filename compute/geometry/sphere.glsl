@@ -6,7 +6,7 @@
 // Ray Tracing Gems ch. 7), so distant rays keep their precision (b^2 - ac cancels catastrophically
 // when |f| >> r), and roots c/q, q/a that never subtract nearly equal numbers. A ray that starts
 // inside returns the far side.
-real intersectSphere(Ray ray, Sphere sphere, real tMin, real tMax) {
+real intersectSphereRoots(Ray ray, Sphere sphere, real tMin, real tMax, bool cull) {
   vec3r center = vec3r(sphere.centerRadius.xyz);
   real radius = real(sphere.centerRadius.w);
   vec3r f = ray.origin - center;
@@ -15,10 +15,21 @@ real intersectSphere(Ray ray, Sphere sphere, real tMin, real tMax) {
   real h = -dot(f, d);                 // half of -b
   real r2 = radius * radius;
   real c = dot(f, f) - r2;
-  if (c > R(0.0) && h <= R(0.0)) return tMax;  // origin outside, sphere behind: the common shadow-ray miss
+  if (cull && c > R(0.0) && h <= R(0.0)) return tMax;  // origin outside, sphere behind: the common shadow-ray miss
   vec3r fPerp = f + (h / a) * d;       // f minus its projection on d
   real disc = a * (r2 - dot(fPerp, fPerp));
   return nearestQuadraticRoot(a, h, c, disc, tMin, tMax);
+}
+
+real intersectSphere(Ray ray, Sphere sphere, real tMin, real tMax) {
+  return intersectSphereRoots(ray, sphere, tMin, tMax, true);
+}
+
+// For a ray started at its closest approach to the centre (trace.glsl's transformed records),
+// whose roots may lie behind its origin: no early miss (rounding along the ray can put that origin
+// just outside a sphere it passes through).
+real intersectSphereAround(Ray ray, Sphere sphere, real tMin, real tMax) {
+  return intersectSphereRoots(ray, sphere, tMin, tMax, false);
 }
 
 vec3r sphereNormal(Sphere sphere, vec3r p) {

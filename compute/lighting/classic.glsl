@@ -23,24 +23,6 @@ Material surfaceMaterial(Surface surf, real footprint, real cosView) {
   return mat;
 }
 
-// Distance to push a secondary ray's origin off the surface: a few ulps of the largest magnitude
-// that went into computing the point, so it works at tiny and huge scene scales alike.
-real originOffset(Ray ray, real t, vec3r p) {
-  real magnitude = max(maxComponent(abs(p)), max(maxComponent(abs(ray.origin)), t * length(ray.direction)));
-  return VKM_REAL_EPSILON * magnitude;
-}
-
-// How far secondary rays start off a hit: originOffset, or for a marched (SDF) surface, which is
-// only known to the hit threshold, a few thresholds.
-real surfaceOffset(Ray ray, Hit hit, vec3r p) {
-  real offset = originOffset(ray, hit.t, p);
-#if VKM_HAS_SDF
-  if (kindAndIndex(hit.primitive).x == VKM_PRIM_SDF)  // not a mesh hit: mesh ids follow the SDF ids
-    offset = max(offset, R(4.0) * sdfThreshold(hit.t * length(ray.direction)));
-#endif
-  return offset;
-}
-
 // What reaches a surface point of everything light `light` sends along the shadow segment
 // (0, tMax); `sdf` false leaves the SDF objects to the soft shadows.
 vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, uint light, inout uint rays) {
@@ -59,7 +41,7 @@ vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, uint light, inout uint r
     if (kt <= R(0.0)) return vec3r(0);
     transmitted *= kt;
     vec3r p = rayAt(ray, hit.t);
-    real step = hit.t + originOffset(ray, hit.t, p);
+    real step = hit.t + R(2.0) * hitError(ray, hit.t, p);  // along the ray, past the crossing
     ray.origin = rayAt(ray, step);
     tMax = tMax == VKM_REAL_MAX ? tMax : tMax - step;
     if (tMax <= R(0.0)) return transmitted;
@@ -95,7 +77,7 @@ vec3r unlitTerm(Material mat, vec3r n) {
 
 // Where a hit's shadow rays start: off the surface along `n`, the normal facing the viewer.
 vec3r shadowRayOrigin(Ray ray, Hit hit, Surface surf, vec3r n) {
-  return surf.position + surfaceOffset(ray, hit, surf.position) * n;
+  return spawnOrigin(surf, n);
 }
 
 // The shadow segment from `origin`: it ends at the light; a distant light's is unbounded.
@@ -202,6 +184,28 @@ vec3r shadeClassic(Ray ray, Hit hit, Surface surf, Material mat, vec3r n, vec3r 
 #endif
   }
   return result;
+}
+
+// A non-finite sample (render.comp tests isnan/isinf first, on every sample): NaN (a defect) is
+// written as 0, radiance past float's range (lights of 3e38 summed) becomes float's largest
+// value; both are counted. Never a silent 0 for an overflow.
+vec3r storableRadiance(vec3r radiance, inout uint nonFinite, inout uint clamped) {
+  if (any(isnan(radiance))) {
+    ++nonFinite;
+    return vec3r(0);
+  }
+  ++clamped;
+  return min(radiance, vec3r(R(3.402823466e38)));
+}
+
+// A pixel's running sum as float holds it: a sum past float's range (finite double samples, or
+// float ones adding up) stays at float's largest value, counted.
+vec4 storableSum(vec4 total, inout uint clamped) {
+  if (any(isinf(total.rgb))) {
+    ++clamped;
+    total.rgb = min(total.rgb, vec3(3.402823466e38));
+  }
+  return total;
 }
 
 #endif

@@ -31,14 +31,24 @@ LightSample samplePointLight(Light light, vec3r p, vec3r n) {
 }
 #endif
 
+#if VKM_HAS_SPOT_LIGHT || VKM_HAS_WARN_LIGHT
+// Whether the direction from the light to a point (-toLight) lies within the cone of half-angle
+// theta about `axis`: sin^2(phi) = |axis x toLight|^2 against sin^2(theta) (cone.w, from double
+// on the host), which keeps its precision at tiny angles where cos(theta) rounds to 1.
+bool insideCone(Light light, vec3r axis, vec3r toLight, real cosPhi) {
+  vec3r c = cross(axis, toLight);
+  return cosPhi >= R(0.0) && dot(c, c) <= real(light.cone.w);
+}
+#endif
+
 #if VKM_HAS_SPOT_LIGHT
 // A point light times f_ang = cos^a(phi) inside the cone (phi <= theta_l), 0 outside; phi is the
 // angle between the spot axis and the direction from the light to the point.
 LightSample sampleSpotLight(Light light, vec3r p, vec3r n) {
   LightSample ls = samplePointLight(light, p, n);
-  real cosPhi = dot(vec3r(light.direction.xyz), -ls.toLight);
-  real cosTheta = real(light.cone.x);
-  ls.radiance *= cosPhi >= cosTheta ? powr(max(cosPhi, R(0.0)), real(light.cone.y)) : R(0.0);
+  vec3r axis = vec3r(light.direction.xyz);
+  real cosPhi = dot(axis, -ls.toLight);
+  ls.radiance *= insideCone(light, axis, ls.toLight, cosPhi) ? powr(max(cosPhi, R(0.0)), real(light.cone.y)) : R(0.0);
   return ls;
 }
 #endif
@@ -61,7 +71,7 @@ LightSample sampleWarnPoint(Light light, uint i, uint j, vec3r p, vec3r n) {
   real sv = (R(2.0) * real(j) + R(1.0)) / real(light.gridY) - R(1.0);
   LightSample ls = samplePointSource(centre + su * u + sv * v, vec3r(light.intensity.xyz), vec4r(light.attenuation), p, n);
   real cosPhi = dot(axis, -ls.toLight);
-  real falloff = cosPhi > R(0.0) && cosPhi >= real(light.cone.x) ? powr(cosPhi, real(light.cone.y)) : R(0.0);
+  real falloff = cosPhi > R(0.0) && insideCone(light, axis, ls.toLight, cosPhi) ? powr(cosPhi, real(light.cone.y)) : R(0.0);
   vec3r rel = p - centre;
   vec3r local = vec3r(dot(rel, normalize(u)), dot(rel, normalize(v)), dot(rel, axis));
   if (any(lessThan(local, vec3r(light.flapMin.xyz))) || any(greaterThan(local, vec3r(light.flapMax.xyz)))) falloff = R(0.0);

@@ -83,7 +83,6 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
     vec3r fresnel = mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : fresnelOf(mat, cosI, eta);
     vec3r reflectWeight = pr.weight * kr * fresnel;
     vec3r transmitWeight = pr.weight * kt * (mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : vec3r(1) - fresnel);
-    real offset = surfaceOffset(pr.ray, hit, surf.position);
     vec3r d = -viewDir;
 #if VKM_HAS_TRANSPARENCY
     if (maxComponent(transmitWeight) > minContribution) {
@@ -91,13 +90,13 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
       if (refracted == vec3r(0)) {
         reflectWeight += transmitWeight;  // total internal reflection
       } else if (top < VKM_RAY_STACK_SIZE) {
-        stack[top++] = PendingRay(Ray(surf.position - offset * n, refracted), transmitWeight, travelled, pr.depth + 1u,
+        stack[top++] = PendingRay(Ray(spawnOrigin(surf, -n), refracted), transmitWeight, travelled, pr.depth + 1u,
                                   beyond);
       }
     }
 #endif
     if (maxComponent(reflectWeight) > minContribution && top < VKM_RAY_STACK_SIZE)
-      stack[top++] = PendingRay(Ray(surf.position + offset * n, reflect(d, n)), reflectWeight, travelled, pr.depth + 1u,
+      stack[top++] = PendingRay(Ray(spawnOrigin(surf, n), reflect(d, n)), reflectWeight, travelled, pr.depth + 1u,
                                 pr.media);
   }
   return radiance;

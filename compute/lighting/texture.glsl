@@ -20,9 +20,23 @@ float gradientNoise(vec2 x) {
 }
 #endif
 
-float texturePattern(uint kind, vec2 uv) {
 #if VKM_HAS_CHECKER
-  if (kind == VKM_TEXTURE_CHECKER) return float((int(floor(uv.x)) + int(floor(uv.y))) & 1);
+// The checker box-filtered over a square of side w (uv units) around uv: the integral of its
+// triangle waves (Quilez), 1 where floor(u) + floor(v) is odd. Filtering by the ray's footprint
+// keeps a checker receding to the horizon from aliasing into noise (and float from disagreeing
+// with double there, where each sample's cell depends on the last bits of a hit 1e5 away); w has a
+// floor of 1e-3 cells, where float still resolves the difference of the two waves.
+float filteredChecker(vec2 uv, float w) {
+  w = max(w, 1e-3);
+  vec2 i = 2.0 * (abs(fract((uv - 0.5 * w) * 0.5) - 0.5) - abs(fract((uv + 0.5 * w) * 0.5) - 0.5)) / w;
+  return 0.5 - 0.5 * i.x * i.y;
+}
+#endif
+
+// The pattern at uv; `width` is the filter width in the pattern's own units (the checker uses it).
+float texturePattern(uint kind, vec2 uv, float width) {
+#if VKM_HAS_CHECKER
+  if (kind == VKM_TEXTURE_CHECKER) return filteredChecker(uv, width);
 #endif
 #if VKM_HAS_STRIPES
   if (kind == VKM_TEXTURE_STRIPES) return fract(uv.x) < 0.5 ? 0.0 : 1.0;
@@ -55,7 +69,10 @@ void applyTexture(inout Material mat, vec2 uv, float uvDensity, float footprint,
     return;
   }
 #endif
-  real t = real(texturePattern(mat.texture, st));
+  // The footprint in pattern units, stretched by the view's obliquity as the mip level is, and
+  // shared among the pixel's samples (each stands for 1/sqrt(spp) of the pixel's width).
+  float width = footprint * uvDensity * max(s.x, s.y) / (max(cosView, 0.1) * sqrt(float(max(scene.samplesPerPixel, 1u))));
+  real t = real(texturePattern(mat.texture, st, width));
   if (mat.textureTarget == VKM_TARGET_SPECULAR) mat.specularKs.w *= t;
   else if (mat.textureTarget == VKM_TARGET_TRANSPARENCY) mat.diffuseShine.w *= t;
   else mat.colorAmbient.rgb = mix(mat.colorAmbient.rgb, mat.textureColor.rgb, t);

@@ -16,35 +16,51 @@
 
 // Per kind: `hitKIND(i, base, ray, tMin, tMax)` intersects record i, moving the ray to object
 // space first when that kind has transformed records (VKM_XFORM_KIND).
+// A transformed record's ray starts near the object: at its closest approach to `anchor` (a
+// point of the record, in object space) when that lies ahead. An object-space origin millions of
+// object units away (a sphere scaled (1e-6, 1, 1e6)) would otherwise cost the intersection every
+// digit its distance takes; t is measured from the original origin again afterwards.
 #if VKM_HAS_TRANSFORMS
-#define VKM_LOCAL_RAY(XFORM, base, i, ray) \
-  (XFORM != 0 && primitives[base + i].transform != VKM_NO_TRANSFORM ? toObject(ray, primitives[base + i].transform) : ray)
-#else
-#define VKM_LOCAL_RAY(XFORM, base, i, ray) ray
-#endif
-
-#define VKM_DEFINE_HIT(NAME, INTERSECT, ARRAY, XFORM) \
+#define VKM_DEFINE_HIT(NAME, INTERSECT, SHIFTED, ARRAY, XFORM) \
   real NAME(uint i, uint base, Ray ray, real tMin, real tMax) { \
-    return INTERSECT(VKM_LOCAL_RAY(XFORM, base, i, ray), ARRAY[i], tMin, tMax); \
+    if (XFORM != 0 && primitives[base + i].transform != VKM_NO_TRANSFORM) { \
+      Ray local = toObject(ray, primitives[base + i].transform); \
+      real t0 = max(dot(vec3r(ARRAY[i].ANCHOR_OF_##ARRAY.xyz) - local.origin, local.direction) / \
+                    dot(local.direction, local.direction), R(0.0)); \
+      local.origin += t0 * local.direction; \
+      real t = SHIFTED(local, ARRAY[i], tMin - t0, tMax - t0); \
+      return t >= tMax - t0 ? tMax : t + t0; \
+    } \
+    return INTERSECT(ray, ARRAY[i], tMin, tMax); \
   }
+#define ANCHOR_OF_spheres centerRadius
+#define ANCHOR_OF_boxes boxMin
+#define ANCHOR_OF_disks centerRadius
+#define ANCHOR_OF_cylinders baseRadius
+#define ANCHOR_OF_cones baseRadius
+#define ANCHOR_OF_planes normalOffset
+#else
+#define VKM_DEFINE_HIT(NAME, INTERSECT, SHIFTED, ARRAY, XFORM) \
+  real NAME(uint i, uint base, Ray ray, real tMin, real tMax) { return INTERSECT(ray, ARRAY[i], tMin, tMax); }
+#endif
 
 #if VKM_HAS_SPHERE
-VKM_DEFINE_HIT(hitSphere, intersectSphere, spheres, VKM_XFORM_SPHERE)
+VKM_DEFINE_HIT(hitSphere, intersectSphere, intersectSphereAround, spheres, VKM_XFORM_SPHERE)
 #endif
 #if VKM_HAS_PLANE
-VKM_DEFINE_HIT(hitPlane, intersectPlane, planes, 0)
+VKM_DEFINE_HIT(hitPlane, intersectPlane, intersectPlane, planes, 0)
 #endif
 #if VKM_HAS_BOX
-VKM_DEFINE_HIT(hitBox, intersectBox, boxes, VKM_XFORM_BOX)
+VKM_DEFINE_HIT(hitBox, intersectBox, intersectBox, boxes, VKM_XFORM_BOX)
 #endif
 #if VKM_HAS_DISK
-VKM_DEFINE_HIT(hitDisk, intersectDisk, disks, VKM_XFORM_DISK)
+VKM_DEFINE_HIT(hitDisk, intersectDisk, intersectDisk, disks, VKM_XFORM_DISK)
 #endif
 #if VKM_HAS_CYLINDER
-VKM_DEFINE_HIT(hitCylinder, intersectCylinder, cylinders, VKM_XFORM_CYLINDER)
+VKM_DEFINE_HIT(hitCylinder, intersectCylinder, intersectCylinder, cylinders, VKM_XFORM_CYLINDER)
 #endif
 #if VKM_HAS_CONE
-VKM_DEFINE_HIT(hitCone, intersectCone, cones, VKM_XFORM_CONE)
+VKM_DEFINE_HIT(hitCone, intersectCone, intersectCone, cones, VKM_XFORM_CONE)
 #endif
 
 // Whether record `id` is out of the way of a ray: a shadow ray of light `shadowOf` passes that

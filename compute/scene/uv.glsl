@@ -42,7 +42,7 @@ vec2 primitiveUV(uvec2 prim, vec3r pr, vec3r nr, out float density) {
     case VKM_PRIM_PLANE: {
       vec3 t1, t2;
       tangentFrame(vec3(planes[prim.y].normalOffset.xyz), t1, t2);
-      return vec2(dot(p, t1), dot(p, t2));
+      return vec2(dot(p, t1), dot(p, t2)) + vec2(planes[prim.y].uvOrigin.xy);
     }
 #endif
 #if VKM_HAS_DISK

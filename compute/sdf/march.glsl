@@ -12,6 +12,9 @@
 #include "primitives.glsl"
 #include "../generated/scene.glsl"
 
+// Per invocation: Lipschitz witnesses of its marches (render.comp adds them to VKM_COUNTER_SDF_OVERSHOOTS).
+uint gSdfOvershoots = 0u;
+
 #if VKM_SDF_STATS
 // Per invocation: what its marches cost (written to the per-pixel statistics by the pass).
 uint gSdfSteps = 0u, gSdfMarches = 0u, gSdfLimitHits = 0u, gSdfMaxSteps = 0u;
@@ -27,8 +30,17 @@ void recordMarch(uint steps, bool limit) {
 #endif
 
 // Hit threshold at distance t along a unit ray: relative to t (the pixel footprint), never below
-// the absolute floor.
-real sdfThreshold(real t) { return max(real(scene.quality.z) * t, max(real(scene.cutoffs.x), R(1e-7))); }
+// the user's absolute floor, nor below a few roundoffs of t (the point o + t d is known no better;
+// a smaller threshold would stall the march). No fixed floor: the scene's scale does not matter.
+real sdfThreshold(real t) {
+  return max(max(real(scene.quality.z), R(8.0) * VKM_REAL_ROUNDOFF) * t, real(scene.cutoffs.x));
+}
+
+// What an evaluation of object i's distance along `ray` is known to: a few roundoffs of the
+// points' distance from the object's anchor (its code measures from there), beyond sdfThreshold.
+real sdfEvaluationFloor(uint i, Ray ray) {
+  return R(8.0) * VKM_REAL_ROUNDOFF * length(ray.origin - vec3r(sdfObjects[i].bound.xyz));
+}
 
 // The part [t0, t1] of [tMin, min(tMax, max distance)] inside object i's bounding sphere, grown
 // by `margin`; false when the ray misses it.
@@ -55,7 +67,12 @@ real marchSdf(uint i, Ray ray, real tMin, real tMax) {
   if (!sdfSegment(i, ray, tMin, tMax, R(0.0), t0, t1)) return tMax;
   real stepScale = real(sdfObjects[i].params.x);
   real omega = real(sdfObjects[i].params.y);
-  real t = t0, stepLength = R(0.0), previousRadius = R(0.0), result = tMax;
+  real t = t0, stepLength = R(0.0), previousRadius = R(0.0), previousSigned = R(-1.0), result = tMax;
+  real floorDistance = sdfEvaluationFloor(i, ray);
+  // The bound's exit widened by the threshold: a surface on the bound (a camera inside an SDF
+  // sphere sees its far wall there) is still found.
+  if (sdfObjects[i].bound.w >= R(0.0)) t1 = min(t1 + max(sdfThreshold(t1), floorDistance), min(tMax, real(scene.quality.w)));
+  bool plainStep = false;
   uint step = 0u, evaluations = 0u;
   for (; step < kSdfMaxSteps; ++step) {
     if (t > t1) {
@@ -67,20 +84,29 @@ real marchSdf(uint i, Ray ray, real tMin, real tMax) {
       omega = R(1.0);
       if (t > t1) break;
     }
-    real radius = abs(sdfDistance(i, rayAt(ray, t)));
+    real signedDistance = sdfDistance(i, rayAt(ray, t));
+    real radius = abs(signedDistance);
+    real threshold = max(sdfThreshold(t), floorDistance);
     ++evaluations;
+    // A witness that the object's distance overestimates (its step_scale is too large): a plain,
+    // unrelaxed step from outside landed inside, beyond the threshold. Counted, not hidden.
+    if (plainStep && previousSigned > R(0.0) && signedDistance < -threshold) ++gSdfOvershoots;
     bool overshot = omega > R(1.0) && radius + previousRadius < stepLength;
     if (overshot) {
       stepLength -= omega * stepLength;  // back inside the last safe sphere
       omega = R(1.0);
+      plainStep = false;
     } else {
-      if (radius < sdfThreshold(t)) {
+      if (radius < threshold) {
         if (t > tMin) result = t;
         break;
       }
-      stepLength = radius * stepScale * omega;
+      // Never shorter than two roundoffs of t: t + step must move.
+      stepLength = max(radius * stepScale * omega, R(2.0) * VKM_REAL_ROUNDOFF * t);
+      plainStep = omega <= R(1.0);
     }
     previousRadius = radius;
+    previousSigned = signedDistance;
     t += stepLength;
   }
   VKM_RECORD_MARCH(evaluations, step == kSdfMaxSteps);
@@ -99,11 +125,12 @@ real sdfSoftVisibility(uint i, Ray ray, real tMin, real tMax, real k) {
   if (!sdfSegment(i, ray, tMin, tMax, margin, t0, t1)) return R(1.0);
   real stepScale = real(sdfObjects[i].params.x);
   real visibility = R(1.0), previous = VKM_REAL_MAX, t = t0;
+  real floorDistance = sdfEvaluationFloor(i, ray);
   uint step = 0u, evaluations = 0u;
   for (; step < kSdfMaxSteps && t <= t1; ++step) {
     real h = sdfDistance(i, rayAt(ray, t));
     ++evaluations;
-    if (h < sdfThreshold(t)) {
+    if (h < max(sdfThreshold(t), floorDistance)) {
       visibility = R(0.0);
       break;
     }
@@ -111,7 +138,7 @@ real sdfSoftVisibility(uint i, Ray ray, real tMin, real tMax, real k) {
     real d = sqrt(max(h * h - y * y, R(0.0)));
     visibility = min(visibility, k * d / max(t - y, R(1e-30)));
     previous = h;
-    t += h * stepScale;
+    t += max(h * stepScale, R(2.0) * VKM_REAL_ROUNDOFF * t);
   }
   VKM_RECORD_MARCH(evaluations, step == kSdfMaxSteps);
   visibility = clamp(visibility, R(0.0), R(1.0));
@@ -135,7 +162,9 @@ vec3r sdfNormal(uint i, vec3r p, real eps) {
     n += d * sdfDistance(i, p + d * eps);
   }
 #endif
-  return normalize(n);
+  // A zero gradient (eps below what the evaluation resolves, or a degenerate point): any unit normal
+  // beats NaN.
+  return dot(n, n) > R(0.0) ? normalize(n) : vec3r(0, 1, 0);
 }
 #endif
 #endif

@@ -132,7 +132,9 @@
 
 // Counters, per dispatch slot (one slot a dispatch keeps every counter far below 2^32). Rays are
 // counted per pixel in the accumulator's fourth channel instead: no atomics on the hot path.
-#define VKM_COUNTER_NONFINITE    0   // samples that came out NaN or Inf and were replaced by 0
-#define VKM_COUNTER_COUNT        1
+#define VKM_COUNTER_NONFINITE    0   // samples that came out NaN and were replaced by 0
+#define VKM_COUNTER_CLAMPED      1   // samples or pixel sums beyond what float holds, clamped to float's largest value
+#define VKM_COUNTER_SDF_OVERSHOOTS 2 // SDF march steps that crossed a surface unrelaxed: a distance that overestimates
+#define VKM_COUNTER_COUNT        3
 
 #endif

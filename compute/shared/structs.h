@@ -25,6 +25,7 @@ struct Sphere {
 };
 struct Plane {
   real4 normalOffset;  // xyz unit normal n, w offset d: the plane is dot(n, p) = d
+  real4 uvOrigin;      // xy: the texture coordinates at the scene's coordinate 0 (world uv of SceneDesc::origin)
 };
 struct Box {
   real4 boxMin;  // xyz, w unused
@@ -84,7 +85,8 @@ struct Light {
   real4 intensity;       // rgb I_l, w unused
   real4 attenuation;     // a0, a1, a2 of 1/(a0 + a1*d + a2*d^2), w unused
   real4 cone;            // spot: x cos(theta_l), y exponent a; Warn: x cos(cut-off), y exponent p,
-                         //   z grid points sampled per camera sample (0: all of them)
+                         //   z grid points sampled per camera sample (0: all of them); w sin^2 of the
+                         //   half-angle (the cone test: precise at tiny angles)
   real4 extentU;         // Warn: xyz half the emitter's width along its own x axis (unit x times size/2)
   real4 extentV;         // Warn: xyz half its height along its own y axis
   real4 flapMin;         // Warn: xyz flap limits in the light's frame (x, y along extentU/V, z the axis)
@@ -154,7 +156,8 @@ struct SdfObject {
   uint pad0;
   uint pad1;
   uint pad2;
-  real4 bound;           // xyz centre, w radius of a sphere holding the surface; w < 0: unbounded
+  real4 bound;           // xyz centre, w radius of a sphere holding the surface; w < 0: unbounded.
+                         // The centre is the anchor the object's generated code measures from.
   real4 params;          // x step scale (1 for Lipschitz-1 distances, less for ones that overestimate),
                          // y over-relaxation factor omega in [1, 2) (1: plain sphere tracing)
 };

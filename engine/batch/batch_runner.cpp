@@ -23,6 +23,7 @@
 #include "io/image_writer.h"
 #include "io/progress.h"
 #include "render/renderer.h"
+#include "scene/camera_relative.h"
 
 namespace vkm {
 namespace {
@@ -279,7 +280,9 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
     if (batchViews && t->views >= 0 && pixels <= 256 * 256 && capacity > 1 &&
         !(options.resume && outputComplete(t->output, t->scene.width, t->scene.height))) {
       std::vector<const FrameTask*> group{t};
+      // One frame's views share one camera-relative origin (renderOrigin).
       while (group.size() < capacity && ti + 1 < mine.size() && mine[ti + 1]->views == t->views &&
+             renderOrigin(mine[ti + 1]->scene.camera.position) == renderOrigin(t->scene.camera.position) &&
              !(options.resume && outputComplete(mine[ti + 1]->output, mine[ti + 1]->scene.width, mine[ti + 1]->scene.height)))
         group.push_back(mine[++ti]);
       watchdog.start(t->label + " and " + std::to_string(group.size() - 1) + " more views");

@@ -90,8 +90,18 @@ int runRender(const RenderOptions& opt) {
                 frame.sdf.maxSteps, static_cast<unsigned long long>(frame.sdf.marches),
                 static_cast<unsigned long long>(frame.sdf.stepLimitHits));
   if (frame.nonFiniteSamples)
-    std::fprintf(stderr, "vkmarch: warning: %llu sample(s) were NaN or Inf and were written as 0\n",
+    std::fprintf(stderr, "vkmarch: warning: %llu sample(s) were NaN and were written as 0\n",
                  static_cast<unsigned long long>(frame.nonFiniteSamples));
+  if (frame.sdfOvershoots)
+    std::fprintf(stderr,
+                 "vkmarch: warning: %llu SDF march step(s) crossed a surface: a shape's distance overestimates "
+                 "(its step_scale is too large); lower step_scale or expect holes\n",
+                 static_cast<unsigned long long>(frame.sdfOvershoots));
+  if (frame.clampedSamples)
+    std::fprintf(stderr,
+                 "vkmarch: warning: %llu sample(s) or pixel sum(s) exceeded float's range and were clamped to its "
+                 "largest value\n",
+                 static_cast<unsigned long long>(frame.clampedSamples));
   std::printf("wrote %s (%ux%u, %u spp, %s) in %.0f ms on %s\n", opt.output.c_str(), image.width, image.height,
               renderer.samplesPerPixel(), settings.precision == Precision::Double ? "double" : "float", total.ms(),
               ctx.info().name.c_str());

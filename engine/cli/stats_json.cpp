@@ -68,6 +68,8 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
         {"total", r.frame.rays()},
         {"mrays_per_s", seconds > 0 ? double(r.frame.rays()) / seconds * 1e-6 : 0.0}}},
       {"non_finite_samples", r.frame.nonFiniteSamples},
+      {"clamped_samples", r.frame.clampedSamples},
+      {"sdf_overshoots", r.frame.sdfOvershoots},
       {"refined_pixels", r.frame.refinedPixels},
       {"dispatches", r.frame.dispatches},
       {"submissions", r.frame.submissions},

@@ -17,6 +17,15 @@ typename L::real4 r4(glm::dvec3 v, double w = 0) {
   return {static_cast<R>(v.x), static_cast<R>(v.y), static_cast<R>(v.z), static_cast<R>(w)};
 }
 
+// compute/scene/uv.glsl's planar texture coordinates of world point p (its tangentFrame, in double).
+glm::dvec2 planeUV(glm::dvec3 n, glm::dvec3 p) {
+  glm::dvec3 helper = std::abs(n.z) < 0.999 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0);
+  glm::dvec3 t1 = glm::normalize(glm::cross(n, helper));
+  if (std::abs(n.z) < 0.999 && std::abs(n.y) > 0.999) t1 = glm::dvec3(n.y > 0 ? 1 : -1, 0, 0);
+  glm::dvec3 t2 = glm::cross(t1, n);
+  return {glm::dot(p, t1), glm::dot(p, t2)};
+}
+
 template <typename L>
 GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame, const MeshAddresses& meshes) {
   GpuSceneData out;
@@ -92,7 +101,13 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     appendBytes(out.primitives, prim);
     switch (p.kind) {
       case PrimitiveKind::Sphere: appendBytes(out.spheres, typename L::Sphere{r4<L>(p.center, p.radius)}); break;
-      case PrimitiveKind::Plane: appendBytes(out.planes, typename L::Plane{r4<L>(p.normal, p.planeOffset)}); break;
+      case PrimitiveKind::Plane: {
+        // Texture coordinates are world distances along the plane's tangent frame; the shader
+        // measures them from the scene's coordinate 0, the world's origin.uv here.
+        glm::dvec2 uv = planeUV(p.normal, scene.origin);
+        appendBytes(out.planes, typename L::Plane{r4<L>(p.normal, p.planeOffset), r4<L>(glm::dvec3(uv, 0.0))});
+        break;
+      }
       case PrimitiveKind::Box: appendBytes(out.boxes, typename L::Box{r4<L>(p.boxMin), r4<L>(p.boxMax)}); break;
       case PrimitiveKind::Disk: appendBytes(out.disks, typename L::Disk{r4<L>(p.center, p.radius), r4<L>(p.normal)}); break;
       case PrimitiveKind::Cylinder:
@@ -109,7 +124,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     typename L::SdfObject g{};
     g.material = o.material;
     if (!scene.quality.sdfBounds) b.radius = -1;  // march the whole ray (to measure what the bounds save)
-    g.bound = r4<L>(b.center, b.radius);
+    g.bound = r4<L>(sdfAnchor(o) - scene.origin, b.radius);  // the anchor is the bound's centre
     g.params = r4<L>(glm::dvec3(o.stepScale, scene.quality.sdfRelaxation, 0));
     appendBytes(out.sdfObjects, g);
   }
@@ -152,7 +167,9 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     g.intensity = r4<L>(l.intensity);
     g.attenuation = r4<L>(l.attenuation);
     double cone = l.kind == LightKind::Warn ? l.cutoff : l.coneAngle;
-    g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(cone)), l.coneExponent, double(l.samples)));
+    double sinCone = std::sin(glm::radians(cone));
+    g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(cone)), l.coneExponent, double(l.samples)),
+                   cone >= 90 ? 1.0 : sinCone * sinCone);
     if (l.kind == LightKind::Warn) {
       glm::dvec3 lightY = glm::cross(l.direction, l.right);  // the light's own y axis
       g.gridX = l.grid.x;

@@ -11,7 +11,8 @@ constexpr bool checkLayout() {
   static_assert(sizeof(P) == 32 && offsetof(P, kind) == 0 && offsetof(P, index) == 4 &&
                 offsetof(P, material) == 8 && offsetof(P, transform) == 12 && offsetof(P, shadowLight) == 16);
   static_assert(sizeof(typename L::Sphere) == r4);
-  static_assert(sizeof(typename L::Plane) == r4);
+  static_assert(sizeof(typename L::Plane) == 2 * r4);
+  static_assert(offsetof(typename L::Plane, uvOrigin) == r4);
   static_assert(sizeof(typename L::Box) == 2 * r4 && offsetof(typename L::Box, boxMax) == r4);
   static_assert(sizeof(typename L::Disk) == 2 * r4 && offsetof(typename L::Disk, normal) == r4);
   static_assert(sizeof(typename L::Cylinder) == 2 * r4 && offsetof(typename L::Cylinder, axisHeight) == r4);

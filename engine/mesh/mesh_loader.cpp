@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "mesh/mesh_file_checks.h"
 
 namespace vkm {
@@ -184,6 +186,25 @@ TriangleMesh loadMesh(const std::string& path) {
   for (const glm::vec3& p : mesh.positions)
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       fail(ErrorKind::Input, path + ": a vertex position is NaN or infinite");
+  // Non-finite normals and texture coordinates are dropped, not silently rendered: a normal becomes
+  // 0 (its triangles are shaded flat, mesh_packing.cpp), a uv (0, 0); the file is named once.
+  size_t badNormals = 0, badUvs = 0;
+  for (glm::vec3& n : mesh.normals)
+    if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z)) {
+      n = glm::vec3(0);
+      ++badNormals;
+    }
+  for (glm::vec2& uv : mesh.uvs)
+    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) {
+      uv = glm::vec2(0);
+      ++badUvs;
+    }
+  if (badNormals)
+    std::fprintf(stderr, "vkmarch: warning: %s: %zu vertex normal(s) NaN or infinite: their triangles are shaded flat\n",
+                 printable(path).c_str(), badNormals);
+  if (badUvs)
+    std::fprintf(stderr, "vkmarch: warning: %s: %zu texture coordinate(s) NaN or infinite: set to (0, 0)\n",
+                 printable(path).c_str(), badUvs);
   return mesh;
 }
 

@@ -78,9 +78,23 @@ MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision p
     stats_.accelBuildMs = rayQuery_->buildMs();
     stats_.gpuBytes += rayQuery_->bytes();
   }
+  layout_ = std::move(meshes);
+  for (Bytes* b : {&layout_.nodes, &layout_.triangles, &layout_.infos, &layout_.vertices, &layout_.indices})
+    Bytes().swap(*b);
 }
 
 MeshBuffers::~MeshBuffers() = default;
+
+bool MeshBuffers::updateInstances(const SceneDesc& scene, Precision precision) {
+  if (rayQuery_) return false;
+  PackedInstances packed = packInstances(scene, layout_, precision);
+  if (packed.instances.size() > instances_.size() || packed.tlasNodes.size() > tlas_.size() ||
+      packed.depth > VKM_BVH_STACK_SIZE)
+    return false;
+  instances_.write(packed.instances.data(), packed.instances.size());
+  tlas_.write(packed.tlasNodes.data(), packed.tlasNodes.size());
+  return true;
+}
 
 void MeshBuffers::bind(const ComputeProgram& program) const {
   program.bindBuffer(VKM_BINDING_MESH_INSTANCES, instances_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);

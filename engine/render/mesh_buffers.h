@@ -44,7 +44,13 @@ class MeshBuffers {
   const MeshStats& stats() const { return stats_; }
   void bind(const ComputeProgram& program) const;
 
+  // Moved instances (the same meshes and materials): the instance records and the top level
+  // re-packed in place, the bottom levels kept. False where that cannot be done in place (the
+  // driver's acceleration structures, or a top level of another size): build new buffers then.
+  bool updateInstances(const SceneDesc& scene, Precision precision);
+
  private:
+  PackedMeshes layout_;  // the bottom levels' roots, offsets and bounds (their bytes are on the GPU)
   MeshAddresses addresses_;
   MeshStats stats_;
   Buffer nodes_, triangles_, infos_, vertices_, indices_, instances_, tlas_;

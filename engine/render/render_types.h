@@ -69,7 +69,9 @@ struct FrameStats {
   uint64_t primaryRays = 0;
   uint64_t secondaryRays = 0;  // shadow, reflected and refracted rays
   uint64_t tracedRays = 0;     // every ray the shader counted
-  uint64_t nonFiniteSamples = 0;
+  uint64_t nonFiniteSamples = 0;  // NaN samples, written as 0 (a defect)
+  uint64_t clampedSamples = 0;    // samples or pixel sums past float's range, clamped to its largest value
+  uint64_t sdfOvershoots = 0;     // SDF steps that crossed a surface unrelaxed: a step_scale too large
   uint64_t refinedPixels = 0;  // adaptive antialiasing: pixels that got the extra samples
   uint32_t dispatches = 0;
   uint32_t submissions = 0;

@@ -17,6 +17,7 @@
 #include "render/dispatch_plan.h"
 #include "render/scene_buffers.h"
 #include "render/texture_set.h"
+#include "scene/camera_relative.h"
 #include "scene/features.h"
 #include "scene/placement.h"
 #include "shader/compiler.h"
@@ -87,7 +88,13 @@ struct Renderer::Impl {
   VkCommandBuffer cmd = VK_NULL_HANDLE;
   VkFence fence = VK_NULL_HANDLE;
 
-  Impl(const Context& c, const SceneDesc& s, const RenderSettings& r) : ctx(c), scene(s), settings(r) {}
+  // Camera-relative rendering: the scene goes to the GPU with this world point (renderOrigin of
+  // the camera) at coordinate 0, so float keeps its precision near the camera wherever the scene
+  // lies; update() moves it with the camera, and the shader's code (SDF trees) never depends on it.
+  glm::dvec3 origin;
+
+  Impl(const Context& c, const SceneDesc& s, const RenderSettings& r)
+      : ctx(c), scene(s), settings(r), origin(renderOrigin(s.camera.position)) {}
 
   ~Impl() {
     if (fence) vkDestroyFence(ctx.device(), fence, nullptr);
@@ -116,6 +123,11 @@ struct Renderer::Impl {
                                   info.name + ")");
     if (settings.precision == Precision::Double && !info.shaderFloat64)
       fail(ErrorKind::Device, "double precision needs shaderFloat64, which " + info.name + " lacks");
+    if (settings.precision == Precision::Float) {
+      FloatRange range = checkFloatRange(scene);
+      if (!range.error.empty()) fail(ErrorKind::Input, range.error);
+      if (!range.warning.empty()) std::fprintf(stderr, "vkmarch: warning: %s\n", range.warning.c_str());
+    }
     // The per-pixel buffers (16 bytes a pixel): past maxStorageBufferRange they are reached by
     // device address (outputAddresses), and no buffer may exceed one allocation.
     uint64_t bytes = accumulatorBytes();
@@ -134,8 +146,9 @@ struct Renderer::Impl {
   uint64_t accumulatorBytes() const { return uint64_t(frame.width) * frame.height * 4 * sizeof(float); }
 
   void build() {
-    PlacedScene placed = placeScene(scene);
-    features = analyseFeatures(scene, placed, settings.precision);
+    SceneDesc local = cameraRelative(scene, origin);
+    PlacedScene placed = placeScene(local);
+    features = analyseFeatures(local, placed, settings.precision);
     features.multiView = frame.viewCount > 1;
     features.sdfStats = settings.sdfStats;
     features.meshRayQuery = useRayQuery();
@@ -143,7 +156,7 @@ struct Renderer::Impl {
     features.meshPackets = settings.meshPackets && packetsFit(features) &&
                            ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
     features = withSettings(features);
-    specialization = sceneSpecialization(scene, placed, frame, features);
+    specialization = sceneSpecialization(local, placed, frame, features);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();
 
@@ -186,7 +199,7 @@ struct Renderer::Impl {
     setup.pipelineMs = pipelineWatch.ms();
 
     Stopwatch uploadWatch;
-    sceneBuffers = std::make_unique<SceneBuffers>(ctx, scene, placed, features, frame);
+    sceneBuffers = std::make_unique<SceneBuffers>(ctx, local, placed, features, frame);
     sceneBuffers->bind(*program);
     if (const MeshStats* m = sceneBuffers->meshStats()) {
       setup.meshTriangles = m->triangles;
@@ -200,7 +213,7 @@ struct Renderer::Impl {
       setup.meshPackets = features.meshPackets;
     }
     if (features.multiView) {
-      Bytes initial = packViews(std::span<const CameraDesc>(&scene.camera, 1), settings.precision, frame);
+      Bytes initial = packViews(std::span<const CameraDesc>(&local.camera, 1), settings.precision, frame);
       views = Buffer(ctx, initial.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "views");
       views.write(initial.data(), initial.size());
       program->bindBuffer(VKM_BINDING_VIEWS, views.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
@@ -336,6 +349,8 @@ struct Renderer::Impl {
     stats.secondaryRays += extra.tracedRays - std::min(extra.tracedRays, cameraRays);
     stats.tracedRays += extra.tracedRays;
     stats.nonFiniteSamples += extra.nonFiniteSamples;
+    stats.clampedSamples += extra.clampedSamples;
+    stats.sdfOvershoots += extra.sdfOvershoots;
     stats.dispatches += extra.dispatches;
     stats.submissions += extra.submissions;
   }
@@ -459,8 +474,11 @@ struct Renderer::Impl {
     submitAndWait();
     counters.invalidate();
     const auto* c = static_cast<const uint32_t*>(counters.mapped());
-    for (size_t i = 0; i < dispatches.size(); ++i)
+    for (size_t i = 0; i < dispatches.size(); ++i) {
       stats.nonFiniteSamples += c[i * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE];
+      stats.clampedSamples += c[i * VKM_COUNTER_COUNT + VKM_COUNTER_CLAMPED];
+      stats.sdfOvershoots += c[i * VKM_COUNTER_COUNT + VKM_COUNTER_SDF_OVERSHOOTS];
+    }
     Buffer& result = readback.handle() ? readback : accumulator;
     result.invalidate();
     RenderedImage image;
@@ -529,28 +547,38 @@ bool Renderer::update(const SceneDesc& next) {
   if ((multi ? m.frame.viewWidth : m.frame.width) != width || (multi ? m.frame.viewHeight : m.frame.height) != height ||
       spp != m.frame.samplesPerPixel)
     return false;
-  PlacedScene placed = placeScene(next);
-  FeatureSet features = analyseFeatures(next, placed, m.settings.precision);
+  // The scene goes to the GPU relative to this frame's camera, as a renderer built for it would
+  // place it (a batch frame equals its single render).
+  glm::dvec3 origin = renderOrigin(next.camera.position);
+  SceneDesc local = cameraRelative(next, origin);
+  PlacedScene placed = placeScene(local);
+  FeatureSet features = analyseFeatures(local, placed, m.settings.precision);
   features.multiView = multi;
   features.sdfStats = m.settings.sdfStats;
   features.meshRayQuery = m.features.meshRayQuery;
   features.meshTexels = m.features.meshTexels;
   features.meshPackets = m.features.meshPackets;
   features = m.withSettings(features);
-  // Meshes are built once per renderer: moved or changed instances need a new one.
+  // Meshes are built once per renderer: other meshes or materials need a new one; moved instances
+  // (or a moved origin) only new instance records and top level.
   if (next.meshes.size() != m.scene.meshes.size() || next.meshInstances.size() != m.scene.meshInstances.size())
     return false;
-  for (size_t i = 0; i < next.meshInstances.size(); ++i)
-    if (next.meshInstances[i].worldFromObject != m.scene.meshInstances[i].worldFromObject ||
-        next.meshInstances[i].material != m.scene.meshInstances[i].material ||
+  bool instancesMoved = origin != m.origin;
+  for (size_t i = 0; i < next.meshInstances.size(); ++i) {
+    if (next.meshInstances[i].material != m.scene.meshInstances[i].material ||
         next.meshes[next.meshInstances[i].mesh].mesh != m.scene.meshes[m.scene.meshInstances[i].mesh].mesh)
       return false;
+    instancesMoved = instancesMoved || next.meshInstances[i].worldFromObject != m.scene.meshInstances[i].worldFromObject;
+  }
   if (features != m.features) return false;
-  if (sceneSpecialization(next, placed, m.frame, features) != m.specialization) return false;
+  if (sceneSpecialization(local, placed, m.frame, features) != m.specialization) return false;
   if (m.refiner || next.quality.aaThreshold > 0) return false;  // the refinement pass is built per scene
   if (imageTextures(next) != m.textureKeys) return false;
-  m.lastUploadBytes = m.sceneBuffers->update(next, placed, m.settings.precision, m.frame);
+  if (instancesMoved && !next.meshInstances.empty() && !m.sceneBuffers->updateMeshInstances(local, m.settings.precision))
+    return false;
+  m.lastUploadBytes = m.sceneBuffers->update(local, placed, m.settings.precision, m.frame);
   m.scene = next;
+  m.origin = origin;
   return true;
 }
 
@@ -561,7 +589,13 @@ std::vector<RenderedImage> Renderer::renderViews(std::span<const CameraDesc> cam
   const FrameSetup& f = m.frame;
   if (f.viewCount <= 1 || cameras.empty() || cameras.size() > f.viewCount)
     fail(ErrorKind::Internal, "renderViews: this renderer takes 1 to " + std::to_string(f.viewCount) + " views");
-  Bytes bytes = packViews(cameras, m.settings.precision, f);
+  std::vector<CameraDesc> relative;
+  for (const CameraDesc& c : cameras) {
+    if (renderOrigin(c.position) != m.origin)
+      fail(ErrorKind::Internal, "renderViews: the views' cameras must share the renderer's origin (renderOrigin)");
+    relative.push_back(cameraRelative(c, m.origin));
+  }
+  Bytes bytes = packViews(relative, m.settings.precision, f);
   m.views.write(bytes.data(), bytes.size());
   RenderedImage atlas = render(stats);
   std::vector<RenderedImage> images(cameras.size());

@@ -36,6 +36,10 @@ class SceneBuffers {
   // Re-packs a scene of the same shape (same counts and textures) and uploads only the buffers
   // whose bytes changed; returns the bytes uploaded.
   size_t update(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame);
+  // Mesh instances moved (or the scene's origin did): see MeshBuffers::updateInstances.
+  bool updateMeshInstances(const SceneDesc& scene, Precision precision) {
+    return !meshes_ || meshes_->updateInstances(scene, precision);
+  }
 
  private:
   Buffer header_;

@@ -162,6 +162,11 @@ struct MeshInstanceDesc {
 
 struct SceneDesc {
   std::string file;                 // path, or "<built-in default scene>"
+  // The world point at coordinate 0 of every position here: 0 as loaded; the renderer moves it to
+  // the camera (cameraRelative) so float keeps its precision near the camera however far the
+  // scene lies from the world's origin. SDF objects are the exception: their trees stay in world
+  // coordinates and the packer moves their bounds (their code is anchored at the bound).
+  glm::dvec3 origin{0};
   CameraDesc camera;
   uint32_t width = 1280, height = 720;
   uint32_t samplesPerPixel = 1;

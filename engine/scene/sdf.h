@@ -76,7 +76,12 @@ SdfNode parseSdfNode(const Json& node, const std::string& pointer, const std::st
 
 BoundingSphere sdfBound(const SdfNode& node);
 
-// GLSL: one function per object and `real sdfDistance(uint object, vec3r p)`.
+// The world point an object's generated code measures from: its bound's centre (0 when unbounded).
+// The GPU record's bound centre is that point in the scene's coordinates.
+glm::dvec3 sdfAnchor(const SdfObjectDesc& object);
+
+// GLSL: one function per object (of the point relative to its anchor) and
+// `real sdfDistance(uint object, vec3r p)`, which reads the anchors from the objects' records.
 std::string generateSdfCode(const std::vector<SdfObjectDesc>& objects);
 
 // The exact distance of an SDF tree at p, evaluated on the CPU with the same formulas (tests and

@@ -148,6 +148,9 @@ TEST_F(HardeningTest, NanVertexNormalShadesTheTriangleFlat) {
   // with its face normal (0, 0, 1), not black.
   image.getpixel(8, 4, centre, 3);
   EXPECT_GT(centre[0], 0.2f);
+  // And the user is told, naming the file.
+  EXPECT_NE(r.output.find("n.obj: 1 vertex normal(s) NaN or infinite: their triangles are shaded flat"), std::string::npos)
+      << r.output;
 }
 
 TEST_F(HardeningTest, TexelsPastTheHalfFloatRangeAreClampedNotBlack) {

@@ -93,6 +93,12 @@ std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& 
                                         : runProbe<gpu::LayoutF>(scene, rays, precision, entry, 0, rayQuery, fetch);
 }
 
+std::vector<ProbeResult> probeSpawn(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision) {
+  const char* entry = "probe/spawn.comp";
+  return precision == Precision::Double ? runProbe<gpu::LayoutD>(scene, rays, precision, entry)
+                                        : runProbe<gpu::LayoutF>(scene, rays, precision, entry);
+}
+
 std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std::vector<glm::dvec3>& points,
                              Precision precision) {
   std::vector<Ray3> rays;

@@ -45,6 +45,11 @@ struct Ray3 {
 std::vector<ProbeResult> probe(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision,
                                bool rayQuery = false, MeshFetch fetch = MeshFetch::Auto);
 
+// Spawns a ray at each ray's closest hit as secondary rays start (compute/probe/spawn.comp), in a
+// pseudo-random direction of the hemisphere facing the incoming ray: anyHit is true when the
+// spawned ray hits the primitive it left (a self-intersection), t is its hit distance.
+std::vector<ProbeResult> probeSpawn(const SceneDesc& scene, const std::vector<Ray3>& rays, Precision precision);
+
 // Distances of SDF object `object` at `points`, by the scene's generated code (probe/sdf_distance.comp).
 std::vector<double> probeSdf(const SceneDesc& scene, uint32_t object, const std::vector<glm::dvec3>& points,
                              Precision precision);
