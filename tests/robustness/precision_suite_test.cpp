@@ -53,8 +53,8 @@ class Report {
   }
 
  private:
-  // Rewritten after every sweep so a filtered run updates only its own sections of a report that
-  // holds them all.
+  // Rewritten after every sweep (a run cut short keeps what it measured); the report holds the
+  // sweeps of this run, so make it with the whole suite.
   void write() {
     const char* path = std::getenv("VKMARCH_PRECISION_REPORT");
     if (!path || !*path) return;
