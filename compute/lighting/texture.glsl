@@ -28,8 +28,10 @@ float gradientNoise(vec2 x) {
 // floor of 1e-3 cells, where float still resolves the difference of the two waves.
 float filteredChecker(vec2 uv, float w) {
   w = max(w, 1e-3);
+  // A box inside one cell is that cell's value exactly (the integral's formula is good to ~1e-6).
+  if (floor(uv - 0.5 * w) == floor(uv + 0.5 * w)) return float((int(floor(uv.x)) + int(floor(uv.y))) & 1);
   vec2 i = 2.0 * (abs(fract((uv - 0.5 * w) * 0.5) - 0.5) - abs(fract((uv + 0.5 * w) * 0.5) - 0.5)) / w;
-  return 0.5 - 0.5 * i.x * i.y;
+  return clamp(0.5 - 0.5 * i.x * i.y, 0.0, 1.0);
 }
 #endif
 

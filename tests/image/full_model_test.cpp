@@ -356,7 +356,9 @@ TEST_F(FullModelTest, TextureLookupsAtKnownUVs) {
     for (uint32_t x = 1; x < 64; x += 3) {
       glm::dvec3 p = planePoint(scene, x, y);
       double u = p.x * 0.5 + 0.25, v = p.z * 0.5;
-      if (std::abs(u - std::round(u)) < 0.02 || std::abs(v - std::round(v)) < 0.02) continue;  // on a cell edge
+      // Near a cell edge: the checker is box-filtered over the pixel's footprint (0.072 uv units
+      // here), so pixels whose footprint crosses an edge blend the two cells.
+      if (std::abs(u - std::round(u)) < 0.06 || std::abs(v - std::round(v)) < 0.06) continue;
       bool dark = (int(std::floor(u)) + int(std::floor(v))) & 1;
       EXPECT_EQ(pixel(image, x, y).x, dark ? 0.0 : 1.0) << x << "," << y << " uv " << u << "," << v;
       ++checked;
@@ -411,15 +413,16 @@ TEST_F(FullModelTest, TexturedTransparencyFiltersShadowsPerCell) {
   })", "<test>");
   RenderedImage image = renderScene(scene);
   int open = 0, closed = 0;
-  for (uint32_t y = 2; y < 65; y += 3)
-    for (uint32_t x = 2; x < 65; x += 3) {
+  for (uint32_t y = 1; y < 65; ++y)
+    for (uint32_t x = 1; x < 65; ++x) {
       // The camera sees the floor through the screen (weight k_t t); the floor's shadow test
       // crosses the screen straight above the same point (u = x, v = z of the screen plane).
       glm::dvec3 p = planePoint(scene, x, y);
       Ray3 ray = cameraRay(scene, x, y);
       glm::dvec3 q = ray.origin + ((1 - ray.origin.y) / ray.direction.y) * ray.direction;  // on the screen
       double u = 4 * q.x, v = 4 * q.z, us = 4 * p.x, vs = 4 * p.z;
-      auto nearEdge = [](double a) { return std::abs(a - std::round(a)) < 0.05; };
+      // The screen seen from the camera is box-filtered over the pixel's footprint (0.165 uv units).
+      auto nearEdge = [](double a) { return std::abs(a - std::round(a)) < 0.1; };
       if (nearEdge(u) || nearEdge(v) || nearEdge(us) || nearEdge(vs)) continue;
       double tView = (int(std::floor(u)) + int(std::floor(v))) & 1;
       double tShadow = (int(std::floor(us)) + int(std::floor(vs))) & 1;
