@@ -19,9 +19,9 @@
 // A relative tolerance for degenerate cases (a quadratic that is nearly linear, a vanishing
 // denominator).
 #define VKM_REAL_EPSILON R(1e-13)
-// Relative error bound of a hit point o + t d where no tighter one is known: 64 unit roundoffs
-// (surface.glsl's hitError).
-#define VKM_HIT_ERROR R(7.105427357601002e-15)
+// Relative error bound of a hit point o + t d on a record in world space: 16 unit roundoffs
+// (surface.glsl's hitError); hits through a transform or a mesh instance take 4 times that.
+#define VKM_HIT_ERROR R(1.7763568394002505e-15)
 // Unit roundoff u = 2^-53: |fl(x) - x| <= u |x|. Error bounds are multiples of it (pbrt's gamma(n)).
 #define VKM_REAL_ROUNDOFF R(1.1102230246251565e-16)
 #define VKM_REAL_MAX R(1.7976931348623157e308)
@@ -33,7 +33,7 @@
 #define real4 vec4
 #define R(x) x
 #define VKM_REAL_EPSILON R(2e-5)
-#define VKM_HIT_ERROR R(3.8146973e-6)
+#define VKM_HIT_ERROR R(9.536743e-7)
 #define VKM_REAL_ROUNDOFF R(5.9604645e-8)
 #define VKM_REAL_MAX R(3.402823466e38)
 #endif

@@ -3,14 +3,22 @@
 #include "cylinder.glsl"
 
 // Capped frustum with radius r0 at the base and r1 at the top (r1 = 0: a pointed cone). The side
-// is |p_perp|^2 = (r0 + k y)^2 with k = (r1 - r0) / height, a quadratic in t.
+// is |p_perp|^2 = (r0 + k y)^2 with k = (r1 - r0) / height, a quadratic in t. Its discriminant
+// h^2 - a c has no cancellation-free form like the sphere's, so the quadratic is solved from the
+// ray's closest approach to the frustum's middle (t = tShift + s): there |o| is of the cone's
+// size, and the hit's error stays a few roundoffs of |o + t d| however far the ray started (from
+// the origin it was (|o|^2 / r) roundoffs: 16 were not enough for a camera 10 radii away).
 real intersectCone(Ray ray, Cone cone, real tMin, real tMax) {
   vec3r axis = vec3r(cone.axisHeight.xyz);
   real height = real(cone.axisHeight.w);
   real r0 = real(cone.baseRadius.w);
   real r1 = real(cone.topRadius.x);
   real k = (r1 - r0) / height;
-  vec3r o = ray.origin - vec3r(cone.baseRadius.xyz);
+  vec3r base = vec3r(cone.baseRadius.xyz);
+  real tShift = dot(base + R(0.5) * height * axis - ray.origin, ray.direction) / dot(ray.direction, ray.direction);
+  vec3r o = (ray.origin + tShift * ray.direction) - base;
+  tMin -= tShift;
+  real tEnd = tMax - tShift;
   real oa = dot(o, axis);
   real da = dot(ray.direction, axis);
   vec3r op = o - oa * axis;
@@ -20,8 +28,8 @@ real intersectCone(Ray ray, Cone cone, real tMin, real tMax) {
   real a = dot(dp, dp) - wd * wd;
   real h = -(dot(op, dp) - w * wd);   // half of -b
   real c = dot(op, op) - w * w;
-  real best = tMax;
-  real roots[2] = real[2](tMax, tMax);
+  real best = tEnd;
+  real roots[2] = real[2](tEnd, tEnd);
   if (abs(a) > VKM_REAL_EPSILON * VKM_REAL_EPSILON * dot(ray.direction, ray.direction)) {
     real disc = h * h - a * c;
     if (disc >= R(0.0)) {
@@ -39,7 +47,7 @@ real intersectCone(Ray ray, Cone cone, real tMin, real tMax) {
   }
   best = min(best, capHit(R(0.0), r0, oa, da, op, dp, tMin, best));
   if (r1 > R(0.0)) best = min(best, capHit(height, r1, oa, da, op, dp, tMin, best));
-  return best;
+  return best < tEnd ? best + tShift : tMax;
 }
 
 vec3r coneNormal(Cone cone, vec3r p) {

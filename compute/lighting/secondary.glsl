@@ -7,6 +7,11 @@
 // carries the stack of transparent objects it is inside (up to three nested, air outside); Snell's
 // law and the dielectric Fresnel term use the ratio of the indices on both sides, and absorption
 // (Beer-Lambert) that of the innermost medium.
+// Texture footprints follow ray cones (Akenine-Moller et al. 2019) as a paraxial bundle: a signed
+// width w and spread angle g, w += g t along a ray; a mirror of curvature k (positive where convex
+// to the ray) gives g + 2 k w, a refraction into relative index eta (g - (eta - 1) k w) / eta. So a
+// checker seen in a curved mirror or through a glass ball is filtered by the footprint it really
+// has there, not by the camera's.
 #ifndef VKM_SECONDARY_GLSL
 #define VKM_SECONDARY_GLSL
 #include "classic.glsl"
@@ -16,7 +21,8 @@
 struct PendingRay {
   Ray ray;
   vec3r weight;
-  real distance; // travelled from the camera to the ray's origin (texture footprints)
+  real width;    // the ray cone's signed width at the ray's origin (texture footprints)
+  real spread;   // and its spread angle (radians; negative: converging)
   uint depth;
   uvec4 media;   // xyz: materials of the nested media, innermost last; w: how many (0: air)
 };
@@ -45,10 +51,11 @@ vec3r beerLambert(vec3r sigma, real distance) {
 }
 #endif
 
+#if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY
 vec3r traceRadiance(Ray cameraRay, inout uint rays) {
   PendingRay stack[VKM_RAY_STACK_SIZE];
   int top = 0;
-  stack[top++] = PendingRay(cameraRay, vec3r(1), R(0.0), 0u, uvec4(0));
+  stack[top++] = PendingRay(cameraRay, vec3r(1), R(0.0), real(scene.quality.y), 0u, uvec4(0));
   vec3r radiance = vec3r(0);
   real minContribution = real(scene.quality.x);
   while (top > 0) {
@@ -66,8 +73,8 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
 #endif
     Surface surf = surfaceAt(pr.ray, hit);
     vec3r viewDir = -normalize(pr.ray.direction);
-    real travelled = pr.distance + hit.t * length(pr.ray.direction);
-    Material mat = surfaceMaterial(surf, travelled * real(scene.quality.y), abs(dot(surf.normal, viewDir)));
+    real width = pr.width + pr.spread * hit.t * length(pr.ray.direction);
+    Material mat = surfaceMaterial(surf, abs(width), abs(dot(surf.normal, viewDir)));
     bool entering = dot(surf.normal, viewDir) >= R(0.0);
     vec3r n = entering ? surf.normal : -surf.normal;
     radiance += pr.weight * shadeClassic(pr.ray, hit, surf, mat, n, viewDir, rays);
@@ -84,22 +91,30 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
     vec3r reflectWeight = pr.weight * kr * fresnel;
     vec3r transmitWeight = pr.weight * kt * (mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : vec3r(1) - fresnel);
     vec3r d = -viewDir;
+    // The surface's curvature as the ray meets it (convex: positive), only where a ray is spawned.
+    real curvature = R(0.0);
+    if (max(maxComponent(reflectWeight), maxComponent(transmitWeight)) > minContribution) {
+      curvature = surfaceCurvature(hit, surf);
+      if (!entering) curvature = -curvature;
+    }
 #if VKM_HAS_TRANSPARENCY
     if (maxComponent(transmitWeight) > minContribution) {
       vec3r refracted = refract(d, n, R(1.0) / eta);
       if (refracted == vec3r(0)) {
         reflectWeight += transmitWeight;  // total internal reflection
       } else if (top < VKM_RAY_STACK_SIZE) {
-        stack[top++] = PendingRay(Ray(spawnOrigin(surf, -n), refracted), transmitWeight, travelled, pr.depth + 1u,
-                                  beyond);
+        real spread = (pr.spread - (eta - R(1.0)) * curvature * width) / eta;
+        stack[top++] = PendingRay(Ray(spawnOrigin(surf, -n), refracted), transmitWeight, width, spread,
+                                  pr.depth + 1u, beyond);
       }
     }
 #endif
     if (maxComponent(reflectWeight) > minContribution && top < VKM_RAY_STACK_SIZE)
-      stack[top++] = PendingRay(Ray(spawnOrigin(surf, n), reflect(d, n)), reflectWeight, travelled, pr.depth + 1u,
-                                pr.media);
+      stack[top++] = PendingRay(Ray(spawnOrigin(surf, n), reflect(d, n)), reflectWeight, width,
+                                pr.spread + R(2.0) * curvature * width, pr.depth + 1u, pr.media);
   }
   return radiance;
 }
+#endif
 
 #endif

@@ -11,6 +11,9 @@ struct Surface {
   uint material;
   vec2 uv;           // texture coordinates (0 unless the scene has textures)
   float uvDensity;   // uv units per world unit at the point (mip selection)
+#if VKM_HAS_MESH && (VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY)
+  real curvature;    // meshes: mean curvature along `normal` from the vertex normals (surfaceCurvature)
+#endif
 };
 
 // Kind and index in the kind's array of a primitive id: ids are sorted by kind, and the counts are
@@ -53,6 +56,18 @@ void meshSurface(Ray ray, Hit hit, uint instanceId, inout Surface s) {
   if ((info.material & VKM_MESH_FLAT) != 0u || dot(n, n) < R(1e-12)) n = face;
   s.normal = normalize(instanceNormal(inst, n));
   s.geometric = normalize(instanceNormal(inst, face));
+#if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY
+  s.curvature = R(0.0);
+  // The normal curvature along each edge, (n_j - n_i).(p_j - p_i) / |p_j - p_i|^2, averaged, in
+  // object units and then world ones (exact for a uniform scale); flat-shaded faces have none.
+  if ((info.material & VKM_MESH_FLAT) == 0u && dot(n, n) >= R(1e-12)) {
+    vec3r na = normalize(vec3r(a.normalV.xyz)), nb = normalize(vec3r(b.normalV.xyz)), nc = normalize(vec3r(c.normalV.xyz));
+    vec3r eab = pb - pa, ebc = pc - pb, eca = pa - pc;
+    real k = dot(nb - na, eab) / max(dot(eab, eab), R(1e-30)) + dot(nc - nb, ebc) / max(dot(ebc, ebc), R(1e-30)) +
+             dot(na - nc, eca) / max(dot(eca, eca), R(1e-30));
+    s.curvature = k / R(3.0) * length(instanceNormal(inst, n)) / length(n);
+  }
+#endif
   if (dot(s.geometric, s.normal) < R(0.0)) s.geometric = -s.geometric;  // the face's winding may disagree
 #if VKM_HAS_TEXTURES
   vec2 ua = vec2(a.positionU.w, a.normalV.w), ub = vec2(b.positionU.w, b.normalV.w), uc = vec2(c.positionU.w, c.normalV.w);
@@ -94,12 +109,47 @@ vec3r localNormal(uvec2 prim, vec3r p) {
 #include "uv.glsl"
 #endif
 
-// Error bound of a hit point o + t d along the surface's normal: 64 roundoffs of the largest
-// magnitude that went into it (t from the watertight triangle test, a slab or a stable quadratic
-// is good to a few ulps; the point's own rounding adds one; where t is ill-conditioned, at grazing
-// incidence, its error runs along the surface, not across it). pbrt's re-projection of analytic
-// hits onto their surface gave no sweep of the precision suite a better answer and cost 14 % of
-// spheres.json's frame on llvmpipe, so it is not done.
+#if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY
+// Mean curvature of a primitive's surface at a point of its own space, with its outward normal
+// there: what widens or narrows a ray cone reflected or refracted at it.
+real localCurvature(uvec2 prim, vec3r p, vec3r n) {
+  uint index = prim.y;
+  switch (prim.x) {
+#if VKM_HAS_SPHERE
+    case VKM_PRIM_SPHERE: return R(1.0) / real(spheres[index].centerRadius.w);
+#endif
+#if VKM_HAS_CYLINDER
+    case VKM_PRIM_CYLINDER: {  // the side's one curved direction: half of 1/r; caps are flat
+      vec3r axis = vec3r(cylinders[index].axisHeight.xyz);
+      return abs(dot(n, axis)) > R(0.5) ? R(0.0) : R(0.5) / real(cylinders[index].baseRadius.w);
+    }
+#endif
+#if VKM_HAS_CONE
+    case VKM_PRIM_CONE: {  // the side: half of cos(slope) / rho at the point; caps are flat
+      Cone cone = cones[index];
+      vec3r axis = vec3r(cone.axisHeight.xyz);
+      if (all(equal(n, axis)) || all(equal(n, -axis))) return R(0.0);
+      vec3r o = p - vec3r(cone.baseRadius.xyz);
+      real rho = length(o - dot(o, axis) * axis);
+      return R(0.5) * length(n - dot(n, axis) * axis) / max(rho, R(1e-30));
+    }
+#endif
+    default: return R(0.0);  // planes, boxes, disks; SDF shapes are not estimated
+  }
+}
+#endif
+
+// Error bound of a hit point o + t d along the surface's normal: 16 roundoffs of the largest
+// magnitude that went into it (a slab or a stable quadratic is good to a few ulps, the point's own
+// rounding adds one; where t is ill-conditioned, at grazing incidence, its error runs along the
+// surface, not across it). A hit through a transform, a mesh instance or an SDF anchor also carries
+// the rounding of the ray's origin in the object's frame (a few roundoffs of |o| + |translation| a
+// component): 4 times the bound (the spawned-ray probe failed at 16 roundoffs for an SDF sphere
+// 1e5 from the origin).
+// The bound is what float gives up against double in a mirror or through glass: 64 roundoffs for
+// every hit put 0.15 % of whitted.json's pixels more than 1e-3 from double, 16 put 0.005 %.
+// pbrt's re-projection of analytic hits onto their surface gave no sweep of the precision suite a
+// better answer and cost 14 % of spheres.json's frame on llvmpipe, so it is not done.
 real hitError(Ray ray, real t, vec3r p) {
   return VKM_HIT_ERROR * max(maxComponent(abs(p)), max(maxComponent(abs(ray.origin)), t * length(ray.direction)));
 }
@@ -115,6 +165,7 @@ Surface surfaceAt(Ray ray, Hit hit) {
 #if VKM_HAS_MESH
   if (prim.x == VKM_PRIM_MESH) {
     meshSurface(ray, hit, prim.y, s);
+    s.error *= R(4.0);
     return s;
   }
 #endif
@@ -127,13 +178,16 @@ Surface surfaceAt(Ray ray, Hit hit) {
     real eps = max(R(0.5) * threshold, R(8.0) * VKM_REAL_ROUNDOFF * maxComponent(abs(s.position)));
     s.normal = sdfNormal(prim.y, s.position, eps);
     s.geometric = s.normal;
-    s.error = max(s.error, R(2.0) * threshold);  // the march stops within the threshold of the surface
+    // The march stops within the threshold of the surface, and runs in its anchor's frame (the ray's
+    // origin rounded there, as through a transform).
+    s.error = max(R(4.0) * s.error, R(2.0) * threshold);
     return s;
   }
 #endif
 #if VKM_HAS_TRANSFORMS
   uint transform = primitives[hit.primitive].transform;
   if (transform != VKM_NO_TRANSFORM) {
+    s.error *= R(4.0);
     vec3r local = pointToObject(s.position, transform);
     vec3r localN = localNormal(prim, local);
     s.normal = normalize(normalToWorld(localN, transform));
@@ -151,6 +205,28 @@ Surface surfaceAt(Ray ray, Hit hit) {
 #endif
   return s;
 }
+
+#if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY
+// Mean curvature of the surface at a hit, positive where convex along its outward normal, for the
+// ray cones of the rays it spawns. Asked for only when a ray is spawned (computing it with every
+// surface cost reflection.json 4 %).
+real surfaceCurvature(Hit hit, Surface surf) {
+  uvec2 prim = kindAndIndex(hit.primitive);
+#if VKM_HAS_MESH
+  if (prim.x == VKM_PRIM_MESH) return surf.curvature;
+#endif
+#if VKM_HAS_TRANSFORMS
+  uint transform = primitives[hit.primitive].transform;
+  if (transform != VKM_NO_TRANSFORM) {
+    // Lengths scale by |normalToWorld(n)| / |n| across the surface (exact for a uniform scale).
+    vec3r local = pointToObject(surf.position, transform);
+    vec3r localN = localNormal(prim, local);
+    return localCurvature(prim, local, localN) * length(normalToWorld(localN, transform)) / length(localN);
+  }
+#endif
+  return localCurvature(prim, surf.position, surf.normal);
+}
+#endif
 
 // Distance to push a secondary ray's origin off the surface along the normal: twice the bound on
 // the hit point's error along it (surface.glsl: re-projected analytic hits, a few roundoffs of

@@ -389,6 +389,34 @@ TEST_F(FullModelTest, TextureLookupsAtKnownUVs) {
   EXPECT_GT(onSphere, 8);
 }
 
+// Ray cones widen in a convex mirror: a fine checker seen in a chrome ball is filtered by the
+// footprint the reflected cone has where it lands, not by the camera's. The camera looks at a
+// mirror sphere (radius 1, 5 away) and sees, reflected straight back, a checker 20 behind it.
+// For the central pixels the paraxial cone has width w = 4 g at the mirror (g the pixel's spread
+// angle) and spread g + 2 w / r after it, so 24 further on it is about 1.17 wide: 11.7 checker
+// cells of 0.1. A box filter that wide leaves at most 0.5 / 11.7^2 = 0.004 of the cells' contrast
+// (the checker is 1/2 + 1/2 s(u) s(v), each filtered wave within 1 / width of 0). The camera's
+// cone alone (width 28 g = 0.15, 1.5 cells) leaves up to 0.23.
+TEST_F(FullModelTest, RayConesWidenInConvexMirrors) {
+  SceneDesc scene = parseScene(R"({
+    "image": {"width": 33, "height": 33},
+    "camera": {"position": [0, 0, 0], "look_at": [0, 0, -1], "fov": 10},
+    "ambient": 1,
+    "materials": {"mirror": {"color": 0, "ka": 0, "kd": 0, "ks": 0, "kr": 1},
+                  "wall": {"color": 1, "ka": 1, "kd": 0, "ks": 0,
+                           "texture": {"type": "checker", "color": 0, "scale": 10}}},
+    "objects": [{"type": "sphere", "center": [0, 0, -5], "radius": 1, "material": "mirror"},
+                {"type": "plane", "point": [0, 0, 20], "normal": [0, 0, -1], "material": "wall"}],
+    "quality": {"max_depth": 1}
+  })", "<test>");
+  for (Precision p : {Precision::Float, Precision::Double}) {
+    RenderedImage image = renderScene(scene, p, 1);
+    for (uint32_t y = 14; y <= 18; ++y)
+      for (uint32_t x = 14; x <= 18; ++x)
+        EXPECT_NEAR(pixel(image, x, y).x, 0.5, 0.01) << x << "," << y << (p == Precision::Double ? " double" : " float");
+  }
+}
+
 }  // namespace
 }  // namespace vkm::test
 

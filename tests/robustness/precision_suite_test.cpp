@@ -537,7 +537,7 @@ TEST_F(PrecisionSuite, LightIntensities) {
 // coordinates as they are: the offsets' error bounds alone must hold there).
 TEST_F(PrecisionSuite, SpawnedRaysNeverHitTheirOwnSurface) {
   Sweep sweep{"Spawned rays hitting their own surface (convex shapes)", "scale / offset",
-              "share of 4096 spawned rays per shape that hit the surface they left", "0", {}};
+              "share of 4608 spawned rays (512 aimed at each of 9 shapes) that hit the surface they left", "0", {}};
   const char* objects = R"([
     {"type": "sphere", "center": [-3, 0, 0], "radius": 1, "material": "m"},
     {"type": "box", "center": [0, 0, 0], "size": [1.5, 0.7, 1.2], "material": "m"},
@@ -547,10 +547,11 @@ TEST_F(PrecisionSuite, SpawnedRaysNeverHitTheirOwnSurface) {
     {"type": "plane", "point": [0, -2, 0], "normal": [0.1, 1, 0.05], "material": "m"},
     {"type": "mesh", "generator": {"type": "icosphere", "subdivisions": 3}, "material": "m",
      "transform": {"translate": [-3, 3, 0]}},
-    {"type": "sdf", "material": "m", "shape": {"type": "sphere", "radius": 0.7, "transform": {"translate": [0, -4, 2]}}}])";
+    {"type": "sdf", "material": "m", "shape": {"type": "sphere", "radius": 0.7, "transform": {"translate": [0, -4, 2]}}},
+    {"type": "cone", "base": [3, -0.6, 3], "axis": [0.2, 1, 0.1], "radius": 0.6, "top_radius": 0.2, "height": 1.2, "material": "m"}])";
   SceneDesc base = parseScene(std::string(R"({"materials": {"m": {"color": 1}}, "objects": )") + objects + "}", "<test>");
   // Rays at every shape from 20 units around it (outside every shape): 512 per target point.
-  std::vector<glm::dvec3> targets = {{-3, 0, 0}, {0, 0, 0}, {3, 0, 0}, {0, 3, 0}, {3, 3, 0}, {1, -2, 1}, {-3, 3, 0}, {0, -4, 2}};
+  std::vector<glm::dvec3> targets = {{-3, 0, 0}, {0, 0, 0}, {3, 0, 0}, {0, 3, 0}, {3, 3, 0}, {1, -2, 1}, {-3, 3, 0}, {0, -4, 2}, {3, 0, 3}};
   std::vector<Ray3> rays;
   uint32_t n = 0;
   for (glm::dvec3 target : targets)
