@@ -19,6 +19,8 @@ add_executable(gpu_tests unit/intersection_test.cpp image/known_answer_test.cpp 
   unit/mesh_test.cpp image/accuracy_test.cpp image/output_buffers_test.cpp
   image/emission_test.cpp robustness/precision_suite_test.cpp)
 target_link_libraries(gpu_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
+# Its reference roots are long double on purpose: clang's -Wdouble-promotion flags every use.
+set_source_files_properties(unit/intersection_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-double-promotion)
 gtest_discover_tests(gpu_tests DISCOVERY_TIMEOUT 60)
 
 # The CLI as users run it.

@@ -45,7 +45,7 @@ ImageMetrics compareImages(const RenderedImage& test, const RenderedImage& refer
   if (m.pixels == 0) return m;
   double squared = 0, relative = 0, absolute = 0;
   for (size_t i = 0; i < test.rgb.size(); ++i) {
-    double r = reference.rgb[i], d = double(test.rgb[i]) - r;
+    double r = double(reference.rgb[i]), d = double(test.rgb[i]) - r;
     squared += d * d;
     relative += d * d / (r * r + 0.01);
     absolute += std::abs(d);
@@ -68,7 +68,7 @@ ImageMetrics compareImages(const RenderedImage& test, const RenderedImage& refer
   // The 99.9th percentile: the value below which 99.9 % of the pixels' errors lie.
   size_t k = std::min(errors.size() - 1, size_t(std::ceil(0.999 * double(errors.size()))) - 1);
   std::nth_element(errors.begin(), errors.begin() + std::ptrdiff_t(k), errors.end());
-  m.p999 = errors[k];
+  m.p999 = double(errors[k]);
   // Yee et al.'s perceptual comparison as OpenImageIO implements it (100 cd/m^2, 45 degree view).
   OIIO::ImageBufAlgo::CompareResults yee;
   int failed = OIIO::ImageBufAlgo::compare_Yee(wrap(test), wrap(reference), yee, 100.0f, 45.0f);
@@ -93,7 +93,7 @@ std::vector<Region> worstRegions(const std::vector<float>& errors, uint32_t widt
       double sum = 0;
       for (uint32_t j = 0; j < size; ++j)
         for (uint32_t i = 0; i < size; ++i) {
-          double e = errors[size_t(y + j) * width + x + i];
+          double e = double(errors[size_t(y + j) * width + x + i]);
           sum += e * e;
         }
       candidates.push_back({x, y, size, sum});

@@ -66,16 +66,16 @@ MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& f
   d.ks = maxComponent(d.specularColor) > 0 ? 1 : 0;
   float shininess = 0, opacity = 1, ior = 1.5f;
   if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS) {
-    checkMaterialValue(path, d, "Ns (shininess)", shininess, 0, 1e30);
-    if (shininess > 0) d.shininess = shininess;
+    checkMaterialValue(path, d, "Ns (shininess)", double(shininess), 0, 1e30);
+    if (shininess > 0) d.shininess = double(shininess);
   }
   if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS) {
-    checkMaterialValue(path, d, "d (opacity)", opacity, 0, 1);
+    checkMaterialValue(path, d, "d (opacity)", double(opacity), 0, 1);
     d.kt = 1.0 - double(opacity);
   }
   if (m.Get(AI_MATKEY_REFRACTI, ior) == AI_SUCCESS) {
-    checkMaterialValue(path, d, "Ni (index of refraction)", ior, 0, 100);
-    if (ior > 0) d.ior = ior;
+    checkMaterialValue(path, d, "Ni (index of refraction)", double(ior), 0, 100);
+    if (ior > 0) d.ior = double(ior);
   }
   mapTexture(m, aiTextureType_DIFFUSE, folder, d);
   return d;
@@ -91,9 +91,9 @@ MaterialDesc gltfMaterial(const aiMaterial& m, const std::filesystem::path& fold
   float metallic = 1, roughness = 1;
   m.Get(AI_MATKEY_METALLIC_FACTOR, metallic);
   m.Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness);
-  for (int i = 0; i < 4; ++i) checkMaterialValue(path, d, "baseColorFactor", base[i], 0, 1e6);
-  checkMaterialValue(path, d, "metallicFactor", metallic, 0, 1);
-  checkMaterialValue(path, d, "roughnessFactor", roughness, 0, 1);
+  for (int i = 0; i < 4; ++i) checkMaterialValue(path, d, "baseColorFactor", double(base[i]), 0, 1e6);
+  checkMaterialValue(path, d, "metallicFactor", double(metallic), 0, 1);
+  checkMaterialValue(path, d, "roughnessFactor", double(roughness), 0, 1);
   glm::dvec3 baseColor(base.r, base.g, base.b);
   d.color = baseColor * (1.0 - double(metallic));
   d.kd = 1;

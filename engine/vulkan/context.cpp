@@ -135,7 +135,7 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
                          (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_SHUFFLE_BIT);
   info.subgroupArithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
                             (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
-  info.timestampPeriodNs = props.properties.limits.timestampPeriod;
+  info.timestampPeriodNs = double(props.properties.limits.timestampPeriod);
   info.maxImageDimension2D = props.properties.limits.maxImageDimension2D;
   info.maxTexelBufferElements = props.properties.limits.maxTexelBufferElements;
   info.maxStorageBufferRange = props.properties.limits.maxStorageBufferRange;

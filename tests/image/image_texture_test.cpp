@@ -69,7 +69,7 @@ TEST_F(ImageTextureTest, NearestLookupsFromPngAndExr) {
         glm::dvec3 p = floorPoint(scene, x, y);
         double u = (p.x - std::floor(p.x)) * 4, v = (p.z - std::floor(p.z)) * 2;
         if (std::abs(u - std::round(u)) < 0.05 || std::abs(v - std::round(v)) < 0.05) continue;  // texel edges
-        double stored = values[size_t(int(v) * 4 + int(u))];
+        double stored = double(values[size_t(int(v) * 4 + int(u))]);
         // 8-bit PNG: sRGB-encoded v/255, decoded to linear; EXR: linear as is (half float on the device).
         double want = name == "t.png" ? srgbToLinear(stored) : stored;
         EXPECT_NEAR(pixel(image, x, y).x, want, 2e-3 * std::max(want, 0.05)) << name << " " << x << "," << y;

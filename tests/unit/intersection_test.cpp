@@ -152,11 +152,14 @@ std::vector<Ray3> randomRays(uint32_t seed, size_t count, bool closed) {
   std::vector<Ray3> rays;
   for (size_t i = 0; i < count; ++i) {
     glm::dvec3 origin = 6.0 * onSphere();
-    glm::dvec3 target(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
+    glm::dvec3 target{1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng)};  // braces: drawn left to right on every compiler
     rays.push_back({origin, glm::normalize(target - origin)});
   }
   if (closed)
-    for (size_t i = 0; i < count / 4; ++i) rays.push_back({glm::dvec3(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)), onSphere()});
+    for (size_t i = 0; i < count / 4; ++i) {
+      glm::dvec3 origin{0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
+      rays.push_back({origin, onSphere()});
+    }
   return rays;
 }
 
@@ -193,7 +196,10 @@ TEST_P(IntersectionTest, MatchesClosedForm) {
     if (!want) continue;
     ++hits;
     double t = double(want->t);
-    EXPECT_NEAR(got[i].t, t, tol * std::max(1.0, t)) << c.name << " ray " << i;
+    // t's condition number is 1 / |cos| of the incidence angle (a grazing ray meets the surface far
+    // along itself for a small change of direction): the bound grows with it, to 1000x.
+    double cosIncidence = std::abs(glm::dot(want->normal, rays[i].direction));
+    EXPECT_NEAR(got[i].t, t, tol * std::max(1.0, t) / std::max(cosIncidence, 1e-3)) << c.name << " ray " << i;
     // Normals: the shader faces them outwards, like the closed form.
     EXPECT_GT(glm::dot(got[i].normal, want->normal), 1.0 - 10 * tol) << c.name << " ray " << i;
   }

@@ -92,8 +92,8 @@ TEST_F(MeshTest, HitsMatchBruteForceOnRandomRays) {
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Ray3> rays;
   for (int i = 0; i < 1500; ++i) {
-    glm::dvec3 o = 7.0 * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng))) + glm::dvec3(1, 0, -1.5);
-    glm::dvec3 target = glm::dvec3(1.5 * u(rng) + 1, 1.5 * u(rng), 2.5 * u(rng) - 1.5);
+    glm::dvec3 o = 7.0 * glm::normalize(glm::dvec3{u(rng), u(rng), u(rng)}) + glm::dvec3(1, 0, -1.5);
+    glm::dvec3 target = glm::dvec3{1.5 * u(rng) + 1, 1.5 * u(rng), 2.5 * u(rng) - 1.5};
     rays.push_back({o, (target - o) * (0.5 + 0.5 * (u(rng) + 1))});  // not unit length
   }
   for (MeshFetch fetch : {MeshFetch::Texels, MeshFetch::Addresses})
@@ -222,8 +222,8 @@ TEST_F(MeshTest, RayQueryBackendAgreesWithTheBvh) {
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Ray3> rays;
   for (int i = 0; i < 600; ++i) {
-    glm::dvec3 o = 7.0 * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
-    rays.push_back({o, glm::normalize(glm::dvec3(1.5 * u(rng), 1.5 * u(rng), 2 * u(rng) - 1.5) - o)});
+    glm::dvec3 o = 7.0 * glm::normalize(glm::dvec3{u(rng), u(rng), u(rng)});
+    rays.push_back({o, glm::normalize(glm::dvec3{1.5 * u(rng), 1.5 * u(rng), 2 * u(rng) - 1.5} - o)});
   }
   std::vector<ProbeResult> bvh = probe(scene, rays, Precision::Float);
   std::vector<ProbeResult> rq = probe(scene, rays, Precision::Float, true);

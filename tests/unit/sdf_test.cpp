@@ -86,7 +86,7 @@ TEST_F(SdfTest, EveryNodeIsOneLipschitz) {
     std::vector<glm::dvec3> a = randomPoints(11, 600, 2.0), b = a;
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-0.3, 0.3);
-    for (glm::dvec3& p : b) p += glm::dvec3(u(rng), u(rng), u(rng));
+    for (glm::dvec3& p : b) p += glm::dvec3{u(rng), u(rng), u(rng)};
     std::vector<double> fa = probeSdf(scene, 0, a, Precision::Double), fb = probeSdf(scene, 0, b, Precision::Double);
     for (size_t i = 0; i < a.size(); ++i)
       ASSERT_LE(std::abs(fa[i] - fb[i]), glm::length(a[i] - b[i]) * (1 + 1e-9) + 1e-12) << shape << " pair " << i;
@@ -170,8 +170,8 @@ TEST_F(SdfTest, TracedSphereMatchesTheAnalyticSphere) {
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Ray3> rays;
   for (int i = 0; i < 400; ++i) {
-    glm::dvec3 o = 5.0 * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
-    rays.push_back({o, glm::normalize(1.3 * glm::dvec3(u(rng), u(rng), u(rng)) - o)});
+    glm::dvec3 o = 5.0 * glm::normalize(glm::dvec3{u(rng), u(rng), u(rng)});
+    rays.push_back({o, glm::normalize(1.3 * glm::dvec3{u(rng), u(rng), u(rng)} - o)});
   }
   std::vector<ProbeResult> got = probe(scene, rays, Precision::Float);
   int hits = 0;
@@ -298,7 +298,7 @@ TEST_F(SdfTest, DeformedNodesKeepTheirDeclaredLipschitzBound) {
     std::uniform_real_distribution<double> u(-0.05, 0.05);
     for (size_t i = 0; i < a.size(); ++i) {
       a[i] += bound.radius > 0 ? bound.center : glm::dvec3(0);
-      b[i] = a[i] + glm::dvec3(u(rng), u(rng), u(rng));
+      b[i] = a[i] + glm::dvec3{u(rng), u(rng), u(rng)};
     }
     std::vector<double> fa = probeSdf(scene, 0, a, Precision::Double), fb = probeSdf(scene, 0, b, Precision::Double);
     double worst = 0;
@@ -314,7 +314,7 @@ TEST(SdfNoise, StaysWithinItsDeclaredBounds) {
   std::uniform_real_distribution<double> u(-40, 40), d(-1, 1);
   double largest = 0, steepest = 0;
   for (int i = 0; i < 200000; ++i) {
-    glm::dvec3 p(u(rng), u(rng), u(rng)), dir = glm::normalize(glm::dvec3(d(rng), d(rng), d(rng)));
+    glm::dvec3 p{u(rng), u(rng), u(rng)}, dir = glm::normalize(glm::dvec3{d(rng), d(rng), d(rng)});
     double n = noise3(p);
     largest = std::max(largest, std::abs(n));
     steepest = std::max(steepest, std::abs(noise3(p + 1e-4 * dir) - n) / 1e-4);
@@ -453,7 +453,7 @@ TEST_F(SdfTest, NormalsOfBothTechniquesMatchTheSphere) {
     std::mt19937 rng(43);
     std::uniform_real_distribution<double> u(-0.7, 0.7);
     std::vector<Ray3> rays;
-    for (int i = 0; i < 200; ++i) rays.push_back({glm::dvec3(u(rng), u(rng), 4), glm::dvec3(0, 0, -1)});
+    for (int i = 0; i < 200; ++i) rays.push_back({glm::dvec3{u(rng), u(rng), 4.0}, glm::dvec3(0, 0, -1)});
     std::vector<ProbeResult> got = probe(scene, rays, Precision::Double);
     for (size_t i = 0; i < rays.size(); ++i) {
       ASSERT_TRUE(got[i].hit) << technique << " " << i;
