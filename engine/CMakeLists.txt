@@ -9,6 +9,7 @@ vkmarch_embed_files(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp" BAS
 
 add_library(engine STATIC
   core/text.cpp
+  core/threads.cpp
   vulkan/check.cpp
   vulkan/context.cpp
   vulkan/resources.cpp
@@ -19,6 +20,7 @@ add_library(engine STATIC
   gpu/gpu_scene.cpp
   scene/json_reader.cpp
   scene/scene_loader.cpp
+  scene/scene_overrides.cpp
   scene/placement.cpp
   scene/camera_relative.cpp
   scene/features.cpp
@@ -76,7 +78,9 @@ add_library(vkmarch_cli STATIC
   preview/camera_controller.cpp
   preview/preview_app.cpp)
 target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings glfw PkgConfig::OIIO)
+target_compile_definitions(vkmarch_cli PRIVATE VKMARCH_VERSION="${PROJECT_VERSION}")
 
 add_executable(vkmarch cli/main.cpp)
 target_link_libraries(vkmarch PRIVATE vkmarch_cli vkmarch_warnings)
+target_compile_definitions(vkmarch PRIVATE VKMARCH_VERSION="${PROJECT_VERSION}")
 set_target_properties(vkmarch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

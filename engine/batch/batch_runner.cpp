@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/threads.h"
 #include "core/timer.h"
 #include "io/atomic_file.h"
 #include "io/image_writer.h"
@@ -109,7 +110,7 @@ class Watchdog {
 class Writer {
  public:
   Writer() {
-    unsigned n = std::clamp(std::thread::hardware_concurrency(), 1u, 4u);
+    unsigned n = std::clamp(threadCount(), 1u, 4u);
     for (unsigned i = 0; i < n; ++i) threads_.emplace_back([this] { run(); });
   }
   // Joins the threads; a failure not yet reported by push or close is dropped here (a destructor

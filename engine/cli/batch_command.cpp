@@ -5,6 +5,7 @@
 
 #include "batch/batch_runner.h"
 #include "cli/commands.h"
+#include "core/threads.h"
 #include "cli/number_checks.h"
 #include "cli/stats_json.h"
 #include "io/atomic_file.h"
@@ -22,6 +23,7 @@ struct BatchCliOptions {
   std::string device = "auto";
   std::string viewBatching = "auto";
   CacheOptions cache;
+  uint32_t threads = 0;  // --threads
   std::string quality, precision;
   SettingChoice choice;  // --max-error / --budget-ms
 };
@@ -29,6 +31,7 @@ struct BatchCliOptions {
 int runBatchCommand(const BatchCliOptions& opt) {
   JobDesc job = loadJob(opt.job);
   opt.cache.apply();
+  setThreadCount(opt.threads);
   Precision precision = opt.precision == "double" ? Precision::Double : Precision::Float;
   if (!opt.quality.empty()) {
     for (FrameTask& f : job.frames) {
@@ -126,6 +129,7 @@ Command addBatchCommand(CLI::App& app) {
   sub->add_option("--precision", opt->precision, "float (default, or the preset's) or double")
       ->check(CLI::IsMember({"float", "double"}));
   opt->cache.add(*sub);
+  addThreadsOption(*sub, opt->threads);
   return [opt] { return runBatchCommand(*opt); };
 }
 

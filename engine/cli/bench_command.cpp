@@ -165,8 +165,9 @@ int runBench(const BenchOptions& opt) {
   if (scenes.empty()) scenes.push_back("");  // the built-in default scene
   // Load every scene before touching the device: a bad scene fails fast.
   std::vector<SceneDesc> descs;
+  SceneOverrides overrides = opt.common.sceneOverrides();
   for (const std::string& s : scenes) {
-    descs.push_back(s.empty() ? defaultScene() : loadScene(s));
+    descs.push_back(loadSceneOrDefault(s, overrides));
     opt.common.applyTo(descs.back());
   }
 

@@ -11,6 +11,7 @@
 #include "render/render_types.h"
 #include "scene/features.h"
 #include "scene/scene_desc.h"
+#include "scene/scene_overrides.h"
 #include "vulkan/context.h"
 
 namespace vkm::cli {
@@ -25,6 +26,11 @@ struct CacheOptions {
   // was chosen explicitly (unless MESA_SHADER_CACHE_DIR is set). Call before any Context exists.
   void apply() const;
 };
+
+// --set /json/pointer=value (repeatable): edits of the scene's JSON before it is read.
+void addSetOption(CLI::App& app, std::vector<std::string>& sets);
+// --threads N: the process's threads (core/threads.h); apply with setThreadCount before a Context.
+void addThreadsOption(CLI::App& app, uint32_t& threads);
 
 // Options every rendering command shares.
 struct CommonOptions {
@@ -53,8 +59,11 @@ struct CommonOptions {
   bool constantKnobs = false;            // --constant-knobs: spp, depth, SDF steps as spec constants
   std::string shader = "specialized";    // specialized | uber
   CacheOptions cache;
+  std::vector<std::string> sets;  // --set POINTER=VALUE
+  uint32_t threads = 0;           // --threads (0: LP_NUM_THREADS or the cores)
 
   void add(CLI::App& app);
+  SceneOverrides sceneOverrides() const { return parseOverrides(sets); }
   // Applies the cache options too: call it before creating the Context.
   ContextOptions contextOptions() const;
   RenderSettings renderSettings() const;
@@ -78,6 +87,7 @@ Command addTradeCommand(CLI::App& app);
 // none for this scene, size and device; applies it to scene and settings and says what it chose.
 struct SettingChoice {
   std::string scenePath;  // empty: the built-in default scene
+  SceneOverrides overrides;  // its --set edits (they are part of its identity)
   double maxError = -1, budgetMs = -1;
   std::string metric = "rmse";
 };

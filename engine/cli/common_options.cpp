@@ -4,6 +4,7 @@
 
 #include "cache/disk_cache.h"
 #include "cli/number_checks.h"
+#include "core/threads.h"
 #include "scene/quality_preset.h"
 
 #include "cli/commands.h"
@@ -33,8 +34,26 @@ void CacheOptions::apply() const {
     setenv("MESA_SHADER_CACHE_DIR", (std::filesystem::path(folder) / "mesa").c_str(), 1);
 }
 
+void addSetOption(CLI::App& app, std::vector<std::string>& sets) {
+  app.add_option("--set", sets,
+                 "POINTER=VALUE: set a scene field before the scene is read, by its JSON pointer (repeatable): "
+                 "--set /camera/fov=30 --set /objects/0/radius=2 --set /lights/0/intensity=[1,0.9,0.8]; a value "
+                 "that is not JSON is a string (--set /objects/1/material=glass)")
+      ->allow_extra_args(false);
+}
+
+void addThreadsOption(CLI::App& app, uint32_t& threads) {
+  app.add_option("--threads", threads,
+                 "threads for the whole process: lavapipe's (it reads LP_NUM_THREADS, which this sets) and the "
+                 "host's (BVH builds, readback, image writers); default LP_NUM_THREADS, else the cores; a GPU is "
+                 "not affected")
+      ->check(CLI::Range(1u, 1024u));
+}
+
 void CommonOptions::add(CLI::App& app) {
   cache.add(app);
+  addSetOption(app, sets);
+  addThreadsOption(app, threads);
   app.add_option("--light-cutoff", lightCutoff,
                  "light culling: a point, spot or Warn light sample weaker than this (attenuated, max rgb) is "
                  "skipped with its shadow ray (0: never)")
@@ -116,6 +135,7 @@ void CommonOptions::add(CLI::App& app) {
 
 ContextOptions CommonOptions::contextOptions() const {
   cache.apply();
+  setThreadCount(threads);
   ContextOptions options;
   options.device = device;
   options.validation = validationFromEnvironment();

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   vkm::removeTemporariesOnSignals();  // an interrupted render leaves no partial file
   CLI::App app{"vkmarch: classic-illumination ray marcher on Vulkan compute (lavapipe or a GPU)"};
   app.require_subcommand(0, 1);
-  app.set_version_flag("--version", "vkmarch 0.1.0");
+  app.set_version_flag("--version", "vkmarch " VKMARCH_VERSION);
   vkm::cli::Command render = vkm::cli::addRenderCommand(app);
   vkm::cli::Command bench = vkm::cli::addBenchCommand(app);
   vkm::cli::Command devices = vkm::cli::addDevicesCommand(app);

@@ -1,6 +1,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/threads.h"
 #include "preview/preview_app.h"
 
 namespace vkm::cli {
@@ -27,9 +28,15 @@ Command addPreviewCommand(CLI::App& app) {
   sub->add_option("--resize-width", opt->resizeWidth, "... to this width");
   sub->add_option("--resize-height", opt->resizeHeight, "... and height");
   cache->add(*sub);
-  return [opt, cache] {
+  auto sets = std::make_shared<std::vector<std::string>>();
+  addSetOption(*sub, *sets);
+  auto threads = std::make_shared<uint32_t>(0);
+  addThreadsOption(*sub, *threads);
+  return [opt, cache, sets, threads] {
     cache->apply();
+    setThreadCount(*threads);
     PreviewOptions options = *opt;
+    options.overrides = parseOverrides(*sets);
     if (options.preset.size() == 1) {  // a key, 1-4
       options.quality = options.preset[0] - '0';
       options.preset.clear();

@@ -1,3 +1,6 @@
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,8 +29,43 @@ struct RenderOptions {
   double maxError = -1;   // >= 0: the fastest measured setting with `metric` at most this
   double budgetMs = -1;   // >= 0: the most accurate measured setting within this many ms
   std::string metric = "rmse";
+  bool reproducible = false;  // --reproducible: a fixed DateTime and no render time: identical renders, identical files
   CommonOptions common;
 };
+
+// What the image records of its making: software, scene and its edits, settings, device, time
+// taken (not with --reproducible), and the camera (EXR matrices; the NDC matrix's near and far
+// planes at 0.01 and 1e4).
+ImageMetadata renderMetadata(const RenderOptions& opt, const SceneDesc& scene, const Renderer& renderer,
+                             const RenderSettings& settings, const Context& ctx, double renderMs) {
+  const QualityDesc& q = scene.quality;
+  auto num = [](double v) { return formatNumber(v); };
+  std::string settingsText = std::string(settings.precision == Precision::Double ? "double" : "float") + ", " +
+                             std::to_string(renderer.samplesPerPixel()) + " spp, " + std::to_string(renderer.width()) +
+                             "x" + std::to_string(renderer.height()) + ", max depth " + std::to_string(q.maxDepth) +
+                             ", min contribution " + num(q.minContribution) + ", seed " + std::to_string(q.seed) +
+                             ", shader " + (settings.uberShader ? "uber" : "specialized");
+  if (!scene.sdfObjects.empty())
+    settingsText += ", sdf steps " + std::to_string(q.sdfMaxSteps) + ", sdf threshold " + num(q.sdfThreshold);
+  if (q.aaThreshold > 0) settingsText += ", aa threshold " + num(q.aaThreshold) + " (+" + std::to_string(q.aaSamples) + ")";
+  ImageMetadata m;
+  m.date = opt.reproducible ? DateStamp::Fixed : DateStamp::Now;
+  m.text = {{"Software", std::string("vkmarch ") + VKMARCH_VERSION},
+            {"vkmarch:scene", opt.scene.empty() ? std::string("<built-in default scene>") : opt.scene},
+            {"vkmarch:settings", settingsText},
+            {"vkmarch:features", renderer.setupStats().features},
+            {"vkmarch:device", ctx.info().name},
+            {"vkmarch:driver", ctx.info().driverInfo}};
+  if (!opt.reproducible) m.text.push_back({"vkmarch:render_ms", num(std::round(renderMs * 10) / 10)});
+  std::string edits = overridesText(opt.common.sceneOverrides());
+  if (!edits.empty()) m.text.push_back({"vkmarch:set", edits.substr(0, edits.size() - 1)});
+  const CameraDesc& c = scene.camera;
+  glm::dmat4 view = glm::lookAt(c.position, c.lookAt, c.up);
+  double aspect = double(renderer.width()) / double(renderer.height());
+  m.worldToCamera = glm::mat4(view);
+  m.worldToNdc = glm::mat4(glm::perspective(glm::radians(c.fovY), aspect, 0.01, 1e4) * view);
+  return m;
+}
 
 std::string stepImagePath(const RenderOptions& opt) {
   if (!opt.aovOutput.empty()) return opt.aovOutput;
@@ -54,7 +92,8 @@ int runRender(const RenderOptions& opt) {
   }
 
   Stopwatch loadWatch;
-  SceneDesc scene = opt.scene.empty() ? defaultScene() : loadScene(opt.scene);
+  SceneOverrides overrides = opt.common.sceneOverrides();
+  SceneDesc scene = loadSceneOrDefault(opt.scene, overrides);
   opt.common.applyTo(scene);
   double loadMs = loadWatch.ms();
   if (!opt.aov.empty() && scene.sdfObjects.empty())
@@ -64,7 +103,7 @@ int runRender(const RenderOptions& opt) {
   RenderSettings settings = opt.common.renderSettings();
   nlohmann::json choice;
   if (opt.maxError >= 0 || opt.budgetMs >= 0)
-    choice = chooseSetting({opt.scene, opt.maxError, opt.budgetMs, opt.metric}, ctx, scene, settings);
+    choice = chooseSetting({opt.scene, overrides, opt.maxError, opt.budgetMs, opt.metric}, ctx, scene, settings);
   // Step counts are a shader variant of their own: only when asked for.
   settings.sdfStats = !scene.sdfObjects.empty() && (!opt.stats.empty() || !opt.aov.empty());
   Renderer renderer(ctx, scene, settings);
@@ -73,7 +112,7 @@ int runRender(const RenderOptions& opt) {
   RenderedImage image = renderer.render(&frame);
 
   Stopwatch encodeWatch;
-  writeImage(opt.output, image);
+  writeImage(opt.output, image, renderMetadata(opt, scene, renderer, settings, ctx, total.ms()));
   double encodeMs = encodeWatch.ms();
   if (!opt.aov.empty()) {
     std::string path = stepImagePath(opt);
@@ -122,6 +161,9 @@ Command addRenderCommand(CLI::App& app) {
   sub->add_option("-o,--output", opt->output, "output image: .exr .hdr (linear float; .pfm where OpenImageIO has its writer, not in Debian 12) or .png .jpg (sRGB)")
       ->capture_default_str();
   sub->add_option("--stats", opt->stats, "write timings and ray counts as JSON to this file (- for stdout)");
+  sub->add_flag("--reproducible", opt->reproducible,
+                "identical renders write identical files: the image's DateTime is SOURCE_DATE_EPOCH's (else "
+                "1970:01:01 00:00:00) and its metadata leaves out the render time");
   sub->add_option("--aov", opt->aov, "steps: also write the sphere-tracing steps per pixel (a heat map with a colour bar)")
       ->check(CLI::IsMember({"steps"}));
   sub->add_option("--aov-output", opt->aovOutput,

@@ -17,7 +17,7 @@ nlohmann::json chooseSetting(const SettingChoice& opt, const Context& ctx, Scene
   // `vkmarch trade` uses (the error bound is then an estimate for the full size).
   uint32_t w = settings.width ? settings.width : scene.width, h = settings.height ? settings.height : scene.height;
   if (w > 320) defaultTradeSize(scene, w, h);
-  std::string identity = sceneIdentity(opt.scenePath);
+  std::string identity = sceneIdentity(opt.scenePath, opt.overrides);
   std::string key = tradeTableKey(identity, w, h, ctx.info().name, opt.metric);
   std::optional<std::vector<TradePoint>> table = loadTradeTable(key);
   bool measured = !table;

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cache/disk_cache.h"
+#include "core/threads.h"
 #include "io/atomic_file.h"
 #include "shader/compiler.h"
 #include "vulkan/compute_program.h"
@@ -46,6 +47,7 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
   nlohmann::json j = {
       {"scene", r.scene},
       {"device", deviceJson(r.device)},
+      {"threads", threadCount()},
       {"width", r.width},
       {"height", r.height},
       {"samples_per_pixel", r.spp},

@@ -9,6 +9,7 @@
 #include "accuracy/trade_report.h"
 #include "accuracy/trade_table.h"
 #include "cli/commands.h"
+#include "core/threads.h"
 #include "core/error.h"
 #include "scene/scene_loader.h"
 
@@ -27,6 +28,8 @@ struct TradeCliOptions {
   std::string device = "auto";
   std::string replot;  // a sweep's folder: draw its pareto.png again from its trade.json
   CacheOptions cache;
+  std::vector<std::string> sets;  // --set POINTER=VALUE
+  uint32_t threads = 0;           // --threads
 };
 
 // --replot DIR: the plot of an earlier sweep, from its trade.json (no rendering).
@@ -63,7 +66,9 @@ std::vector<std::string> splitList(const std::string& text) {
 
 int runTradeCommand(const TradeCliOptions& opt) {
   if (!opt.replot.empty()) return replot(opt.replot);
-  SceneDesc scene = opt.scene.empty() ? defaultScene() : loadScene(opt.scene);
+  SceneOverrides overrides = parseOverrides(opt.sets);
+  SceneDesc scene = loadSceneOrDefault(opt.scene, overrides);
+  std::string identity = sceneIdentity(opt.scene, overrides);
   TradeOptions options;
   options.frames = opt.frames;
   options.referenceSpp = opt.referenceSpp;
@@ -80,14 +85,15 @@ int runTradeCommand(const TradeCliOptions& opt) {
     folder = (opt.scene.empty() ? std::string("default") : std::filesystem::path(opt.scene).stem().string()) + "-trade";
 
   opt.cache.apply();
+  setThreadCount(opt.threads);
   ContextOptions context;
   context.device = opt.device;
   context.validation = validationFromEnvironment();
   Context ctx(context);
   std::printf("trade %s at %ux%u on %s: reference %u spp in double, %u timed frames a setting\n", scene.file.c_str(),
               options.width, options.height, ctx.info().name.c_str(), options.referenceSpp, options.frames);
-  TradeResult result = runTrade(ctx, scene, sceneIdentity(opt.scene), options);
-  storeTradeTable(tradeTableKey(sceneIdentity(opt.scene), options.width, options.height, ctx.info().name, options.metric),
+  TradeResult result = runTrade(ctx, scene, identity, options);
+  storeTradeTable(tradeTableKey(identity, options.width, options.height, ctx.info().name, options.metric),
                   result);
   TradeFiles files = writeTradeReport(folder, result);
   std::printf("\nPareto front (%s against the reference):\n%s\n%s\n", result.metric.c_str(), paretoTable(result).c_str(),
@@ -136,6 +142,8 @@ Command addTradeCommand(CLI::App& app) {
   sub->add_option("--device", opt->device, "auto, cpu or a device index")->capture_default_str();
   sub->add_option("--replot", opt->replot, "draw an earlier sweep's pareto.png again from its trade.json, render nothing");
   opt->cache.add(*sub);
+  addSetOption(*sub, opt->sets);
+  addThreadsOption(*sub, opt->threads);
   return [opt] { return runTradeCommand(*opt); };
 }
 

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/threads.h"
 #include "core/timer.h"
 
 namespace vkm {
@@ -157,7 +158,7 @@ class Builder {
 Bvh buildBvh(std::span<const Aabb> bounds, const BvhBuildOptions& options) {
   if (bounds.empty()) fail(ErrorKind::Internal, "buildBvh: nothing to build over");
   Stopwatch watch;
-  uint32_t threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  uint32_t threads = options.threads ? options.threads : threadCount();
   Settings settings = settingsFor(options.quality);
   if (options.maxLeafSize) settings.maxLeaf = std::min(options.maxLeafSize, kBvhMaxLeafSize);
   Builder builder(bounds, settings, threads);

@@ -123,7 +123,7 @@ int runPreview(const PreviewOptions& options) {
     if (!options.preset.empty()) precision = applyQualityPreset(s, *parseQualityPreset(options.preset));
     return s;
   };
-  SceneDesc scene = prepare(options.scene.empty() ? defaultScene() : loadScene(options.scene));
+  SceneDesc scene = prepare(loadSceneOrDefault(options.scene, options.overrides));
   checkOutputPath(options.snapshot);
   if (!options.screenshot.empty()) checkOutputPath(options.screenshot);
   if (!glfwInit())
@@ -318,7 +318,7 @@ int runPreview(const PreviewOptions& options) {
       if (mtime != lastMtime) {
         lastMtime = mtime;
         try {
-          SceneDesc next = prepare(loadScene(options.scene));
+          SceneDesc next = prepare(loadScene(options.scene, options.overrides));
           bool cameraEdited = next.camera.position != fileCamera.position || next.camera.lookAt != fileCamera.lookAt ||
                               next.camera.fovY != fileCamera.fovY || next.camera.up != fileCamera.up;
           CameraDesc keep = controller.camera();

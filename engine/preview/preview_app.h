@@ -5,10 +5,13 @@
 #include <cstdint>
 #include <string>
 
+#include "scene/scene_overrides.h"
+
 namespace vkm {
 
 struct PreviewOptions {
   std::string scene;              // empty: the built-in default scene
+  SceneOverrides overrides;       // --set edits, applied at every (re)load
   uint32_t width = 0, height = 0; // window size; 0: the scene's, fitted into 960x540
   std::string device = "auto";
   int quality = 3;                // 1 draft, 2 sixteen samples, 3 the scene's samples, 4 four times those

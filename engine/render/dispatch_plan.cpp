@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/threads.h"
 
 namespace vkm {
 
@@ -24,13 +25,7 @@ BlockGrid blockGrid(uint32_t width, uint32_t height, uint32_t threads, uint32_t 
   return g;
 }
 
-uint32_t cpuDriverThreads() {
-  if (const char* env = std::getenv("LP_NUM_THREADS"); env && *env) {
-    long n = std::strtol(env, nullptr, 10);
-    if (n > 0) return static_cast<uint32_t>(n);
-  }
-  return std::max(1u, std::thread::hardware_concurrency());
-}
+uint32_t cpuDriverThreads() { return threadCount(); }
 
 uint64_t driverLoopIterationCap(uint32_t driverId, const std::string& driverInfo) {
   if (driverId != VK_DRIVER_ID_MESA_LLVMPIPE) return 0;

@@ -38,7 +38,7 @@ struct BlockGrid {
 };
 BlockGrid blockGrid(uint32_t width, uint32_t height, uint32_t threads, uint32_t maxColumns = 65535);
 
-// The threads of a CPU Vulkan driver: LP_NUM_THREADS if set (lavapipe reads it), else the cores.
+// The threads of a CPU Vulkan driver: --threads, else LP_NUM_THREADS (lavapipe reads it), else the cores.
 uint32_t cpuDriverThreads();
 
 // The loop cap of this driver (65,535 total back-edges per invocation on Mesa < 23 llvmpipe), or 0.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/threads.h"
 #include "core/timer.h"
 #include "gpu/gpu_scene.h"
 #include "gpu/layout.h"
@@ -51,7 +52,7 @@ uint64_t convertAccumulator(const float* src, float* dst, size_t pixels, float s
     }
     return rays;
   };
-  size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
+  size_t threads = std::clamp<size_t>(threadCount(), 1, 8);
   if (pixels < (size_t(1) << 18) || threads == 1) return convert(0, pixels);
   std::vector<std::future<uint64_t>> parts;
   size_t chunk = (pixels + threads - 1) / threads;

@@ -588,20 +588,35 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
 
 SceneDesc parseScene(const std::string& text, const std::string& file) { return sceneFromJson(parseJson(text, file), file); }
 
-SceneDesc loadScene(const std::string& path) { return sceneFromJson(readJsonFile(path), path); }
+SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides) {
+  Json root = readJsonFile(path);
+  applyOverrides(root, overrides, path);
+  return sceneFromJson(root, path);
+}
 
-std::string sceneIdentity(const std::string& path) {
-  if (path.empty()) return "<built-in default scene>\n" + std::string(*findEmbedded(builtin_scenes::embeddedFiles(), "default.json"));
+std::string sceneIdentity(const std::string& path, const SceneOverrides& overrides) {
+  if (path.empty())
+    return "<built-in default scene>\n" + std::string(*findEmbedded(builtin_scenes::embeddedFiles(), "default.json")) +
+           overridesText(overrides);
   // The canonical path: the same file named two ways (relative, through "..") is one scene.
   std::error_code ec;
   std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
-  return (ec ? path : canonical.string()) + "\n" + readJsonFile(path).dump();
+  Json root = readJsonFile(path);
+  applyOverrides(root, overrides, path);
+  return (ec ? path : canonical.string()) + "\n" + root.dump();
 }
 
-SceneDesc defaultScene() {
+SceneDesc defaultScene(const SceneOverrides& overrides) {
+  const std::string file = "<built-in default scene>";
   auto text = findEmbedded(builtin_scenes::embeddedFiles(), "default.json");
   if (!text) fail(ErrorKind::Internal, "the built-in default scene is missing from this build");
-  return parseScene(std::string(*text), "<built-in default scene>");
+  Json root = parseJson(std::string(*text), file);
+  applyOverrides(root, overrides, file);
+  return sceneFromJson(root, file);
+}
+
+SceneDesc loadSceneOrDefault(const std::string& path, const SceneOverrides& overrides) {
+  return path.empty() ? defaultScene(overrides) : loadScene(path, overrides);
 }
 
 }  // namespace vkm

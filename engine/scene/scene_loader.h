@@ -3,20 +3,25 @@
 
 #include "scene/scene_desc.h"
 #include "scene/json_reader.h"
+#include "scene/scene_overrides.h"
 
 namespace vkm {
 
-// Parses and validates a scene file. Throws Error(Input) naming the file, JSON pointer and reason.
-SceneDesc loadScene(const std::string& path);
+// Parses and validates a scene file, after the `--set` edits. Throws Error(Input) naming the
+// file, JSON pointer and reason.
+SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides = {});
 // Same, from JSON text; `file` names it in messages.
 SceneDesc parseScene(const std::string& text, const std::string& file);
 SceneDesc sceneFromJson(const Json& root, const std::string& file);
 // The scene `vkmarch render` draws without arguments (scenes/default.json, embedded).
-SceneDesc defaultScene();
+SceneDesc defaultScene(const SceneOverrides& overrides = {});
+// The scene file at `path`, or the default scene for an empty path.
+SceneDesc loadSceneOrDefault(const std::string& path, const SceneOverrides& overrides = {});
 
 // A canonical text of the scene file (its JSON re-serialised, so whitespace does not matter), or
-// of the built-in default scene for an empty path: what persistent keys of a scene's results use.
-std::string sceneIdentity(const std::string& path);
+// of the built-in default scene for an empty path, with its edits: what persistent keys of a
+// scene's results use.
+std::string sceneIdentity(const std::string& path, const SceneOverrides& overrides = {});
 // Camera fields of `cam` (position, look_at, up, fov) over `base`, validated.
 CameraDesc parseCameraFields(const JsonObject& cam, CameraDesc base);
 
