@@ -8,7 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(VKMARCH_BUILD_TESTS "Build the test suite" ON)
 option(VKMARCH_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
-option(VKMARCH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; the fuzz preset)" OFF)
+option(VKMARCH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; the sanitize preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Warnings)

@@ -1,4 +1,4 @@
-# libFuzzer targets (clang; the `fuzz` preset builds the engine with coverage for them):
+# libFuzzer targets (clang; the sanitize preset builds the engine with coverage for them):
 # tests/fuzz/run.sh SECONDS runs each with its seed corpus and dictionary.
 foreach(target scene_fuzzer job_fuzzer mesh_fuzzer)
   add_executable(${target} ${target}.cpp)

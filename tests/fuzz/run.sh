@@ -4,14 +4,15 @@
 # neighbours, tests/fuzz/seeds; dictionary: tests/fuzz/scene.dict. A finding (crash, abort,
 # timeout, memory past 2 GiB) is kept in tests/fuzz/regressions/TARGET/ and fails the run.
 #   tests/fuzz/run.sh 600        # ten minutes
-# Builds the `fuzz` preset (clang) first when needed.
+# Uses the sanitize preset's build (clang, ASan, UBSan, coverage for libFuzzer), building its
+# fuzz targets first when needed.
 set -euo pipefail
 seconds=${1:?usage: tests/fuzz/run.sh SECONDS}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz
-bin=build/fuzz/tests/fuzz
+cmake --preset sanitize >/dev/null
+cmake --build --preset sanitize --target scene_fuzzer job_fuzzer mesh_fuzzer
+bin=build/sanitize/tests/fuzz
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
