@@ -84,3 +84,10 @@ add_executable(vkmarch cli/main.cpp)
 target_link_libraries(vkmarch PRIVATE vkmarch_cli vkmarch_warnings)
 target_compile_definitions(vkmarch PRIVATE VKMARCH_VERSION="${PROJECT_VERSION}")
 set_target_properties(vkmarch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+if(VKMARCH_FUZZ)
+  # libFuzzer's coverage slows hot numeric loops about 4x and guides no fuzz target there: without
+  # it in the BVH builder, the mesh generator and the mesh packer, the 2.9M-triangle mesh test
+  # takes 21 s, not 80 s, in the sanitize build.
+  set_source_files_properties(mesh/bvh.cpp mesh/mesh_generator.cpp gpu/mesh_packing.cpp
+    PROPERTIES COMPILE_OPTIONS -fno-sanitize=fuzzer-no-link)
+endif()
