@@ -36,8 +36,9 @@ struct RenderOptions {
 // What the image records of its making: software, scene and its edits, settings, device, time
 // taken (not with --reproducible), and the camera (EXR matrices; the NDC matrix's near and far
 // planes at 0.01 and 1e4).
-ImageMetadata renderMetadata(const RenderOptions& opt, const SceneDesc& scene, const Renderer& renderer,
-                             const RenderSettings& settings, const Context& ctx, double renderMs) {
+ImageMetadata renderMetadata(const RenderOptions& opt, const SceneOverrides& overrides, const SceneDesc& scene,
+                             const Renderer& renderer, const RenderSettings& settings, const Context& ctx,
+                             double renderMs) {
   const QualityDesc& q = scene.quality;
   auto num = [](double v) { return formatNumber(v); };
   std::string settingsText = std::string(settings.precision == Precision::Double ? "double" : "float") + ", " +
@@ -57,7 +58,7 @@ ImageMetadata renderMetadata(const RenderOptions& opt, const SceneDesc& scene, c
             {"vkmarch:device", ctx.info().name},
             {"vkmarch:driver", ctx.info().driverInfo}};
   if (!opt.reproducible) m.text.push_back({"vkmarch:render_ms", num(std::round(renderMs * 10) / 10)});
-  std::string edits = overridesText(opt.common.sceneOverrides());
+  std::string edits = overridesText(overrides);
   if (!edits.empty()) m.text.push_back({"vkmarch:set", edits.substr(0, edits.size() - 1)});
   const CameraDesc& c = scene.camera;
   glm::dmat4 view = glm::lookAt(c.position, c.lookAt, c.up);
@@ -112,7 +113,7 @@ int runRender(const RenderOptions& opt) {
   RenderedImage image = renderer.render(&frame);
 
   Stopwatch encodeWatch;
-  writeImage(opt.output, image, renderMetadata(opt, scene, renderer, settings, ctx, total.ms()));
+  writeImage(opt.output, image, renderMetadata(opt, overrides, scene, renderer, settings, ctx, total.ms()));
   double encodeMs = encodeWatch.ms();
   if (!opt.aov.empty()) {
     std::string path = stepImagePath(opt);
