@@ -29,12 +29,19 @@ vec3r traceSample(uvec2 pixel, uint s, inout uint rays, inout uint nonFinite, in
 #else
   // Primary rays only: no stack to keep.
   Hit hit = traceClosest(ray, R(0.0), VKM_REAL_MAX);
+#if VKM_TRANSPARENT_BACKGROUND
+  vec3r radiance = vec3r(0);  // alpha 0 there: the background is left to the compositor
+#else
   vec3r radiance = vec3r(scene.background.rgb);
+#endif
   if (hit.primitive != VKM_NO_HIT) {
     Surface surf;
     vec3r viewDir, n;
     Material mat;
     cameraHitShading(ray, hit, surf, viewDir, n, mat);
+#if VKM_AOVS
+    recordPrimaryHit(ray, hit, surf, n, mat);
+#endif
     radiance = shadeClassic(ray, hit, surf, mat, n, viewDir, rays);
   }
 #endif
@@ -79,6 +86,9 @@ void main() {
   uvec4 counted = params.firstPass != 0u ? uvec4(0) : sdfStats[index];
   sdfStats[index] = uvec4(counted.x + gSdfSteps, counted.y + gSdfMarches, counted.z + gSdfLimitHits,
                           max(counted.w, gSdfMaxSteps));
+#endif
+#if VKM_AOVS
+  writeAovs(index, params.firstPass != 0u);
 #endif
   if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);
   if (clamped != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_CLAMPED], clamped);

@@ -8,6 +8,7 @@ vkmarch_embed_files(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp" BAS
   NAMESPACE vkm::builtin_scenes FILES "${PROJECT_SOURCE_DIR}/scenes/default.json")
 
 add_library(engine STATIC
+  core/image.cpp
   core/text.cpp
   core/threads.cpp
   vulkan/check.cpp
@@ -50,6 +51,7 @@ add_library(engine STATIC
   io/atomic_file.cpp
   io/image_reader.cpp
   io/heat_map.cpp
+  io/aov_output.cpp
   io/image_writer.cpp
   io/step_heat_map.cpp
   io/progress.cpp

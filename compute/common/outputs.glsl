@@ -1,5 +1,5 @@
-// A render pass's per-pixel outputs: the accumulator, the SDF step counts (VKM_SDF_STATS) and the
-// refinement pass's pixel list (VKM_REFINE_LIST). Bound storage buffers, or, for images whose
+// A render pass's per-pixel outputs: the accumulator, the SDF step counts (VKM_SDF_STATS), the
+// auxiliary outputs (VKM_AOVS, scene/aov.glsl) and the refinement pass's pixel list (VKM_REFINE_LIST). Bound storage buffers, or, for images whose
 // buffers exceed the device's maxStorageBufferRange (VKM_OUTPUT_ADDRESSES: 3840 x 2160 and up
 // on lavapipe), device addresses from the push constants, which have no range limit. Include it
 // after the push-constant block `params`.
@@ -14,6 +14,10 @@ layout(buffer_reference, std430, buffer_reference_align = 16) buffer Accumulator
 layout(buffer_reference, std430, buffer_reference_align = 16) buffer SdfStatsRef { uvec4 v[]; };
 #define sdfStats SdfStatsRef(uvec2(params.sdfStatsLo, params.sdfStatsHi)).v
 #endif
+#if VKM_AOVS
+layout(buffer_reference, std430, buffer_reference_align = 16) buffer AovRef { vec4 v[]; };
+#define aovs AovRef(uvec2(params.aovLo, params.aovHi)).v
+#endif
 #if VKM_REFINE_LIST
 layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer RefineListRef {
   uint count;
@@ -27,12 +31,32 @@ layout(std430, set = 0, binding = VKM_BINDING_OUTPUT) buffer AccumulatorBuffer {
 #if VKM_SDF_STATS
 layout(std430, set = 0, binding = VKM_BINDING_SDF_STATS) buffer SdfStatsBuffer { uvec4 sdfStats[]; };
 #endif
+#if VKM_AOVS
+layout(std430, set = 0, binding = VKM_BINDING_AOVS) buffer AovBuffer { vec4 aovs[]; };
+#endif
 #if VKM_REFINE_LIST
 layout(std430, set = 0, binding = VKM_BINDING_REFINE_LIST) readonly buffer RefineListBuffer {
   uint refineCount;
   uint refinePixels[];
 };
 #endif
+#endif
+
+#if VKM_AOVS
+// Adds this invocation's samples (gAov*) to the pixel's sums; the first pass overwrites them.
+void writeAovs(uint index, bool firstPass) {
+  uint base = 3u * index;
+  vec4 a = vec4(0), b = vec4(0), c = vec4(0);
+  if (!firstPass) {
+    a = aovs[base];
+    b = aovs[base + 1u];
+    c = aovs[base + 2u];
+  }
+  uint id = floatBitsToUint(c.w);
+  aovs[base] = vec4(a.xyz + gAovPosition, a.w + float(gAovHits));
+  aovs[base + 1u] = vec4(b.xyz + gAovNormal, b.w + gAovDepth);
+  aovs[base + 2u] = vec4(c.rgb + gAovAlbedo, uintBitsToFloat(id != 0u ? id : gAovId));
+}
 #endif
 
 #endif

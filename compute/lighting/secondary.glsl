@@ -15,6 +15,7 @@
 #ifndef VKM_SECONDARY_GLSL
 #define VKM_SECONDARY_GLSL
 #include "classic.glsl"
+#include "../scene/aov.glsl"
 
 #define VKM_NO_MEDIUM 0xffffffffu
 
@@ -63,6 +64,9 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
     Hit hit = traceClosest(pr.ray, R(0.0), VKM_REAL_MAX);
     if (pr.depth > 0u) ++rays;
     if (hit.primitive == VKM_NO_HIT) {
+#if VKM_TRANSPARENT_BACKGROUND
+      if (pr.depth == 0u) continue;  // alpha 0 there: the background is left to the compositor
+#endif
       radiance += pr.weight * vec3r(scene.background.rgb);
       continue;
     }
@@ -77,6 +81,9 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
     Material mat = surfaceMaterial(surf, abs(width), abs(dot(surf.normal, viewDir)));
     bool entering = dot(surf.normal, viewDir) >= R(0.0);
     vec3r n = entering ? surf.normal : -surf.normal;
+#if VKM_AOVS
+    if (pr.depth == 0u) recordPrimaryHit(pr.ray, hit, surf, n, mat);
+#endif
     radiance += pr.weight * shadeClassic(pr.ray, hit, surf, mat, n, viewDir, rays);
     if (pr.depth >= kMaxDepth) continue;
 

@@ -44,6 +44,8 @@
 // shades (x | y << 16), dispatched as a grid VKM_REFINE_ROW wide so refined pixels are dense.
 #define VKM_BINDING_REFINE_LIST 24
 #define VKM_REFINE_ROW 256
+// Auxiliary outputs (VKM_AOVS builds): vec4[3] per pixel, laid out in scene/aov.glsl.
+#define VKM_BINDING_AOVS 25
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader

@@ -221,7 +221,8 @@ struct DispatchParams {
   uint sdfStatsHi;
   uint refineLo;
   uint refineHi;
-  uint pad0;
+  uint aovLo;            // and the auxiliary outputs' (VKM_AOVS)
+  uint aovHi;
 };
 
 // Probe passes (tests): one ray in, its closest hit out.

@@ -11,6 +11,7 @@
 #include "cli/stats_json.h"
 #include "core/error.h"
 #include "core/timer.h"
+#include "io/aov_output.h"
 #include "io/atomic_file.h"
 #include "io/image_writer.h"
 #include "io/step_heat_map.h"
@@ -24,8 +25,9 @@ struct RenderOptions {
   std::string scene;
   std::string output = "vkmarch.png";
   std::string stats;
-  std::string aov;        // "steps": also write the sphere-tracing steps per pixel
-  std::string aovOutput;  // default: OUTPUT's name with _steps.png
+  std::vector<std::string> aov;  // --aov depth,normal,...: auxiliary outputs (io/aov_output.h)
+  std::string aovOutput;         // the steps heat map's path (default: OUTPUT's name with _steps.png)
+  ImageFormat format;            // --exposure, --alpha, --half, --bits
   double maxError = -1;   // >= 0: the fastest measured setting with `metric` at most this
   double budgetMs = -1;   // >= 0: the most accurate measured setting within this many ms
   std::string metric = "rmse";
@@ -58,6 +60,7 @@ ImageMetadata renderMetadata(const RenderOptions& opt, const SceneOverrides& ove
             {"vkmarch:device", ctx.info().name},
             {"vkmarch:driver", ctx.info().driverInfo}};
   if (!opt.reproducible) m.text.push_back({"vkmarch:render_ms", num(std::round(renderMs * 10) / 10)});
+  if (opt.format.exposure != 0) m.text.push_back({"vkmarch:exposure", num(opt.format.exposure) + " stops"});
   std::string edits = overridesText(overrides);
   if (!edits.empty()) m.text.push_back({"vkmarch:set", edits.substr(0, edits.size() - 1)});
   const CameraDesc& c = scene.camera;
@@ -74,16 +77,47 @@ std::string stepImagePath(const RenderOptions& opt) {
   return (out.parent_path() / (out.stem().string() + "_steps.png")).string();
 }
 
+bool isExr(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".exr";
+}
+
+std::vector<AovKind> aovKinds(const RenderOptions& opt) {
+  std::vector<AovKind> kinds;
+  for (const std::string& name : opt.aov) {
+    AovKind k = aovKind(name);
+    if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+  }
+  return kinds;
+}
+
+// The files the AOVs go to besides the colour image: the steps heat map, and for outputs other
+// than EXR (whose layers hold them) one file each.
+std::vector<std::pair<AovKind, std::string>> aovFiles(const RenderOptions& opt) {
+  std::vector<std::pair<AovKind, std::string>> files;
+  for (AovKind k : aovKinds(opt)) {
+    if (k == AovKind::Steps) files.push_back({k, stepImagePath(opt)});
+    else if (!isExr(opt.output)) files.push_back({k, aovImagePath(opt.output, k)});
+  }
+  return files;
+}
+
 int runRender(const RenderOptions& opt) {
   Stopwatch total;
   // Everything that can be checked before any work is checked first: no file is left behind.
   checkOutputPath(opt.output);
+  checkImageFormat(opt.output, opt.format);
   if (!opt.stats.empty() && opt.stats != "-") checkStatsPath(opt.stats);
-  if (!opt.aov.empty()) checkOutputPath(stepImagePath(opt));
+  std::vector<AovKind> kinds = aovKinds(opt);
+  bool steps = std::find(kinds.begin(), kinds.end(), AovKind::Steps) != kinds.end();
+  if (!opt.aovOutput.empty() && !steps) fail(ErrorKind::Input, "--aov-output: names the steps image; add --aov steps");
+  for (const auto& [kind, path] : aovFiles(opt)) checkOutputPath(path);
   // No file is written twice, and no input is overwritten.
   std::vector<std::pair<std::string, std::string>> files{{"--output", opt.output}};
   if (!opt.stats.empty() && opt.stats != "-") files.push_back({"--stats", opt.stats});
-  if (!opt.aov.empty()) files.push_back({"--aov-output", stepImagePath(opt)});
+  for (const auto& [kind, path] : aovFiles(opt))
+    files.push_back({kind == AovKind::Steps ? "--aov-output" : std::string("--aov ") + aovName(kind), path});
   for (size_t i = 0; i < files.size(); ++i) {
     if (!opt.scene.empty() && fileIdentity(files[i].second) == fileIdentity(opt.scene))
       fail(ErrorKind::Input, files[i].second + ": " + files[i].first + " would overwrite the scene file");
@@ -97,7 +131,7 @@ int runRender(const RenderOptions& opt) {
   SceneDesc scene = loadSceneOrDefault(opt.scene, overrides);
   opt.common.applyTo(scene);
   double loadMs = loadWatch.ms();
-  if (!opt.aov.empty() && scene.sdfObjects.empty())
+  if (steps && scene.sdfObjects.empty())
     fail(ErrorKind::Input, scene.file + ": --aov steps: the scene has no SDF objects, so nothing is sphere-traced");
 
   Context ctx(opt.common.contextOptions());
@@ -106,17 +140,31 @@ int runRender(const RenderOptions& opt) {
   if (opt.maxError >= 0 || opt.budgetMs >= 0)
     choice = chooseSetting({opt.scene, overrides, opt.maxError, opt.budgetMs, opt.metric}, ctx, scene, settings);
   // Step counts are a shader variant of their own: only when asked for.
-  settings.sdfStats = !scene.sdfObjects.empty() && (!opt.stats.empty() || !opt.aov.empty());
+  settings.sdfStats = !scene.sdfObjects.empty() && (!opt.stats.empty() || steps);
+  // The other AOVs and the alpha channel: a variant of their own too.
+  settings.aovs = opt.format.alpha || std::any_of(kinds.begin(), kinds.end(), [](AovKind k) { return k != AovKind::Steps; });
+  settings.transparentBackground = opt.format.alpha;
   Renderer renderer(ctx, scene, settings);
   double toFirstDispatchMs = total.ms();  // start-up: load, device, compile, pipeline, JIT, upload
   FrameStats frame;
   RenderedImage image = renderer.render(&frame);
 
   Stopwatch encodeWatch;
-  writeImage(opt.output, image, renderMetadata(opt, overrides, scene, renderer, settings, ctx, total.ms()));
-  double encodeMs = encodeWatch.ms();
-  if (!opt.aov.empty()) {
-    std::string path = stepImagePath(opt);
+  ImageMetadata metadata = renderMetadata(opt, overrides, scene, renderer, settings, ctx, total.ms());
+  if (!image.aovs.empty()) {
+    std::string ids;
+    for (size_t i = 0; i < image.idNames.size(); ++i) ids += (i ? ", " : "") + std::to_string(i + 1) + " " + image.idNames[i];
+    metadata.text.push_back({"vkmarch:ids", ids.empty() ? "none" : ids});
+  }
+  std::vector<ImageLayer> layers;
+  if (isExr(opt.output)) layers = aovLayers(image, kinds);
+  writeImage(opt.output, image, metadata, opt.format, layers);
+  for (const auto& [kind, path] : aovFiles(opt)) {
+    if (kind != AovKind::Steps) {
+      writeAovImage(path, image, kind, metadata, opt.format.bits);
+      std::printf("wrote %s: %s\n", path.c_str(), aovName(kind));
+      continue;
+    }
     bool labelled = false;
     float top = writeStepImage(path, image, &labelled);
     if (top > 0)
@@ -125,6 +173,7 @@ int runRender(const RenderOptions& opt) {
     else
       std::printf("wrote %s: sphere-tracing steps per pixel (raw counts)\n", path.c_str());
   }
+  double encodeMs = encodeWatch.ms();
   if (settings.sdfStats)
     std::printf("sdf: %.1f steps per march (max %u), %llu marches, %llu at the step limit\n", frame.sdf.meanSteps(),
                 frame.sdf.maxSteps, static_cast<unsigned long long>(frame.sdf.marches),
@@ -159,16 +208,29 @@ Command addRenderCommand(CLI::App& app) {
   auto opt = std::make_shared<RenderOptions>();
   CLI::App* sub = app.add_subcommand("render", "render a scene to an image (the built-in default scene without one)");
   sub->add_option("scene", opt->scene, "scene JSON file (see scenes/README.md)");
-  sub->add_option("-o,--output", opt->output, "output image: .exr .hdr (linear float; .pfm where OpenImageIO has its writer, not in Debian 12) or .png .jpg (sRGB)")
+  sub->add_option("-o,--output", opt->output, "output image: .exr .hdr .pfm (linear float) or .png .jpg (sRGB)")
       ->capture_default_str();
   sub->add_option("--stats", opt->stats, "write timings and ray counts as JSON to this file (- for stdout)");
   sub->add_flag("--reproducible", opt->reproducible,
                 "identical renders write identical files: the image's DateTime is SOURCE_DATE_EPOCH's (else "
                 "1970:01:01 00:00:00) and its metadata leaves out the render time");
-  sub->add_option("--aov", opt->aov, "steps: also write the sphere-tracing steps per pixel (a heat map with a colour bar)")
-      ->check(CLI::IsMember({"steps"}));
+  sub->add_option("--aov", opt->aov,
+                  "auxiliary outputs, comma-separated: depth (distance along the camera ray), normal (world "
+                  "space, facing the camera), albedo (base colour), position (world space), id (1 + the object's "
+                  "index in /objects; 0 nothing), steps (sphere-tracing steps, SDF scenes). An .exr output holds "
+                  "them as layers (depth.Z, normal.XYZ, ...); other formats get OUTPUT_<name>.<ext> beside it "
+                  "(.png/.jpg: pictures of them). steps also writes a heat map, OUTPUT_steps.png")
+      ->delimiter(',')
+      ->check(CLI::IsMember(aovNames()));
   sub->add_option("--aov-output", opt->aovOutput,
-                  "where --aov writes (default OUTPUT_steps.png; .exr/.hdr/.pfm: the raw counts)");
+                  "where --aov steps writes its heat map (default OUTPUT_steps.png; .exr/.hdr/.pfm: the raw counts)");
+  sub->add_flag("--alpha", opt->format.alpha,
+                "an alpha channel (.exr, .png): the share of a pixel's camera rays that hit something; the "
+                "background is left out of the colour (premultiplied)");
+  sub->add_option("--exposure", opt->format.exposure, "scale the colour by 2^EV before writing (stops)")
+      ->check(CLI::Range(-100.0, 100.0));
+  sub->add_flag("--half", opt->format.half, ".exr: colour as half floats (AOV layers stay 32-bit)");
+  sub->add_option("--bits", opt->format.bits, ".png: 8 or 16 bits a channel")->check(CLI::IsMember({8, 16}))->capture_default_str();
   auto* maxError = sub->add_option("--max-error", opt->maxError,
                                    "render with the fastest measured setting whose error (--metric) is at most this "
                                    "(from the scene's trade table; measured first when there is none)")

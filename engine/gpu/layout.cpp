@@ -64,7 +64,7 @@ constexpr bool checkLayout() {
   static_assert(sizeof(V) == 4 * r4 && offsetof(V, right) == r4 && offsetof(V, up) == 2 * r4 &&
                 offsetof(V, forward) == 3 * r4);
   using D = typename L::DispatchParams;
-  static_assert(sizeof(D) == 72 && offsetof(D, outputLo) == 44 && offsetof(D, refineHi) == 64 && offsetof(D, sampleBegin) == 16 && offsetof(D, counterSlot) == 24 &&
+  static_assert(sizeof(D) == 76 && offsetof(D, outputLo) == 44 && offsetof(D, refineHi) == 64 && offsetof(D, aovHi) == 72 && offsetof(D, sampleBegin) == 16 && offsetof(D, counterSlot) == 24 &&
                 offsetof(D, firstPass) == 28 && offsetof(D, blocksX) == 32 && offsetof(D, rows) == 40);
   using SO = typename L::SdfObject;
   static_assert(offsetof(SO, material) == 0 && offsetof(SO, bound) == r4 && offsetof(SO, params) == 2 * r4 &&

@@ -1,6 +1,7 @@
 #pragma once
-// Writes a rendered image by extension: .exr .hdr .pfm linear float (.pfm where OpenImageIO has a
-// writer for it); .png .jpg .jpeg sRGB 8-bit.
+// Writes a rendered image by extension: .exr .hdr .pfm linear float; .png .jpg .jpeg sRGB (PNG 8 or
+// 16 bits a channel, JPEG 8). EXR can carry an alpha channel, half-float colour and extra layers
+// (the AOVs); PNG an alpha channel. PFM is written here (Debian's OpenImageIO has no PFM writer).
 // The file is written whole or not at all: to a temporary name in the same folder, then renamed.
 #include <glm/glm.hpp>
 
@@ -15,12 +16,31 @@ namespace vkm {
 
 enum class ImageEncoding { LinearFloat, Srgb8 };
 
+// How the colour is stored (render's --exposure, --alpha, --half, --bits).
+struct ImageFormat {
+  double exposure = 0;  // stops: linear colour times 2^exposure before encoding
+  bool alpha = false;   // an A channel: RenderedImage::aovs.alpha, the colour premultiplied by it
+  bool half = false;    // EXR: colour and alpha as half floats
+  int bits = 8;         // PNG: 8 or 16 bits a channel
+};
+
+// Extra channels of an EXR (layer.channel names, e.g. normal.X): `channels` values a pixel.
+struct ImageLayer {
+  std::string name;
+  std::vector<std::string> channels;
+  std::vector<float> values;  // interleaved, width * height * channels.size()
+  bool integer = false;       // stored as 32-bit unsigned integers (ids)
+};
+
 // The encoding for the path's extension; throws Error(Input) for an unsupported extension, one
 // this OpenImageIO build has no writer for, or a folder that does not exist or is not writable.
 // Call before rendering so a bad path costs nothing.
 ImageEncoding checkOutputPath(const std::string& path);
 // The same without the folder checks (for outputs whose folders are yet to be made).
 ImageEncoding checkOutputFormat(const std::string& path);
+// Whether the path's format can store `format` (alpha: EXR and PNG; half: EXR; 16 bits: PNG);
+// throws Error(Input) naming the option otherwise.
+void checkImageFormat(const std::string& path, const ImageFormat& format);
 
 // What an image says about how it was made: name/value text (EXR string attributes, PNG text
 // chunks; `Software`, `vkmarch:scene`, `vkmarch:settings`, ...) and, in EXR, the camera's
@@ -36,6 +56,12 @@ struct ImageMetadata {
   DateStamp date = DateStamp::Library;
 };
 
-void writeImage(const std::string& path, const RenderedImage& image, const ImageMetadata& metadata = {});
+void writeImage(const std::string& path, const RenderedImage& image, const ImageMetadata& metadata = {},
+                const ImageFormat& format = {}, const std::vector<ImageLayer>& layers = {});
+
+// One plane of `channels` linear values a pixel as its own image, as is (no sRGB conversion, no
+// exposure): for data such as normals or depth. PNG stores [0, 1] in 8 or 16 bits.
+void writeDataImage(const std::string& path, uint32_t width, uint32_t height, int channels,
+                    const std::vector<float>& values, const ImageMetadata& metadata = {}, int bits = 8);
 
 }  // namespace vkm

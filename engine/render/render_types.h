@@ -27,6 +27,11 @@ struct RenderSettings {
   // Count sphere-tracing steps per pixel (FrameStats::sdf, RenderedImage::sdfSteps): a shader
   // variant of its own, so renders without it pay nothing.
   bool sdfStats = false;
+  // Auxiliary outputs per pixel (RenderedImage::aovs): what camera rays meet, and the coverage. A
+  // shader variant of its own, ray by ray (no mesh packets).
+  bool aovs = false;
+  // Camera rays that miss add nothing to the colour (with aovs: an alpha channel, premultiplied).
+  bool transparentBackground = false;
   // How meshes are traversed: the project's BVH, the driver's acceleration structures through
   // ray queries, or auto (ray queries on GPUs that have them, the BVH on CPU devices: measured
   // faster on lavapipe).

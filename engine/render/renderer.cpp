@@ -77,6 +77,9 @@ struct Renderer::Impl {
   Buffer counters, accumulator, readback;  // readback only where the accumulator is not host-visible
   Buffer views;                            // multi-view cameras
   Buffer sdfStats;                         // per-pixel sphere-tracing counts (settings.sdfStats)
+  Buffer aovs;                             // per-pixel auxiliary outputs (settings.aovs)
+  std::vector<std::string> idNames;        // with aovs: the JSON pointer of each object id
+  std::vector<uint32_t> idOfPrimitive;     // the shader's primitive index -> object id
   Buffer refineList;                       // the refinement pass's pixels (settings.refineList)
   std::unique_ptr<Renderer> refiner;       // adaptive antialiasing: the refinement pass
   uint64_t perSampleLoops = 0, loopCap = 0;  // the plan's inputs (refinement passes plan again)
@@ -137,7 +140,11 @@ struct Renderer::Impl {
     if (info.maxMemoryAllocationSize && bytes > info.maxMemoryAllocationSize)
       fail(ErrorKind::Device, scene.file + ": image " + image + " needs a " + mib(bytes) + " accumulator, more than " +
                                   info.name + " allocates at once (" + mib(info.maxMemoryAllocationSize) + ")");
-    if (bytes > info.maxStorageBufferRange && !info.bufferDeviceAddress)
+    if (settings.aovs && info.maxMemoryAllocationSize && aovBytes() > info.maxMemoryAllocationSize)
+      fail(ErrorKind::Device, scene.file + ": image " + image + " needs " + mib(aovBytes()) +
+                                  " for its auxiliary outputs (--aov, --alpha), more than " + info.name +
+                                  " allocates at once (" + mib(info.maxMemoryAllocationSize) + ")");
+    if (std::max(bytes, settings.aovs ? aovBytes() : 0) > info.maxStorageBufferRange && !info.bufferDeviceAddress)
       fail(ErrorKind::Device, scene.file + ": image " + image + " needs a " + mib(bytes) + " accumulator; " + info.name +
                                   " binds at most " + mib(info.maxStorageBufferRange) +
                                   " (maxStorageBufferRange) and has no bufferDeviceAddress to reach more");
@@ -145,6 +152,7 @@ struct Renderer::Impl {
 
   // The accumulator's size; the SDF step counts take as much, the refinement list a quarter.
   uint64_t accumulatorBytes() const { return uint64_t(frame.width) * frame.height * 4 * sizeof(float); }
+  uint64_t aovBytes() const { return 3 * accumulatorBytes(); }  // three vec4 a pixel (scene/aov.glsl)
 
   void build() {
     SceneDesc local = cameraRelative(scene, origin);
@@ -152,6 +160,8 @@ struct Renderer::Impl {
     features = analyseFeatures(local, placed, settings.precision);
     features.multiView = frame.viewCount > 1;
     features.sdfStats = settings.sdfStats;
+    features.aovs = settings.aovs;
+    features.transparentBackground = settings.transparentBackground;
     features.meshRayQuery = useRayQuery();
     features.meshTexels = !features.meshRayQuery && useMeshTexels(settings.meshFetch, scene, ctx.info());
     features.meshPackets = settings.meshPackets && packetsFit(features) &&
@@ -194,6 +204,7 @@ struct Renderer::Impl {
     bool countSteps = features.sdfStats && !features.sdfCode.empty();
     if (countSteps && bound) bindings.push_back({VKM_BINDING_SDF_STATS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     if (features.refineList && bound) bindings.push_back({VKM_BINDING_REFINE_LIST, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    if (features.aovs && bound) bindings.push_back({VKM_BINDING_AOVS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
                                                static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
                                                specialization, "render");
@@ -235,6 +246,11 @@ struct Renderer::Impl {
                         MemoryUse::Readback, "SDF step counts");
       if (bound) program->bindBuffer(VKM_BINDING_SDF_STATS, sdfStats.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     }
+    if (features.aovs) {
+      aovs = Buffer(ctx, aovBytes(), storage, MemoryUse::Readback, "auxiliary outputs");
+      if (bound) program->bindBuffer(VKM_BINDING_AOVS, aovs.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+      objectIds(local, placed);
+    }
     if (features.refineList) {
       refineList = Buffer(ctx, (VkDeviceSize(frame.width) * frame.height + 1) * sizeof(uint32_t), storage,
                           MemoryUse::Upload, "refine list");
@@ -259,6 +275,37 @@ struct Renderer::Impl {
     if (scene.quality.aaThreshold > 0 && frame.viewCount == 1 && !settings.refineList) buildRefiner();
   }
 
+  // Object ids of the AOVs: 1 + N for /objects/N; lights' shapes (/lights/L/shape) after the
+  // objects, in the lights' order. The shader's primitive index (placed primitives sorted by kind,
+  // then SDF objects, then mesh instances) maps to them.
+  void objectIds(const SceneDesc& s, const PlacedScene& placed) {
+    std::vector<std::string> where;
+    for (const PlacedPrimitive& p : placed.primitives) where.push_back(s.primitives[p.source].where);
+    for (const SdfObjectDesc& o : s.sdfObjects) where.push_back(o.where);
+    for (const MeshInstanceDesc& m : s.meshInstances) where.push_back(m.where);
+    auto objectIndex = [](const std::string& w) -> long {
+      if (w.rfind("/objects/", 0) != 0) return -1;
+      size_t end = w.find('/', 9);
+      return std::strtol(w.substr(9, end == std::string::npos ? std::string::npos : end - 9).c_str(), nullptr, 10);
+    };
+    long objects = 0;
+    for (const std::string& w : where) objects = std::max(objects, objectIndex(w) + 1);
+    idNames.assign(size_t(objects), "");
+    idOfPrimitive.assign(where.size(), 0);
+    for (size_t i = 0; i < where.size(); ++i) {
+      long n = objectIndex(where[i]);
+      std::string name = n >= 0 ? "/objects/" + std::to_string(n) : where[i];
+      if (n < 0) {  // a light's shape, or a primitive from elsewhere: ids after the objects
+        auto found = std::find(idNames.begin() + objects, idNames.end(), name);
+        n = long(found - idNames.begin());
+        if (found == idNames.end()) idNames.push_back(name);
+      } else {
+        idNames[size_t(n)] = name;
+      }
+      idOfPrimitive[i] = uint32_t(n + 1);
+    }
+  }
+
   // Adaptive antialiasing's second pass: the same scene with aaSamples samples of its own (another
   // seed, so none repeats the first pass's), shading only the pixels of a mask. Ray by ray: a
   // packet would trace its masked-out rays anyway.
@@ -271,7 +318,7 @@ struct Renderer::Impl {
     s.height = frame.height;
     s.samplesPerPixel = scene.quality.aaSamples;
     s.refineList = true;
-    s.meshPackets = false;
+    s.meshPackets = false;  // aovs and transparentBackground carry over: refined pixels merge both
     s.progress = false;
     refiner = std::make_unique<Renderer>(ctx, extra, s);
     const SetupStats& r = refiner->setupStats();
@@ -286,7 +333,8 @@ struct Renderer::Impl {
     if (settings.uberShader) f = uberFeatures(f);
     f.refineList = settings.refineList;
     f.oneSamplePass = ctx.info().isCpu();
-    f.outputAddresses = settings.outputAddresses || accumulatorBytes() > ctx.info().maxStorageBufferRange;
+    f.outputAddresses = settings.outputAddresses ||
+                        std::max(accumulatorBytes(), settings.aovs ? aovBytes() : 0) > ctx.info().maxStorageBufferRange;
     return f;
   }
 
@@ -339,8 +387,10 @@ struct Renderer::Impl {
     RenderedImage more = r.render(r.refinePlan(uint32_t(stats.refinedPixels)).dispatches, spp, spp, extra);
     const float a = float(frame.samplesPerPixel), b = float(scene.quality.aaSamples), total = a + b;
     for (size_t p = 0; p < mask.size(); ++p)
-      if (mask[p])
+      if (mask[p]) {
         for (int c = 0; c < 3; ++c) image.rgb[p * 3 + c] = (image.rgb[p * 3 + c] * a + more.rgb[p * 3 + c] * b) / total;
+        if (!image.aovs.empty()) mergeAovs(image.aovs, more.aovs, p, a, b);
+      }
     stats.dispatchGpuMs += extra.dispatchGpuMs;
     stats.dispatchWallMs += extra.dispatchWallMs;
     stats.readbackMs += extra.readbackMs;
@@ -354,6 +404,61 @@ struct Renderer::Impl {
     stats.sdfOvershoots += extra.sdfOvershoots;
     stats.dispatches += extra.dispatches;
     stats.submissions += extra.submissions;
+  }
+
+  // Pixel p of `more` (b samples) joins `into` (a samples): means weighted by the samples that hit.
+  static void mergeAovs(AovImage& into, const AovImage& more, size_t p, float a, float b) {
+    float hitsA = into.alpha[p] * a, hitsB = more.alpha[p] * b;
+    if (hitsB > 0) {
+      float wa = hitsA / (hitsA + hitsB), wb = hitsB / (hitsA + hitsB);
+      auto mix = [&](std::vector<float>& x, const std::vector<float>& y, size_t n) {
+        for (size_t c = 0; c < n; ++c) x[p * n + c] = x[p * n + c] * wa + y[p * n + c] * wb;
+      };
+      mix(into.position, more.position, 3);
+      mix(into.normal, more.normal, 3);
+      mix(into.depth, more.depth, 1);
+      mix(into.albedo, more.albedo, 3);
+      float len = std::sqrt(into.normal[3 * p] * into.normal[3 * p] + into.normal[3 * p + 1] * into.normal[3 * p + 1] +
+                            into.normal[3 * p + 2] * into.normal[3 * p + 2]);
+      if (len > 0)
+        for (size_t c = 0; c < 3; ++c) into.normal[3 * p + c] /= len;
+      if (into.id[p] == 0) into.id[p] = more.id[p];
+    }
+    into.alpha[p] = (hitsA + hitsB) / (a + b);
+  }
+
+  // The AOV sums of a frame of `accumulated` samples a pixel as means (AovImage).
+  AovImage readAovs(size_t pixels, float accumulated) {
+    aovs.invalidate();
+    const auto* v = static_cast<const float*>(aovs.mapped());
+    AovImage out;
+    out.position.resize(pixels * 3);
+    out.normal.resize(pixels * 3);
+    out.depth.resize(pixels);
+    out.albedo.resize(pixels * 3);
+    out.id.resize(pixels);
+    out.alpha.resize(pixels);
+    auto finite = [](double x) { return std::isfinite(x) ? float(x) : 0.0f; };
+    for (size_t p = 0; p < pixels; ++p) {
+      const float* a = v + 12 * p;
+      float hits = a[3];
+      out.alpha[p] = std::clamp(hits / accumulated, 0.0f, 1.0f);
+      if (!(hits > 0)) continue;
+      double inv = 1.0 / double(hits);
+      auto at = [&](int i) { return double(a[i]) * inv; };
+      double n[3] = {at(4), at(5), at(6)};
+      double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (int c = 0; c < 3; ++c) {
+        out.position[3 * p + c] = finite(at(c) + origin[c]);  // back from camera-relative to world
+        out.normal[3 * p + c] = len > 0 ? finite(n[c] / len) : 0.0f;
+        out.albedo[3 * p + c] = finite(at(8 + c));
+      }
+      out.depth[p] = finite(at(7));
+      uint32_t primitive;
+      std::memcpy(&primitive, &a[11], sizeof primitive);
+      out.id[p] = primitive > 0 && primitive <= idOfPrimitive.size() ? idOfPrimitive[primitive - 1] : 0u;
+    }
+    return out;
   }
 
   // One workgroup of one sample, twice: the first pays the driver's lazy JIT (llvmpipe compiles
@@ -404,7 +509,7 @@ struct Renderer::Impl {
                                           r.sampleBegin, r.sampleEnd, static_cast<uint32_t>(i), r.firstPass ? 1u : 0u,
                                           grid.blocksX, grid.blockCount, grid.rows,
                                           lo(accumulator), hi(accumulator), lo(sdfStats), hi(sdfStats),
-                                          lo(refineList), hi(refineList), 0u};
+                                          lo(refineList), hi(refineList), lo(aovs), hi(aovs)};
       program->pushConstants(cmd, &params, sizeof(params));
       vkCmdDispatch(cmd, grid.columns, grid.rows, 1);
     }
@@ -503,6 +608,10 @@ struct Renderer::Impl {
         image.sdfSteps[p] = float(n[0]) * scale;
       }
     }
+    if (aovs.handle()) {
+      image.aovs = readAovs(pixels, float(accumulated));
+      image.idNames = idNames;
+    }
     // Every sample traces exactly one camera ray; the rest are shadow, reflected and refracted rays.
     stats.tracedRays = rays;
     stats.primaryRays = uint64_t(pixels) * traced;
@@ -556,6 +665,8 @@ bool Renderer::update(const SceneDesc& next) {
   FeatureSet features = analyseFeatures(local, placed, m.settings.precision);
   features.multiView = multi;
   features.sdfStats = m.settings.sdfStats;
+  features.aovs = m.settings.aovs;
+  features.transparentBackground = m.settings.transparentBackground;
   features.meshRayQuery = m.features.meshRayQuery;
   features.meshTexels = m.features.meshTexels;
   features.meshPackets = m.features.meshPackets;
@@ -578,6 +689,7 @@ bool Renderer::update(const SceneDesc& next) {
   if (instancesMoved && !next.meshInstances.empty() && !m.sceneBuffers->updateMeshInstances(local, m.settings.precision))
     return false;
   m.lastUploadBytes = m.sceneBuffers->update(local, placed, m.settings.precision, m.frame);
+  if (m.features.aovs) m.objectIds(local, placed);
   m.scene = next;
   m.origin = origin;
   return true;
@@ -600,15 +712,9 @@ std::vector<RenderedImage> Renderer::renderViews(std::span<const CameraDesc> cam
   m.views.write(bytes.data(), bytes.size());
   RenderedImage atlas = render(stats);
   std::vector<RenderedImage> images(cameras.size());
-  for (size_t v = 0; v < cameras.size(); ++v) {
-    RenderedImage& image = images[v];
-    image.width = f.viewWidth;
-    image.height = f.viewHeight;
-    image.rgb.resize(size_t(f.viewWidth) * f.viewHeight * 3);
-    size_t x0 = (v % f.viewsX) * f.viewWidth, y0 = (v / f.viewsX) * f.viewHeight;
-    for (uint32_t y = 0; y < f.viewHeight; ++y)
-      std::copy_n(&atlas.rgb[((y0 + y) * atlas.width + x0) * 3], size_t(f.viewWidth) * 3, &image.rgb[size_t(y) * f.viewWidth * 3]);
-  }
+  for (size_t v = 0; v < cameras.size(); ++v)
+    images[v] = cropImage(atlas, uint32_t(v % f.viewsX) * f.viewWidth, uint32_t(v / f.viewsX) * f.viewHeight,
+                          f.viewWidth, f.viewHeight);
   if (stats) {  // render() took every grid cell for a camera ray; only the active views traced
     uint64_t primary = uint64_t(f.viewWidth) * f.viewHeight * f.samplesPerPixel * cameras.size();
     stats->primaryRays = primary;

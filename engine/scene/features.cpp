@@ -58,7 +58,8 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
 
 bool packetsFit(const FeatureSet& f) {
   return f.meshes && !f.meshRayQuery && f.meshTexels && f.precision == Precision::Float &&
-         !f.reflection && !f.transparency && f.sdfCode.empty() && !f.warnLights && !f.multiView && !f.sdfStats;
+         !f.reflection && !f.transparency && f.sdfCode.empty() && !f.warnLights && !f.multiView && !f.sdfStats &&
+         !f.aovs;
 }
 
 FeatureSet uberFeatures(FeatureSet f) {
@@ -95,6 +96,8 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   d.push_back({"VKM_HAS_SOFT_SHADOWS", flag(softShadows)});
   d.push_back({"VKM_SDF_CENTRAL_NORMALS", flag(sdfCentralNormals)});
   d.push_back({"VKM_SDF_STATS", flag(sdfStats && !sdfCode.empty())});
+  d.push_back({"VKM_AOVS", flag(aovs)});
+  d.push_back({"VKM_TRANSPARENT_BACKGROUND", flag(transparentBackground)});
   d.push_back({"VKM_HAS_MESH", flag(meshes)});
   d.push_back({"VKM_MESH_RAYQUERY", flag(meshes && meshRayQuery)});
   d.push_back({"VKM_MESH_TEXELS", flag(meshes && !meshRayQuery && meshTexels)});
@@ -151,6 +154,7 @@ std::string FeatureSet::describe() const {
     s += std::string(" | mesh(") +
          (meshRayQuery ? "rayquery" : meshPackets ? "bvh, texels, packets" : meshTexels ? "bvh, texels" : "bvh") + ")";
   if (shadows) s += " | shadows";
+  if (aovs) s += transparentBackground ? " | aovs(alpha)" : " | aovs";
   s += precision == Precision::Double ? " | double" : " | float";
   if (runtimeCounts) s += " | uber";
   if (outputAddresses) s += " | output(addresses)";

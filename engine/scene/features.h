@@ -37,6 +37,9 @@ struct FeatureSet {
   bool softShadows = false;                 // some light has a penumbra and the scene SDF objects
   bool sdfCentralNormals = false;           // SDF normals by central differences (else tetrahedron)
   bool sdfStats = false;                    // count sphere-tracing steps per pixel (set by the renderer)
+  bool aovs = false;                        // auxiliary outputs: position, normal, depth, albedo, id,
+                                            // coverage (set by the renderer)
+  bool transparentBackground = false;       // camera rays that miss add nothing (alpha; set by the renderer)
   bool meshes = false;                      // some mesh instance
   bool oneMeshInstance = false;             // exactly one (packets skip the top-level BVH)
   bool meshRayQuery = false;                // meshes through GL_EXT_ray_query (set by the renderer)

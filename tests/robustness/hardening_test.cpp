@@ -198,16 +198,6 @@ TEST_F(HardeningTest, AMeshFilesTextureErrorNamesTheObject) {
                 {".obj", ".mtl"});
 }
 
-TEST_F(HardeningTest, OutputFormatWithoutAWriterIsRefusedBeforeRendering) {
-  CliRun r = runCli("render " + scene("a.json", "{" + kImage + R"(, "objects": [{"type": "sphere"}]})") + " -o " +
-                    (dir / "o.pfm").string());
-  // Debian 12's OpenImageIO has no PFM writer; a build that has one renders.
-  if (r.status == 0) GTEST_SKIP() << "this OpenImageIO writes .pfm";
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("this OpenImageIO build cannot write '.pfm' files"), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("wrote"), std::string::npos) << "refused before the render";
-}
-
 TEST_F(HardeningTest, LongOutputNamesWorkOrAreRefusedUpFront) {
   std::string sceneFile = scene("a.json", "{" + kImage + R"(, "objects": [{"type": "sphere"}]})");
   fs::path fits = dir / (std::string(250, 'n') + ".png");  // its temporary name is cut to fit
