@@ -76,6 +76,7 @@ add_library(vkmarch_cli STATIC
   cli/compare_command.cpp
   cli/trade_command.cpp
   cli/setting_choice.cpp
+  cli/suggestions.cpp
   preview/swapchain.cpp
   preview/camera_controller.cpp
   preview/preview_app.cpp)
@@ -93,3 +94,11 @@ if(VKMARCH_FUZZ)
   set_source_files_properties(mesh/bvh.cpp mesh/mesh_generator.cpp gpu/mesh_packing.cpp
     PROPERTIES COMPILE_OPTIONS -fno-sanitize=fuzzer-no-link)
 endif()
+
+# cmake --install BUILD [--prefix DIR]: the binary (shaders and the shipped scenes are embedded in
+# it, so it runs from anywhere), and the shader sources and scenes for reading, editing
+# (VKMARCH_SHADER_DIR=PREFIX/share/vkmarch/compute reads shaders from disk) and as examples.
+include(GNUInstallDirs)
+install(TARGETS vkmarch RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(DIRECTORY "${VKMARCH_COMPUTE_DIR}/" DESTINATION "${CMAKE_INSTALL_DATADIR}/vkmarch/compute")
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenes/" DESTINATION "${CMAKE_INSTALL_DATADIR}/vkmarch/scenes")

@@ -61,6 +61,7 @@ struct CommonOptions {
   CacheOptions cache;
   std::vector<std::string> sets;  // --set POINTER=VALUE
   uint32_t threads = 0;           // --threads (0: LP_NUM_THREADS or the cores)
+  bool quiet = false;             // --quiet: no progress bar or report lines, only errors and warnings
 
   void add(CLI::App& app);
   SceneOverrides sceneOverrides() const { return parseOverrides(sets); }

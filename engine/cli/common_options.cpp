@@ -54,6 +54,7 @@ void CommonOptions::add(CLI::App& app) {
   cache.add(app);
   addSetOption(app, sets);
   addThreadsOption(app, threads);
+  app.add_flag("-q,--quiet", quiet, "print only errors and warnings: no progress bar, no report lines");
   app.add_option("--light-cutoff", lightCutoff,
                  "light culling: a point, spot or Warn light sample weaker than this (attenuated, max rgb) is "
                  "skipped with its shadow ray (0: never)")
@@ -149,6 +150,7 @@ RenderSettings CommonOptions::renderSettings() const {
   settings.samplesPerPixel = spp;
   settings.precision = precisionValue();
   settings.tileSize = tile;
+  settings.progress = !quiet;
   settings.constantKnobs = constantKnobs;
   settings.uberShader = shader == "uber";
   settings.meshBackend = meshBackend == "bvh" ? MeshBackend::Bvh : meshBackend == "rayquery" ? MeshBackend::RayQuery : MeshBackend::Auto;

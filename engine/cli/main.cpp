@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/number_checks.h"
+#include "cli/suggestions.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "io/atomic_file.h"
@@ -28,8 +29,10 @@ int main(int argc, char** argv) {
     vkm::cli::checkFiniteOptions(app);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    // As every vkmarch error: one line, exit status 1.
-    std::fprintf(stderr, "vkmarch: error: %s (see --help)\n", vkm::printable(vkm::cli::oneLine(e)).c_str());
+    // As every vkmarch error: one line, exit status 1, with the nearest name to a misspelt one.
+    std::string hint = vkm::cli::suggestionFor(app, argc, argv);
+    std::fprintf(stderr, "vkmarch: error: %s (%s)\n", vkm::printable(vkm::cli::oneLine(e)).c_str(),
+                 hint.empty() ? "see --help" : vkm::printable(hint).c_str());
     return static_cast<int>(vkm::ErrorKind::Input);
   }
   try {

@@ -28,6 +28,7 @@ struct RenderOptions {
   std::vector<std::string> aov;  // --aov depth,normal,...: auxiliary outputs (io/aov_output.h)
   std::string aovOutput;         // the steps heat map's path (default: OUTPUT's name with _steps.png)
   ImageFormat format;            // --exposure, --alpha, --half, --bits
+  std::vector<uint32_t> crop;    // --crop x0,y0,x1,y1
   double maxError = -1;   // >= 0: the fastest measured setting with `metric` at most this
   double budgetMs = -1;   // >= 0: the most accurate measured setting within this many ms
   std::string metric = "rmse";
@@ -68,6 +69,15 @@ ImageMetadata renderMetadata(const RenderOptions& opt, const SceneOverrides& ove
   double aspect = double(renderer.width()) / double(renderer.height());
   m.worldToCamera = glm::mat4(view);
   m.worldToNdc = glm::mat4(glm::perspective(glm::radians(c.fovY), aspect, 0.01, 1e4) * view);
+  if (settings.crop.active()) {
+    m.originX = int(settings.crop.x0);
+    m.originY = int(settings.crop.y0);
+    m.fullWidth = int(renderer.width());
+    m.fullHeight = int(renderer.height());
+    m.text.push_back({"vkmarch:crop", std::to_string(settings.crop.x0) + "," + std::to_string(settings.crop.y0) + "," +
+                                          std::to_string(settings.crop.x1) + "," + std::to_string(settings.crop.y1) +
+                                          " of " + std::to_string(renderer.width()) + "x" + std::to_string(renderer.height())});
+  }
   return m;
 }
 
@@ -105,6 +115,7 @@ std::vector<std::pair<AovKind, std::string>> aovFiles(const RenderOptions& opt) 
 
 int runRender(const RenderOptions& opt) {
   Stopwatch total;
+  const bool quiet = opt.common.quiet;  // errors and warnings only
   // Everything that can be checked before any work is checked first: no file is left behind.
   checkOutputPath(opt.output);
   checkImageFormat(opt.output, opt.format);
@@ -144,6 +155,7 @@ int runRender(const RenderOptions& opt) {
   // The other AOVs and the alpha channel: a variant of their own too.
   settings.aovs = opt.format.alpha || std::any_of(kinds.begin(), kinds.end(), [](AovKind k) { return k != AovKind::Steps; });
   settings.transparentBackground = opt.format.alpha;
+  if (!opt.crop.empty()) settings.crop = {opt.crop[0], opt.crop[1], opt.crop[2], opt.crop[3]};
   Renderer renderer(ctx, scene, settings);
   double toFirstDispatchMs = total.ms();  // start-up: load, device, compile, pipeline, JIT, upload
   FrameStats frame;
@@ -162,11 +174,12 @@ int runRender(const RenderOptions& opt) {
   for (const auto& [kind, path] : aovFiles(opt)) {
     if (kind != AovKind::Steps) {
       writeAovImage(path, image, kind, metadata, opt.format.bits);
-      std::printf("wrote %s: %s\n", path.c_str(), aovName(kind));
+      if (!quiet) std::printf("wrote %s: %s\n", path.c_str(), aovName(kind));
       continue;
     }
     bool labelled = false;
     float top = writeStepImage(path, image, &labelled);
+    if (quiet) continue;
     if (top > 0)
       std::printf("wrote %s: sphere-tracing steps per pixel, colour bar 0 to %g%s\n", path.c_str(), double(top),
                   labelled ? "" : " (no font found for the bar's numbers)");
@@ -174,7 +187,7 @@ int runRender(const RenderOptions& opt) {
       std::printf("wrote %s: sphere-tracing steps per pixel (raw counts)\n", path.c_str());
   }
   double encodeMs = encodeWatch.ms();
-  if (settings.sdfStats)
+  if (settings.sdfStats && !quiet)
     std::printf("sdf: %.1f steps per march (max %u), %llu marches, %llu at the step limit\n", frame.sdf.meanSteps(),
                 frame.sdf.maxSteps, static_cast<unsigned long long>(frame.sdf.marches),
                 static_cast<unsigned long long>(frame.sdf.stepLimitHits));
@@ -191,7 +204,8 @@ int runRender(const RenderOptions& opt) {
                  "vkmarch: warning: %llu sample(s) or pixel sum(s) exceeded float's range and were clamped to its "
                  "largest value\n",
                  static_cast<unsigned long long>(frame.clampedSamples));
-  std::printf("wrote %s (%ux%u, %u spp, %s) in %.0f ms on %s\n", opt.output.c_str(), image.width, image.height,
+  if (!quiet)
+    std::printf("wrote %s (%ux%u, %u spp, %s) in %.0f ms on %s\n", opt.output.c_str(), image.width, image.height,
               renderer.samplesPerPixel(), settings.precision == Precision::Double ? "double" : "float", total.ms(),
               ctx.info().name.c_str());
   if (!opt.stats.empty()) {
@@ -229,6 +243,11 @@ Command addRenderCommand(CLI::App& app) {
                 "background is left out of the colour (premultiplied)");
   sub->add_option("--exposure", opt->format.exposure, "scale the colour by 2^EV before writing (stops)")
       ->check(CLI::Range(-100.0, 100.0));
+  sub->add_option("--crop", opt->crop,
+                  "render only pixels x0,y0 to x1,y1 (exclusive) of the image and write that region; its pixels "
+                  "equal the whole render's (an .exr records where it lies: data window in the display window)")
+      ->delimiter(',')
+      ->expected(4);
   sub->add_flag("--half", opt->format.half, ".exr: colour as half floats (AOV layers stay 32-bit)");
   sub->add_option("--bits", opt->format.bits, ".png: 8 or 16 bits a channel")->check(CLI::IsMember({8, 16}))->capture_default_str();
   auto* maxError = sub->add_option("--max-error", opt->maxError,

@@ -172,6 +172,13 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
   fileSpec.alpha_channel = format.alpha ? 3 : -1;
   fileSpec.attribute("oiio:ColorSpace", encoding == ImageEncoding::Srgb8 ? "sRGB" : "linear");
   applyMetadata(fileSpec, metadata);
+  if (ext == ".exr" && metadata.fullWidth > 0) {
+    fileSpec.x = metadata.originX;
+    fileSpec.y = metadata.originY;
+    fileSpec.full_x = fileSpec.full_y = 0;
+    fileSpec.full_width = metadata.fullWidth;
+    fileSpec.full_height = metadata.fullHeight;
+  }
   if (encoding == ImageEncoding::Srgb8) {
     fileSpec.set_format(format.bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
   } else if (format.half || !layers.empty()) {

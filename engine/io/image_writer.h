@@ -54,6 +54,9 @@ struct ImageMetadata {
   std::vector<std::pair<std::string, std::string>> text;
   std::optional<glm::mat4> worldToCamera, worldToNdc;
   DateStamp date = DateStamp::Library;
+  // A crop of a larger frame: where the image lies in it (EXR: its data window inside the frame's
+  // display window). fullWidth 0: the image is the whole frame.
+  int originX = 0, originY = 0, fullWidth = 0, fullHeight = 0;
 };
 
 void writeImage(const std::string& path, const RenderedImage& image, const ImageMetadata& metadata = {},

@@ -32,6 +32,12 @@ struct RenderSettings {
   bool aovs = false;
   // Camera rays that miss add nothing to the colour (with aovs: an alpha channel, premultiplied).
   bool transparentBackground = false;
+  // Render only pixels [x0, x1) x [y0, y1) of the frame and return that region (render(),
+  // renderSamples()); x1 = 0: the whole frame. Its pixels equal the whole frame's.
+  struct Crop {
+    uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool active() const { return x1 > 0; }
+  } crop;
   // How meshes are traversed: the project's BVH, the driver's acceleration structures through
   // ray queries, or auto (ray queries on GPUs that have them, the BVH on CPU devices: measured
   // faster on lavapipe).

@@ -183,6 +183,7 @@ struct Renderer::Impl {
     loopCap = cap;
     plan = planDispatches(
         {frame.width, frame.height, frame.samplesPerPixel, settings.tileSize, perSample, cap, samplesPerPass()});
+    if (settings.crop.active()) plan.dispatches = cropDispatches(plan.dispatches);
     // A refinement pass's grid (VKM_REFINE_ROW wide, every pixel at most) sizes its counters.
     if (settings.refineList) plan = refinePlan(uint32_t(std::min<uint64_t>(uint64_t(frame.width) * frame.height, 1u << 31)));
     if (cap && plan.passes > 1)
@@ -242,12 +243,13 @@ struct Renderer::Impl {
                          MemoryUse::Device, "accumulator");
     if (bound) program->bindBuffer(VKM_BINDING_OUTPUT, accumulator.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     if (countSteps) {
-      sdfStats = Buffer(ctx, VkDeviceSize(frame.width) * frame.height * 4 * sizeof(uint32_t), storage,
+      sdfStats = Buffer(ctx, VkDeviceSize(frame.width) * frame.height * 4 * sizeof(uint32_t),
+                        storage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                         MemoryUse::Readback, "SDF step counts");
       if (bound) program->bindBuffer(VKM_BINDING_SDF_STATS, sdfStats.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     }
     if (features.aovs) {
-      aovs = Buffer(ctx, aovBytes(), storage, MemoryUse::Readback, "auxiliary outputs");
+      aovs = Buffer(ctx, aovBytes(), storage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback, "auxiliary outputs");
       if (bound) program->bindBuffer(VKM_BINDING_AOVS, aovs.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
       objectIds(local, placed);
     }
@@ -273,6 +275,39 @@ struct Renderer::Impl {
     VKM_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &fence));
     if (settings.warmUp) setup.jitMs = warmUp();
     if (scene.quality.aaThreshold > 0 && frame.viewCount == 1 && !settings.refineList) buildRefiner();
+  }
+
+  // The region a cropped frame traces: the crop, and with adaptive antialiasing a pixel more on
+  // each side, so the contrast test at the crop's edge sees the neighbours the whole frame has.
+  RenderSettings::Crop tracedRegion() const {
+    RenderSettings::Crop c = settings.crop;
+    if (scene.quality.aaThreshold > 0 && !settings.refineList) {
+      c.x0 = c.x0 > 0 ? c.x0 - 1 : 0;
+      c.y0 = c.y0 > 0 ? c.y0 - 1 : 0;
+      c.x1 = std::min(c.x1 + 1, frame.width);
+      c.y1 = std::min(c.y1 + 1, frame.height);
+    }
+    return c;
+  }
+
+  // The dispatches clipped to the traced region: tiles outside it go, tiles across its edge shrink.
+  std::vector<DispatchRegion> cropDispatches(const std::vector<DispatchRegion>& all) const {
+    const RenderSettings::Crop c = tracedRegion();
+    std::vector<DispatchRegion> kept;
+    for (DispatchRegion r : all) {
+      uint32_t x0 = std::max(r.x, c.x0), y0 = std::max(r.y, c.y0);
+      uint32_t x1 = std::min(r.x + r.width, c.x1), y1 = std::min(r.y + r.height, c.y1);
+      if (x0 >= x1 || y0 >= y1) continue;
+      r.x = x0, r.y = y0, r.width = x1 - x0, r.height = y1 - y0;
+      kept.push_back(r);
+    }
+    return kept;
+  }
+
+  // The pixels a frame traces: the crop's (and margin), or all.
+  uint64_t tracedPixels() const {
+    const RenderSettings::Crop c = tracedRegion();
+    return c.active() ? uint64_t(c.x1 - c.x0) * (c.y1 - c.y0) : uint64_t(frame.width) * frame.height;
   }
 
   // Object ids of the AOVs: 1 + N for /objects/N; lights' shapes (/lights/L/shape) after the
@@ -318,6 +353,7 @@ struct Renderer::Impl {
     s.height = frame.height;
     s.samplesPerPixel = scene.quality.aaSamples;
     s.refineList = true;
+    s.crop = {};  // it shades the listed pixels, all inside the crop
     s.meshPackets = false;  // aovs and transparentBackground carry over: refined pixels merge both
     s.progress = false;
     refiner = std::make_unique<Renderer>(ctx, extra, s);
@@ -353,6 +389,11 @@ struct Renderer::Impl {
   uint64_t contrastMask(const RenderedImage& image, double threshold, std::vector<uint32_t>& mask) const {
     const uint32_t w = image.width, h = image.height;
     mask.assign(size_t(w) * h, 0u);
+    // Inside the crop only, whose neighbours were traced too (tracedRegion): a cropped frame
+    // refines as the whole does.
+    const RenderSettings::Crop& c = settings.crop;
+    const uint32_t xa = c.active() ? c.x0 : 0, ya = c.active() ? c.y0 : 0;
+    const uint32_t xb = c.active() ? c.x1 : w, yb = c.active() ? c.y1 : h;
     auto value = [&](uint32_t x, uint32_t y, int c) { return std::clamp(image.rgb[(size_t(y) * w + x) * 3 + c], 0.0f, 1.0f); };
     auto differ = [&](uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
       for (int c = 0; c < 3; ++c)
@@ -360,8 +401,8 @@ struct Renderer::Impl {
       return false;
     };
     uint64_t marked = 0;
-    for (uint32_t y = 0; y < h; ++y)
-      for (uint32_t x = 0; x < w; ++x) {
+    for (uint32_t y = ya; y < yb; ++y)
+      for (uint32_t x = xa; x < xb; ++x) {
         bool m = (x > 0 && differ(x, y, x - 1, y)) || (x + 1 < w && differ(x, y, x + 1, y)) ||
                  (y > 0 && differ(x, y, x, y - 1)) || (y + 1 < h && differ(x, y, x, y + 1));
         mask[size_t(y) * w + x] = m ? 1u : 0u;
@@ -404,6 +445,11 @@ struct Renderer::Impl {
     stats.sdfOvershoots += extra.sdfOvershoots;
     stats.dispatches += extra.dispatches;
     stats.submissions += extra.submissions;
+  }
+
+  RenderedImage cropped(RenderedImage image) const {
+    const RenderSettings::Crop& c = settings.crop;
+    return c.active() ? cropImage(image, c.x0, c.y0, c.x1 - c.x0, c.y1 - c.y0) : image;
   }
 
   // Pixel p of `more` (b samples) joins `into` (a samples): means weighted by the samples that hit.
@@ -486,7 +532,12 @@ struct Renderer::Impl {
       vkCmdFillBuffer(cmd, counters.handle(), 0, VK_WHOLE_SIZE, 0);
       // A refinement pass writes only its listed pixels; the rest must read as nothing traced
       // (the frame's ray count sums every pixel), not as a previous pass's or the allocation's bytes.
-      if (features.refineList) vkCmdFillBuffer(cmd, accumulator.handle(), 0, VK_WHOLE_SIZE, 0);
+      // So must the pixels outside a crop, which no dispatch writes (cleared when a frame starts
+      // afresh, not when progressive samples add to it).
+      bool crop = settings.crop.active() && dispatches[0].firstPass;
+      if (features.refineList || crop) vkCmdFillBuffer(cmd, accumulator.handle(), 0, VK_WHOLE_SIZE, 0);
+      if (crop && aovs.handle()) vkCmdFillBuffer(cmd, aovs.handle(), 0, VK_WHOLE_SIZE, 0);
+      if (crop && sdfStats.handle()) vkCmdFillBuffer(cmd, sdfStats.handle(), 0, VK_WHOLE_SIZE, 0);
       memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                     VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     }
@@ -614,7 +665,7 @@ struct Renderer::Impl {
     }
     // Every sample traces exactly one camera ray; the rest are shadow, reflected and refracted rays.
     stats.tracedRays = rays;
-    stats.primaryRays = uint64_t(pixels) * traced;
+    stats.primaryRays = (features.refineList ? uint64_t(pixels) : tracedPixels()) * traced;
     stats.secondaryRays = rays - std::min(rays, stats.primaryRays);
     stats.readbackMs = readWatch.ms();
     stats.frameMs = frameWatch.ms();
@@ -641,6 +692,15 @@ Renderer::Renderer(const Context& ctx, const SceneDesc& scene, const RenderSetti
     f.viewsX = static_cast<uint32_t>(std::ceil(std::sqrt(double(settings.views))));
     f.width = f.viewWidth * f.viewsX;
     f.height = f.viewHeight * ((settings.views + f.viewsX - 1) / f.viewsX);
+  }
+  const RenderSettings::Crop& c = settings.crop;
+  if (c.active()) {
+    if (settings.views > 1) fail(ErrorKind::Input, "--crop: not with multi-view rendering");
+    if (!(c.x0 < c.x1 && c.y0 < c.y1 && c.x1 <= m.frame.width && c.y1 <= m.frame.height))
+      fail(ErrorKind::Input, scene.file + ": --crop " + std::to_string(c.x0) + "," + std::to_string(c.y0) + "," +
+                                 std::to_string(c.x1) + "," + std::to_string(c.y1) + ": must be x0,y0,x1,y1 with x0 < x1 <= " +
+                                 std::to_string(m.frame.width) + " and y0 < y1 <= " + std::to_string(m.frame.height) +
+                                 " (the image's size; x1 and y1 exclusive)");
   }
   m.checkLimits();
   m.build();
@@ -729,7 +789,7 @@ RenderedImage Renderer::render(FrameStats* stats) {
   uint32_t spp = impl_->frame.samplesPerPixel;
   RenderedImage image = impl_->render(impl_->plan.dispatches, spp, spp, s);
   if (impl_->refiner) impl_->refine(image, s);
-  return image;
+  return impl_->cropped(std::move(image));
 }
 
 RenderedImage Renderer::renderSamples(uint32_t begin, uint32_t end, FrameStats* stats) {
@@ -743,7 +803,7 @@ RenderedImage Renderer::renderSamples(uint32_t begin, uint32_t end, FrameStats* 
     for (const DispatchRegion& r : m.plan.dispatches)
       if (r.firstPass) dispatches.push_back({r.x, r.y, r.width, r.height, s, std::min(end, s + step), s == 0});
   FrameStats local;
-  return m.render(dispatches, end - begin, end, stats ? *stats : local);
+  return m.cropped(m.render(dispatches, end - begin, end, stats ? *stats : local));
 }
 
 const SetupStats& Renderer::setupStats() const { return impl_->setup; }

@@ -233,4 +233,46 @@ TEST_F(ImageOutputsTest, OptionsAFormatCannotHoldAreOneLineBeforeRendering) {
   fails("--aov-output s.png", "a.exr", "--aov-output: names the steps image; add --aov steps");
 }
 
+// --crop renders a region whose pixels, AOVs included, are the whole render's, with adaptive
+// antialiasing at its edges too; the EXR places it in the frame.
+TEST_F(ImageOutputsTest, CropIsTheRegionOfTheWholeRender) {
+  std::string s = scene("a.json", sphereOverPlane(4));
+  fs::path whole = dir / "w.exr", part = dir / "c.exr";
+  const std::string common = " --aov depth,id --alpha --aa-threshold 0.05 --aa-samples 4 -q";
+  CliRun a = runCli("render " + s + common + " -o " + whole.string());
+  ASSERT_EQ(a.status, 0) << a.output;
+  EXPECT_EQ(a.output, "") << "--quiet prints nothing on success";
+  // A region across the sphere's edge and the horizon, off the image's borders.
+  const int x0 = 13, y0 = 9, x1 = 31, y1 = 22;
+  ASSERT_EQ(runCli("render " + s + common + " --crop 13,9,31,22 -o " + part.string()).status, 0);
+  auto w = readChannels(whole), c = readChannels(part);
+  ASSERT_TRUE(w && c);
+  ASSERT_EQ(c->width, x1 - x0);
+  ASSERT_EQ(c->height, y1 - y0);
+  EXPECT_EQ(c->spec.x, x0);
+  EXPECT_EQ(c->spec.y, y0);
+  EXPECT_EQ(c->spec.full_width, kWidth);
+  EXPECT_EQ(c->spec.full_height, kHeight);
+  for (const char* ch : {"R", "G", "B", "A", "depth.Z", "id.id"})
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        ASSERT_EQ(c->at(ch, x - x0, y - y0), w->at(ch, x, y)) << ch << " at " << x << ", " << y;
+  fs::remove(whole);
+  fs::remove(part);
+  expectFailure("render " + s + " --crop 0,0,49,10", "--crop 0,0,49,10: must be x0,y0,x1,y1 with x0 < x1 <= 48");
+  expectFailure("render " + s + " --crop 5,5,5,10", "--crop 5,5,5,10: must be x0,y0,x1,y1");
+  expectFailure("render " + s + " --crop 1,2,3", "--crop: At least 4 required but received 3");
+}
+
+TEST_F(ImageOutputsTest, MisspeltNamesGetTheNearestOne) {
+  expectFailure("rendr", "rendr (did you mean 'render'?)");
+  expectFailure("render --outptu x.png", "--outptu (did you mean '--output'?)");
+  expectFailure("render --aov-ouput=x.png", "--aov-ouput=x.png (did you mean '--aov-output'?)");
+  expectFailure("bench --frmes 3", "--frmes (did you mean '--frames'?)");
+  expectFailure("render --qiet", "--qiet (did you mean '--quiet'?)");
+  expectFailure("render --zzzzzzzz", "--zzzzzzzz (see --help)");  // nothing near: no guess
+  // A negative number is a value, not a misspelt flag.
+  expectFailure("render --exposure -1 --bits 12", "--bits: 12 not in {8,16} (see --help)");
+}
+
 }  // namespace
