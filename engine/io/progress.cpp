@@ -13,8 +13,9 @@ Progress::Progress(std::string label, uint64_t total, bool enabled)
 
 Progress::~Progress() { finish(); }
 
-void Progress::update(uint64_t done) {
+void Progress::update(uint64_t done, const std::string& note) {
   if (!enabled_) return;
+  if (!note.empty()) note_ = note;
   double now = watch_.ms();
   if (now < 1000.0 || (now - lastDrawMs_ < 100.0 && done < total_)) return;
   lastDrawMs_ = now;
@@ -26,8 +27,8 @@ void Progress::update(uint64_t done) {
   for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '-';
   bar[kWidth] = '\0';
   double eta = fraction > 0 ? now * (1.0 - fraction) / fraction : 0.0;
-  std::fprintf(stderr, "\r%s [%s] %3.0f%%  %.1fs  ETA %.1fs ", label_.c_str(), bar, fraction * 100.0, now / 1000.0,
-               eta / 1000.0);
+  std::fprintf(stderr, "\r%s [%s] %3.0f%%  %.1fs  ETA %.1fs%s%s ", label_.c_str(), bar, fraction * 100.0, now / 1000.0,
+               eta / 1000.0, note_.empty() ? "" : "  ", note_.c_str());
   std::fflush(stderr);
 }
 

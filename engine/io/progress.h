@@ -15,7 +15,8 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
-  void update(uint64_t done);
+  // `note`: what the work has reached (e.g. "sample 2/4"), shown after the bar.
+  void update(uint64_t done, const std::string& note = "");
   void finish();
 
   static bool stderrIsTerminal();
@@ -26,6 +27,7 @@ class Progress {
   bool enabled_;
   bool shown_ = false;
   double lastDrawMs_ = -1e9;
+  std::string note_;
   Stopwatch watch_;
 };
 

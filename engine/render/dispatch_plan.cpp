@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <numeric>
 #include <thread>
 
 #include "core/error.h"
@@ -51,13 +52,22 @@ DispatchPlan planDispatches(const PlanInput& in) {
   if (in.maxSamplesPerPass) samplesPerPass = std::min<uint64_t>(samplesPerPass, in.maxSamplesPerPass);
   plan.samplesPerPass = static_cast<uint32_t>(std::max<uint64_t>(1, samplesPerPass));
   plan.passes = (in.samplesPerPixel + plan.samplesPerPass - 1) / plan.samplesPerPass;
+  // Within a pass the tiles go in a scattered order (a stride near 0.618 n, coprime to n), so any
+  // run of consecutive dispatches samples the whole image: a submission's cost predicts the next
+  // one's, and the progress bar's ETA does not run fast over the sky and slow over the scene.
+  const uint32_t tilesX = (in.width + in.tileSize - 1) / in.tileSize, tilesY = (in.height + in.tileSize - 1) / in.tileSize;
+  const uint32_t tiles = tilesX * tilesY;
+  uint32_t stride = std::max(1u, static_cast<uint32_t>(tiles * 0.6180339887));
+  while (std::gcd(stride, tiles) != 1) ++stride;
   for (uint32_t pass = 0; pass < plan.passes; ++pass) {
     uint32_t begin = pass * plan.samplesPerPass;
     uint32_t end = std::min(in.samplesPerPixel, begin + plan.samplesPerPass);
-    for (uint32_t y = 0; y < in.height; y += in.tileSize)
-      for (uint32_t x = 0; x < in.width; x += in.tileSize)
-        plan.dispatches.push_back({x, y, std::min(in.tileSize, in.width - x), std::min(in.tileSize, in.height - y),
-                                   begin, end, pass == 0});
+    for (uint32_t i = 0; i < tiles; ++i) {
+      uint32_t t = static_cast<uint32_t>((uint64_t(i) * stride) % tiles);
+      uint32_t x = (t % tilesX) * in.tileSize, y = (t / tilesX) * in.tileSize;
+      plan.dispatches.push_back({x, y, std::min(in.tileSize, in.width - x), std::min(in.tileSize, in.height - y),
+                                 begin, end, pass == 0});
+    }
   }
   return plan;
 }

@@ -603,7 +603,11 @@ struct Renderer::Impl {
                        FrameStats& stats) {
     Stopwatch frameWatch;
     stats = {};
-    Progress progress("render", dispatches.size(), settings.progress);
+    // Progress in pixel samples, not dispatches: edge tiles are smaller.
+    uint64_t work = 0;
+    for (const DispatchRegion& r : dispatches) work += uint64_t(r.width) * r.height * (r.sampleEnd - r.sampleBegin);
+    Progress progress("render", work, settings.progress);
+    uint64_t worked = 0;
     size_t done = 0, batch = 1;
     uint32_t submission = 0;
     while (done < dispatches.size()) {
@@ -617,9 +621,12 @@ struct Renderer::Impl {
       // Grow or shrink the batch so a submission takes about the budget.
       double perDispatch = std::max(ms / double(last - done), 1e-3);
       batch = std::clamp<size_t>(static_cast<size_t>(settings.submitBudgetMs / perDispatch), 1, 2 * (last - done));
+      for (size_t i = done; i < last; ++i)
+        worked += uint64_t(dispatches[i].width) * dispatches[i].height * (dispatches[i].sampleEnd - dispatches[i].sampleBegin);
       done = last;
       ++submission;
-      progress.update(done);
+      const DispatchRegion& r = dispatches[last - 1];
+      progress.update(worked, "sample " + std::to_string(r.sampleEnd) + "/" + std::to_string(frame.samplesPerPixel));
     }
     progress.finish();
     stats.submissions = submission;

@@ -1,5 +1,7 @@
 // Scene parsing and validation on the CPU: values, defaults, and every error naming the JSON path.
 #include <gtest/gtest.h>
+
+#include <set>
 #include <vulkan/vulkan.h>
 
 #include <algorithm>
@@ -108,6 +110,13 @@ TEST(DispatchPlan, TilesCoverTheImageOnce) {
   for (const auto& d : plan.dispatches) pixels += uint64_t(d.width) * d.height;
   EXPECT_EQ(pixels, 100u * 70u);
   EXPECT_EQ(plan.dispatches.size(), 4u * 3u);
+  // Scattered, not raster order: the first half of the tiles already reaches the top and bottom rows.
+  std::set<uint32_t> rows;
+  for (size_t i = 0; i < plan.dispatches.size() / 2; ++i) rows.insert(plan.dispatches[i].y);
+  EXPECT_EQ(rows, (std::set<uint32_t>{0, 32, 64}));
+  std::set<std::pair<uint32_t, uint32_t>> tiles;
+  for (const auto& d : plan.dispatches) tiles.insert({d.x, d.y});
+  EXPECT_EQ(tiles.size(), plan.dispatches.size()) << "every tile once";
 }
 
 TEST(DispatchPlan, LoopCappedDriversGetSamplePasses) {
