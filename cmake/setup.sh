@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libvulkan-dev vulkan-validationlayers vulkan-tools glslang-dev glslang-tools
   libglm-dev libglfw3-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
-  libgtest-dev libbenchmark-dev libassimp-dev libembree-dev fonts-dejavu-core
+  libgtest-dev libbenchmark-dev libassimp-dev assimp-testmodels libembree-dev fonts-dejavu-core
   libplplot-dev plplot-driver-cairo
   clang libclang-rt-14-dev
   xvfb x11-apps

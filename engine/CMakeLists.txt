@@ -21,6 +21,8 @@ add_library(engine STATIC
   gpu/gpu_scene.cpp
   scene/json_reader.cpp
   scene/scene_loader.cpp
+  scene/model_scene.cpp
+  scene/scene_bounds.cpp
   scene/scene_overrides.cpp
   scene/placement.cpp
   scene/camera_relative.cpp

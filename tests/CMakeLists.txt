@@ -25,7 +25,8 @@ gtest_discover_tests(gpu_tests DISCOVERY_TIMEOUT 60)
 
 # The CLI as users run it.
 add_executable(cli_tests robustness/bad_input_test.cpp robustness/batch_test.cpp robustness/accuracy_cli_test.cpp
-  robustness/hardening_test.cpp robustness/command_line_test.cpp robustness/image_outputs_test.cpp)
+  robustness/hardening_test.cpp robustness/command_line_test.cpp robustness/image_outputs_test.cpp
+  robustness/model_import_test.cpp)
 target_link_libraries(cli_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 target_compile_definitions(cli_tests PRIVATE VKMARCH_EXE="$<TARGET_FILE:vkmarch>")
 add_dependencies(cli_tests vkmarch)

@@ -62,6 +62,7 @@ struct CommonOptions {
   std::vector<std::string> sets;  // --set POINTER=VALUE
   uint32_t threads = 0;           // --threads (0: LP_NUM_THREADS or the cores)
   bool quiet = false;             // --quiet: no progress bar or report lines, only errors and warnings
+  bool frame = false;             // --frame: the camera moved to see the whole scene
 
   void add(CLI::App& app);
   SceneOverrides sceneOverrides() const { return parseOverrides(sets); }

@@ -5,6 +5,7 @@
 #include "cache/disk_cache.h"
 #include "cli/number_checks.h"
 #include "core/threads.h"
+#include "scene/scene_bounds.h"
 #include "scene/quality_preset.h"
 
 #include "cli/commands.h"
@@ -55,6 +56,9 @@ void CommonOptions::add(CLI::App& app) {
   addSetOption(app, sets);
   addThreadsOption(app, threads);
   app.add_flag("-q,--quiet", quiet, "print only errors and warnings: no progress bar, no report lines");
+  app.add_flag("--frame", frame,
+               "move the camera along its view direction to look at the whole scene (its objects' bounds; planes "
+               "are unbounded), keeping its up and field of view");
   app.add_option("--light-cutoff", lightCutoff,
                  "light culling: a point, spot or Warn light sample weaker than this (attenuated, max rgb) is "
                  "skipped with its shadow ray (0: never)")
@@ -166,6 +170,9 @@ Precision CommonOptions::precisionValue() const {
 
 void CommonOptions::applyTo(SceneDesc& scene) const {
   if (!quality.empty()) applyQualityPreset(scene, *parseQualityPreset(quality));
+  if (frame)
+    scene.camera = framedCamera(scene.camera, sceneBounds(scene),
+                                double(width ? width : scene.width) / double(height ? height : scene.height));
   for (LightDesc& l : scene.lights)
     if (l.kind == LightKind::Warn) {
       if (warnGrid) l.grid = {warnGrid, warnGrid};

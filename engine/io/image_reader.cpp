@@ -1,11 +1,13 @@
 #include "io/image_reader.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 
 #include "core/error.h"
 
@@ -46,13 +48,15 @@ std::string oneLine(std::string text) {
 
 }  // namespace
 
-OIIO::ImageBuf readLinearImage(const std::string& file) {
+OIIO::ImageBuf readLinearImage(const std::string& file, const std::vector<unsigned char>* encoded) {
   OIIO::ImageBuf src;
   std::string error;
   {
     // libpng prints while reading and again when a failed file is closed: the whole attempt.
     QuietStderr quiet;
-    OIIO::ImageBuf attempt(file);
+    std::unique_ptr<OIIO::Filesystem::IOMemReader> memory;
+    if (encoded) memory = std::make_unique<OIIO::Filesystem::IOMemReader>(encoded->data(), encoded->size());
+    OIIO::ImageBuf attempt(file, 0, 0, nullptr, nullptr, memory.get());
     // The header first: a small file may claim a huge image, and reading it would allocate that.
     const OIIO::ImageSpec& spec = attempt.spec();
     uint64_t bytes = uint64_t(std::max(spec.width, 0)) * uint64_t(std::max(spec.height, 0)) *

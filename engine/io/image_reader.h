@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/image.h"
 
@@ -14,8 +15,10 @@ namespace vkm {
 inline constexpr int kMaxImageSide = 65536;
 inline constexpr uint64_t kMaxImageBytes = uint64_t(4) << 30;
 
-// All channels, linear; throws Error(Input) "cannot read image 'FILE': reason".
-OIIO::ImageBuf readLinearImage(const std::string& file);
+// All channels, linear; throws Error(Input) "cannot read image 'FILE': reason". With `bytes`, the
+// image is decoded from them (an image inside a model file), `file` naming it (its extension picks
+// the format).
+OIIO::ImageBuf readLinearImage(const std::string& file, const std::vector<unsigned char>* bytes = nullptr);
 
 // Linear RGB (grey becomes RGB, alpha is dropped), in the renderer's image type.
 RenderedImage readRgbImage(const std::string& file);

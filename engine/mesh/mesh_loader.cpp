@@ -22,15 +22,94 @@ namespace {
 glm::dvec3 rgb(const aiColor3D& c) { return {c.r, c.g, c.b}; }
 double maxComponent(glm::dvec3 v) { return std::max({v.x, v.y, v.z}); }
 
-// The file's diffuse (or base colour) texture as an image texture, resolved against its folder.
-void mapTexture(const aiMaterial& m, aiTextureType type, const std::filesystem::path& folder, MaterialDesc& d) {
+// What the loader is reading and where warnings go: "SCENE: /objects/N/file" when a scene loads
+// the file, else the file itself.
+struct LoadContext {
+  const aiScene& scene;
+  std::string path;
+  std::filesystem::path folder;
+  std::string where;
+  void warn(const std::string& what) const {
+    std::fprintf(stderr, "vkmarch: warning: %s: %s\n", printable(where.empty() ? path : where).c_str(), printable(what).c_str());
+  }
+};
+
+bool sameLetters(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+// A texture path as files written elsewhere spell it: Windows separators (.\wal67ar.jpg), another
+// letter case than the file on disk (Textures/WOOD.JPG), or a folder that is not there with the file
+// beside the model. Returns "" when no such file exists.
+std::string findTexture(const std::filesystem::path& folder, std::string name) {
+  std::replace(name.begin(), name.end(), '\\', '/');
+  std::error_code ec;
+  std::filesystem::path given(name);
+  std::filesystem::path direct = given.is_absolute() ? given : folder / given;
+  if (std::filesystem::is_regular_file(direct, ec)) return direct.lexically_normal().string();
+  // Component by component, letters in any case.
+  std::filesystem::path at = given.is_absolute() ? given.root_path() : folder;
+  bool found = true;
+  for (const std::filesystem::path& part : given.relative_path().lexically_normal()) {
+    std::string p = part.string();
+    if (p == "." || p.empty()) continue;
+    if (p == "..") {
+      at = at / "..";
+      continue;
+    }
+    bool matched = false;
+    for (const auto& entry : std::filesystem::directory_iterator(at.empty() ? "." : at, ec))
+      if (sameLetters(entry.path().filename().string(), p)) {
+        at = entry.path();
+        matched = true;
+        break;
+      }
+    if (!matched) {
+      found = false;
+      break;
+    }
+  }
+  if (found && std::filesystem::is_regular_file(at, ec)) return at.lexically_normal().string();
+  // The bare name beside the model.
+  std::string leaf = given.filename().string();
+  for (const auto& entry : std::filesystem::directory_iterator(folder.empty() ? "." : folder, ec))
+    if (entry.is_regular_file(ec) && sameLetters(entry.path().filename().string(), leaf))
+      return entry.path().lexically_normal().string();
+  return "";
+}
+
+// The file's diffuse (or base colour) texture as an image texture: a file resolved against the
+// model's folder, or an image the model holds (a .glb's). One that cannot be found is a warning and
+// the material keeps its base colour.
+void mapTexture(const aiMaterial& m, aiTextureType type, const LoadContext& ctx, MaterialDesc& d) {
   aiString path;
   if (m.GetTexture(type, 0, &path) != AI_SUCCESS || path.length == 0) return;
   std::string file = path.C_Str();
-  if (file.starts_with("*")) return;  // embedded in a .glb: not supported, the base colour stays
+  if (const aiTexture* embedded = ctx.scene.GetEmbeddedTexture(file.c_str())) {
+    if (embedded->mHeight != 0 || embedded->mWidth == 0) {
+      ctx.warn("material '" + d.name + "': its texture " + file + " is stored as raw texels, which vkmarch does not read: the base colour is used");
+      return;
+    }
+    std::string hint = embedded->achFormatHint;
+    if (hint.empty() || hint.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789") != std::string::npos) hint = "png";
+    const auto* bytes = reinterpret_cast<const unsigned char*>(embedded->pcData);
+    d.texture.kind = TextureKind::Image;
+    d.texture.target = TextureTarget::Diffuse;
+    d.texture.embedded = std::make_shared<const std::vector<unsigned char>>(bytes, bytes + embedded->mWidth);
+    d.texture.file = ctx.path + "#texture" + file.substr(file.starts_with("*") ? 1 : 0) + "." + (hint == "jpeg" ? "jpg" : hint);
+    return;
+  }
+  std::string resolved = findTexture(ctx.folder, file);
+  if (resolved.empty()) {
+    ctx.warn("material '" + d.name + "': texture '" + file + "' not found (looked in " +
+             (ctx.folder.empty() ? std::string(".") : ctx.folder.string()) + "): the base colour is used");
+    return;
+  }
   d.texture.kind = TextureKind::Image;
   d.texture.target = TextureTarget::Diffuse;
-  d.texture.file = (folder / file).lexically_normal().string();
+  d.texture.file = resolved;
 }
 
 // A material value read from a model file: finite, and within [lo, hi].
@@ -46,7 +125,8 @@ void checkMaterialColor(const std::string& path, const MaterialDesc& d, const ch
 
 // OBJ/MTL and other Phong-style files: Kd -> C (k_d 1), Ka -> k_a (relative to Kd), Ks -> S (k_s 1),
 // Ns -> n, d -> k_t = 1 - d, Ni -> ior, map_Kd -> an image texture.
-MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& folder, const std::string& path) {
+MaterialDesc classicMaterial(const aiMaterial& m, const LoadContext& ctx) {
+  const std::string& path = ctx.path;
   MaterialDesc d;
   aiString name;
   if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) d.name = name.C_Str();
@@ -77,15 +157,16 @@ MaterialDesc classicMaterial(const aiMaterial& m, const std::filesystem::path& f
     checkMaterialValue(path, d, "Ni (index of refraction)", double(ior), 0, 100);
     if (ior > 0) d.ior = double(ior);
   }
-  mapTexture(m, aiTextureType_DIFFUSE, folder, d);
+  mapTexture(m, aiTextureType_DIFFUSE, ctx, d);
   return d;
 }
 
 // glTF's metallic-roughness onto the classic model: C = base (1 - metallic), k_d 1, k_a 0.1;
 // Schlick's W with F0 = mix(0.04, base, metallic) and k_s 1; the Blinn exponent equivalent to the
 // roughness (alpha = roughness^2, n = 2 / alpha^2 - 2); k_t = 1 - alpha for blended materials.
-MaterialDesc gltfMaterial(const aiMaterial& m, const std::filesystem::path& folder, const std::string& path) {
-  MaterialDesc d = classicMaterial(m, folder, path);
+MaterialDesc gltfMaterial(const aiMaterial& m, const LoadContext& ctx) {
+  const std::string& path = ctx.path;
+  MaterialDesc d = classicMaterial(m, ctx);
   aiColor4D base(1, 1, 1, 1);
   if (m.Get(AI_MATKEY_BASE_COLOR, base) != AI_SUCCESS) m.Get(AI_MATKEY_COLOR_DIFFUSE, base);
   float metallic = 1, roughness = 1;
@@ -110,14 +191,21 @@ MaterialDesc gltfMaterial(const aiMaterial& m, const std::filesystem::path& fold
              ? std::clamp(1.0 - double(base.a), 0.0, 1.0)
              : 0.0;
   d.texture = {};
-  mapTexture(m, aiTextureType_BASE_COLOR, folder, d);
-  if (d.texture.kind == TextureKind::None) mapTexture(m, aiTextureType_DIFFUSE, folder, d);
+  mapTexture(m, aiTextureType_BASE_COLOR, ctx, d);
+  if (d.texture.kind == TextureKind::None) mapTexture(m, aiTextureType_DIFFUSE, ctx, d);
   return d;
 }
 
 }  // namespace
 
-TriangleMesh loadMesh(const std::string& path) {
+bool isMeshFile(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext.empty() || ext == ".json") return false;
+  return Assimp::Importer().IsExtensionSupported(ext);
+}
+
+TriangleMesh loadMesh(const std::string& path, const std::string& where) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(ErrorKind::Input, path + ": no such mesh file");
   checkMeshFile(path);
@@ -145,12 +233,12 @@ TriangleMesh loadMesh(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   bool gltf = ext == ".gltf" || ext == ".glb";
-  std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  LoadContext ctx{*scene, path, std::filesystem::path(path).parent_path(), where};
 
   TriangleMesh mesh;
   mesh.source = path;
   for (unsigned i = 0; i < scene->mNumMaterials; ++i)
-    mesh.materials.push_back(gltf ? gltfMaterial(*scene->mMaterials[i], folder, path) : classicMaterial(*scene->mMaterials[i], folder, path));
+    mesh.materials.push_back(gltf ? gltfMaterial(*scene->mMaterials[i], ctx) : classicMaterial(*scene->mMaterials[i], ctx));
   if (mesh.materials.empty()) mesh.materials.emplace_back();
   bool anyNormals = false, anyUvs = false;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

@@ -9,7 +9,13 @@
 
 namespace vkm {
 
-// Throws Error(Input) naming the file and Assimp's reason.
-TriangleMesh loadMesh(const std::string& path);
+// Throws Error(Input) naming the file and Assimp's reason. Textures are looked for as other tools
+// write their paths (Windows separators, any letter case, beside the model); one not found is a
+// warning, prefixed with `where` (e.g. "scene.json: /objects/1/file") or else the path, and the
+// material keeps its base colour. A .glb's own images are read from memory.
+TriangleMesh loadMesh(const std::string& path, const std::string& where = "");
+
+// Whether the path names a model file Assimp reads (by its extension; .json is a scene).
+bool isMeshFile(const std::string& path);
 
 }  // namespace vkm

@@ -8,22 +8,6 @@
 
 namespace vkm {
 
-SceneBounds sceneBounds(const SceneDesc& scene) {
-  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-  bool any = false;
-  for (const PrimitiveDesc& p : scene.primitives) {
-    if (p.kind == PrimitiveKind::Plane) continue;  // unbounded
-    glm::dvec3 c(p.worldFromObject * glm::dvec4(p.center, 1.0));
-    double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(p.worldFromObject))));
-    double r = scale * std::max({p.radius, p.height, glm::length(p.size) * 0.5, p.topRadius});
-    lo = glm::min(lo, c - r);
-    hi = glm::max(hi, c + r);
-    any = true;
-  }
-  if (!any) return {scene.camera.lookAt, glm::length(scene.camera.position - scene.camera.lookAt)};
-  return {(lo + hi) * 0.5, std::max(glm::length(hi - lo) * 0.5, 1e-6)};
-}
-
 void CameraController::reset(const CameraDesc& camera, const SceneBounds& bounds) {
   camera_ = initial_ = camera;
   bounds_ = bounds;
@@ -72,11 +56,6 @@ void CameraController::fly(glm::dvec3 local, double seconds) {
   camera_.lookAt += move;
 }
 
-void CameraController::frame(const SceneBounds& bounds) {
-  glm::dvec3 dir = glm::normalize(camera_.position - camera_.lookAt);
-  double distance = bounds.radius / std::sin(glm::radians(camera_.fovY) * 0.5);
-  camera_.lookAt = bounds.center;
-  camera_.position = bounds.center + dir * distance;
-}
+void CameraController::frame(const SceneBounds& bounds, double aspect) { camera_ = framedCamera(camera_, bounds, aspect); }
 
 }  // namespace vkm

@@ -3,16 +3,10 @@
 // (WASD + QE), reset (R) and frame the scene (F). Speeds scale with the scene's bounds.
 #include <glm/glm.hpp>
 
+#include "scene/scene_bounds.h"
 #include "scene/scene_desc.h"
 
 namespace vkm {
-
-struct SceneBounds {
-  glm::dvec3 center{0};
-  double radius = 1;  // of a sphere holding every bounded primitive
-};
-
-SceneBounds sceneBounds(const SceneDesc& scene);
 
 class CameraController {
  public:
@@ -23,7 +17,7 @@ class CameraController {
   void pan(double dxPixels, double dyPixels, double viewportHeight);
   void dolly(double wheelSteps);
   void fly(glm::dvec3 localDirection, double seconds);  // x right, y up, z forward
-  void frame(const SceneBounds& bounds);                // look at the whole scene
+  void frame(const SceneBounds& bounds, double aspect); // look at the whole scene
 
  private:
   CameraDesc camera_;

@@ -281,7 +281,7 @@ int runPreview(const PreviewOptions& options) {
       changed = true;
     }
     if (pressed(GLFW_KEY_F)) {
-      controller.frame(sceneBounds(scene));
+      controller.frame(sceneBounds(scene), double(w) / double(h));
       changed = true;
     }
     if (pressed(GLFW_KEY_H)) {

@@ -21,10 +21,11 @@ namespace {
 constexpr VkFormat kFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 // Linear RGBA float pixels of an image file; sRGB-encoded files (PNG, JPEG) are decoded.
-OIIO::ImageBuf loadLinearRgba(const std::string& file, const std::string& where, const std::string& sceneFile) {
+OIIO::ImageBuf loadLinearRgba(const std::string& file, const std::vector<unsigned char>* embedded,
+                              const std::string& where, const std::string& sceneFile) {
   OIIO::ImageBuf linear;
   try {
-    linear = readLinearImage(file);
+    linear = readLinearImage(file, embedded);
   } catch (const Error& e) {
     fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + e.what());
   }
@@ -85,10 +86,10 @@ uint32_t imageTextureIndex(const SceneDesc& scene, const TextureDesc& texture) {
 TextureSet::TextureSet(const Context& ctx, const SceneDesc& scene) : ctx_(ctx) {
   try {
     for (const TextureKey& key : imageTextures(scene)) {
-      std::string where;
+      const TextureDesc* texture = nullptr;
       for (const MaterialDesc& m : scene.materials)
-        if (where.empty() && m.texture.kind == TextureKind::Image && m.texture.file == key.file) where = m.texture.where;
-      load(key, where, scene.file);
+        if (!texture && m.texture.kind == TextureKind::Image && m.texture.file == key.file) texture = &m.texture;
+      load(key, texture->embedded.get(), texture->where, scene.file);
     }
   } catch (...) {
     release();
@@ -109,8 +110,9 @@ void TextureSet::release() {
   textures_.clear();
 }
 
-void TextureSet::load(const TextureKey& key, const std::string& where, const std::string& sceneFile) {
-  OIIO::ImageBuf rgba = loadLinearRgba(key.file, where, sceneFile);
+void TextureSet::load(const TextureKey& key, const std::vector<unsigned char>* embedded, const std::string& where,
+                      const std::string& sceneFile) {
+  OIIO::ImageBuf rgba = loadLinearRgba(key.file, embedded, where, sceneFile);
   const uint32_t width = static_cast<uint32_t>(rgba.spec().width), height = static_cast<uint32_t>(rgba.spec().height);
   const DeviceInfo& info = ctx_.info();
   if (width > info.maxImageDimension2D || height > info.maxImageDimension2D)

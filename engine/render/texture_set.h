@@ -44,7 +44,8 @@ class TextureSet {
     VkImageView view = VK_NULL_HANDLE;
     VkSampler sampler = VK_NULL_HANDLE;
   };
-  void load(const TextureKey& key, const std::string& where, const std::string& sceneFile);
+  void load(const TextureKey& key, const std::vector<unsigned char>* embedded, const std::string& where,
+            const std::string& sceneFile);
   void release();
 
   const Context& ctx_;

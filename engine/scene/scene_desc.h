@@ -38,6 +38,9 @@ struct TextureDesc {
   // Image textures.
   std::string file;             // resolved against the scene file's folder
   std::string where;            // JSON pointer of the texture, for load errors
+  // An image a model file holds (a .glb's textures): its encoded bytes (PNG, JPEG), read from
+  // memory; `file` then names it (MODEL#texture N.EXT).
+  std::shared_ptr<const std::vector<unsigned char>> embedded;
   TextureFilter filter = TextureFilter::Trilinear;
   bool clamp = false;           // wrap (repeat) by default
 };

@@ -15,6 +15,8 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "scene/light_shapes.h"
+#include "scene/model_scene.h"
+#include "scene/scene_bounds.h"
 #include "shared/constants.h"
 
 namespace vkm {
@@ -211,9 +213,9 @@ void parseMeshObject(const Json& node, const std::string& pointer, SceneDesc& sc
     if (file.is_relative()) file = std::filesystem::path(scene.file).parent_path() / file;
     std::string path = file.lexically_normal().string();
     key = "file:" + path;
-    load = [path, &o] {
+    load = [path, &o, where = scene.file + ": " + pointer + "/file"] {
       try {
-        return loadMesh(path);
+        return loadMesh(path, where);
       } catch (const Error& e) {
         o.fail("file", e.what());
       }
@@ -588,10 +590,23 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
 
 SceneDesc parseScene(const std::string& text, const std::string& file) { return sceneFromJson(parseJson(text, file), file); }
 
+namespace {
+
+// A scene file's JSON, or the scene wrapped around a model file (model_scene.h).
+Json sceneRoot(const std::string& path) { return isMeshFile(path) ? modelSceneJson(path) : readJsonFile(path); }
+
+}  // namespace
+
 SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides) {
-  Json root = readJsonFile(path);
+  Json root = sceneRoot(path);
   applyOverrides(root, overrides, path);
-  return sceneFromJson(root, path);
+  SceneDesc scene = sceneFromJson(root, path);
+  // A lone model's camera looks at all of it, unless the edits place the camera themselves.
+  bool cameraEdited = false;
+  for (const SceneOverride& o : overrides) cameraEdited = cameraEdited || o.pointer.rfind("/camera", 0) == 0;
+  if (isMeshFile(path) && !cameraEdited)
+    scene.camera = framedCamera(scene.camera, sceneBounds(scene), double(scene.width) / double(scene.height));
+  return scene;
 }
 
 std::string sceneIdentity(const std::string& path, const SceneOverrides& overrides) {
@@ -601,7 +616,7 @@ std::string sceneIdentity(const std::string& path, const SceneOverrides& overrid
   // The canonical path: the same file named two ways (relative, through "..") is one scene.
   std::error_code ec;
   std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
-  Json root = readJsonFile(path);
+  Json root = sceneRoot(path);
   applyOverrides(root, overrides, path);
   return (ec ? path : canonical.string()) + "\n" + root.dump();
 }

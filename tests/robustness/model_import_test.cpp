@@ -1,0 +1,173 @@
+// Real models in, through the CLI: a .glb's own textures, MTL texture paths as Windows tools write
+// them, a missing texture (a warning; the base colour is used), model files rendered without a
+// scene, and --frame. Models from Debian's assimp-testmodels (cmake/setup.sh installs it).
+#include <gtest/gtest.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "support/cli_fixture.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using vkm::test::CliRun;
+using vkm::test::runCli;
+using ModelImportTest = vkm::test::CliFixture;
+
+const fs::path kModels = "/usr/share/assimp/models";
+
+// A channel of an image file as floats.
+std::vector<float> channel(const fs::path& path, const std::string& name, int* width = nullptr, int* height = nullptr) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) return {};
+  const OIIO::ImageSpec& spec = in->spec();
+  int ch = spec.channelindex(name);
+  if (ch < 0) return {};
+  std::vector<float> v(size_t(spec.width) * size_t(spec.height));
+  if (spec.channelformat(ch) == OIIO::TypeDesc::UINT32) {  // ids: their values (OIIO's float conversion normalises)
+    std::vector<uint32_t> ids(v.size());
+    if (!in->read_image(0, 0, ch, ch + 1, OIIO::TypeDesc::UINT32, ids.data())) return {};
+    std::copy(ids.begin(), ids.end(), v.begin());
+  } else if (!in->read_image(0, 0, ch, ch + 1, OIIO::TypeDesc::FLOAT, v.data())) {
+    return {};
+  }
+  if (width) *width = spec.width;
+  if (height) *height = spec.height;
+  return v;
+}
+
+void requireModels() {
+  ASSERT_TRUE(fs::exists(kModels / "glTF2")) << "assimp-testmodels is not installed (bash cmake/setup.sh installs it)";
+}
+
+// The box of pixels whose alpha is above 0: x0, y0, x1, y1 (exclusive); all 0 when none.
+std::array<int, 4> coveredBox(const std::vector<float>& alpha, int w, int h) {
+  std::array<int, 4> box{w, h, 0, 0};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (alpha[size_t(y) * size_t(w) + size_t(x)] > 0) {
+        box[0] = std::min(box[0], x), box[1] = std::min(box[1], y);
+        box[2] = std::max(box[2], x + 1), box[3] = std::max(box[3], y + 1);
+      }
+  if (box[2] == 0) box = {0, 0, 0, 0};
+  return box;
+}
+
+TEST_F(ModelImportTest, AGlbsOwnTextureIsTheSameAsTheFileOne) {
+  requireModels();
+  // The same box twice: its texture inside the .glb, and as a PNG beside a .gltf.
+  fs::path glb = kModels / "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+  fs::path gltf = kModels / "glTF2/BoxTextured-glTF/BoxTextured.gltf";
+  fs::path a = dir / "glb.exr", b = dir / "gltf.exr";
+  const std::string args = " --width 96 --height 64 --spp 1 --aov albedo -q";
+  CliRun r = runCli("render " + glb.string() + args + " -o " + a.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, "") << "no warning: the embedded texture is found";
+  ASSERT_EQ(runCli("render " + gltf.string() + args + " -o " + b.string()).status, 0);
+  for (const char* ch : {"albedo.R", "albedo.G", "albedo.B", "R"}) {
+    std::vector<float> x = channel(a, ch), y = channel(b, ch);
+    ASSERT_FALSE(x.empty());
+    ASSERT_EQ(x, y) << ch;
+  }
+  // And it is a texture: the albedo takes many values (the base colour alone would be one).
+  std::vector<float> red = channel(a, "albedo.R");
+  std::sort(red.begin(), red.end());
+  EXPECT_GT(std::unique(red.begin(), red.end()) - red.begin(), 50);
+}
+
+TEST_F(ModelImportTest, MtlPathsAsWindowsToolsWriteThemAndMissingTextures) {
+  // A quad of two triangles: material a's texture is spelt .\Sub\TEX.PNG (the file is sub/tex.png),
+  // material b's does not exist.
+  fs::create_directories(dir / "sub");
+  ASSERT_TRUE(OIIO::ImageBufAlgo::fill({0.25f, 0.5f, 0.75f}, OIIO::ROI(0, 8, 0, 8, 0, 1, 0, 3)).write((dir / "sub/tex.png").string()));
+  std::ofstream(dir / "quad.obj") << "mtllib quad.mtl\nv -1 -1 0\nv 1 -1 0\nv -1 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                                     "usemtl a\nf 1/1 2/2 4/4\nusemtl b\nf 1/1 4/4 3/3\n";
+  std::ofstream(dir / "quad.mtl") << "newmtl a\nKd 1 1 1\nmap_Kd .\\Sub\\TEX.PNG\nnewmtl b\nKd 0.9 0.1 0.2\nmap_Kd textures\\gone.jpg\n";
+  std::string s = scene("s.json", R"({"image": {"width": 40, "height": 40, "samples": 1},
+    "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 50},
+    "objects": [{"type": "sphere", "center": [5, 5, -9], "radius": 0.1}, {"type": "mesh", "file": "quad.obj"}],
+    "lights": [{"type": "directional", "direction": [0, 0, -1]}]})");
+  fs::path out = dir / "q.exr";
+  CliRun r = runCli("render " + s + " --aov albedo,id -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("vkmarch: warning: " + s + ": /objects/1/file: material 'b': texture 'textures\\gone.jpg' not found"),
+            std::string::npos)
+      << r.output;
+  std::vector<float> red = channel(out, "albedo.R"), green = channel(out, "albedo.G"), blue = channel(out, "albedo.B");
+  ASSERT_EQ(red.size(), 1600u);
+  // Below the diagonal (material a): the texture, 8-bit sRGB decoded; above it (b): its Kd.
+  auto srgbToLinear = [](float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); };
+  auto decoded = [&](float v) { return srgbToLinear(std::round(v * 255) / 255); };
+  size_t p = 30 * 40 + 25, q = 10 * 40 + 15;
+  EXPECT_NEAR(red[p], decoded(0.25f), 2e-3);
+  EXPECT_NEAR(green[p], decoded(0.5f), 2e-3);
+  EXPECT_NEAR(blue[p], decoded(0.75f), 2e-3);
+  EXPECT_NEAR(red[q], 0.9, 1e-6);
+  EXPECT_NEAR(green[q], 0.1, 1e-6);
+  EXPECT_NEAR(blue[q], 0.2, 1e-6);
+}
+
+TEST_F(ModelImportTest, AModelFileRendersFramedWithoutAScene) {
+  requireModels();
+  for (const char* model : {"OBJ/spider.obj", "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "OBJ/WusonOBJ.obj"}) {
+    SCOPED_TRACE(model);
+    fs::path out = dir / "m.exr";
+    CliRun r = runCli("render " + (kModels / model).string() + " --width 160 --height 90 --spp 1 --alpha -o " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    int w = 0, h = 0;
+    std::vector<float> alpha = channel(out, "A", &w, &h);
+    ASSERT_EQ(alpha.size(), 160u * 90u);
+    // The whole model in view, filling most of the narrower extent, near the centre.
+    auto box = coveredBox(alpha, w, h);
+    EXPECT_GT(box[0], 0);
+    EXPECT_GT(box[1], 0);
+    EXPECT_LT(box[2], w);
+    EXPECT_LT(box[3], h);
+    EXPECT_TRUE(box[2] - box[0] > 0.45 * w || box[3] - box[1] > 0.45 * h) << box[0] << "," << box[1] << " " << box[2] << "," << box[3];
+    EXPECT_NEAR((box[0] + box[2]) * 0.5, w * 0.5, 0.15 * w);
+    EXPECT_NEAR((box[1] + box[3]) * 0.5, h * 0.5, 0.15 * h);
+  }
+  // Edits apply to a model's scene; a camera edit turns the framing off.
+  fs::path edited = dir / "e.exr";
+  CliRun r = runCli("render " + (kModels / "OBJ/spider.obj").string() +
+                    " --width 160 --height 90 --spp 1 --alpha --set /camera/position=[0,0,100000] -o " + edited.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto box = coveredBox(channel(edited, "A"), 160, 90);
+  EXPECT_LT(box[2] - box[0], 16) << "seen from 1e5 away, the spider is small";
+}
+
+TEST_F(ModelImportTest, FrameFitsAnySceneInView) {
+  // A sphere off to the side and far away: --frame centres it and fits it.
+  std::string s = scene("s.json", R"({"image": {"width": 80, "height": 60, "samples": 1},
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40},
+    "objects": [{"type": "sphere", "center": [60, 12, -80], "radius": 2}, {"type": "plane", "normal": [0, 1, 0], "point": [0, -50, 0]}],
+    "lights": [{"type": "directional", "direction": [0, -1, -1]}]})");
+  fs::path before = dir / "b.exr", after = dir / "a.exr";
+  ASSERT_EQ(runCli("render " + s + " --aov id -o " + before.string()).status, 0);
+  CliRun r = runCli("render " + s + " --frame --aov id -o " + after.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto sphereBox = [](const std::vector<float>& id) {
+    std::vector<float> mask(id.size());
+    for (size_t i = 0; i < id.size(); ++i) mask[i] = id[i] == 1.0f ? 1.0f : 0.0f;
+    return coveredBox(mask, 80, 60);
+  };
+  std::vector<float> idBefore = channel(before, "id.id"), idAfter = channel(after, "id.id");
+  ASSERT_EQ(idAfter.size(), 80u * 60u);
+  EXPECT_EQ(sphereBox(idBefore)[2], 0) << "out of view before";
+  auto box = sphereBox(idAfter);
+  EXPECT_NEAR((box[0] + box[2]) * 0.5, 40, 2);
+  EXPECT_NEAR((box[1] + box[3]) * 0.5, 30, 2);
+  // Its bounding cube fitted in the narrower (vertical) field of view with a tenth to spare: the
+  // cube's near face at d - r with d = r (1 + 1.1 / tan 20 deg), so the sphere spans
+  // 2 tan(asin(r / d)) / (2 tan 20 deg) of the 60 rows.
+  double tanY = std::tan(20.0 * M_PI / 180), d = 1 + 1.1 / tanY;
+  EXPECT_NEAR(box[3] - box[1], 60 * std::tan(std::asin(1 / d)) / tanY, 2);
+}
+
+}  // namespace
