@@ -31,6 +31,7 @@ add_library(engine STATIC
   scene/light_shapes.cpp
   scene/quality_preset.cpp
   mesh/mesh_loader.cpp
+  mesh/model_extras.cpp
   mesh/mesh_file_checks.cpp
   mesh/mesh_generator.cpp
   mesh/bvh.cpp

@@ -1,13 +1,19 @@
 #include "scene/model_scene.h"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <set>
+
+#include "mesh/model_extras.h"
 
 namespace vkm {
 
 Json modelSceneJson(const std::string& modelPath) {
   std::error_code ec;
   std::filesystem::path absolute = std::filesystem::absolute(modelPath, ec);
-  return Json{
+  std::string file = ec ? modelPath : absolute.string();
+  Json scene = Json{
       {"image", {{"width", 1280}, {"height", 720}, {"samples", 4}}},
       {"background", {0.32, 0.34, 0.38}},
       {"ambient", {0.9, 0.9, 1.0}},
@@ -17,6 +23,18 @@ Json modelSceneJson(const std::string& modelPath) {
        Json::array({{{"type", "directional"}, {"direction", {0.45, -0.8, -0.55}}, {"intensity", 0.85}},
                     {{"type", "directional"}, {"direction", {-0.8, -0.2, -0.3}}, {"intensity", 0.3}, {"shadows", false}}})},
   };
+  // Formats that can hold cameras and lights: the file's own replace the defaults.
+  std::string ext = absolute.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  static const std::set<std::string> withExtras{".gltf", ".glb", ".dae", ".fbx", ".3ds", ".blend", ".x3d", ".lwo"};
+  if (withExtras.count(ext)) {
+    ModelExtras extras = readModelExtras(file);
+    if (!extras.cameras.empty()) scene["camera"] = {{"from", file}};
+    if (!extras.lights.empty()) scene["lights"] = Json::array({{{"from", file}}});
+  }
+  return scene;
 }
+
+bool modelSceneHasCamera(const Json& scene) { return scene.contains("camera") && scene["camera"].contains("from"); }
 
 }  // namespace vkm

@@ -10,6 +10,10 @@ namespace vkm {
 // object, 1280 x 720 at 4 samples, a camera looking down at it from the front right (framed to
 // the model's bounds after loading, unless edits set the camera), a key light from the upper left
 // behind the camera, a weaker fill light from the right without shadows, and ambient light.
+// A file that holds cameras or lights (glTF, Collada, FBX, ...) brings its own: its first camera
+// (not framed) and all its lights replace the defaults.
 Json modelSceneJson(const std::string& modelPath);
+// Whether that scene's camera is the file's own (so it is not framed).
+bool modelSceneHasCamera(const Json& scene);
 
 }  // namespace vkm

@@ -4,6 +4,7 @@
 
 #include "mesh/mesh_generator.h"
 #include "mesh/mesh_loader.h"
+#include "mesh/model_extras.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -33,9 +34,77 @@ void parseImage(const JsonObject& root, SceneDesc& scene) {
   scene.samplesPerPixel = image.integer("samples", 1, kMaxSamples, scene.samplesPerPixel);
 }
 
+// "FILE" or "FILE#NAME" of a `from` field: the model file, relative to the scene's folder, and the
+// name ("" for none). A file whose own name holds '#' is taken whole.
+std::pair<std::string, std::string> modelReference(const JsonObject& o, const std::string& sceneFile) {
+  std::string text = o.string("from");
+  if (text.empty()) o.fail("from", "expected a model file, FILE or FILE#NAME");
+  auto resolve = [&](const std::string& f) {
+    std::filesystem::path p(f);
+    if (p.is_relative()) p = std::filesystem::path(sceneFile).parent_path() / p;
+    return p.lexically_normal().string();
+  };
+  std::error_code ec;
+  size_t hash = text.rfind('#');
+  if (hash == std::string::npos || std::filesystem::is_regular_file(resolve(text), ec)) return {resolve(text), ""};
+  return {resolve(text.substr(0, hash)), text.substr(hash + 1)};
+}
+
+ModelExtras modelExtrasFor(const JsonObject& o, const std::string& file) {
+  try {
+    return readModelExtras(file);
+  } catch (const Error& e) {
+    o.fail("from", e.what());
+  }
+}
+
+// The name's entry of a model's cameras or lights, or a "did you mean" failure.
+template <typename Entry>
+const Entry& namedEntry(const JsonObject& o, const std::vector<Entry>& entries, const std::string& name,
+                        const std::string& file, const char* what) {
+  std::vector<std::string_view> names;
+  for (const Entry& e : entries) {
+    if (e.name == name) return e;
+    names.push_back(e.name);
+  }
+  std::string near = nearestWord(name, names);
+  std::string list;
+  for (const Entry& e : entries) list += (list.empty() ? "" : ", ") + e.name;
+  o.fail("from", file + " has no " + what + " named '" + name + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                     " (it has: " + (list.empty() ? std::string("none") : list) + ")");
+}
+
 void parseCamera(const JsonObject& root, SceneDesc& scene) {
   if (!root.has("camera")) return;
-  scene.camera = parseCameraFields(root.object("camera", {"position", "look_at", "up", "fov"}), scene.camera);
+  JsonObject cam = root.object("camera", {"from", "position", "look_at", "up", "fov"});
+  CameraDesc base = scene.camera;
+  if (cam.has("from")) {
+    // A camera of a model file (glTF and others), which the other fields then edit.
+    auto [file, name] = modelReference(cam, scene.file);
+    ModelExtras extras = modelExtrasFor(cam, file);
+    if (extras.cameras.empty()) cam.fail("from", file + " holds no camera");
+    base = name.empty() ? extras.cameras.front().camera : namedEntry(cam, extras.cameras, name, file, "camera").camera;
+  }
+  scene.camera = parseCameraFields(cam, base);
+}
+
+// A `lights` entry {"from": "FILE" or "FILE#NAME", "intensity_scale": s, "shadows": b}: the model
+// file's lights (all, or the one named), intensities times s.
+void parseModelLights(const Json& node, const std::string& pointer, SceneDesc& scene) {
+  JsonObject o(node, pointer, scene.file, {"from", "intensity_scale", "shadows"});
+  auto [file, name] = modelReference(o, scene.file);
+  double scale = o.nonNegative("intensity_scale", 1.0);
+  bool shadows = o.boolean("shadows", true);
+  ModelExtras extras = modelExtrasFor(o, file);
+  if (extras.lights.empty()) o.fail("from", file + " holds no light vkmarch can use (point, spot or directional)");
+  std::vector<ModelLight> chosen = extras.lights;
+  if (!name.empty()) chosen = {namedEntry(o, extras.lights, name, file, "light")};
+  for (ModelLight& l : chosen) {
+    l.light.where = pointer;
+    l.light.intensity *= scale;
+    l.light.castsShadows = shadows;
+    scene.lights.push_back(l.light);
+  }
 }
 
 }  // namespace
@@ -583,7 +652,15 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
       }
     }
   }
-  parseArray(root, "lights", scene, parseLight, scene.lights);
+  if (root.has("lights")) {
+    const Json& arr = root.raw("lights");
+    if (!arr.is_array()) root.fail("lights", "expected an array, got " + jsonTypeName(arr));
+    for (size_t i = 0; i < arr.size(); ++i) {
+      std::string pointer = root.pointer("lights") + "/" + std::to_string(i);
+      if (arr[i].is_object() && arr[i].contains("from")) parseModelLights(arr[i], pointer, scene);
+      else scene.lights.push_back(parseLight(arr[i], pointer, scene));
+    }
+  }
   addLightShapes(scene);
   return scene;
 }
@@ -599,12 +676,13 @@ Json sceneRoot(const std::string& path) { return isMeshFile(path) ? modelSceneJs
 
 SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides) {
   Json root = sceneRoot(path);
+  bool ownCamera = isMeshFile(path) && modelSceneHasCamera(root);
   applyOverrides(root, overrides, path);
   SceneDesc scene = sceneFromJson(root, path);
-  // A lone model's camera looks at all of it, unless the edits place the camera themselves.
+  // A lone model's camera looks at all of it, unless the file has its own or the edits place it.
   bool cameraEdited = false;
   for (const SceneOverride& o : overrides) cameraEdited = cameraEdited || o.pointer.rfind("/camera", 0) == 0;
-  if (isMeshFile(path) && !cameraEdited)
+  if (isMeshFile(path) && !cameraEdited && !ownCamera)
     scene.camera = framedCamera(scene.camera, sceneBounds(scene), double(scene.width) / double(scene.height));
   return scene;
 }

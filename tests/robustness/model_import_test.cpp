@@ -170,4 +170,70 @@ TEST_F(ModelImportTest, FrameFitsAnySceneInView) {
   EXPECT_NEAR(box[3] - box[1], 60 * std::tan(std::asin(1 / d)) / tanY, 2);
 }
 
+// A glTF file's cameras and KHR_lights_punctual lights render as the same camera and lights
+// written by hand in a scene (model_extras.h gives the mapping).
+constexpr const char* kGltfWithCamerasAndLights = R"({
+ "asset": {"version": "2.0"},
+ "extensionsUsed": ["KHR_lights_punctual"],
+ "extensions": {"KHR_lights_punctual": {"lights": [
+   {"type": "point", "color": [1, 0.5, 0.25], "intensity": 2, "name": "bulb"},
+   {"type": "spot", "color": [1, 1, 1], "intensity": 5, "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.5}},
+   {"type": "directional", "color": [0.5, 0.5, 1], "intensity": 0.3}]}},
+ "scenes": [{"nodes": [0, 1, 2, 3, 4, 5]}],
+ "nodes": [
+   {"mesh": 0},
+   {"camera": 0, "name": "Front", "translation": [0, 1, 5]},
+   {"camera": 1, "name": "Top", "translation": [0, 6, 0], "rotation": [-0.7071068, 0, 0, 0.7071068]},
+   {"name": "BulbNode", "translation": [2, 3, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+   {"name": "SpotNode", "translation": [0, 4, 0], "rotation": [-0.7071068, 0, 0, 0.7071068], "extensions": {"KHR_lights_punctual": {"light": 1}}},
+   {"name": "SunNode", "rotation": [-0.3826834, 0, 0, 0.9238795], "extensions": {"KHR_lights_punctual": {"light": 2}}}],
+ "cameras": [{"type": "perspective", "perspective": {"yfov": 0.6, "aspectRatio": 1.5, "znear": 0.1}},
+             {"type": "perspective", "perspective": {"yfov": 0.9, "znear": 0.1}}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+ "buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,AACAvwAAAAAAAIC/AACAPwAAAAAAAIC/AAAAAAAAAAAAAIA/AAABAAIAAAA="}],
+ "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [-1, 0, -1], "max": [1, 0, 1]},
+               {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}]})";
+
+TEST_F(ModelImportTest, GltfCamerasAndLightsAreTheirHandWrittenEquivalents) {
+  std::ofstream(dir / "lit.gltf") << kGltfWithCamerasAndLights;
+  const std::string head = R"({"image": {"width": 72, "height": 48, "samples": 1},
+    "materials": {"w": {"color": 0.7, "ks": 0.3, "shininess": 20}},
+    "objects": [{"type": "sphere", "center": [0, 1, 0], "radius": 1, "material": "w"}, {"type": "plane", "material": "w"}],)";
+  std::string fromFile = scene("from.json", head + R"(
+    "camera": {"from": "lit.gltf#Front"}, "lights": [{"from": "lit.gltf"}]})");
+  // Front: at (0, 1, 5) looking down -Z, yfov 0.6 rad. The bulb: 2 cd of (1, 0.5, 0.25) at (2, 3, 1),
+  // inverse square; the spot: 5 cd straight down from (0, 4, 0), outer cone 0.5 rad, half at
+  // 0.35 rad (a = ln 0.5 / ln cos 0.35); the sun: -Z turned -45 degrees about X.
+  std::string byHand = scene("hand.json", head + R"(
+    "camera": {"position": [0, 1, 5], "look_at": [0, 1, 4], "up": [0, 1, 0], "fov": 34.37746770784939},
+    "lights": [{"type": "point", "position": [2, 3, 1], "intensity": [2, 1, 0.5], "attenuation": [1e-4, 0, 1]},
+               {"type": "spot", "position": [0, 4, 0], "direction": [0, -1, 0], "intensity": 5, "attenuation": [1e-4, 0, 1],
+                "angle": 28.64788975654116, "exponent": 11.082738257088964},
+               {"type": "directional", "direction": [0, -0.70710678, -0.70710678], "intensity": [0.15, 0.15, 0.3]}]})");
+  fs::path a = dir / "a.exr", b = dir / "b.exr";
+  CliRun r = runCli("render " + fromFile + " -o " + a.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(runCli("render " + byHand + " -o " + b.string()).status, 0);
+  OIIO::ImageBuf x(a.string()), y(b.string());
+  // Assimp keeps node transforms in float: positions agree to about 1e-7.
+  auto cmp = OIIO::ImageBufAlgo::compare(x, y, 1e-4f, 1e-4f);
+  EXPECT_EQ(cmp.nfail, 0u) << "max difference " << cmp.maxerror << " at " << cmp.maxx << ", " << cmp.maxy;
+  // And each light counts: without the file's lights the image differs.
+  OIIO::ImageBufAlgo::PixelStats stats = OIIO::ImageBufAlgo::computePixelStats(x);
+  EXPECT_GT(stats.avg[0], 0.05f);
+
+  // The other camera by name, and names that are not there.
+  fs::path top = dir / "t.exr";
+  ASSERT_EQ(runCli("render " + fromFile + " --set '/camera/from=\"lit.gltf#Top\"' --aov normal -o " + top.string()).status, 0);
+  std::vector<float> ny = channel(top, "normal.Y");
+  ASSERT_EQ(ny.size(), 72u * 48u);
+  EXPECT_NEAR(ny[24 * 72 + 36], 1.0, 5e-3) << "from above, the sphere's top faces the camera";
+  for (const fs::path& f : {a, b, top}) fs::remove(f);
+  expectFailure("render " + fromFile + " --set '/camera/from=\"lit.gltf#Tpo\"'",
+                "from.json: /camera/from: " + (dir / "lit.gltf").string() + " has no camera named 'Tpo'; did you mean 'Top'? (it has: Front, Top)",
+                1, "", {".gltf"});
+  expectFailure("render " + fromFile + " --set '/lights/0/from=\"lit.gltf#lamp\"'", "has no light named 'lamp'", 1, "", {".gltf"});
+}
+
 }  // namespace
