@@ -55,6 +55,7 @@ add_library(engine STATIC
   io/image_reader.cpp
   io/heat_map.cpp
   io/aov_output.cpp
+  io/contact_sheet.cpp
   io/image_writer.cpp
   io/step_heat_map.cpp
   io/progress.cpp
@@ -85,6 +86,7 @@ add_library(vkmarch_cli STATIC
   preview/preview_app.cpp)
 target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings glfw PkgConfig::OIIO)
 target_compile_definitions(vkmarch_cli PRIVATE VKMARCH_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(engine PRIVATE VKMARCH_VERSION="${PROJECT_VERSION}")
 
 add_executable(vkmarch cli/main.cpp)
 target_link_libraries(vkmarch PRIVATE vkmarch_cli vkmarch_warnings)

@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "core/threads.h"
 #include "core/timer.h"
+#include "io/aov_output.h"
 #include "io/atomic_file.h"
 #include "io/image_writer.h"
 #include "io/progress.h"
@@ -105,6 +106,41 @@ class Watchdog {
   Clock::time_point deadline_{};
 };
 
+std::vector<AovKind> aovKinds(const FrameTask& t) {
+  std::vector<AovKind> kinds;
+  for (const std::string& name : t.aovs) kinds.push_back(aovKind(name));
+  return kinds;
+}
+
+bool isExr(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".exr";
+}
+
+// A frame's files: the image (its AOVs as layers of an .exr, else files beside it, as render
+// writes them) with what made it: software, scene, job entry, settings. The date stays the
+// library's, so PNG frames of the same job are byte-identical wherever they render.
+void writeFrame(const FrameTask& t, const RenderedImage& image) {
+  ImageMetadata m;
+  Precision precision = t.precision.value_or(Precision::Float);
+  m.text = {{"Software", std::string("vkmarch ") + VKMARCH_VERSION},
+            {"vkmarch:scene", t.source},
+            {"vkmarch:frame", t.label},
+            {"vkmarch:settings", std::string(precision == Precision::Double ? "double" : "float") + ", " +
+                                     std::to_string(t.scene.samplesPerPixel) + " spp, " + std::to_string(image.width) +
+                                     "x" + std::to_string(image.height) + ", max depth " +
+                                     std::to_string(t.scene.quality.maxDepth) + ", seed " + std::to_string(t.scene.quality.seed)}};
+  ImageFormat format;
+  format.alpha = t.alpha;
+  std::vector<AovKind> kinds = aovKinds(t);
+  std::vector<ImageLayer> layers;
+  if (isExr(t.output)) layers = aovLayers(image, kinds);
+  writeImage(t.output, image, m, format, layers);
+  if (!isExr(t.output))
+    for (AovKind k : kinds) writeAovImage(aovImagePath(t.output, k), image, k, m);
+}
+
 // Encodes and writes finished frames on a few threads while the next ones render; a bounded
 // number of images wait.
 class Writer {
@@ -121,11 +157,11 @@ class Writer {
     } catch (...) {
     }
   }
-  void push(const std::string& path, RenderedImage image, size_t record) {
+  void push(const FrameTask& task, RenderedImage image, size_t record) {
     std::unique_lock lock(mutex_);
     room_.wait(lock, [&] { return queue_.size() < kMaxWaiting || error_; });
     if (error_) std::rethrow_exception(error_);
-    queue_.push_back({path, std::move(image), record});
+    queue_.push_back({&task, std::move(image), record});
     ready_.notify_all();
   }
   // Waits for every write; rethrows the first failure.
@@ -150,7 +186,7 @@ class Writer {
 
  private:
   struct Item {
-    std::string path;
+    const FrameTask* task;
     RenderedImage image;
     size_t record;
   };
@@ -166,8 +202,8 @@ class Writer {
         room_.notify_all();
       }
       try {
-        writeImage(item.path, item.image);
-        std::string sum = fileChecksum(item.path);
+        writeFrame(*item.task, item.image);
+        std::string sum = fileChecksum(item.task->output);
         std::lock_guard lock(mutex_);
         checksums_.push_back({item.record, sum});
       } catch (...) {
@@ -256,6 +292,11 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
     checkOutputPath(t->output);
+    ImageFormat format;
+    format.alpha = t->alpha;
+    checkImageFormat(t->output, format);
+    if (!isExr(t->output))
+      for (AovKind k : aovKinds(*t)) checkOutputPath(aovImagePath(t->output, k));
   }
 
   Context ctx(options.context);
@@ -265,15 +306,32 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
   Progress progress("batch", mine.size(), options.progress);
   bool bar = options.progress && Progress::stderrIsTerminal();
   std::unique_ptr<Renderer> renderer, viewRenderer;
-  std::string rendererSource;
   int viewGroup = -1;
   uint32_t viewCapacity = 0;
-  RenderSettings settings;
-  settings.progress = false;
-  settings.precision = options.precision;
+  RenderSettings base;
+  base.progress = false;
+  base.precision = options.precision;
+  // A frame's settings: its precision (else the batch's), AOVs, alpha. Renderers are reused only
+  // for frames of equal settings (the key).
+  auto settingsOf = [&](const FrameTask& t) {
+    RenderSettings s = base;
+    if (t.precision) s.precision = *t.precision;
+    std::vector<AovKind> kinds = aovKinds(t);
+    bool steps = std::find(kinds.begin(), kinds.end(), AovKind::Steps) != kinds.end();
+    s.sdfStats = steps && !t.scene.sdfObjects.empty();
+    s.aovs = t.alpha || std::any_of(kinds.begin(), kinds.end(), [](AovKind k) { return k != AovKind::Steps; });
+    s.transparentBackground = t.alpha;
+    return s;
+  };
+  auto settingsKey = [](const RenderSettings& s) {
+    return std::to_string(int(s.precision)) + (s.sdfStats ? "s" : "") + (s.aovs ? "a" : "") + (s.transparentBackground ? "t" : "");
+  };
+  std::string rendererKey, viewKey;
   size_t done = 0;
   for (size_t ti = 0; ti < mine.size(); ++ti) {
     const FrameTask* t = mine[ti];
+    RenderSettings settings = settingsOf(*t);
+    std::string key = t->source + "\n" + settingsKey(settings);
     FrameRecord record{t->index, t->output, t->label, false, 0, 0, ""};
     // Small frames of one camera-only animation: up to a megapixel of views in one frame.
     uint64_t pixels = uint64_t(t->scene.width) * t->scene.height;
@@ -283,17 +341,20 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
       std::vector<const FrameTask*> group{t};
       // One frame's views share one camera-relative origin (renderOrigin).
       while (group.size() < capacity && ti + 1 < mine.size() && mine[ti + 1]->views == t->views &&
+             settingsKey(settingsOf(*mine[ti + 1])) == settingsKey(settings) &&
              renderOrigin(mine[ti + 1]->scene.camera.position) == renderOrigin(t->scene.camera.position) &&
              !(options.resume && outputComplete(mine[ti + 1]->output, mine[ti + 1]->scene.width, mine[ti + 1]->scene.height)))
         group.push_back(mine[++ti]);
       watchdog.start(t->label + " and " + std::to_string(group.size() - 1) + " more views");
       Stopwatch watch;
-      if (!viewRenderer || viewGroup != t->views || viewCapacity != capacity || !viewRenderer->update(t->scene)) {
+      if (!viewRenderer || viewGroup != t->views || viewCapacity != capacity || viewKey != key ||
+          !viewRenderer->update(t->scene)) {
         RenderSettings multi = settings;
         multi.views = capacity;
         viewRenderer = std::make_unique<Renderer>(ctx, t->scene, multi);
         viewGroup = t->views;
         viewCapacity = capacity;
+        viewKey = key;
         ++result.renderers;
       }
       std::vector<CameraDesc> cameras;
@@ -305,7 +366,7 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
       for (size_t g = 0; g < group.size(); ++g) {
         result.frames.push_back({group[g]->index, group[g]->output, group[g]->label, false, ms,
                                  stats.rays() / group.size(), ""});
-        writer.push(group[g]->output, std::move(images[g]), result.frames.size() - 1);
+        writer.push(*group[g], std::move(images[g]), result.frames.size() - 1);
         ++result.rendered;
       }
       ++result.batchedDispatches;
@@ -324,9 +385,9 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
       watchdog.start(t->label + " (" + t->output + ")");
       Stopwatch watch;
       // Reuse the renderer when the scene keeps its shape; only what changed is uploaded.
-      if (!renderer || rendererSource != t->source || !renderer->update(t->scene)) {
+      if (!renderer || rendererKey != key || !renderer->update(t->scene)) {
         renderer = std::make_unique<Renderer>(ctx, t->scene, settings);
-        rendererSource = t->source;
+        rendererKey = key;
         ++result.renderers;
       }
       FrameStats stats;
@@ -334,7 +395,7 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
       watchdog.finish();
       record.ms = watch.ms();
       record.rays = stats.rays();
-      writer.push(t->output, std::move(image), result.frames.size());
+      writer.push(*t, std::move(image), result.frames.size());
       ++result.rendered;
       if (!bar)
         std::fprintf(stderr, "vkmarch: %s -> %s (%.0f ms)\n", t->label.c_str(), t->output.c_str(), record.ms);

@@ -1,5 +1,6 @@
 #include "batch/job.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
@@ -7,9 +8,11 @@
 
 #include "batch/keyframes.h"
 #include "core/error.h"
+#include "io/aov_output.h"
 #include "io/atomic_file.h"
 #include "scene/light_shapes.h"
 #include "scene/json_reader.h"
+#include "scene/quality_preset.h"
 #include "scene/scene_loader.h"
 
 namespace vkm {
@@ -23,11 +26,65 @@ std::string resolve(const std::string& jobFile, const std::string& path) {
   return p.lexically_normal().string();
 }
 
-// Scenes are loaded once per file; errors in them name the scene file itself.
-const SceneDesc& sceneFile(std::map<std::string, SceneDesc>& cache, const std::string& path) {
-  auto it = cache.find(path);
-  if (it == cache.end()) it = cache.emplace(path, loadScene(path)).first;
+// Scenes are loaded once per file and set of edits; errors in them name the scene file itself.
+const SceneDesc& sceneFile(std::map<std::string, SceneDesc>& cache, const std::string& path,
+                           const SceneOverrides& edits = {}) {
+  std::string key = path + "\n" + overridesText(edits);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, loadScene(path, edits)).first;
   return it->second;
+}
+
+// `set`: {"/json/pointer": value, ...}, edits of the scene as --set makes them.
+SceneOverrides sceneEdits(const JsonObject& o) {
+  SceneOverrides edits;
+  if (!o.has("set")) return edits;
+  const Json& set = o.raw("set");
+  if (!set.is_object()) o.fail("set", "expected an object of {\"/json/pointer\": value}, got " + jsonTypeName(set));
+  for (const auto& [pointer, value] : set.items()) {
+    if (pointer.empty() || pointer[0] != '/')
+      failAt(o.file(), o.pointer("set"), "'" + pointer + "': a scene edit's pointer must start with '/'");
+    edits.push_back({pointer, value});
+  }
+  return edits;
+}
+
+// The frame settings a render, animation or variant may give: quality preset, precision, AOVs,
+// alpha (each over what `task` has).
+void applyFrameSettings(const JsonObject& o, FrameTask& task) {
+  if (o.has("quality")) {
+    std::string name = o.string("quality");
+    std::optional<QualityPreset> preset = parseQualityPreset(name);
+    if (!preset) o.fail("quality", "expected draft, preview, final or reference, got '" + name + "'");
+    Precision p = applyQualityPreset(task.scene, *preset);
+    if (!task.precision || *preset == QualityPreset::Reference) task.precision = p;
+  }
+  if (o.has("precision")) {
+    std::string p = o.string("precision");
+    if (p != "float" && p != "double") o.fail("precision", "expected float or double, got '" + p + "'");
+    task.precision = p == "double" ? Precision::Double : Precision::Float;
+  }
+  if (o.has("aov")) {
+    const Json& list = o.raw("aov");
+    if (!list.is_array()) o.fail("aov", "expected an array of names (depth, normal, albedo, position, id, steps)");
+    task.aovs.clear();
+    for (size_t i = 0; i < list.size(); ++i) {
+      const auto& names = aovNames();
+      if (!list[i].is_string() || std::find(names.begin(), names.end(), list[i].get<std::string>()) == names.end())
+        failAt(o.file(), o.pointer("aov") + "/" + std::to_string(i),
+               "expected one of depth, normal, albedo, position, id, steps");
+      if (list[i] == "steps" && task.scene.sdfObjects.empty())
+        failAt(o.file(), o.pointer("aov") + "/" + std::to_string(i), "steps: the scene has no SDF objects");
+      task.aovs.push_back(list[i].get<std::string>());
+    }
+  }
+  if (o.has("alpha")) task.alpha = o.boolean("alpha");
+  if (task.alpha) {
+    std::string ext = fs::path(task.output).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (!task.output.empty() && ext != ".exr" && ext != ".png")
+      o.fail("alpha", task.output + ": '" + ext + "' files have no alpha channel (use .exr or .png)");
+  }
 }
 
 // width, height, samples overrides shared by renders and animations.
@@ -67,8 +124,11 @@ std::vector<JsonObject> keyObjects(const JsonObject& o, std::string_view key,
 void expandAnimation(const JsonObject& a, const std::string& label, int animation, JobDesc& job,
                      std::map<std::string, SceneDesc>& scenes) {
   std::string scenePath = resolve(job.file, a.string("scene"));
-  SceneDesc base = sceneFile(scenes, scenePath);
+  SceneDesc base = sceneFile(scenes, scenePath, sceneEdits(a));
   applyImageOverrides(a, base);
+  FrameTask settings{0, a.string("output"), "", scenePath, base};
+  applyFrameSettings(a, settings);
+  base = settings.scene;
   const Json& range = a.raw("frames");
   // Frame numbers within +-kMaxFrameNumber: exact as doubles (keyframe interpolation), and the
   // loop over them cannot overflow.
@@ -91,24 +151,25 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
   std::string pattern = a.string("output");
   if (first != last) formatFramePath(pattern, first, job.file, a.pointer("output"));  // checks the pattern
 
-  // Camera keys: position, look_at, fov (up stays the scene's).
-  std::vector<Key<glm::dvec3>> positions, targets;
+  // Camera keys: position, look_at, up (interpolated, then made unit), fov.
+  std::vector<Key<glm::dvec3>> positions, targets, ups;
   std::vector<Key<double>> fovs;
   if (a.has("camera")) {
-    auto keys = keyObjects(a, "camera", {"frame", "position", "look_at", "fov"});
+    auto keys = keyObjects(a, "camera", {"frame", "position", "look_at", "up", "fov"});
     auto vec = [](const JsonObject& k, std::string_view n) { return k.vec3(n); };
     positions = readKeys<glm::dvec3>(keys, "position", vec);
     targets = readKeys<glm::dvec3>(keys, "look_at", vec);
+    ups = readKeys<glm::dvec3>(keys, "up", [](const JsonObject& k, std::string_view n) { return k.direction(n); });
     fovs = readKeys<double>(keys, "fov", [](const JsonObject& k, std::string_view n) {
       double f = k.number(n);
       if (!(f > 0 && f < 180)) k.fail(n, "must be in (0, 180) degrees, got " + formatNumber(f));
       return f;
     });
   }
-  // Light keys: position and intensity of light `light`.
+  // Light keys: position, direction (made unit) and intensity (an RGB colour) of light `light`.
   struct LightTrack {
     size_t light;
-    std::vector<Key<glm::dvec3>> positions, intensities;
+    std::vector<Key<glm::dvec3>> positions, intensities, directions;
   };
   std::vector<LightTrack> lightTracks;
   if (a.has("lights")) {
@@ -118,9 +179,10 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
       uint32_t index = track.integer("light", 0, 1u << 20);
       if (index >= base.lights.size())
         track.fail("light", "the scene has " + std::to_string(base.lights.size()) + " lights");
-      auto keys = keyObjects(track, "keys", {"frame", "position", "intensity"});
+      auto keys = keyObjects(track, "keys", {"frame", "position", "intensity", "direction"});
       lightTracks.push_back({index, readKeys<glm::dvec3>(keys, "position", [](const JsonObject& k, std::string_view n) { return k.vec3(n); }),
-                             readKeys<glm::dvec3>(keys, "intensity", [](const JsonObject& k, std::string_view n) { return k.rgb(n); })});
+                             readKeys<glm::dvec3>(keys, "intensity", [](const JsonObject& k, std::string_view n) { return k.rgb(n); }),
+                             readKeys<glm::dvec3>(keys, "direction", [](const JsonObject& k, std::string_view n) { return k.direction(n); })});
     }
   }
   // Object keys: the centre (sphere, box, disk) or base (cylinder, cone) of object `object`.
@@ -141,13 +203,41 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
     }
   }
 
+  // Material keys: the diffuse colour of the material named `material`.
+  struct MaterialTrack {
+    size_t material;
+    std::vector<Key<glm::dvec3>> colors;
+  };
+  std::vector<MaterialTrack> materialTracks;
+  if (a.has("materials")) {
+    const Json& tracks = arrayField(a, "materials");
+    for (size_t t = 0; t < tracks.size(); ++t) {
+      JsonObject track(tracks[t], a.pointer("materials") + "/" + std::to_string(t), a.file(), {"material", "keys"});
+      std::string name = track.string("material");
+      size_t index = base.materials.size();
+      for (size_t m = 0; m < base.materials.size(); ++m)
+        if (base.materials[m].name == name) index = m;
+      if (index == base.materials.size()) track.fail("material", "the scene has no material named '" + name + "'");
+      auto keys = keyObjects(track, "keys", {"frame", "color"});
+      materialTracks.push_back({index, readKeys<glm::dvec3>(keys, "color", [](const JsonObject& k, std::string_view n) { return k.rgb(n); })});
+    }
+  }
+
   for (int64_t f = first; f <= last; ++f) {
     FrameTask task{static_cast<uint32_t>(job.frames.size()), "", label + " frame " + std::to_string(f), scenePath, base};
+    task.precision = settings.precision;
+    task.aovs = settings.aovs;
+    task.alpha = settings.alpha;
     double x = double(f);
     CameraDesc& cam = task.scene.camera;
     if (!positions.empty()) cam.position = interpolate(positions, x);
     if (!targets.empty()) cam.lookAt = interpolate(targets, x);
     if (!fovs.empty()) cam.fovY = interpolate(fovs, x);
+    if (!ups.empty()) {
+      glm::dvec3 up = interpolate(ups, x);
+      if (!(glm::length(up) > 1e-9)) a.fail("camera", "at frame " + std::to_string(f) + " the interpolated up direction vanishes");
+      cam.up = glm::normalize(up);
+    }
     glm::dvec3 view = cam.lookAt - cam.position;
     if (!(glm::length(view) > 0))
       a.fail("camera", "at frame " + std::to_string(f) + " the camera position meets look_at");
@@ -157,11 +247,18 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
       LightDesc& l = task.scene.lights[t.light];
       if (!t.positions.empty()) l.position = interpolate(t.positions, x);
       if (!t.intensities.empty()) l.intensity = glm::max(interpolate(t.intensities, x), glm::dvec3(0));
+      if (!t.directions.empty()) {
+        glm::dvec3 d = interpolate(t.directions, x);
+        if (!(glm::length(d) > 1e-9)) a.fail("lights", "at frame " + std::to_string(f) + " an interpolated light direction vanishes");
+        l.direction = glm::normalize(d);
+      }
     }
+    for (const MaterialTrack& t : materialTracks)
+      if (!t.colors.empty()) task.scene.materials[t.material].color = glm::max(interpolate(t.colors, x), glm::dvec3(0));
     for (const ObjectTrack& t : objectTracks)
       if (!t.centers.empty()) task.scene.primitives[t.object].center = interpolate(t.centers, x);
     if (!lightTracks.empty()) placeLightShapes(task.scene);  // shapes follow their lights
-    if (lightTracks.empty() && objectTracks.empty()) task.views = animation;  // only the camera moves
+    if (lightTracks.empty() && objectTracks.empty() && materialTracks.empty()) task.views = animation;  // only the camera moves
     task.output = resolve(job.file, first == last ? pattern : formatFramePath(pattern, f, job.file, a.pointer("output")));
     job.frames.push_back(std::move(task));
   }
@@ -196,14 +293,51 @@ JobDesc jobFromJson(const Json& json, const std::string& file) {
     const Json& renders = arrayField(root, "renders");
     for (size_t i = 0; i < renders.size(); ++i) {
       std::string label = "/renders/" + std::to_string(i);
-      JsonObject r(renders[i], label, job.file, {"scene", "output", "width", "height", "samples", "camera"});
+      JsonObject r(renders[i], label, job.file,
+                   {"scene", "output", "width", "height", "samples", "camera", "set", "quality", "precision", "aov",
+                    "alpha", "variants"});
       std::string scenePath = resolve(job.file, r.string("scene"));
-      FrameTask task{static_cast<uint32_t>(job.frames.size()), resolve(job.file, r.string("output")), label, scenePath,
-                     sceneFile(scenes, scenePath)};
-      applyImageOverrides(r, task.scene);
-      if (r.has("camera"))
-        task.scene.camera = parseCameraFields(r.object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
-      job.frames.push_back(std::move(task));
+      SceneOverrides edits = sceneEdits(r);
+      // One frame, or one a variant: each variant's fields over the render's.
+      std::vector<std::optional<JsonObject>> variants{std::nullopt};
+      std::string output = r.string("output");
+      if (r.has("variants")) {
+        const Json& list = arrayField(r, "variants");
+        if (output.find("{variant}") == std::string::npos)
+          r.fail("output", "a render with variants needs {variant} in its output, e.g. out_{variant}.png");
+        variants.clear();
+        for (size_t v = 0; v < list.size(); ++v)
+          variants.emplace_back(JsonObject(list[v], r.pointer("variants") + "/" + std::to_string(v), job.file,
+                                           {"name", "width", "height", "samples", "camera", "set", "quality",
+                                            "precision", "aov", "alpha"}));
+      }
+      for (const std::optional<JsonObject>& v : variants) {
+        std::string name, path = output;
+        SceneOverrides all = edits;
+        if (v) {
+          name = v->string("name");
+          if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
+                                  std::string::npos)
+            v->fail("name", "expected letters, digits, '_', '-' or '.', got '" + name + "'");
+          for (size_t at = path.find("{variant}"); at != std::string::npos; at = path.find("{variant}", at + name.size()))
+            path.replace(at, 9, name);
+          SceneOverrides mine = sceneEdits(*v);
+          all.insert(all.end(), mine.begin(), mine.end());
+        }
+        FrameTask task{static_cast<uint32_t>(job.frames.size()), resolve(job.file, path),
+                       v ? label + " variant " + name : label, scenePath, sceneFile(scenes, scenePath, all)};
+        applyImageOverrides(r, task.scene);
+        if (r.has("camera"))
+          task.scene.camera = parseCameraFields(r.object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
+        applyFrameSettings(r, task);
+        if (v) {
+          applyImageOverrides(*v, task.scene);
+          if (v->has("camera"))
+            task.scene.camera = parseCameraFields(v->object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
+          applyFrameSettings(*v, task);
+        }
+        job.frames.push_back(std::move(task));
+      }
     }
   }
   if (root.has("animations")) {
@@ -211,7 +345,8 @@ JobDesc jobFromJson(const Json& json, const std::string& file) {
     for (size_t i = 0; i < animations.size(); ++i) {
       std::string label = "/animations/" + std::to_string(i);
       JsonObject a(animations[i], label, job.file,
-                   {"scene", "output", "frames", "width", "height", "samples", "camera", "lights", "objects"});
+                   {"scene", "output", "frames", "width", "height", "samples", "camera", "lights", "objects", "materials", "set",
+                    "quality", "precision", "aov", "alpha"});
       expandAnimation(a, label, static_cast<int>(i), job, scenes);
     }
   }

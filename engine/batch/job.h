@@ -3,9 +3,11 @@
 // frame range, an output pattern such as frames/shot_%04d.exr, keyframes for the camera, lights
 // and objects). A job expands to a flat list of frames, each a complete scene description.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "scene/features.h"
 #include "scene/scene_desc.h"
 
 namespace vkm {
@@ -22,6 +24,11 @@ struct FrameTask {
   std::string source;   // the scene file it came from (renderers are reused per source)
   SceneDesc scene;      // with the job's overrides and this frame's interpolated values
   int views = -1;       // >= 0: frames of this group differ only in the camera (multi-view batches)
+  // How it renders and what it writes besides colour (a render's or animation's `precision`,
+  // `quality`, `aov`, `alpha`; `precision` unset: the batch's).
+  std::optional<Precision> precision;
+  std::vector<std::string> aovs;  // io/aov_output.h names
+  bool alpha = false;
 };
 
 struct JobDesc {

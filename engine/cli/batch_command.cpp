@@ -9,6 +9,8 @@
 #include "cli/number_checks.h"
 #include "cli/stats_json.h"
 #include "io/atomic_file.h"
+#include "io/contact_sheet.h"
+#include "io/image_writer.h"
 #include "scene/quality_preset.h"
 
 namespace vkm::cli {
@@ -26,6 +28,7 @@ struct BatchCliOptions {
   uint32_t threads = 0;  // --threads
   std::string quality, precision;
   SettingChoice choice;  // --max-error / --budget-ms
+  std::string contactSheet;  // --contact-sheet FILE
 };
 
 int runBatchCommand(const BatchCliOptions& opt) {
@@ -71,7 +74,14 @@ int runBatchCommand(const BatchCliOptions& opt) {
   options.context.device = opt.device;
   options.context.validation = validationFromEnvironment();
   if (!opt.summary.empty()) checkWritablePath(opt.summary);
+  if (!opt.contactSheet.empty()) checkOutputPath(opt.contactSheet);
   BatchResult result = runBatch(job, options);
+  if (!opt.contactSheet.empty()) {
+    std::vector<std::pair<std::string, std::string>> images;
+    for (const FrameRecord& f : result.frames) images.push_back({f.output, f.label});
+    writeContactSheet(opt.contactSheet, images);
+    std::printf("wrote %s: %zu frames\n", opt.contactSheet.c_str(), images.size());
+  }
   double renderSeconds = 0;
   for (const FrameRecord& f : result.frames) renderSeconds += f.ms * 1e-3;
   std::printf("batch %s: shard %llu/%llu, %u frames rendered, %u already complete (resume), %u renderer(s), "
@@ -110,6 +120,8 @@ Command addBatchCommand(CLI::App& app) {
   sub->add_option("--frame-timeout", opt->frameTimeout, "seconds a frame may take before the batch stops")
       ->check(finiteRange(0.0, 1e9));
   sub->add_option("--summary", opt->summary, "write a JSON summary (per frame: output, ms, rays, checksum)");
+  sub->add_option("--contact-sheet", opt->contactSheet,
+                  "also write the frames (this shard's) as labelled thumbnails on one image");
   sub->add_option("--device", opt->device, "auto, cpu or a device index");
   sub->add_option("--view-batching", opt->viewBatching,
                   "small camera-only frames many to a frame: on, off, auto (on for GPUs, off for CPU devices)")

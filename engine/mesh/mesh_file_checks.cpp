@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -55,7 +56,8 @@ size_t plyTypeSize(const std::string& type) {
 // large enough for every element the header declares: in a text file a line each, in a binary
 // file each element's fixed properties and list counts (lists may be empty). A truncated body
 // reaches Assimp's post-processing as faces without indices, where it aborts.
-void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
+std::vector<size_t> checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
+  std::vector<size_t> foreign;  // where header lines that are no PLY keyword start
   constexpr size_t kMaxHeader = 1 << 20;
   std::string head(std::min<uint64_t>(size, kMaxHeader), '\0');
   in.read(head.data(), std::streamsize(head.size()));
@@ -76,6 +78,7 @@ void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
     if (newline == std::string::npos)
       bad(path, "PLY header has no 'end_header' line within its first MiB (truncated or corrupt)");
     std::string line = head.substr(at, newline - at);
+    size_t lineStart = at;
     at = newline + 1;
     ++lineNumber;
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
@@ -95,8 +98,14 @@ void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
     std::string keyword;
     words >> keyword;
     if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
-    if (keyword != "format" && keyword != "element" && keyword != "property")
-      bad(path, "PLY header line '" + line.substr(0, 40) + "' is not a PLY header keyword");
+    if (keyword != "format" && keyword != "element" && keyword != "property") {
+      // Some exporters write free text there (Blender 2.4: "Created by Blender3D 247 ..."): read
+      // as a comment, which Assimp is then given it as (it misreads such lines otherwise).
+      foreign.push_back(lineStart);
+      std::fprintf(stderr, "vkmarch: warning: %s: PLY header line %zu ('%s') is no PLY keyword: read as a comment\n",
+                   path.c_str(), lineNumber, line.substr(0, 40).c_str());
+      continue;
+    }
     if (keyword == "property" && elements.empty()) bad(path, "PLY property before any element");
     if (keyword == "format") {
       words >> format;
@@ -145,11 +154,12 @@ void checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
   if (have < needed)
     bad(path, "PLY body truncated: the header declares " + std::to_string(needed) +
                   (format == "ascii" ? " lines" : " bytes at least") + ", the file has " + std::to_string(have));
+  return foreign;
 }
 
 }  // namespace
 
-void checkMeshFile(const std::string& path) {
+std::string checkMeshFile(const std::string& path) {
   std::error_code ec;
   uint64_t size = std::filesystem::file_size(path, ec);
   if (ec) bad(path, "cannot read the mesh: " + ec.message());
@@ -161,7 +171,16 @@ void checkMeshFile(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   if (ext == ".glb") checkGlb(path, in, size);
-  if (ext == ".ply") checkPly(path, in, size);
+  if (ext != ".ply") return "";
+  std::vector<size_t> foreign = checkPly(path, in, size);
+  if (foreign.empty()) return "";
+  // The file with "comment " before each foreign header line.
+  std::string text(size, '\0');
+  in.clear();
+  in.seekg(0);
+  if (!in.read(text.data(), std::streamsize(size))) bad(path, "cannot read the mesh: " + std::string(std::strerror(errno)));
+  for (auto it = foreign.rbegin(); it != foreign.rend(); ++it) text.insert(*it, "comment ");
+  return text;
 }
 
 }  // namespace vkm

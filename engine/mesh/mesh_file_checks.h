@@ -10,7 +10,9 @@ namespace vkm {
 
 inline constexpr uint64_t kMaxMeshFileBytes = uint64_t(2) << 30;  // 2 GiB
 
-// Throws Error(Input) naming the file and what is wrong with it.
-void checkMeshFile(const std::string& path);
+// Throws Error(Input) naming the file and what is wrong with it. Returns "" when the file can be
+// read as it is, or the text to read in its place: a PLY whose header holds lines that are no PLY
+// keyword (exporters' free text), with those lines made comments (and a warning).
+std::string checkMeshFile(const std::string& path);
 
 }  // namespace vkm

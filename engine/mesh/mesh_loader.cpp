@@ -208,13 +208,15 @@ bool isMeshFile(const std::string& path) {
 TriangleMesh loadMesh(const std::string& path, const std::string& where) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(ErrorKind::Input, path + ": no such mesh file");
-  checkMeshFile(path);
+  std::string patched = checkMeshFile(path);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Read and validated first; post-processed only after the faces are checked: Assimp's loaders
   // can leave a mesh's primitive types at odds with its faces (a fuzzed binary PLY), and its
   // triangulation aborts the process on that (an assertion in Debian's build).
-  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  const aiScene* scene = patched.empty() ? importer.ReadFile(path, aiProcess_ValidateDataStructure)
+                                         : importer.ReadFileFromMemory(patched.data(), patched.size(),
+                                                                       aiProcess_ValidateDataStructure, "ply");
   if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)
     fail(ErrorKind::Input, path + ": cannot read the mesh: " + importer.GetErrorString());
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

@@ -76,7 +76,7 @@ const Entry& namedEntry(const JsonObject& o, const std::vector<Entry>& entries, 
 
 void parseCamera(const JsonObject& root, SceneDesc& scene) {
   if (!root.has("camera")) return;
-  JsonObject cam = root.object("camera", {"from", "position", "look_at", "up", "fov"});
+  JsonObject cam = root.object("camera", {"position", "look_at", "up", "fov", "from"});
   CameraDesc base = scene.camera;
   if (cam.has("from")) {
     // A camera of a model file (glTF and others), which the other fields then edit.

@@ -343,3 +343,100 @@ TEST_F(BatchTest, ManyViewsInOneFrameEqualOneByOne) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// A job's frames carry their own settings: scene edits (`set`), quality presets, precision, AOVs
+// and alpha, per render, per variant and per animation; each frame equals the render command
+// with the same settings.
+TEST_F(BatchTest, FramesCarryEditsQualityPrecisionAndAovs) {
+  std::string spheres = scenes + "spheres.json";
+  std::string job = file("job.json", R"({"renders": [{"scene": ")" + spheres + R"(", "output": "v_{variant}.exr",
+      "width": 48, "height": 32, "aov": ["depth"], "alpha": true, "set": {"/materials/red/color": [0.1, 0.2, 0.9]},
+      "variants": [{"name": "draft", "quality": "draft"},
+                   {"name": "ref", "precision": "double", "set": {"/image/samples": 2}, "aov": ["normal", "id"]}]}],
+    "animations": [{"scene": ")" + spheres + R"(", "output": "a_%d.png", "frames": [0, 2], "width": 48, "height": 32,
+      "materials": [{"material": "red", "keys": [{"frame": 0, "color": [1, 0, 0]}, {"frame": 2, "color": [0, 0, 1]}]}],
+      "camera": [{"frame": 0, "up": [0, 1, 0]}, {"frame": 2, "up": [0.5, 1, 0]}],
+      "aov": ["albedo"]}]})");
+  CliRun r = runCli("batch " + job);
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Each variant equals `render` with the same edits and settings.
+  // (A variant's `aov` replaces the render's, as its other fields do.)
+  const std::string common = " --width 48 --height 32 --alpha --set '/materials/red/color=[0.1,0.2,0.9]'";
+  CliRun a = runCli("render " + spheres + common + " --aov depth --quality draft -o " + (dir / "draft.exr").string());
+  CliRun b = runCli("render " + spheres + common + " --aov normal,id --precision double --set /image/samples=2 -o " +
+                    (dir / "ref.exr").string());
+  ASSERT_EQ(a.status, 0) << a.output;
+  ASSERT_EQ(b.status, 0) << b.output;
+  EXPECT_TRUE(sameImage((dir / "v_draft.exr").string(), (dir / "draft.exr").string()));
+  EXPECT_TRUE(sameImage((dir / "v_ref.exr").string(), (dir / "ref.exr").string()));
+  OIIO::ImageBuf ref((dir / "v_ref.exr").string());
+  ASSERT_TRUE(ref.init_spec(ref.name(), 0, 0));
+  const OIIO::ImageSpec& spec = ref.spec();
+  for (const char* ch : {"A", "normal.X", "id.id"}) EXPECT_GE(spec.channelindex(ch), 0) << ch;
+  EXPECT_LT(spec.channelindex("depth.Z"), 0);
+  EXPECT_EQ(spec.get_string_attribute("vkmarch:frame"), "/renders/0 variant ref");
+  EXPECT_EQ(spec.get_string_attribute("vkmarch:settings").substr(0, 13), "double, 2 spp");
+  // The animation: PNG frames with their albedo beside them; the keyed material turns from red to blue.
+  for (int f = 0; f < 3; ++f) EXPECT_TRUE(fs::exists(dir / ("a_" + std::to_string(f) + "_albedo.png"))) << f;
+  OIIO::ImageBuf first((dir / "a_0_albedo.png").string()), last((dir / "a_2_albedo.png").string());
+  OIIO::ImageBufAlgo::PixelStats s0 = OIIO::ImageBufAlgo::computePixelStats(first), s2 = OIIO::ImageBufAlgo::computePixelStats(last);
+  EXPECT_GT(s0.max[0], 0.99f) << "pure red somewhere at frame 0";
+  EXPECT_GT(s2.max[2], 0.99f) << "pure blue somewhere at frame 2";
+  EXPECT_FALSE(sameImage((dir / "a_0.png").string(), (dir / "a_1.png").string()));
+  // Bad settings name their JSON path.
+  std::string bad = file("bad.json", R"({"renders": [{"scene": ")" + spheres + R"(", "output": "x.png",
+      "variants": [{"name": "a"}]}]})");
+  CliRun e = runCli("batch " + bad);
+  EXPECT_EQ(e.status, 1);
+  EXPECT_NE(e.output.find("bad.json: /renders/0/output: a render with variants needs {variant} in its output"), std::string::npos) << e.output;
+  std::string bad2 = file("bad2.json", R"({"renders": [{"scene": ")" + spheres + R"(", "output": "x.jpg", "alpha": true,
+      "aov": ["depth", "colour"]}]})");
+  e = runCli("batch " + bad2);
+  EXPECT_NE(e.output.find("bad2.json: /renders/0/aov/1: expected one of depth, normal"), std::string::npos) << e.output;
+  std::string bad3 = file("bad3.json", R"({"renders": [{"scene": ")" + spheres + R"(", "output": "x.jpg", "alpha": true}]})");
+  e = runCli("batch " + bad3);
+  EXPECT_NE(e.output.find("bad3.json: /renders/0/alpha: " + (dir / "x.jpg").string() + ": '.jpg' files have no alpha channel"), std::string::npos) << e.output;
+}
+
+}  // namespace
+}  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// The shipped example job is valid: 48 turntable frames and 3 variants of a still.
+TEST_F(BatchTest, TheExampleJobParses) {
+  JobDesc job = loadJob(scenes + "examples/turntable.json");
+  ASSERT_EQ(job.frames.size(), 51u);
+  const FrameTask& reference = job.frames[2];  // renders come first
+  EXPECT_EQ(fs::path(reference.output).filename(), "still_reference.exr");
+  EXPECT_EQ(reference.precision, Precision::Double);
+  EXPECT_EQ(reference.scene.samplesPerPixel, 256u);  // the preset's
+  EXPECT_EQ(reference.aovs.size(), 4u);
+  EXPECT_EQ(fs::path(job.frames.back().output).filename(), "frame_047.png");
+}
+
+// --contact-sheet: every frame as a thumbnail on one image, a grid ceil(sqrt(n)) wide.
+TEST_F(BatchTest, ContactSheetHoldsEveryFrame) {
+  std::string job = file("job.json", animationJob(scenes, 5, "png"));
+  fs::path sheet = dir / "sheet.png";
+  CliRun r = runCli("batch " + job + " --contact-sheet " + sheet.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  OIIO::ImageBuf s(sheet.string());
+  ASSERT_TRUE(s.read());
+  // 5 frames of 48 x 32 scaled to 256 wide (171 high): 3 columns, 2 rows, 4-pixel gaps, 18-pixel labels.
+  EXPECT_EQ(s.spec().width, 3 * (256 + 4) + 4);
+  EXPECT_EQ(s.spec().height, 2 * (171 + 18 + 4) + 4);
+  // The first thumbnail is the first frame, scaled.
+  OIIO::ImageBuf frame((dir / "frames/f_000.png").string());
+  OIIO::ImageBufAlgo::PixelStats a = OIIO::ImageBufAlgo::computePixelStats(frame);
+  OIIO::ImageBuf cell = OIIO::ImageBufAlgo::cut(s, OIIO::ROI(4, 260, 4, 175));
+  OIIO::ImageBufAlgo::PixelStats b = OIIO::ImageBufAlgo::computePixelStats(cell);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(b.avg[size_t(c)], a.avg[size_t(c)], 0.02) << c;
+}
+
+}  // namespace
+}  // namespace vkm::test

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 
 #include <chrono>
 #include <filesystem>
@@ -94,8 +95,6 @@ TEST_F(HardeningTest, CorruptPlyFilesAreRefused) {
       {"bad_count", ply("element vertex -3\nproperty float x\n", "0\n"), "has count '-3'"},
       // Found by the mesh fuzzer: Assimp reads an element without properties forever.
       {"element_without_properties", ply("element face 1\n", "x\n"), "PLY element 'face' has no properties"},
-      {"stray_header_line", ply("element vertex 1\nproperty float x\nplyperty float y\n", "0\n"),
-       "PLY header line 'plyperty float y' is not a PLY header keyword"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -108,6 +107,18 @@ TEST_F(HardeningTest, CorruptPlyFilesAreRefused) {
   scene("good.ply", ply(kTriangleHeader, kTriangleBody));
   CliRun r = runCli("render " + scene("good.json", meshScene("good.ply")) + " -o " + (dir / "good.png").string());
   EXPECT_EQ(r.status, 0) << r.output;
+  // A header line that is no PLY keyword (Blender 2.4 wrote "Created by ...", and the mesh fuzzer
+  // found Assimp misreading such lines) is read as a comment, with a warning: the same triangle.
+  scene("stray.ply", ply("Created by Blender3D 247 - www.blender.org, source file: \n" + std::string(kTriangleHeader),
+                         kTriangleBody));
+  r = runCli("render " + scene("stray.json", meshScene("stray.ply")) + " -o " + (dir / "stray.png").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("stray.ply: PLY header line 3 ('Created by Blender3D 247 - www.blender.o') is no PLY keyword: "
+                          "read as a comment"),
+            std::string::npos)
+      << r.output;
+  OIIO::ImageBuf a((dir / "good.png").string()), b((dir / "stray.png").string());
+  EXPECT_EQ(OIIO::ImageBufAlgo::compare(a, b, 0.0f, 0.0f).nfail, 0u);
 }
 
 TEST_F(HardeningTest, GlbChunkLongerThanTheFileIsRefusedWithoutAllocatingIt) {
@@ -191,11 +202,14 @@ TEST_F(HardeningTest, ATextureClaimingAHugeImageIsRefusedFromItsHeader) {
   EXPECT_LT(seconds(start), 10.0);
 }
 
+// A texture the mesh file names that is there but cannot be read fails the render naming the object
+// (a missing one is a warning: model_import_test.cpp).
 TEST_F(HardeningTest, AMeshFilesTextureErrorNamesTheObject) {
-  scene("m.mtl", "newmtl paint\nKd 1 1 1\nmap_Kd missing.png\n");
+  scene("m.mtl", "newmtl paint\nKd 1 1 1\nmap_Kd broken.png\n");
+  scene("broken.png", "\x89PNG\r\n\x1a\n not really");
   scene("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl paint\nf 1/1 2/2 3/3\n");
   expectFailure("render " + scene("a.json", meshScene("m.obj")), "a.json: /objects/0/file: cannot read image", 1, "",
-                {".obj", ".mtl"});
+                {".obj", ".mtl", ".png"});
 }
 
 TEST_F(HardeningTest, LongOutputNamesWorkOrAreRefusedUpFront) {

@@ -115,7 +115,9 @@ TEST_F(ModelImportTest, MtlPathsAsWindowsToolsWriteThemAndMissingTextures) {
 
 TEST_F(ModelImportTest, AModelFileRendersFramedWithoutAScene) {
   requireModels();
-  for (const char* model : {"OBJ/spider.obj", "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "OBJ/WusonOBJ.obj"}) {
+  // The engine brings its own camera, which --frame replaces by the framed one.
+  for (std::string model : {"OBJ/spider.obj", "OBJ/WusonOBJ.obj", "PLY/Wuson.ply",
+                            "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb --frame"}) {
     SCOPED_TRACE(model);
     fs::path out = dir / "m.exr";
     CliRun r = runCli("render " + (kModels / model).string() + " --width 160 --height 90 --spp 1 --alpha -o " + out.string());
