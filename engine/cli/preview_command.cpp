@@ -18,10 +18,10 @@ Command addPreviewCommand(CLI::App& app) {
                   "a preset (draft, preview, final, reference: applied to the scene, as in render) or the starting "
                   "key: 1 draft, 2 sixteen samples, 3 the scene's (default), 4 four times the scene's")
       ->check(CLI::IsMember({"1", "2", "3", "4", "draft", "preview", "final", "reference"}));
-  sub->add_option("--snapshot", opt->snapshot, "where P writes the accumulated image (.png, .exr, ...)")
+  sub->add_option("--snapshot", opt->snapshot, "where P writes the accumulated image, numbered: FILE_0001.png, FILE_0002.png, ... (.png, .exr, ...)")
       ->capture_default_str();
   sub->add_option("--frames", opt->frames, "render this many frames, then exit (scripted runs)");
-  sub->add_option("--screenshot", opt->screenshot, "with --frames: write what the window shows (PNG)");
+  sub->add_option("--screenshot", opt->screenshot, "write what the window shows, then exit: after --frames N frames, or without --frames once the view has converged (PNG)");
   sub->add_option("--orbit", opt->orbitDegrees, "scripted: orbit this many degrees a frame ...");
   sub->add_option("--orbit-frames", opt->orbitFrames, "... during the first N frames");
   sub->add_option("--resize-at", opt->resizeAtFrame, "scripted: resize the window at this frame ...");

@@ -9,6 +9,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <vector>
 #include <cstdlib>
 #include <memory>
 
@@ -93,9 +95,24 @@ double modificationTime(const std::string& path) {
   return double(st.st_mtim.tv_sec) + 1e-9 * double(st.st_mtim.tv_nsec);
 }
 
+// What the window's callbacks collect between frames: GLFW delivers every event at the next poll,
+// so a key tapped while a 300 ms frame renders is still seen (polling key states would miss it).
 struct Input {
   double wheel = 0;
+  std::vector<int> presses;  // one-shot keys pressed since the last frame, in order
 };
+
+// The first free PATH_NNNN.EXT after the numbers already on disk: each P keeps its snapshot.
+std::string numberedPath(const std::string& path, uint32_t& next) {
+  std::filesystem::path p(path);
+  for (;; ++next) {
+    char number[16];
+    std::snprintf(number, sizeof number, "_%04u", next);
+    std::filesystem::path candidate = p.parent_path() / (p.stem().string() + number + p.extension().string());
+    std::error_code ec;
+    if (!std::filesystem::exists(candidate, ec)) return candidate.string();
+  }
+}
 
 // The scene as the draft renders it while the camera moves: one bounce, small Warn grids.
 SceneDesc draftScene(SceneDesc scene) {
@@ -153,6 +170,9 @@ int runPreview(const PreviewOptions& options) {
   glfwSetScrollCallback(window, [](GLFWwindow* win, double, double dy) {
     static_cast<Input*>(glfwGetWindowUserPointer(win))->wheel += dy;
   });
+  glfwSetKeyCallback(window, [](GLFWwindow* win, int key, int, int action, int) {
+    if (action == GLFW_PRESS) static_cast<Input*>(glfwGetWindowUserPointer(win))->presses.push_back(key);
+  });
 
   ContextOptions ctxOptions;
   ctxOptions.device = options.device;
@@ -198,6 +218,8 @@ int runPreview(const PreviewOptions& options) {
   double lastX = 0, lastY = 0;
   glfwGetCursorPos(window, &lastX, &lastY);
   std::vector<uint8_t> pixels;
+  uint32_t snapshotNumber = 1;
+  const bool screenshotAtConvergence = !options.screenshot.empty() && !options.frames;
   RenderedImage shown;
   bool moved = false;  // the first frames refine at once: nothing has moved yet
   // For the closing report: draft frames and their time; when the last movement's refinement ended.
@@ -268,13 +290,11 @@ int runPreview(const PreviewOptions& options) {
       controller.fly(flyDir, dt);
       changed = true;
     }
-    // One-shot keys.
-    static std::array<bool, GLFW_KEY_LAST + 1> was{};
-    auto pressed = [&](int key) {
-      bool down = held(key), edge = down && !was[size_t(key)];
-      was[size_t(key)] = down;
-      return edge;
-    };
+    // One-shot keys: every press since the last frame, from the key callback.
+    std::vector<int> presses;
+    presses.swap(input.presses);
+    for (int key : presses) {
+    auto pressed = [&](int k) { return key == k; };
     if (pressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
     if (pressed(GLFW_KEY_R)) {
       controller.reset(fileCamera, sceneBounds(scene));
@@ -304,11 +324,13 @@ int runPreview(const PreviewOptions& options) {
       }
     if (pressed(GLFW_KEY_P) && !shown.rgb.empty()) {
       try {
-        writeImage(options.snapshot, shown);
-        std::fprintf(stderr, "vkmarch preview: wrote %s (%u samples)\n", options.snapshot.c_str(), accumulated);
+        std::string path = numberedPath(options.snapshot, snapshotNumber);
+        writeImage(path, shown);
+        std::fprintf(stderr, "vkmarch preview: wrote %s (%u samples)\n", path.c_str(), accumulated);
       } catch (const Error& e) {
         std::fprintf(stderr, "vkmarch preview: %s\n", e.what());
       }
+    }
     }
 
     // Hot reload: the file is checked four times a second; a broken file keeps the last good scene.
@@ -375,7 +397,7 @@ int runPreview(const PreviewOptions& options) {
       shown = full->renderSamples(accumulated, accumulated + 1);
       ++accumulated;
       if (accumulated == target) convergedAfter = clock.ms() * 1e-3 - refineStart;
-    } else if (!options.frames) {
+    } else if (!options.frames && !(screenshotAtConvergence && presented > 0)) {
       glfwWaitEventsTimeout(0.05);  // converged: nothing to do until something changes
       continue;
     }
@@ -397,7 +419,9 @@ int runPreview(const PreviewOptions& options) {
                   status.empty() ? "" : (" | ERROR: " + status).c_str());
     glfwSetWindowTitle(window, title);
 
-    if (options.frames && presented >= options.frames) {
+    // --screenshot without --frames: the first converged frame, then exit.
+    bool converged = screenshotAtConvergence && accumulated >= target && !drafting;
+    if ((options.frames && presented >= options.frames) || converged) {
       if (!options.screenshot.empty()) {
         writeScreenshot(options.screenshot, pixels, uint32_t(fbw), uint32_t(fbh), swapchain->bgr());
         std::fprintf(stderr, "vkmarch preview: %u frames, %u samples accumulated, wrote %s (%dx%d)\n", presented,

@@ -48,3 +48,33 @@ kill -0 $pid 2>/dev/null || { echo "preview_test: the preview died"; cat "$work/
 stop $pid; wait $pid 2>/dev/null || true
 if grep -q "validation" "$work/3.log"; then echo "preview_test: validation messages"; cat "$work/3.log"; exit 1; fi
 echo "preview_test: hot reload reported the broken scene within a second and took the fixed one"
+
+# 4. Key taps while frames render are all seen (key callbacks, not polled states): three quick P
+#    taps during refinement write three numbered snapshots. Xvfb runs directly (no xvfb-run
+#    authority file), so xdotool can send the keys to the window.
+command -v xdotool >/dev/null || { echo "preview_test: xdotool missing (cmake/setup.sh installs it)"; exit 1; }
+display=":$((100 + $$ % 800))"
+setsid Xvfb "$display" -screen 0 1280x800x24 -nolisten tcp >/dev/null 2>&1 &
+xvfb=$!
+for _ in $(seq 1 50); do DISPLAY=$display xdotool getmouselocation >/dev/null 2>&1 && break; sleep 0.1; done
+DISPLAY=$display setsid "$vkmarch" preview "$scenes/whitted.json" --width 320 --height 180 --quality 4 \
+  --snapshot "$work/snap.png" > "$work/4.out" 2> "$work/4.log" &
+pid=$!
+for _ in $(seq 1 100); do grep -q "keys:" "$work/4.log" 2>/dev/null && break; sleep 0.1; done
+window=""
+for _ in $(seq 1 50); do window=$(DISPLAY=$display xdotool search --name "vkmarch preview" 2>/dev/null | head -1); [ -n "$window" ] && break; sleep 0.1; done
+[ -n "$window" ] || { echo "preview_test: no preview window"; cat "$work/4.log"; exit 1; }
+sleep 1
+DISPLAY=$display xdotool key --window "$window" --delay 20 p p p
+for _ in $(seq 1 100); do [ "$(grep -c "wrote .*snap_000" "$work/4.log")" -ge 3 ] && break; sleep 0.1; done
+stop $pid $xvfb; wait $pid 2>/dev/null || true
+for n in 1 2 3; do
+  [ -f "$work/snap_000$n.png" ] || { echo "preview_test: tap $n was lost (no snap_000$n.png)"; cat "$work/4.log"; exit 1; }
+done
+echo "preview_test: three quick taps wrote snap_0001.png to snap_0003.png"
+
+# 5. --screenshot without --frames waits for convergence, then writes and exits.
+run preview "$scenes/spheres.json" --width 160 --height 90 --screenshot "$work/converged.png" 2> "$work/5.log" ||
+  { echo "preview_test: converging run failed"; cat "$work/5.log"; exit 1; }
+grep -q "wrote .*converged.png" "$work/5.log" || { echo "preview_test: no screenshot at convergence"; cat "$work/5.log"; exit 1; }
+echo "preview_test: --screenshot alone wrote the converged view and exited"
