@@ -1,5 +1,6 @@
 // `vkmarch batch JOB.json`: every render and animation frame of a job on one device.
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 
@@ -78,7 +79,7 @@ int runBatchCommand(const BatchCliOptions& opt) {
   BatchResult result = runBatch(job, options);
   if (!opt.contactSheet.empty()) {
     std::vector<std::pair<std::string, std::string>> images;
-    for (const FrameRecord& f : result.frames) images.push_back({f.output, f.label});
+    for (const FrameRecord& f : result.frames) images.push_back({f.output, std::filesystem::path(f.output).filename().string()});
     writeContactSheet(opt.contactSheet, images);
     std::printf("wrote %s: %zu frames\n", opt.contactSheet.c_str(), images.size());
   }
@@ -121,7 +122,7 @@ Command addBatchCommand(CLI::App& app) {
       ->check(finiteRange(0.0, 1e9));
   sub->add_option("--summary", opt->summary, "write a JSON summary (per frame: output, ms, rays, checksum)");
   sub->add_option("--contact-sheet", opt->contactSheet,
-                  "also write the frames (this shard's) as labelled thumbnails on one image");
+                  "also write the frames (this shard's) as thumbnails labelled with their file names on one image");
   sub->add_option("--device", opt->device, "auto, cpu or a device index");
   sub->add_option("--view-batching", opt->viewBatching,
                   "small camera-only frames many to a frame: on, off, auto (on for GPUs, off for CPU devices)")

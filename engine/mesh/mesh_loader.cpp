@@ -130,6 +130,11 @@ MaterialDesc classicMaterial(const aiMaterial& m, const LoadContext& ctx) {
   MaterialDesc d;
   aiString name;
   if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) d.name = name.C_Str();
+  // Formats without materials (PLY, STL) get Assimp's unnamed stand-in, white with Ka = Ks = 1,
+  // which would glow: such meshes take vkmarch's default material instead.
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if ((ext == ".ply" || ext == ".stl") && d.name.empty()) return d;
   aiColor3D kd(0.8f, 0.8f, 0.8f), ka(0, 0, 0), ks(0, 0, 0);
   m.Get(AI_MATKEY_COLOR_DIFFUSE, kd);
   m.Get(AI_MATKEY_COLOR_AMBIENT, ka);

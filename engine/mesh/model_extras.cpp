@@ -64,8 +64,12 @@ ModelExtras readModelExtras(const std::string& path) {
       d.fovY = glm::degrees(2.0 * std::atan(std::tan(double(c.mHorizontalFOV)) / aspect));
     }
     if (!(d.fovY > 0 && d.fovY < 180) || !std::isfinite(d.position.x + d.position.y + d.position.z + d.lookAt.x +
-                                                         d.lookAt.y + d.lookAt.z + d.up.x + d.up.y + d.up.z))
-      fail(ErrorKind::Input, path + ": camera '" + printable(c.mName.C_Str()) + "' has no usable position, direction or field of view");
+                                                         d.lookAt.y + d.lookAt.z + d.up.x + d.up.y + d.up.z)) {
+      // Orthographic cameras (no field of view) and degenerate ones: vkmarch's camera is a pinhole.
+      std::fprintf(stderr, "vkmarch: warning: %s: camera '%s' is orthographic or has no usable position, direction or "
+                           "field of view: skipped\n", printable(path).c_str(), printable(c.mName.C_Str()).c_str());
+      continue;
+    }
     extras.cameras.push_back({c.mName.C_Str(), d});
   }
   for (unsigned i = 0; i < scene->mNumLights; ++i) {

@@ -3,7 +3,8 @@
 // FBX and the other formats Assimp reads), in the file's world space, mapped onto vkmarch's:
 // - a glTF camera looks down its node's -Z with +Y up; its yfov becomes `fov` (the image's own
 //   aspect is kept, not the file's aspectRatio); other formats' cameras use Assimp's position,
-//   look-at and up vectors and horizontal half-angle;
+//   look-at and up vectors and horizontal half-angle; orthographic cameras are skipped with a
+//   warning (vkmarch's camera is a pinhole);
 // - point and spot lights keep their position and colour x intensity (glTF: candela, as vkmarch
 //   intensity one to one) and their attenuation, glTF's inverse square becoming [1e-4, 0, 1] (a0
 //   keeps it finite at the light); a spot's cone half-angle is the outer cone angle, its cos^a
