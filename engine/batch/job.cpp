@@ -1,5 +1,7 @@
 #include "batch/job.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -185,10 +187,12 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
                              readKeys<glm::dvec3>(keys, "direction", [](const JsonObject& k, std::string_view n) { return k.direction(n); })});
     }
   }
-  // Object keys: the centre (sphere, box, disk) or base (cylinder, cone) of object `object`.
+  // Object keys: the centre (sphere, box, disk) or base (cylinder, cone) of object `object`, and a
+  // rotation (degrees about x, y, z, applied as the scene's `transform.rotate`: z, then y, then x)
+  // and scale (a number or per axis) about that point, on top of the object's own transform.
   struct ObjectTrack {
     size_t object;
-    std::vector<Key<glm::dvec3>> centers;
+    std::vector<Key<glm::dvec3>> centers, rotations, scales;
   };
   std::vector<ObjectTrack> objectTracks;
   if (a.has("objects")) {
@@ -198,8 +202,17 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
       uint32_t index = track.integer("object", 0, 1u << 24);
       if (index >= base.primitives.size())
         track.fail("object", "the scene has " + std::to_string(base.primitives.size()) + " objects");
-      auto keys = keyObjects(track, "keys", {"frame", "center"});
-      objectTracks.push_back({index, readKeys<glm::dvec3>(keys, "center", [](const JsonObject& k, std::string_view n) { return k.vec3(n); })});
+      auto keys = keyObjects(track, "keys", {"frame", "center", "rotate", "scale"});
+      auto vec = [](const JsonObject& k, std::string_view n) { return k.vec3(n); };
+      auto scale = [](const JsonObject& k, std::string_view n) {
+        glm::dvec3 s = k.raw(n).is_number() ? glm::dvec3(k.number(n)) : k.vec3(n);
+        for (int i = 0; i < 3; ++i)
+          if (!(std::abs(s[i]) >= 1e-30 && std::abs(s[i]) <= 1e30))
+            k.fail(n, "component magnitudes must be in [1e-30, 1e30] (a zero scale collapses the object)");
+        return s;
+      };
+      objectTracks.push_back({index, readKeys<glm::dvec3>(keys, "center", vec), readKeys<glm::dvec3>(keys, "rotate", vec),
+                              readKeys<glm::dvec3>(keys, "scale", scale)});
     }
   }
 
@@ -255,8 +268,24 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
     }
     for (const MaterialTrack& t : materialTracks)
       if (!t.colors.empty()) task.scene.materials[t.material].color = glm::max(interpolate(t.colors, x), glm::dvec3(0));
-    for (const ObjectTrack& t : objectTracks)
-      if (!t.centers.empty()) task.scene.primitives[t.object].center = interpolate(t.centers, x);
+    for (const ObjectTrack& t : objectTracks) {
+      PrimitiveDesc& p = task.scene.primitives[t.object];
+      if (!t.centers.empty()) p.center = interpolate(t.centers, x);
+      if (t.rotations.empty() && t.scales.empty()) continue;
+      glm::dvec3 pivot(base.primitives[t.object].worldFromObject * glm::dvec4(p.center, 1.0));
+      glm::dvec3 r = t.rotations.empty() ? glm::dvec3(0) : interpolate(t.rotations, x);
+      glm::dvec3 s = t.scales.empty() ? glm::dvec3(1) : interpolate(t.scales, x);
+      for (int i = 0; i < 3; ++i)
+        if (!(std::abs(s[i]) >= 1e-30))
+          a.fail("objects", "at frame " + std::to_string(f) + " the interpolated scale of object " +
+                                std::to_string(t.object) + " collapses it");
+      glm::dmat4 m = glm::translate(glm::dmat4(1.0), pivot);
+      m = glm::rotate(m, glm::radians(r.z), glm::dvec3(0, 0, 1));
+      m = glm::rotate(m, glm::radians(r.y), glm::dvec3(0, 1, 0));
+      m = glm::rotate(m, glm::radians(r.x), glm::dvec3(1, 0, 0));
+      m = glm::scale(m, s);
+      p.worldFromObject = glm::translate(m, -pivot) * base.primitives[t.object].worldFromObject;
+    }
     if (!lightTracks.empty()) placeLightShapes(task.scene);  // shapes follow their lights
     if (lightTracks.empty() && objectTracks.empty() && materialTracks.empty()) task.views = animation;  // only the camera moves
     task.output = resolve(job.file, first == last ? pattern : formatFramePath(pattern, f, job.file, a.pointer("output")));

@@ -440,3 +440,32 @@ TEST_F(BatchTest, ContactSheetHoldsEveryFrame) {
 
 }  // namespace
 }  // namespace vkm::test
+
+namespace vkm::test {
+namespace {
+
+// Object keys rotate and scale about the object's centre: frame 1 of a 0 -> 90 degree, 1 -> 2
+// scale animation is the scene with the box rotated 45 degrees and scaled 1.5 by its transform.
+TEST_F(BatchTest, ObjectKeysRotateAndScale) {
+  auto sceneWith = [](const std::string& transform) {
+    return R"({"image": {"width": 40, "height": 30, "samples": 1},
+      "camera": {"position": [2, 2.5, 4], "look_at": [0, 0, 0], "fov": 45},
+      "objects": [{"type": "plane", "point": [0, -1.5, 0]},
+                  {"type": "box", "center": [0, 0, 0], "size": [1.6, 0.4, 0.8])" + transform + R"(}],
+      "lights": [{"type": "point", "position": [2, 4, 3]}]})";
+  };
+  std::string animated = file("animated.json", sceneWith(""));
+  std::string turned = file("turned.json", sceneWith(R"(, "transform": {"rotate": [0, 45, 0], "scale": 1.5})"));
+  std::string job = file("job.json", R"({"animations": [{"scene": ")" + animated + R"(", "output": "f_%d.exr",
+    "frames": [0, 2], "objects": [{"object": 1, "keys": [{"frame": 0, "rotate": [0, 0, 0], "scale": 1},
+                                                        {"frame": 2, "rotate": [0, 90, 0], "scale": 2}]}]}]})");
+  CliRun r = runCli("batch " + job);
+  ASSERT_EQ(r.status, 0) << r.output;
+  CliRun single = runCli("render " + turned + " -o " + (dir / "turned.exr").string());
+  ASSERT_EQ(single.status, 0) << single.output;
+  EXPECT_TRUE(sameImage((dir / "f_1.exr").string(), (dir / "turned.exr").string()));
+  EXPECT_FALSE(sameImage((dir / "f_0.exr").string(), (dir / "f_1.exr").string()));
+}
+
+}  // namespace
+}  // namespace vkm::test
