@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "core/threads.h"
 #include "core/timer.h"
 #include "io/aov_output.h"
@@ -112,11 +113,7 @@ std::vector<AovKind> aovKinds(const FrameTask& t) {
   return kinds;
 }
 
-bool isExr(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".exr";
-}
+bool isExr(const std::string& path) { return lowerExtension(path) == ".exr"; }
 
 // A frame's files: the image (its AOVs as layers of an .exr, else files beside it, as render
 // writes them) with what made it: software, scene, job entry, settings. The date stays the

@@ -11,6 +11,7 @@
 #include "batch/keyframes.h"
 #include "core/error.h"
 #include "io/aov_output.h"
+#include "core/text.h"
 #include "io/atomic_file.h"
 #include "scene/light_shapes.h"
 #include "scene/json_reader.h"
@@ -82,8 +83,7 @@ void applyFrameSettings(const JsonObject& o, FrameTask& task) {
   }
   if (o.has("alpha")) task.alpha = o.boolean("alpha");
   if (task.alpha) {
-    std::string ext = fs::path(task.output).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    std::string ext = lowerExtension(task.output);
     if (!task.output.empty() && ext != ".exr" && ext != ".png")
       o.fail("alpha", task.output + ": '" + ext + "' files have no alpha channel (use .exr or .png)");
   }

@@ -87,11 +87,7 @@ std::string stepImagePath(const RenderOptions& opt) {
   return (out.parent_path() / (out.stem().string() + "_steps.png")).string();
 }
 
-bool isExr(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".exr";
-}
+bool isExr(const std::string& path) { return lowerExtension(path) == ".exr"; }
 
 std::vector<AovKind> aovKinds(const RenderOptions& opt) {
   std::vector<AovKind> kinds;

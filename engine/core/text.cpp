@@ -1,7 +1,10 @@
 #include "core/text.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 #include <vector>
 
 namespace vkm {
@@ -34,6 +37,19 @@ std::string nearestWord(std::string_view word, std::span<const std::string_view>
     }
   }
   return best;
+}
+
+std::string formatNumber(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+std::string lowerExtension(std::string_view path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 std::string printable(std::string_view text) {

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
-#include "scene/json_reader.h"
+#include "core/text.h"
 
 namespace vkm {
 namespace {

@@ -17,16 +17,11 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "io/atomic_file.h"
 
 namespace vkm {
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
 
 // The text the metadata gives, DateTime included where asked (OpenImageIO's EXR writer stamps the
 // current time where none is given, so a reproducible image gets a fixed one).

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace vkm {
 namespace {
@@ -168,8 +169,7 @@ std::string checkMeshFile(const std::string& path) {
                   " MiB limit");
   std::ifstream in(path, std::ios::binary);
   if (!in) bad(path, "cannot read the mesh: " + std::string(std::strerror(errno)));
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string ext = lowerExtension(path);
   if (ext == ".glb") checkGlb(path, in, size);
   if (ext != ".ply") return "";
   std::vector<size_t> foreign = checkPly(path, in, size);

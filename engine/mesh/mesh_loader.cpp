@@ -132,8 +132,7 @@ MaterialDesc classicMaterial(const aiMaterial& m, const LoadContext& ctx) {
   if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) d.name = name.C_Str();
   // Formats without materials (PLY, STL) get Assimp's unnamed stand-in, white with Ka = Ks = 1,
   // which would glow: such meshes take vkmarch's default material instead.
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string ext = lowerExtension(path);
   if ((ext == ".ply" || ext == ".stl") && d.name.empty()) return d;
   aiColor3D kd(0.8f, 0.8f, 0.8f), ka(0, 0, 0), ks(0, 0, 0);
   m.Get(AI_MATKEY_COLOR_DIFFUSE, kd);
@@ -204,8 +203,7 @@ MaterialDesc gltfMaterial(const aiMaterial& m, const LoadContext& ctx) {
 }  // namespace
 
 bool isMeshFile(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string ext = lowerExtension(path);
   if (ext.empty() || ext == ".json") return false;
   return Assimp::Importer().IsExtensionSupported(ext);
 }
@@ -237,8 +235,7 @@ TriangleMesh loadMesh(const std::string& path, const std::string& where) {
   scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                        aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) fail(ErrorKind::Input, path + ": cannot read the mesh: " + importer.GetErrorString());
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string ext = lowerExtension(path);
   bool gltf = ext == ".gltf" || ext == ".glb";
   LoadContext ctx{*scene, path, std::filesystem::path(path).parent_path(), where};
 

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "core/error.h"
 #include "core/text.h"
@@ -37,11 +39,20 @@ glm::dvec3 vector(const glm::dmat4& m, const aiVector3D& v) { return glm::dvec3(
 ModelExtras readModelExtras(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(ErrorKind::Input, path + ": no such model file");
+  // A scene may name one file for its camera, its lights and (a lone model) its scene: Assimp
+  // reads it once per version of the file (path, size and modification time).
+  static std::mutex mutex;
+  static std::map<std::string, ModelExtras> read;
+  auto mtime = std::filesystem::last_write_time(path, ec).time_since_epoch().count();
+  std::string key = path + "\n" + std::to_string(std::filesystem::file_size(path, ec)) + "\n" + std::to_string(mtime);
+  {
+    std::lock_guard lock(mutex);
+    if (auto it = read.find(key); it != read.end()) return it->second;
+  }
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, 0);
   if (!scene || !scene->mRootNode) fail(ErrorKind::Input, path + ": cannot read the model: " + importer.GetErrorString());
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string ext = lowerExtension(path);
   const bool gltf = ext == ".gltf" || ext == ".glb";
 
   ModelExtras extras;
@@ -112,6 +123,8 @@ ModelExtras readModelExtras(const std::string& path) {
       fail(ErrorKind::Input, path + ": light '" + printable(l.mName.C_Str()) + "' has no usable position, direction or colour");
     extras.lights.push_back({l.mName.C_Str(), d});
   }
+  std::lock_guard lock(mutex);
+  read.emplace(key, extras);
   return extras;
 }
 

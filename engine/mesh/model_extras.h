@@ -33,7 +33,8 @@ struct ModelExtras {
   std::vector<ModelLight> lights;
 };
 
-// Throws Error(Input) naming the file when Assimp cannot read it.
+// Throws Error(Input) naming the file when Assimp cannot read it. Each version of a file is read
+// once per process.
 ModelExtras readModelExtras(const std::string& path);
 
 }  // namespace vkm

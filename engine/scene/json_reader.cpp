@@ -31,13 +31,6 @@ std::string jsonTypeName(const Json& j) {
   }
 }
 
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
 Json parseJson(const std::string& text, const std::string& file) {
   try {
     return Json::parse(text);

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/text.h"  // formatNumber, used with every field message
+
 namespace vkm {
 
 using Json = nlohmann::json;
@@ -58,7 +60,6 @@ class JsonObject {
 // Error helper for values outside an object context (array elements, whole documents).
 [[noreturn]] void failAt(const std::string& file, const std::string& pointer, const std::string& reason);
 std::string jsonTypeName(const Json& j);
-std::string formatNumber(double v);
 
 // Scene numbers reach the shader as float in float builds: a magnitude beyond the float range
 // is refused where it is read (not rendered as infinity), and a transform's scale, whose inverse

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <set>
 
+#include "core/text.h"
 #include "mesh/model_extras.h"
 
 namespace vkm {
@@ -24,8 +25,7 @@ Json modelSceneJson(const std::string& modelPath) {
                     {{"type", "directional"}, {"direction", {-0.8, -0.2, -0.3}}, {"intensity", 0.3}, {"shadows", false}}})},
   };
   // Formats that can hold cameras and lights: the file's own replace the defaults.
-  std::string ext = absolute.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::string ext = lowerExtension(absolute.string());
   static const std::set<std::string> withExtras{".gltf", ".glb", ".dae", ".fbx", ".3ds", ".blend", ".x3d", ".lwo"};
   if (withExtras.count(ext)) {
     ModelExtras extras = readModelExtras(file);

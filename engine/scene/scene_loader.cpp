@@ -675,14 +675,15 @@ Json sceneRoot(const std::string& path) { return isMeshFile(path) ? modelSceneJs
 }  // namespace
 
 SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides) {
-  Json root = sceneRoot(path);
-  bool ownCamera = isMeshFile(path) && modelSceneHasCamera(root);
+  const bool model = isMeshFile(path);
+  Json root = model ? modelSceneJson(path) : readJsonFile(path);
+  bool ownCamera = model && modelSceneHasCamera(root);
   applyOverrides(root, overrides, path);
   SceneDesc scene = sceneFromJson(root, path);
   // A lone model's camera looks at all of it, unless the file has its own or the edits place it.
   bool cameraEdited = false;
   for (const SceneOverride& o : overrides) cameraEdited = cameraEdited || o.pointer.rfind("/camera", 0) == 0;
-  if (isMeshFile(path) && !cameraEdited && !ownCamera)
+  if (model && !cameraEdited && !ownCamera)
     scene.camera = framedCamera(scene.camera, sceneBounds(scene), double(scene.width) / double(scene.height));
   return scene;
 }
