@@ -56,6 +56,7 @@ add_library(engine STATIC
   io/heat_map.cpp
   io/aov_output.cpp
   io/contact_sheet.cpp
+  io/video_writer.cpp
   io/image_writer.cpp
   io/step_heat_map.cpp
   io/progress.cpp

@@ -6,12 +6,14 @@
 
 #include "batch/batch_runner.h"
 #include "cli/commands.h"
-#include "core/threads.h"
 #include "cli/number_checks.h"
 #include "cli/stats_json.h"
+#include "core/text.h"
+#include "core/threads.h"
 #include "io/atomic_file.h"
 #include "io/contact_sheet.h"
 #include "io/image_writer.h"
+#include "io/video_writer.h"
 #include "scene/quality_preset.h"
 
 namespace vkm::cli {
@@ -30,6 +32,8 @@ struct BatchCliOptions {
   std::string quality, precision;
   SettingChoice choice;  // --max-error / --budget-ms
   std::string contactSheet;  // --contact-sheet FILE
+  std::string video;         // --video FILE.mp4
+  double fps = 24;           // --fps
 };
 
 int runBatchCommand(const BatchCliOptions& opt) {
@@ -76,12 +80,19 @@ int runBatchCommand(const BatchCliOptions& opt) {
   options.context.validation = validationFromEnvironment();
   if (!opt.summary.empty()) checkWritablePath(opt.summary);
   if (!opt.contactSheet.empty()) checkOutputPath(opt.contactSheet);
+  if (!opt.video.empty()) checkVideoOutput(opt.video);
   BatchResult result = runBatch(job, options);
   if (!opt.contactSheet.empty()) {
     std::vector<std::pair<std::string, std::string>> images;
     for (const FrameRecord& f : result.frames) images.push_back({f.output, std::filesystem::path(f.output).filename().string()});
     writeContactSheet(opt.contactSheet, images);
     std::printf("wrote %s: %zu frames\n", opt.contactSheet.c_str(), images.size());
+  }
+  if (!opt.video.empty()) {
+    std::vector<std::string> files;
+    for (const FrameRecord& f : result.frames) files.push_back(f.output);
+    writeVideo(opt.video, files, opt.fps);
+    std::printf("wrote %s: %zu frames at %s fps\n", opt.video.c_str(), files.size(), formatNumber(opt.fps).c_str());
   }
   double renderSeconds = 0;
   for (const FrameRecord& f : result.frames) renderSeconds += f.ms * 1e-3;
@@ -123,6 +134,10 @@ Command addBatchCommand(CLI::App& app) {
   sub->add_option("--summary", opt->summary, "write a JSON summary (per frame: output, ms, rays, checksum)");
   sub->add_option("--contact-sheet", opt->contactSheet,
                   "also write the frames (this shard's) as thumbnails labelled with their file names on one image");
+  sub->add_option("--video", opt->video,
+                  "also encode the frames (this shard's, in job order) as an H.264 video: .mp4, .mov or .mkv; "
+                  "needs ffmpeg on PATH");
+  sub->add_option("--fps", opt->fps, "frames a second of --video")->check(finiteRange(0.1, 1000.0))->capture_default_str();
   sub->add_option("--device", opt->device, "auto, cpu or a device index");
   sub->add_option("--view-batching", opt->viewBatching,
                   "small camera-only frames many to a frame: on, off, auto (on for GPUs, off for CPU devices)")

@@ -438,6 +438,46 @@ TEST_F(BatchTest, ContactSheetHoldsEveryFrame) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(b.avg[size_t(c)], a.avg[size_t(c)], 0.02) << c;
 }
 
+// --video: the frames in job order as H.264 at --fps, decoded back by ffmpeg; a container it
+// does not write is refused before anything renders.
+TEST_F(BatchTest, VideoHoldsEveryFrameInOrder) {
+  if (std::system("command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null") != 0)
+    GTEST_SKIP() << "ffmpeg is not installed (cmake/setup.sh installs it)";
+  std::string job = file("job.json", animationJob(scenes, 5, "png"));
+  fs::path gif = dir / "v.gif";
+  CliRun refused = runCli("batch " + job + " --video " + gif.string());
+  EXPECT_EQ(refused.status, 1);
+  EXPECT_NE(refused.output.find("v.gif: a video is written as .mp4, .mov or .mkv"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(dir / "frames"));
+  fs::path video = dir / "v.mp4";
+  CliRun r = runCli("batch " + job + " --video " + video.string() + " --fps 10");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::string probe = (dir / "probe.txt").string();
+  ASSERT_EQ(std::system(("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                         "stream=width,height,nb_read_frames,r_frame_rate,codec_name -of csv=p=0 " +
+                         video.string() + " > " + probe)
+                            .c_str()),
+            0);
+  std::string streams;
+  std::getline(std::ifstream(probe), streams);
+  EXPECT_EQ(streams, "h264,48,32,10/1,5");
+  // Frame 3 of the video is frame 3 of the job, up to H.264's loss (means within 2 %).
+  fs::path decoded = dir / "decoded_3.png";
+  ASSERT_EQ(std::system(("ffmpeg -v error -y -i " + video.string() + " -vf 'select=eq(n\\,3)' -frames:v 1 " +
+                         decoded.string())
+                            .c_str()),
+            0);
+  OIIO::ImageBuf want((dir / "frames/f_003.png").string()), got(decoded.string());
+  OIIO::ImageBufAlgo::PixelStats a = OIIO::ImageBufAlgo::computePixelStats(want);
+  OIIO::ImageBufAlgo::PixelStats b = OIIO::ImageBufAlgo::computePixelStats(got);
+  ASSERT_EQ(got.spec().width, 48);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(b.avg[size_t(c)], a.avg[size_t(c)], 0.02) << c;
+  OIIO::ImageBuf other((dir / "frames/f_000.png").string());
+  OIIO::ImageBufAlgo::CompareResults same = OIIO::ImageBufAlgo::compare(got, want, 0.1f, 0.1f);
+  OIIO::ImageBufAlgo::CompareResults first = OIIO::ImageBufAlgo::compare(got, other, 0.1f, 0.1f);
+  EXPECT_LT(same.meanerror, first.meanerror);  // and not frame 0
+}
+
 }  // namespace
 }  // namespace vkm::test
 
