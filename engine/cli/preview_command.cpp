@@ -20,8 +20,9 @@ Command addPreviewCommand(CLI::App& app) {
       ->check(CLI::IsMember({"1", "2", "3", "4", "draft", "preview", "final", "reference"}));
   sub->add_option("--snapshot", opt->snapshot, "where P writes the accumulated image, numbered: FILE_0001.png, FILE_0002.png, ... (.png, .exr, ...)")
       ->capture_default_str();
+  sub->add_flag("--show-help", opt->showHelp, "start with the key help and status drawn over the view (H toggles it)");
   sub->add_option("--frames", opt->frames, "render this many frames, then exit (scripted runs)");
-  sub->add_option("--screenshot", opt->screenshot, "write what the window shows, then exit: after --frames N frames, or without --frames once the view has converged (PNG)");
+  sub->add_option("--screenshot", opt->screenshot, "write the rendered view (the help overlay left out), then exit: after --frames N frames, or without --frames once the view has converged (PNG)");
   sub->add_option("--orbit", opt->orbitDegrees, "scripted: orbit this many degrees a frame ...");
   sub->add_option("--orbit-frames", opt->orbitFrames, "... during the first N frames");
   sub->add_option("--resize-at", opt->resizeAtFrame, "scripted: resize the window at this frame ...");

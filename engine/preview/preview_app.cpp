@@ -19,6 +19,7 @@
 #include "io/atomic_file.h"
 #include "io/image_writer.h"
 #include "preview/camera_controller.h"
+#include "preview/help_overlay.h"
 #include "preview/swapchain.h"
 #include "render/renderer.h"
 #include "scene/quality_preset.h"
@@ -29,9 +30,20 @@
 namespace vkm {
 namespace {
 
-constexpr const char* kHelp =
-    "vkmarch preview keys: left drag orbit | middle drag or shift+left pan | wheel dolly | WASD QE fly |\n"
-    "  R reset camera | F frame scene | 1-4 quality | P save image | C print camera | H help | Esc quit\n";
+// The keys, as the overlay lists them (and the terminal, once at start).
+const std::vector<std::string> kKeys = {
+    "left drag: orbit      middle drag, shift+left drag: pan      wheel: dolly",
+    "W A S D: fly      Q E: down, up",
+    "R: reset camera      F: frame the scene",
+    "1 2 3 4: quality (1, 16, the scene's, 4x its samples)",
+    "P: save the image (numbered)      C: print the camera as JSON",
+    "H: hide this help      Esc: quit",
+};
+
+void printKeys() {
+  std::fprintf(stderr, "vkmarch preview keys: (H shows them over the view)\n");
+  for (const std::string& k : kKeys) std::fprintf(stderr, "  %s\n", k.c_str());
+}
 
 // Linear float to 8-bit sRGB through a table (4096 steps over [0, 1]).
 class SrgbEncoder {
@@ -199,7 +211,16 @@ int runPreview(const PreviewOptions& options) {
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(window, &fbw, &fbh);
   auto swapchain = std::make_unique<Swapchain>(ctx, surface, uint32_t(fbw), uint32_t(fbh));
-  std::fprintf(stderr, "%s", kHelp);
+  printKeys();
+  // The help overlay needs a device that draws on the window's images; without one, H prints.
+  std::unique_ptr<HelpOverlay> overlay;
+  if (swapchain->drawable()) {
+    try {
+      overlay = std::make_unique<HelpOverlay>(ctx, window, *swapchain);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "vkmarch preview: no help overlay: %s\n", e.what());
+    }
+  }
 
   SrgbEncoder srgb;
   CameraController controller;
@@ -208,7 +229,11 @@ int runPreview(const PreviewOptions& options) {
   int quality = std::clamp(options.quality, 1, 4);
   std::unique_ptr<Renderer> full, draft;
   uint32_t accumulated = 0, target = targetSamples(quality, scene);
-  bool needRebuild = true, showHelp = false;
+  bool needRebuild = true, showHelp = options.showHelp;
+  // Frames presented since H was last pressed: a converged view is presented again for a toggle,
+  // twice for a shown overlay (imgui sizes a new window on its first frame and draws it on the next).
+  uint32_t overlayFrames = 0;
+  auto overlayPending = [&] { return overlayFrames < (overlay && showHelp ? 2u : 1u); };
   std::string status;  // a reload error, shown in the title until the scene loads again
   double lastMtime = options.scene.empty() ? 0 : modificationTime(options.scene);
   Stopwatch clock, sinceMove, sinceCheck;
@@ -306,7 +331,8 @@ int runPreview(const PreviewOptions& options) {
     }
     if (pressed(GLFW_KEY_H)) {
       showHelp = !showHelp;
-      std::fprintf(stderr, "%s", kHelp);
+      overlayFrames = 0;
+      if (!overlay) printKeys();
     }
     if (pressed(GLFW_KEY_C)) {
       const CameraDesc& c = controller.camera();
@@ -397,12 +423,28 @@ int runPreview(const PreviewOptions& options) {
       shown = full->renderSamples(accumulated, accumulated + 1);
       ++accumulated;
       if (accumulated == target) convergedAfter = clock.ms() * 1e-3 - refineStart;
-    } else if (!options.frames && !(screenshotAtConvergence && presented > 0)) {
+    } else if (!options.frames && !(screenshotAtConvergence && presented > 0) && !overlayPending()) {
       glfwWaitEventsTimeout(0.05);  // converged: nothing to do until something changes
       continue;
     }
     encode(shown, uint32_t(fbw), uint32_t(fbh), swapchain->bgr(), srgb, pixels);
-    if (!swapchain->present(pixels, uint32_t(fbw), uint32_t(fbh))) std::fprintf(stderr, "vkmarch preview: swapchain recreated\n");
+    Swapchain::Overlay drawOverlay;
+    if (overlay && showHelp) {
+      char line[3][512];
+      std::snprintf(line[0], sizeof line[0], "%s | %s", scene.file.empty() ? "built-in scene" : scene.file.c_str(),
+                    ctx.info().name.c_str());
+      std::snprintf(line[1], sizeof line[1], "last frame %.0f ms (%.1f fps) | %u/%u samples | %s | quality %d",
+                    frameMs, frameMs > 0 ? 1e3 / frameMs : 0.0, accumulated, target,
+                    drafting ? "draft (moving)" : accumulated >= target ? "converged" : "refining", quality);
+      std::snprintf(line[2], sizeof line[2], "%s", status.empty() ? "" : ("reload failed: " + status).c_str());
+      std::vector<std::string> state = {line[0], line[1]};
+      if (!status.empty()) state.push_back(line[2]);
+      overlay->build(kKeys, state);
+      drawOverlay = [&](VkCommandBuffer cmd, uint32_t index) { overlay->record(cmd, index); };
+    }
+    ++overlayFrames;
+    if (!swapchain->present(pixels, uint32_t(fbw), uint32_t(fbh), drawOverlay))
+      std::fprintf(stderr, "vkmarch preview: swapchain recreated\n");
     ++presented;
     frameMs = frameWatch.ms();
 
@@ -415,7 +457,7 @@ int runPreview(const PreviewOptions& options) {
     char title[512];
     std::snprintf(title, sizeof title, "vkmarch preview | %s | %.1f fps, %.0f ms | %u/%u samples | %s q%d | %s%s%s",
                   scene.file.c_str(), fps, frameMs, accumulated, target, drafting ? "draft" : "refining", quality,
-                  ctx.info().name.c_str(), showHelp ? " | keys: see terminal" : " | H: help",
+                  ctx.info().name.c_str(), showHelp ? "" : " | H: help",
                   status.empty() ? "" : (" | ERROR: " + status).c_str());
     glfwSetWindowTitle(window, title);
 

@@ -16,6 +16,7 @@ struct PreviewOptions {
   std::string device = "auto";
   int quality = 3;                // 1 draft, 2 sixteen samples, 3 the scene's samples, 4 four times those
   std::string preset;             // a quality preset (draft, preview, final, reference) applied to the scene
+  bool showHelp = false;          // start with the help overlay shown (H toggles it)
   // Scripted runs: render `frames` frames then exit, writing what the window shows to `screenshot`.
   uint32_t frames = 0;
   std::string screenshot;

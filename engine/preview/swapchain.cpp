@@ -66,13 +66,16 @@ void Swapchain::create(uint32_t width, uint32_t height) {
   info.imageColorSpace = chosen.colorSpace;
   info.imageExtent = extent_;
   info.imageArrayLayers = 1;
-  info.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  drawable_ = caps.supportedUsageFlags & VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+  info.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | (drawable_ ? VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT : 0);
   info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.preTransform = caps.currentTransform;
   info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
   info.presentMode = VK_PRESENT_MODE_FIFO_KHR;  // always available
   info.clipped = VK_TRUE;
   VKM_CHECK(vkCreateSwapchainKHR(ctx_.device(), &info, nullptr, &swapchain_));
+  format_ = chosen.format;
+  minImageCount_ = info.minImageCount;
   VKM_CHECK(vkGetSwapchainImagesKHR(ctx_.device(), swapchain_, &count, nullptr));
   images_.resize(count);
   VKM_CHECK(vkGetSwapchainImagesKHR(ctx_.device(), swapchain_, &count, images_.data()));
@@ -99,7 +102,7 @@ void Swapchain::recreate(uint32_t width, uint32_t height) {
   ++recreations_;
 }
 
-bool Swapchain::present(const std::vector<uint8_t>& pixels, uint32_t width, uint32_t height) {
+bool Swapchain::present(const std::vector<uint8_t>& pixels, uint32_t width, uint32_t height, const Overlay& overlay) {
   if (width != extent_.width || height != extent_.height) {
     recreate(width, height);
     return false;
@@ -132,13 +135,17 @@ bool Swapchain::present(const std::vector<uint8_t>& pixels, uint32_t width, uint
   copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
   copy.imageExtent = {extent_.width, extent_.height, 1};
   vkCmdCopyBufferToImage(cmd_, staging_.handle(), images_[index], VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
-  VkImageMemoryBarrier toPresent = toCopy;
-  toPresent.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-  toPresent.dstAccessMask = 0;
-  toPresent.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-  toPresent.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-  vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 0, 0, nullptr, 0,
-                       nullptr, 1, &toPresent);
+  if (overlay) {
+    overlay(cmd_, index);
+  } else {
+    VkImageMemoryBarrier toPresent = toCopy;
+    toPresent.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    toPresent.dstAccessMask = 0;
+    toPresent.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    toPresent.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 0, 0, nullptr,
+                         0, nullptr, 1, &toPresent);
+  }
   VKM_CHECK(vkEndCommandBuffer(cmd_));
 
   VkPipelineStageFlags wait = VK_PIPELINE_STAGE_TRANSFER_BIT;

@@ -5,6 +5,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "vulkan/resources.h"
@@ -24,10 +25,19 @@ class Swapchain {
   uint32_t height() const { return extent_.height; }
   bool bgr() const { return bgr_; }  // byte order of the images: B, G, R, A
   uint32_t recreations() const { return recreations_; }
+  VkFormat format() const { return format_; }
+  const std::vector<VkImage>& images() const { return images_; }
+  uint32_t minImageCount() const { return minImageCount_; }
+  bool drawable() const { return drawable_; }  // the images can be colour attachments (an overlay)
 
-  // Presents `rgba` (width() x height() x 4 bytes, sRGB-encoded, in the images' byte order).
-  // Returns false when the swapchain had to be recreated for `width` x `height` instead.
-  bool present(const std::vector<uint8_t>& pixels, uint32_t width, uint32_t height);
+  // Records more work onto the acquired image: `index` in TRANSFER_DST_OPTIMAL with the pixels
+  // written; it must leave the image in PRESENT_SRC_KHR.
+  using Overlay = std::function<void(VkCommandBuffer cmd, uint32_t index)>;
+
+  // Presents `rgba` (width() x height() x 4 bytes, sRGB-encoded, in the images' byte order), with
+  // `overlay` drawn over it when given. Returns false when the swapchain had to be recreated for
+  // `width` x `height` instead.
+  bool present(const std::vector<uint8_t>& pixels, uint32_t width, uint32_t height, const Overlay& overlay = {});
   void recreate(uint32_t width, uint32_t height);
 
  private:
@@ -39,6 +49,9 @@ class Swapchain {
   VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
   VkExtent2D extent_{};
   bool bgr_ = true;
+  VkFormat format_ = VK_FORMAT_UNDEFINED;
+  uint32_t minImageCount_ = 2;
+  bool drawable_ = false;
   std::vector<VkImage> images_;
   Buffer staging_;
   VkSemaphore acquired_ = VK_NULL_HANDLE;

@@ -78,3 +78,40 @@ run preview "$scenes/spheres.json" --width 160 --height 90 --screenshot "$work/c
   { echo "preview_test: converging run failed"; cat "$work/5.log"; exit 1; }
 grep -q "wrote .*converged.png" "$work/5.log" || { echo "preview_test: no screenshot at convergence"; cat "$work/5.log"; exit 1; }
 echo "preview_test: --screenshot alone wrote the converged view and exited"
+
+# 6. H draws the key help and status over the view (imgui through Vulkan, no validation message)
+#    and takes it away again: the screen's top-left corner, read with xwd, changes when the overlay
+#    is shown and is the plain view again when it is hidden.
+command -v xwd >/dev/null && command -v ffmpeg >/dev/null ||
+  { echo "preview_test: xwd or ffmpeg missing (cmake/setup.sh installs x11-apps and ffmpeg)"; exit 1; }
+display=":$((901 + $$ % 800))"   # a display of its own: the last one's lock may outlive it a moment
+setsid Xvfb "$display" -screen 0 1280x800x24 -nolisten tcp >/dev/null 2>&1 &
+xvfb=$!
+for _ in $(seq 1 50); do DISPLAY=$display xdotool getmouselocation >/dev/null 2>&1 && break; sleep 0.1; done
+DISPLAY=$display setsid "$vkmarch" preview "$scenes/spheres.json" --width 480 --height 270 > "$work/6.out" 2> "$work/6.log" &
+pid=$!
+for _ in $(seq 1 100); do grep -q "keys:" "$work/6.log" 2>/dev/null && break; sleep 0.1; done
+window=""
+for _ in $(seq 1 100); do window=$(DISPLAY=$display xdotool search --name "vkmarch preview" 2>/dev/null | head -1 || true); [ -n "$window" ] && break; sleep 0.1; done
+[ -n "$window" ] || { echo "preview_test: no preview window"; cat "$work/6.log"; exit 1; }
+grab() {  # the window's corner where the overlay sits, as PNG
+  DISPLAY=$display xdotool windowmove --sync "$window" 0 0 >/dev/null 2>&1 || true
+  DISPLAY=$display xwd -root -silent > "$work/screen.xwd"
+  ffmpeg -v error -y -i "$work/screen.xwd" -vf crop=300:120:20:20 "$1"
+}
+sleep 3
+grab "$work/plain.png"
+DISPLAY=$display xdotool key --window "$window" h
+sleep 2
+grab "$work/help.png"
+DISPLAY=$display xdotool key --window "$window" h
+sleep 2
+grab "$work/hidden.png"
+stop $pid $xvfb; wait $pid 2>/dev/null || true
+if grep -qi "validation\|no help overlay" "$work/6.log"; then echo "preview_test: overlay messages"; cat "$work/6.log"; exit 1; fi
+oiiotool "$work/plain.png" "$work/hidden.png" --fail 0.004 --diff > "$work/diff6.log" ||
+  { echo "preview_test: hiding the help did not restore the view"; cat "$work/diff6.log"; exit 1; }
+if oiiotool "$work/plain.png" "$work/help.png" --fail 0.05 --failpercent 10 --diff > "$work/diff6.log"; then
+  echo "preview_test: H drew no help over the view"; cat "$work/diff6.log"; exit 1
+fi
+echo "preview_test: H showed the help overlay and hid it again"
