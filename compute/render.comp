@@ -88,7 +88,7 @@ void main() {
                           max(counted.w, gSdfMaxSteps));
 #endif
 #if VKM_AOVS
-  writeAovs(index, params.firstPass != 0u);
+  writeAovs(index, params.firstPass != 0u, gAov);
 #endif
   if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);
   if (clamped != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_CLAMPED], clamped);

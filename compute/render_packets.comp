@@ -69,6 +69,10 @@ void main() {
     rays[k] = 0u;
   }
   uint nonFinite = 0u, clamped = 0u;
+#if VKM_AOVS
+  AovSum aov[N];
+  [[unroll]] for (int k = 0; k < N; ++k) aov[k] = kNoAovs;
+#endif
 #if VKM_ONE_SAMPLE_PASS
   {  // one sample a dispatch (CPU devices): no sample loop, as in render.comp
     uint s = params.sampleBegin;
@@ -90,7 +94,11 @@ void main() {
     bool shaded[N], anyShaded = false;
     [[unroll]] for (int k = 0; k < N; ++k) {
       shaded[k] = hit[k].primitive != VKM_NO_HIT;
+#if VKM_TRANSPARENT_BACKGROUND
+      radiance[k] = vec3r(0);  // alpha 0 there: the background is left to the compositor
+#else
       radiance[k] = vec3r(scene.background.rgb);
+#endif
       anyShaded = anyShaded || shaded[k];
     }
     // A loop run once or not at all, not an `if`: llvmpipe runs both sides of every `if` under a
@@ -99,6 +107,9 @@ void main() {
       [[unroll]] for (int k = 0; k < N; ++k) {
         if (!shaded[k]) continue;
         cameraHitShading(camera[k], hit[k], surf[k], viewDir[k], n[k], mat[k]);
+#if VKM_AOVS
+        addPrimaryHit(aov[k], camera[k], hit[k], surf[k], n[k], mat[k]);
+#endif
         radiance[k] = unlitTerm(mat[k], n[k]);
         shadowOrigin[k] = shadowRayOrigin(camera[k], hit[k], surf[k], n[k]);
       }
@@ -156,6 +167,9 @@ void main() {
     uint index = pixel[k].y * scene.imageWidth + pixel[k].x;
     vec4 previous = params.firstPass != 0u ? vec4(0) : accumulator[index];
     accumulator[index] = storableSum(previous + vec4(vec3(sum[k]), float(rays[k])), clamped);
+#if VKM_AOVS
+    writeAovs(index, params.firstPass != 0u, aov[k]);
+#endif
   }
   if (nonFinite != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE], nonFinite);
   if (clamped != 0u) atomicAdd(counters[params.counterSlot * VKM_COUNTER_COUNT + VKM_COUNTER_CLAMPED], clamped);

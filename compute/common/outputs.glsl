@@ -43,8 +43,10 @@ layout(std430, set = 0, binding = VKM_BINDING_REFINE_LIST) readonly buffer Refin
 #endif
 
 #if VKM_AOVS
-// Adds this invocation's samples (gAov*) to the pixel's sums; the first pass overwrites them.
-void writeAovs(uint index, bool firstPass) {
+#include "../scene/aov.glsl"
+
+// Adds one pixel's sums of this invocation's samples to its AOV sums; the first pass overwrites them.
+void writeAovs(uint index, bool firstPass, AovSum sum) {
   uint base = 3u * index;
   vec4 a = vec4(0), b = vec4(0), c = vec4(0);
   if (!firstPass) {
@@ -53,9 +55,9 @@ void writeAovs(uint index, bool firstPass) {
     c = aovs[base + 2u];
   }
   uint id = floatBitsToUint(c.w);
-  aovs[base] = vec4(a.xyz + gAovPosition, a.w + float(gAovHits));
-  aovs[base + 1u] = vec4(b.xyz + gAovNormal, b.w + gAovDepth);
-  aovs[base + 2u] = vec4(c.rgb + gAovAlbedo, uintBitsToFloat(id != 0u ? id : gAovId));
+  aovs[base] = vec4(a.xyz + sum.position, a.w + float(sum.hits));
+  aovs[base + 1u] = vec4(b.xyz + sum.normal, b.w + sum.depth);
+  aovs[base + 2u] = vec4(c.rgb + sum.albedo, uintBitsToFloat(id != 0u ? id : sum.id));
 }
 #endif
 

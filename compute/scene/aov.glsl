@@ -10,18 +10,30 @@
 #if VKM_AOVS
 #include "surface.glsl"
 
-vec3 gAovPosition = vec3(0), gAovNormal = vec3(0), gAovAlbedo = vec3(0);
-float gAovDepth = 0.0;
-uint gAovHits = 0u, gAovId = 0u;
+// One pixel's sums over the samples an invocation traces.
+struct AovSum {
+  vec3 position, normal, albedo;
+  float depth;
+  uint hits, id;
+};
+
+const AovSum kNoAovs = AovSum(vec3(0), vec3(0), vec3(0), 0.0, 0u, 0u);
 
 // A sample's camera ray met `hit` (n: the shading normal facing the camera; mat: textured).
+void addPrimaryHit(inout AovSum a, Ray ray, Hit hit, Surface surf, vec3r n, Material mat) {
+  a.position += vec3(surf.position);
+  a.normal += vec3(n);
+  a.depth += float(hit.t * length(ray.direction));
+  a.albedo += vec3(mat.colorAmbient.rgb);
+  if (a.hits == 0u) a.id = hit.primitive + 1u;
+  ++a.hits;
+}
+
+// render.comp's invocation traces one pixel: its sums, for the hit sites deep in the tracer.
+AovSum gAov = kNoAovs;
+
 void recordPrimaryHit(Ray ray, Hit hit, Surface surf, vec3r n, Material mat) {
-  gAovPosition += vec3(surf.position);
-  gAovNormal += vec3(n);
-  gAovDepth += float(hit.t * length(ray.direction));
-  gAovAlbedo += vec3(mat.colorAmbient.rgb);
-  if (gAovHits == 0u) gAovId = hit.primitive + 1u;
-  ++gAovHits;
+  addPrimaryHit(gAov, ray, hit, surf, n, mat);
 }
 #endif
 #endif

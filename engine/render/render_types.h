@@ -28,7 +28,7 @@ struct RenderSettings {
   // variant of its own, so renders without it pay nothing.
   bool sdfStats = false;
   // Auxiliary outputs per pixel (RenderedImage::aovs): what camera rays meet, and the coverage. A
-  // shader variant of its own, ray by ray (no mesh packets).
+  // shader variant of its own (mesh packets too, where the scene takes them).
   bool aovs = false;
   // Camera rays that miss add nothing to the colour (with aovs: an alpha channel, premultiplied).
   bool transparentBackground = false;

@@ -58,8 +58,7 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
 
 bool packetsFit(const FeatureSet& f) {
   return f.meshes && !f.meshRayQuery && f.meshTexels && f.precision == Precision::Float &&
-         !f.reflection && !f.transparency && f.sdfCode.empty() && !f.warnLights && !f.multiView && !f.sdfStats &&
-         !f.aovs;
+         !f.reflection && !f.transparency && f.sdfCode.empty() && !f.warnLights && !f.multiView && !f.sdfStats;
 }
 
 FeatureSet uberFeatures(FeatureSet f) {

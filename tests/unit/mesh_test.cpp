@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <set>
 
 #include "core/error.h"
 #include "mesh/mesh_generator.h"
@@ -272,8 +273,9 @@ TEST_F(MeshTest, FlatTriangleHasTheClosedFormRadiance) {
 // The packet render pass (render_packets.comp) against the ray-by-ray one, on scenes it takes:
 // `json` rendered both ways counts the same rays and gives every pixel the same colour, bit for
 // bit (same box and triangle tests; a ray meeting two triangles at exactly the same t could pick
-// either, which these scenes do not have); `minCovered` pixels in 1000 show the orange mesh.
-void expectPacketsMatchRayByRay(const std::string& json, size_t minCovered) {
+// either, which these scenes do not have); `minCovered` pixels in 1000 show the orange mesh. With
+// `aovs`, also every auxiliary output and alpha (a transparent background), bit for bit.
+void expectPacketsMatchRayByRay(const std::string& json, size_t minCovered, bool aovs = false) {
   SceneDesc scene = parseScene(json, "<test>");
   RenderedImage images[2];
   FrameStats stats[2];
@@ -281,6 +283,7 @@ void expectPacketsMatchRayByRay(const std::string& json, size_t minCovered) {
     RenderSettings settings;
     settings.progress = false;
     settings.meshPackets = k == 0;
+    settings.aovs = settings.transparentBackground = aovs;
     Renderer renderer(gpu(), scene, settings);
     if (k == 0 && !renderer.setupStats().meshPackets) GTEST_SKIP() << "no 8-lane subgroups on " << gpu().info().name;
     EXPECT_EQ(renderer.setupStats().meshPackets, k == 0);
@@ -300,12 +303,25 @@ void expectPacketsMatchRayByRay(const std::string& json, size_t minCovered) {
   for (size_t i = 0; i < images[0].rgb.size(); i += 3) covered += images[0].rgb[i] > 1.3f * images[0].rgb[i + 2];
   EXPECT_EQ(differ, 0u) << "largest difference " << worst;
   EXPECT_GT(covered * 1000, images[0].rgb.size() / 3 * minCovered);
+  if (!aovs) return;
+  const AovImage &a = images[0].aovs, &b = images[1].aovs;
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a.position, b.position);
+  EXPECT_EQ(a.normal, b.normal);
+  EXPECT_EQ(a.depth, b.depth);
+  EXPECT_EQ(a.albedo, b.albedo);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.alpha, b.alpha);
+  std::set<uint32_t> ids(a.id.begin(), a.id.end());
+  EXPECT_GE(ids.size(), 3u);  // the background (0), the floor and at least one mesh instance
+  EXPECT_TRUE(ids.count(0u));
 }
 
 // One transformed mesh instance over an analytic floor, an analytic occluder, a point, a spot and
-// a directional light, two samples a pixel, an image whose size is no multiple of the 8 x 4 packet.
+// a directional light, two samples a pixel, an image whose size is no multiple of the 8 x 4 packet;
+// the colour alone, then with the AOVs and alpha.
 TEST_F(MeshTest, PacketsRenderWhatRayByRayRenders) {
-  expectPacketsMatchRayByRay(R"({
+  const std::string scene = R"({
     "image": {"width": 101, "height": 67, "samples": 2},
     "camera": {"position": [0, 1.5, 5], "look_at": [0, 0.3, 0], "fov": 45},
     "background": [0.05, 0.05, 0.08], "ambient": 0.2,
@@ -319,8 +335,9 @@ TEST_F(MeshTest, PacketsRenderWhatRayByRayRenders) {
     "lights": [{"type": "point", "position": [2, 4, 3], "intensity": 0.8, "attenuation": [1, 0.05, 0.01]},
                {"type": "spot", "position": [-2, 3, 2], "direction": [0.5, -0.8, -0.4], "intensity": 0.6,
                 "angle": 40, "exponent": 2},
-               {"type": "directional", "direction": [-0.3, -1, -0.5], "intensity": 0.3}]})",
-                             50);
+               {"type": "directional", "direction": [-0.3, -1, -0.5], "intensity": 0.3}]})";
+  expectPacketsMatchRayByRay(scene, 50);
+  expectPacketsMatchRayByRay(scene, 50, true);  // with every AOV and alpha
 }
 
 // Several instances (one mesh twice, one with a material override, another mesh scaled

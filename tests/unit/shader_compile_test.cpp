@@ -23,6 +23,7 @@ FeatureSet allFeatures(Precision precision) {
   f.fresnel.fill(true);
   f.textures.fill(true);
   f.imageTextures = 3;
+  f.aovs = f.transparentBackground = true;
   // Every SDF node kind, generated as for a scene.
   SceneDesc scene = parseScene(R"({"objects": [{"type": "sdf", "shape": {"type": "smooth_union", "k": 0.2, "children": [
       {"type": "sphere"}, {"type": "box"}, {"type": "round_box", "size": 1, "radius": 0.1}, {"type": "torus"},
