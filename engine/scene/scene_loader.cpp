@@ -680,11 +680,22 @@ SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides) {
   bool ownCamera = model && modelSceneHasCamera(root);
   applyOverrides(root, overrides, path);
   SceneDesc scene = sceneFromJson(root, path);
-  // A lone model's camera looks at all of it, unless the file has its own or the edits place it.
-  bool cameraEdited = false;
-  for (const SceneOverride& o : overrides) cameraEdited = cameraEdited || o.pointer.rfind("/camera", 0) == 0;
-  if (model && !cameraEdited && !ownCamera)
-    scene.camera = framedCamera(scene.camera, sceneBounds(scene), double(scene.width) / double(scene.height));
+  // A lone model's camera looks at all of it, unless the file has its own. Edits apply on top: an
+  // edited position still looks at the model's centre, an edited look_at is seen from the framed
+  // distance, edited fov and up are framed with, and both placed is the user's camera as written.
+  if (model && !ownCamera) {
+    auto edited = [&](const std::string& field) {
+      for (const SceneOverride& o : overrides)
+        if (o.pointer == "/camera" || o.pointer == "/camera/" + field || o.pointer.rfind("/camera/" + field + "/", 0) == 0)
+          return true;
+      return false;
+    };
+    const bool position = edited("position"), lookAt = edited("look_at");
+    CameraDesc framed = framedCamera(scene.camera, sceneBounds(scene), double(scene.width) / double(scene.height));
+    if (!position && !lookAt) scene.camera = framed;
+    else if (!position) scene.camera.position = scene.camera.lookAt + (framed.position - framed.lookAt);
+    else if (!lookAt) scene.camera.lookAt = framed.lookAt;
+  }
   return scene;
 }
 

@@ -135,13 +135,27 @@ TEST_F(ModelImportTest, AModelFileRendersFramedWithoutAScene) {
     EXPECT_NEAR((box[0] + box[2]) * 0.5, w * 0.5, 0.15 * w);
     EXPECT_NEAR((box[1] + box[3]) * 0.5, h * 0.5, 0.15 * h);
   }
-  // Edits apply to a model's scene; a camera edit turns the framing off.
+  // Edits apply on top of the framed camera: a placed camera is where it is put and still looks at
+  // the model's centre; both placed, the camera is as written (looking at the origin, off the model).
   fs::path edited = dir / "e.exr";
-  CliRun r = runCli("render " + (kModels / "OBJ/spider.obj").string() +
-                    " --width 160 --height 90 --spp 1 --alpha --set /camera/position=[0,0,100000] -o " + edited.string());
+  const std::string spider = (kModels / "OBJ/spider.obj").string() + " --width 160 --height 90 --spp 1 --alpha ";
+  CliRun r = runCli("render " + spider + "--set /camera/position=[0,0,4000] -o " + edited.string());
   ASSERT_EQ(r.status, 0) << r.output;
   auto box = coveredBox(channel(edited, "A"), 160, 90);
-  EXPECT_LT(box[2] - box[0], 16) << "seen from 1e5 away, the spider is small";
+  EXPECT_LT(box[2] - box[0], 16) << "seen from 4000 away, the spider is small";
+  EXPECT_NEAR((box[0] + box[2]) * 0.5, 80, 4) << "and in the middle";
+  EXPECT_NEAR((box[1] + box[3]) * 0.5, 45, 4);
+  fs::path above = dir / "above.exr";
+  r = runCli("render " + spider + "--set /camera/position=[0,400,1] -o " + above.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  box = coveredBox(channel(above, "A"), 160, 90);
+  EXPECT_NEAR((box[0] + box[2]) * 0.5, 80, 0.15 * 160) << "seen from above, the spider is in the middle";
+  EXPECT_NEAR((box[1] + box[3]) * 0.5, 45, 0.15 * 90);
+  fs::path aside = dir / "aside.exr";
+  r = runCli("render " + spider + "--set /camera/position=[0,400,1] --set /camera/look_at=[300,400,1] -o " + aside.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::vector<float> empty = channel(aside, "A");
+  EXPECT_EQ(*std::max_element(empty.begin(), empty.end()), 0.0f) << "looking away from the model, nothing is hit";
 }
 
 TEST_F(ModelImportTest, FrameFitsAnySceneInView) {
