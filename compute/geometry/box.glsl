@@ -39,4 +39,19 @@ vec3r boxNormal(Box box, vec3r p) {
   return vec3r(0, 0, s.z);
 }
 
+real intersectBoxAround(Ray ray, Box box, real tMin, real tMax) { return intersectBox(ray, box, tMin, tMax); }
+
+real boxCurvature(Box box, vec3r p, vec3r n) { return R(0.0); }
+
+// Per face, the two face coordinates mapped onto [0, 1].
+vec2 boxUv(Box box, vec3 p, vec3 n, out float density) {
+  vec3 lo = vec3(box.boxMin.xyz), hi = vec3(box.boxMax.xyz);
+  vec3 q = (p - lo) / (hi - lo);
+  density = 1.0 / min(hi.x - lo.x, min(hi.y - lo.y, hi.z - lo.z));
+  vec3 a = abs(n);
+  if (a.x >= a.y && a.x >= a.z) return q.zy;
+  if (a.y >= a.z) return q.xz;
+  return q.xy;
+}
+
 #endif

@@ -69,4 +69,21 @@ vec3r coneNormal(Cone cone, vec3r p) {
   return normalize(radial / rho - k * axis);
 }
 
+real intersectConeAround(Ray ray, Cone cone, real tMin, real tMax) { return intersectCone(ray, cone, tMin, tMax); }
+
+// The side: half of cos(slope) / rho at the point; the caps are flat.
+real coneCurvature(Cone cone, vec3r p, vec3r n) {
+  vec3r axis = vec3r(cone.axisHeight.xyz);
+  if (all(equal(n, axis)) || all(equal(n, -axis))) return R(0.0);
+  vec3r o = p - vec3r(cone.baseRadius.xyz);
+  real rho = length(o - dot(o, axis) * axis);
+  return R(0.5) * length(n - dot(n, axis) * axis) / max(rho, R(1e-30));
+}
+
+// As the cylinder's.
+vec2 coneUv(Cone cone, vec3 p, vec3 n, out float density) {
+  density = max(kInvTwoPi / float(max(cone.baseRadius.w, cone.topRadius.x)), 1.0 / float(cone.axisHeight.w));
+  return polarUV(p - vec3(cone.baseRadius.xyz), vec3(cone.axisHeight.xyz), float(cone.axisHeight.w));
+}
+
 #endif

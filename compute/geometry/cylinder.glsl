@@ -1,5 +1,6 @@
 #ifndef VKM_CYLINDER_GLSL
 #define VKM_CYLINDER_GLSL
+#include "tangent_frame.glsl"
 #include "quadratic.glsl"
 
 // Hit of a ray with a cap disk (axial coordinate `y`, radius `radius`), in cylinder coordinates.
@@ -59,6 +60,22 @@ vec3r cylinderNormal(Cylinder cyl, vec3r p) {
   real capDistance = min(abs(y), abs(height - y));
   if (capDistance < abs(radius - rho) || rho == R(0.0)) return y < R(0.5) * height ? -axis : axis;
   return radial / rho;
+}
+
+real intersectCylinderAround(Ray ray, Cylinder cyl, real tMin, real tMax) {
+  return intersectCylinder(ray, cyl, tMin, tMax);
+}
+
+// The side's one curved direction: half of 1/r; the caps are flat.
+real cylinderCurvature(Cylinder cyl, vec3r p, vec3r n) {
+  vec3r axis = vec3r(cyl.axisHeight.xyz);
+  return abs(dot(n, axis)) > R(0.5) ? R(0.0) : R(0.5) / real(cyl.baseRadius.w);
+}
+
+// u = the angle around the axis / 2 pi, v = the height / the length; the caps likewise.
+vec2 cylinderUv(Cylinder cyl, vec3 p, vec3 n, out float density) {
+  density = max(kInvTwoPi / float(cyl.baseRadius.w), 1.0 / float(cyl.axisHeight.w));
+  return polarUV(p - vec3(cyl.baseRadius.xyz), vec3(cyl.axisHeight.xyz), float(cyl.axisHeight.w));
 }
 
 #endif

@@ -1,5 +1,6 @@
 #ifndef VKM_PLANE_GLSL
 #define VKM_PLANE_GLSL
+#include "tangent_frame.glsl"
 
 real intersectPlane(Ray ray, Plane plane, real tMin, real tMax) {
   vec3r n = vec3r(plane.normalOffset.xyz);
@@ -9,6 +10,20 @@ real intersectPlane(Ray ray, Plane plane, real tMin, real tMax) {
   return (t > tMin && t < tMax) ? t : tMax;
 }
 
-vec3r planeNormal(Plane plane) { return vec3r(plane.normalOffset.xyz); }
+// Planes are never transformed (placement folds every transform into the record).
+real intersectPlaneAround(Ray ray, Plane plane, real tMin, real tMax) { return intersectPlane(ray, plane, tMin, tMax); }
+
+vec3r planeNormal(Plane plane, vec3r p) { return vec3r(plane.normalOffset.xyz); }
+
+real planeCurvature(Plane plane, vec3r p, vec3r n) { return R(0.0); }
+
+// World distances along a tangent frame of the normal (u along x for a floor), from the scene's
+// coordinate 0.
+vec2 planeUv(Plane plane, vec3 p, vec3 n, out float density) {
+  vec3 t1, t2;
+  tangentFrame(vec3(plane.normalOffset.xyz), t1, t2);
+  density = 1.0;
+  return vec2(dot(p, t1), dot(p, t2)) + vec2(plane.uvOrigin.xy);
+}
 
 #endif

@@ -1,5 +1,6 @@
 #ifndef VKM_SPHERE_GLSL
 #define VKM_SPHERE_GLSL
+#include "tangent_frame.glsl"
 #include "quadratic.glsl"
 
 // Ray-sphere with the discriminant in the stable form a (r^2 - |f_perp|^2) (Haines et al.,
@@ -34,6 +35,16 @@ real intersectSphereAround(Ray ray, Sphere sphere, real tMin, real tMax) {
 
 vec3r sphereNormal(Sphere sphere, vec3r p) {
   return (p - vec3r(sphere.centerRadius.xyz)) / real(sphere.centerRadius.w);
+}
+
+real sphereCurvature(Sphere sphere, vec3r p, vec3r n) { return R(1.0) / real(sphere.centerRadius.w); }
+
+// u = longitude / 2 pi, v = colatitude / pi (poles at v = 0 and 1).
+vec2 sphereUv(Sphere sphere, vec3 p, vec3 n, out float density) {
+  vec4 s = vec4(sphere.centerRadius);
+  vec3 d = (p - s.xyz) / s.w;
+  density = 1.0 / (3.14159265 * s.w);
+  return vec2(atan(d.z, d.x) * kInvTwoPi + 0.5, acos(clamp(d.y, -1.0, 1.0)) * (2.0 * kInvTwoPi));
 }
 
 #endif

@@ -46,7 +46,8 @@ MeshTriangle meshTriangleTexel(uint i) {
 
 // The id of the first mesh instance among the primitives.
 uint meshPrimitiveBase() {
-  return kSphereCount + kPlaneCount + kBoxCount + kDiskCount + kCylinderCount + kConeCount + kSdfCount;
+#define VKM_PLUS_KIND_COUNT(ID, Kind, kind, KIND, array, ANCHOR) VKM_KIND_COUNT(ID, Kind) +
+  return VKM_ANALYTIC_KINDS(VKM_PLUS_KIND_COUNT) kSdfCount;
 }
 
 // World to an instance's object space (t is kept: the direction is not renormalised).

@@ -8,22 +8,15 @@
 
 // Per-kind and light counts: specialization constants (constant trip counts the driver unrolls),
 // or, in the über shader (VKM_RUNTIME_COUNTS), the header's counts, so one pipeline serves every
-// scene.
+// scene. VKM_KIND_COUNT(ID, Kind) is a kind's count either way (kSphereCount, ...).
 #if VKM_RUNTIME_COUNTS
-#define kSphereCount scene.sphereCount
-#define kPlaneCount scene.planeCount
-#define kBoxCount scene.boxCount
-#define kDiskCount scene.diskCount
-#define kCylinderCount scene.cylinderCount
-#define kConeCount scene.coneCount
+#define VKM_KIND_COUNT(ID, Kind) scene.kindCount##ID
 #define kLightCount scene.lightCount
 #else
-layout(constant_id = VKM_SPEC_SPHERE_COUNT) const uint kSphereCount = 0u;
-layout(constant_id = VKM_SPEC_PLANE_COUNT) const uint kPlaneCount = 0u;
-layout(constant_id = VKM_SPEC_BOX_COUNT) const uint kBoxCount = 0u;
-layout(constant_id = VKM_SPEC_DISK_COUNT) const uint kDiskCount = 0u;
-layout(constant_id = VKM_SPEC_CYLINDER_COUNT) const uint kCylinderCount = 0u;
-layout(constant_id = VKM_SPEC_CONE_COUNT) const uint kConeCount = 0u;
+#define VKM_KIND_COUNT(ID, Kind) k##Kind##Count
+#define VKM_DECLARE_KIND_COUNT(ID, Kind, kind, KIND, array, ANCHOR) \
+  layout(constant_id = VKM_SPEC_FIRST_KIND + ID) const uint k##Kind##Count = 0u;
+VKM_ANALYTIC_KINDS(VKM_DECLARE_KIND_COUNT)
 layout(constant_id = VKM_SPEC_LIGHT_COUNT) const uint kLightCount = 0u;
 #endif
 layout(constant_id = VKM_SPEC_SDF_COUNT) const uint kSdfCount = 0u;
@@ -44,24 +37,10 @@ layout(constant_id = VKM_SPEC_SDF_MAX_STEPS) const uint kSdfMaxSteps = 128u;
 layout(std430, set = 0, binding = VKM_BINDING_PRIMITIVES) readonly buffer PrimitiveBuffer { Primitive primitives[]; };
 layout(std430, set = 0, binding = VKM_BINDING_MATERIALS) readonly buffer MaterialBuffer { Material materials[]; };
 layout(std430, set = 0, binding = VKM_BINDING_LIGHTS) readonly buffer LightBuffer { Light lights[]; };
-#if VKM_HAS_SPHERE
-layout(std430, set = 0, binding = VKM_BINDING_SPHERES) readonly buffer SphereBuffer { Sphere spheres[]; };
-#endif
-#if VKM_HAS_PLANE
-layout(std430, set = 0, binding = VKM_BINDING_PLANES) readonly buffer PlaneBuffer { Plane planes[]; };
-#endif
-#if VKM_HAS_BOX
-layout(std430, set = 0, binding = VKM_BINDING_BOXES) readonly buffer BoxBuffer { Box boxes[]; };
-#endif
-#if VKM_HAS_DISK
-layout(std430, set = 0, binding = VKM_BINDING_DISKS) readonly buffer DiskBuffer { Disk disks[]; };
-#endif
-#if VKM_HAS_CYLINDER
-layout(std430, set = 0, binding = VKM_BINDING_CYLINDERS) readonly buffer CylinderBuffer { Cylinder cylinders[]; };
-#endif
-#if VKM_HAS_CONE
-layout(std430, set = 0, binding = VKM_BINDING_CONES) readonly buffer ConeBuffer { Cone cones[]; };
-#endif
+// Each kind's records, declared only where the scene has that kind.
+#define VKM_DECLARE_KIND_BUFFER(ID, Kind, kind, KIND, array, ANCHOR) \
+  VKM_WHEN(VKM_HAS_##KIND)(layout(std430, set = 0, binding = VKM_BINDING_FIRST_KIND + ID) readonly buffer Kind##Buffer { Kind array[]; };)
+VKM_ANALYTIC_KINDS(VKM_DECLARE_KIND_BUFFER)
 #if VKM_HAS_SDF
 layout(std430, set = 0, binding = VKM_BINDING_SDF_OBJECTS) readonly buffer SdfBuffer { SdfObject sdfObjects[]; };
 #endif

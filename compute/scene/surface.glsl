@@ -18,20 +18,12 @@ struct Surface {
 
 // Kind and index in the kind's array of a primitive id: ids are sorted by kind, and the counts are
 // specialization constants, so this is a few constant comparisons and no memory access.
+#define VKM_KIND_OF_ID(ID, Kind, kind, KIND, array, ANCHOR) \
+  if (id < base + VKM_KIND_COUNT(ID, Kind)) return uvec2(ID, id - base); \
+  base += VKM_KIND_COUNT(ID, Kind);
 uvec2 kindAndIndex(uint id) {
   uint base = 0u;
-  if (id < base + kSphereCount) return uvec2(VKM_PRIM_SPHERE, id - base);
-  base += kSphereCount;
-  if (id < base + kPlaneCount) return uvec2(VKM_PRIM_PLANE, id - base);
-  base += kPlaneCount;
-  if (id < base + kBoxCount) return uvec2(VKM_PRIM_BOX, id - base);
-  base += kBoxCount;
-  if (id < base + kDiskCount) return uvec2(VKM_PRIM_DISK, id - base);
-  base += kDiskCount;
-  if (id < base + kCylinderCount) return uvec2(VKM_PRIM_CYLINDER, id - base);
-  base += kCylinderCount;
-  if (id < base + kConeCount) return uvec2(VKM_PRIM_CONE, id - base);
-  base += kConeCount;
+  VKM_ANALYTIC_KINDS(VKM_KIND_OF_ID)
   if (id < base + kSdfCount) return uvec2(VKM_PRIM_SDF, id - base);
   base += kSdfCount;
   return uvec2(VKM_PRIM_MESH, id - base);
@@ -80,27 +72,12 @@ void meshSurface(Ray ray, Hit hit, uint instanceId, inout Surface s) {
 #endif
 
 // Outward normal of a primitive at a point given in the record's own space.
+#define VKM_NORMAL_CASE(ID, Kind, kind, KIND, array, ANCHOR) \
+  VKM_WHEN(VKM_HAS_##KIND)(case ID: return kind##Normal(array[index], p);)
 vec3r localNormal(uvec2 prim, vec3r p) {
   uint index = prim.y;
-  switch (prim.x) {
-#if VKM_HAS_SPHERE
-    case VKM_PRIM_SPHERE: return sphereNormal(spheres[index], p);
-#endif
-#if VKM_HAS_PLANE
-    case VKM_PRIM_PLANE: return planeNormal(planes[index]);
-#endif
-#if VKM_HAS_BOX
-    case VKM_PRIM_BOX: return boxNormal(boxes[index], p);
-#endif
-#if VKM_HAS_DISK
-    case VKM_PRIM_DISK: return diskNormal(disks[index]);
-#endif
-#if VKM_HAS_CYLINDER
-    case VKM_PRIM_CYLINDER: return cylinderNormal(cylinders[index], p);
-#endif
-#if VKM_HAS_CONE
-    case VKM_PRIM_CONE: return coneNormal(cones[index], p);
-#endif
+  switch (int(prim.x)) {
+    VKM_ANALYTIC_KINDS(VKM_NORMAL_CASE)
     default: return vec3r(0, 1, 0);
   }
 }
@@ -112,29 +89,13 @@ vec3r localNormal(uvec2 prim, vec3r p) {
 #if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY
 // Mean curvature of a primitive's surface at a point of its own space, with its outward normal
 // there: what widens or narrows a ray cone reflected or refracted at it.
+#define VKM_CURVATURE_CASE(ID, Kind, kind, KIND, array, ANCHOR) \
+  VKM_WHEN(VKM_HAS_##KIND)(case ID: return kind##Curvature(array[index], p, n);)
 real localCurvature(uvec2 prim, vec3r p, vec3r n) {
   uint index = prim.y;
-  switch (prim.x) {
-#if VKM_HAS_SPHERE
-    case VKM_PRIM_SPHERE: return R(1.0) / real(spheres[index].centerRadius.w);
-#endif
-#if VKM_HAS_CYLINDER
-    case VKM_PRIM_CYLINDER: {  // the side's one curved direction: half of 1/r; caps are flat
-      vec3r axis = vec3r(cylinders[index].axisHeight.xyz);
-      return abs(dot(n, axis)) > R(0.5) ? R(0.0) : R(0.5) / real(cylinders[index].baseRadius.w);
-    }
-#endif
-#if VKM_HAS_CONE
-    case VKM_PRIM_CONE: {  // the side: half of cos(slope) / rho at the point; caps are flat
-      Cone cone = cones[index];
-      vec3r axis = vec3r(cone.axisHeight.xyz);
-      if (all(equal(n, axis)) || all(equal(n, -axis))) return R(0.0);
-      vec3r o = p - vec3r(cone.baseRadius.xyz);
-      real rho = length(o - dot(o, axis) * axis);
-      return R(0.5) * length(n - dot(n, axis) * axis) / max(rho, R(1e-30));
-    }
-#endif
-    default: return R(0.0);  // planes, boxes, disks; SDF shapes are not estimated
+  switch (int(prim.x)) {
+    VKM_ANALYTIC_KINDS(VKM_CURVATURE_CASE)
+    default: return R(0.0);  // SDF shapes are not estimated
   }
 }
 #endif

@@ -2,6 +2,7 @@
 // the same numbers (GLSL layout qualifiers need them as literal constant expressions).
 #ifndef VKM_SHARED_CONSTANTS_H
 #define VKM_SHARED_CONSTANTS_H
+#include "primitive_kinds.h"
 
 // Workgroup shape of every image-space pass; 8x8 fills lavapipe's 8-wide SIMD and GPUs alike.
 #define VKM_WORKGROUP_X 8
@@ -13,12 +14,6 @@
 #define VKM_BINDING_OUTPUT     0  // vec4[] per pixel, row-major: sum of samples (rgb), rays traced (w)
 #define VKM_BINDING_HEADER     1  // uniform SceneHeader
 #define VKM_BINDING_PRIMITIVES 2  // Primitive[]
-#define VKM_BINDING_SPHERES    3  // Sphere[]
-#define VKM_BINDING_PLANES     4  // Plane[]
-#define VKM_BINDING_BOXES      5  // Box[]
-#define VKM_BINDING_DISKS      6  // Disk[]
-#define VKM_BINDING_CYLINDERS  7  // Cylinder[]
-#define VKM_BINDING_CONES      8  // Cone[]
 #define VKM_BINDING_TRANSFORMS 9  // Transform[]
 #define VKM_BINDING_MATERIALS  10 // Material[]
 #define VKM_BINDING_LIGHTS     11 // Light[]
@@ -46,36 +41,24 @@
 #define VKM_REFINE_ROW 256
 // Auxiliary outputs (VKM_AOVS builds): vec4[3] per pixel, laid out in scene/aov.glsl.
 #define VKM_BINDING_AOVS 25
+// Each analytic kind's records (primitive_kinds.h): Sphere[] at VKM_BINDING_FIRST_KIND + 0, ...
+#define VKM_BINDING_FIRST_KIND 32
 
 // Specialization constant ids: per-scene counts become pipeline constants, so loops over the
 // scene's primitives and lights have constant trip counts and the driver unrolls them. The shader
 // source (and its SPIR-V) stays shared by every scene with the same features.
-#define VKM_SPEC_SPHERE_COUNT   0
-#define VKM_SPEC_PLANE_COUNT    1
-#define VKM_SPEC_BOX_COUNT      2
-#define VKM_SPEC_DISK_COUNT     3
-#define VKM_SPEC_CYLINDER_COUNT 4
-#define VKM_SPEC_CONE_COUNT     5
-#define VKM_SPEC_LIGHT_COUNT    6
-#define VKM_SPEC_SAMPLES        7  // samples per pixel of the frame
-#define VKM_SPEC_MAX_DEPTH      8  // secondary bounces a camera ray may spawn (reflection, refraction)
-#define VKM_SPEC_SDF_COUNT      9  // signed-distance objects
-#define VKM_SPEC_SDF_MAX_STEPS  10 // sphere-tracing steps per ray and object
-#define VKM_SPEC_COUNT          11
+#define VKM_SPEC_LIGHT_COUNT    0
+#define VKM_SPEC_SAMPLES        1  // samples per pixel of the frame
+#define VKM_SPEC_MAX_DEPTH      2  // secondary bounces a camera ray may spawn (reflection, refraction)
+#define VKM_SPEC_SDF_COUNT      3  // signed-distance objects
+#define VKM_SPEC_SDF_MAX_STEPS  4  // sphere-tracing steps per ray and object
+#define VKM_SPEC_FIRST_KIND     5  // each analytic kind's record count: VKM_SPEC_FIRST_KIND + its id
+#define VKM_SPEC_COUNT          (VKM_SPEC_FIRST_KIND + VKM_PRIM_KIND_COUNT)
 
 // Capacity of the explicit stack of secondary rays; the deepest max_depth is one less.
 #define VKM_RAY_STACK_SIZE 16
 
-// Primitive kinds. Primitives are sorted by kind, so each kind is a contiguous id range.
-#define VKM_PRIM_SPHERE   0u
-#define VKM_PRIM_PLANE    1u
-#define VKM_PRIM_BOX      2u
-#define VKM_PRIM_DISK     3u
-#define VKM_PRIM_CYLINDER 4u
-#define VKM_PRIM_CONE     5u
-#define VKM_PRIM_KIND_COUNT 6u   // analytic kinds; signed-distance objects come after them
-#define VKM_PRIM_SDF        6u
-#define VKM_PRIM_MESH       7u   // mesh instances come after the SDF objects
+// Primitive kinds (VKM_PRIM_KIND_COUNT, VKM_PRIM_SDF, VKM_PRIM_MESH): primitive_kinds.h.
 
 // BVH child references (BvhNode): an interior node's index, or a leaf of 1..16 consecutive
 // triangles (instances, at the top level), or nothing.

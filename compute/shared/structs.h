@@ -103,14 +103,14 @@ struct SceneHeader {
   real4 ambient;         // rgb I_a
   real4 quality;         // x minimum contribution of a secondary ray, y pixel spread angle (radians),
                          // z SDF hit threshold relative to t, w SDF maximum march distance
-  uint sphereCount;
-  uint planeCount;
-  uint boxCount;
-  uint diskCount;
-  uint cylinderCount;
-  uint coneCount;
-  uint lightCount;
-  uint primitiveCount;
+  uint kindCount0;       // records of each analytic kind, by id (primitive_kinds.h): the über
+  uint kindCount1;       // shader's counts (VKM_RUNTIME_COUNTS); room for 8 kinds
+  uint kindCount2;
+  uint kindCount3;
+  uint kindCount4;
+  uint kindCount5;
+  uint kindCount6;
+  uint kindCount7;
   uint imageWidth;
   uint imageHeight;
   uint samplesPerPixel;  // total samples of the frame
@@ -137,9 +137,9 @@ struct SceneHeader {
   uint sdfMaxSteps;      // sphere-tracing steps per ray and SDF object
   uint seed;             // decorrelates the sample sequences (0: the historical sequence)
   uint samplePattern;    // VKM_SAMPLER_*: where a pixel's samples lie
-  uint headerPad1;       // to a multiple of 32 bytes (dvec4 alignment in double builds)
-  uint headerPad2;
-  uint headerPad3;
+  uint lightCount;
+  uint primitiveCount;
+  uint headerPad;        // to a multiple of 32 bytes (dvec4 alignment in double builds)
 };
 
 // One camera of a multi-view render, in the header's camera convention.

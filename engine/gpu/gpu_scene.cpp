@@ -60,13 +60,10 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   split(meshes.infos, h.meshInfosLo, h.meshInfosHi);
   split(meshes.vertices, h.meshVerticesLo, h.meshVerticesHi);
   h.meshInstanceCount = meshes.instanceCount;
-  const auto& c = placed.kindCounts;
-  h.sphereCount = c[0];
-  h.planeCount = c[1];
-  h.boxCount = c[2];
-  h.diskCount = c[3];
-  h.cylinderCount = c[4];
-  h.coneCount = c[5];
+  uint32_t* kindCounts[] = {&h.kindCount0, &h.kindCount1, &h.kindCount2, &h.kindCount3,
+                            &h.kindCount4, &h.kindCount5, &h.kindCount6, &h.kindCount7};
+  static_assert(kPrimitiveKindCount <= std::size(kindCounts), "SceneHeader counts at most 8 analytic kinds");
+  for (size_t k = 0; k < kPrimitiveKindCount; ++k) *kindCounts[k] = placed.kindCounts[k];
   h.lightCount = static_cast<uint32_t>(scene.lights.size());
   h.primitiveCount = static_cast<uint32_t>(placed.primitives.size());
   h.imageWidth = frame.width;
@@ -79,7 +76,7 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.viewCount = multi ? frame.viewCount : 1;
   appendBytes(out.header, h);
 
-  std::array<uint32_t, 6> next{};
+  std::array<uint32_t, kPrimitiveKindCount> next{};
   uint32_t transformCount = 0;
   for (const PlacedPrimitive& p : placed.primitives) {
     auto kind = static_cast<size_t>(p.kind);
@@ -100,21 +97,23 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
     }
     appendBytes(out.primitives, prim);
     switch (p.kind) {
-      case PrimitiveKind::Sphere: appendBytes(out.spheres, typename L::Sphere{r4<L>(p.center, p.radius)}); break;
+      case PrimitiveKind::Sphere: appendBytes(out.kinds[kind], typename L::Sphere{r4<L>(p.center, p.radius)}); break;
       case PrimitiveKind::Plane: {
         // Texture coordinates are world distances along the plane's tangent frame; the shader
         // measures them from the scene's coordinate 0, the world's origin.uv here.
         glm::dvec2 uv = planeUV(p.normal, scene.origin);
-        appendBytes(out.planes, typename L::Plane{r4<L>(p.normal, p.planeOffset), r4<L>(glm::dvec3(uv, 0.0))});
+        appendBytes(out.kinds[kind], typename L::Plane{r4<L>(p.normal, p.planeOffset), r4<L>(glm::dvec3(uv, 0.0))});
         break;
       }
-      case PrimitiveKind::Box: appendBytes(out.boxes, typename L::Box{r4<L>(p.boxMin), r4<L>(p.boxMax)}); break;
-      case PrimitiveKind::Disk: appendBytes(out.disks, typename L::Disk{r4<L>(p.center, p.radius), r4<L>(p.normal)}); break;
+      case PrimitiveKind::Box: appendBytes(out.kinds[kind], typename L::Box{r4<L>(p.boxMin), r4<L>(p.boxMax)}); break;
+      case PrimitiveKind::Disk:
+        appendBytes(out.kinds[kind], typename L::Disk{r4<L>(p.center, p.radius), r4<L>(p.normal)});
+        break;
       case PrimitiveKind::Cylinder:
-        appendBytes(out.cylinders, typename L::Cylinder{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
+        appendBytes(out.kinds[kind], typename L::Cylinder{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
         break;
       case PrimitiveKind::Cone:
-        appendBytes(out.cones, typename L::Cone{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height),
+        appendBytes(out.kinds[kind], typename L::Cone{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height),
                                            r4<L>(glm::dvec3(p.topRadius, 0, 0))});
         break;
     }
@@ -217,6 +216,19 @@ uint32_t strataColumns(uint32_t spp) {
   for (uint32_t d = 1; d * d <= spp; ++d)
     if (spp % d == 0) best = d;
   return best;
+}
+
+std::array<const Bytes*, GpuSceneData::kArrayCount> GpuSceneData::arrays() const {
+  std::array<const Bytes*, kArrayCount> a{&primitives, &transforms, &materials, &lights, &sdfObjects};
+  for (size_t k = 0; k < kPrimitiveKindCount; ++k) a[5 + k] = &kinds[k];
+  return a;
+}
+
+std::array<uint32_t, GpuSceneData::kArrayCount> GpuSceneData::arrayBindings() {
+  std::array<uint32_t, kArrayCount> b{VKM_BINDING_PRIMITIVES, VKM_BINDING_TRANSFORMS, VKM_BINDING_MATERIALS,
+                                      VKM_BINDING_LIGHTS, VKM_BINDING_SDF_OBJECTS};
+  for (uint32_t k = 0; k < kPrimitiveKindCount; ++k) b[5 + k] = VKM_BINDING_FIRST_KIND + k;
+  return b;
 }
 
 GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame,

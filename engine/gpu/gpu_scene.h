@@ -30,10 +30,16 @@ struct FrameSetup {
   bool operator==(const FrameSetup&) const = default;
 };
 
-// Buffers in binding order of compute/shared/constants.h (header first, then the arrays).
+// The scene's buffers: the header and the arrays of compute/shared/constants.h's bindings.
 struct GpuSceneData {
   Bytes header;
-  Bytes primitives, spheres, planes, boxes, disks, cylinders, cones, transforms, materials, lights, sdfObjects;
+  Bytes primitives, transforms, materials, lights, sdfObjects;
+  std::array<Bytes, kPrimitiveKindCount> kinds;  // each analytic kind's records, by PrimitiveKind
+
+  static constexpr size_t kArrayCount = 5 + kPrimitiveKindCount;
+  // The arrays, and their bindings, in one order (upload, update and bind walk them together).
+  std::array<const Bytes*, kArrayCount> arrays() const;
+  static std::array<uint32_t, kArrayCount> arrayBindings();
 };
 
 // Where the mesh arrays live on the device (buffer device addresses), for the header.

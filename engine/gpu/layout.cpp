@@ -44,17 +44,18 @@ constexpr bool checkLayout() {
   static_assert(offsetof(H, cameraOrigin) == 0 && offsetof(H, cameraRight) == r4 && offsetof(H, cameraUp) == 2 * r4 &&
                 offsetof(H, cameraForward) == 3 * r4 && offsetof(H, background) == 4 * r4 &&
                 offsetof(H, ambient) == 5 * r4 && offsetof(H, quality) == 6 * r4);
-  static_assert(offsetof(H, sphereCount) == 7 * r4 && offsetof(H, planeCount) == 7 * r4 + 4 &&
-                offsetof(H, boxCount) == 7 * r4 + 8 && offsetof(H, diskCount) == 7 * r4 + 12 &&
-                offsetof(H, cylinderCount) == 7 * r4 + 16 && offsetof(H, coneCount) == 7 * r4 + 20 &&
-                offsetof(H, lightCount) == 7 * r4 + 24 && offsetof(H, primitiveCount) == 7 * r4 + 28 &&
+  static_assert(offsetof(H, kindCount0) == 7 * r4 && offsetof(H, kindCount1) == 7 * r4 + 4 &&
+                offsetof(H, kindCount2) == 7 * r4 + 8 && offsetof(H, kindCount3) == 7 * r4 + 12 &&
+                offsetof(H, kindCount4) == 7 * r4 + 16 && offsetof(H, kindCount5) == 7 * r4 + 20 &&
+                offsetof(H, kindCount6) == 7 * r4 + 24 && offsetof(H, kindCount7) == 7 * r4 + 28 &&
                 offsetof(H, imageWidth) == 7 * r4 + 32 && offsetof(H, imageHeight) == 7 * r4 + 36 &&
                 offsetof(H, samplesPerPixel) == 7 * r4 + 40 && offsetof(H, strataX) == 7 * r4 + 44);
   static_assert(offsetof(H, viewWidth) == 7 * r4 + 48 && offsetof(H, viewCount) == 7 * r4 + 60);
   static_assert(offsetof(H, cutoffs) == 7 * r4 + 64 && offsetof(H, meshNodesLo) == 8 * r4 + 64 &&
                 offsetof(H, meshInstanceCount) == 8 * r4 + 96 &&
                 offsetof(H, maxDepth) == 8 * r4 + 100 && offsetof(H, seed) == 8 * r4 + 108 &&
-                offsetof(H, samplePattern) == 8 * r4 + 112 && sizeof(H) == 8 * r4 + 128);
+                offsetof(H, samplePattern) == 8 * r4 + 112 && offsetof(H, lightCount) == 8 * r4 + 116 &&
+                offsetof(H, primitiveCount) == 8 * r4 + 120 && sizeof(H) == 8 * r4 + 128);
   static_assert(sizeof(typename L::BvhNode) == 64 && offsetof(typename L::BvhNode, rightMax) == 48);
   static_assert(sizeof(typename L::MeshTriangle) == 48 && sizeof(typename L::MeshTriangleInfo) == 16 &&
                 sizeof(typename L::MeshVertex) == 32);

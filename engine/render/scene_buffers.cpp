@@ -10,10 +10,7 @@
 namespace vkm {
 namespace {
 
-constexpr std::array<uint32_t, 11> kArrayBindings = {
-    VKM_BINDING_PRIMITIVES, VKM_BINDING_SPHERES,    VKM_BINDING_PLANES,    VKM_BINDING_BOXES,
-    VKM_BINDING_DISKS,      VKM_BINDING_CYLINDERS,  VKM_BINDING_CONES,     VKM_BINDING_TRANSFORMS,
-    VKM_BINDING_MATERIALS,  VKM_BINDING_LIGHTS,     VKM_BINDING_SDF_OBJECTS};
+const std::array<uint32_t, GpuSceneData::kArrayCount> kArrayBindings = GpuSceneData::arrayBindings();
 
 }  // namespace
 
@@ -39,7 +36,7 @@ std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedSc
   // Run-time counts (the über shader) and run-time knobs (the default) leave theirs 0, so every
   // value shares one pipeline.
   if (!features.runtimeCounts) {
-    for (size_t k = 0; k < placed.kindCounts.size(); ++k) spec[VKM_SPEC_SPHERE_COUNT + k] = placed.kindCounts[k];
+    for (size_t k = 0; k < placed.kindCounts.size(); ++k) spec[VKM_SPEC_FIRST_KIND + k] = placed.kindCounts[k];
     spec[VKM_SPEC_LIGHT_COUNT] = static_cast<uint32_t>(scene.lights.size());
   }
   spec[VKM_SPEC_SDF_COUNT] = static_cast<uint32_t>(scene.sdfObjects.size());
@@ -68,9 +65,7 @@ SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const Pla
   uploaded_ = data;
   header_ = Buffer(ctx, data.header.size(), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "scene header");
   header_.write(data.header.data(), data.header.size());
-  const Bytes* sources[] = {&data.primitives, &data.spheres,    &data.planes,    &data.boxes,
-                            &data.disks,      &data.cylinders,  &data.cones,     &data.transforms,
-                            &data.materials,  &data.lights,     &data.sdfObjects};
+  const auto sources = data.arrays();
   for (size_t i = 0; i < arrays_.size(); ++i) {
     const Bytes& bytes = *sources[i];
     // Empty arrays still need a buffer to bind.
@@ -89,12 +84,7 @@ size_t SceneBuffers::update(const SceneDesc& scene, const PlacedScene& placed, P
     header_.write(data.header.data(), data.header.size());
     bytes += data.header.size();
   }
-  const Bytes* next[] = {&data.primitives, &data.spheres,   &data.planes, &data.boxes,     &data.disks,
-                         &data.cylinders,  &data.cones,     &data.transforms, &data.materials, &data.lights,
-                         &data.sdfObjects};
-  const Bytes* last[] = {&uploaded_.primitives, &uploaded_.spheres,    &uploaded_.planes,    &uploaded_.boxes,
-                         &uploaded_.disks,      &uploaded_.cylinders,  &uploaded_.cones,     &uploaded_.transforms,
-                         &uploaded_.materials,  &uploaded_.lights,     &uploaded_.sdfObjects};
+  const auto next = data.arrays(), last = uploaded_.arrays();
   for (size_t i = 0; i < arrays_.size(); ++i) {
     if (*next[i] == *last[i]) continue;
     if (next[i]->size() != last[i]->size())

@@ -44,7 +44,7 @@ class SceneBuffers {
  private:
   Buffer header_;
   std::unique_ptr<TextureSet> textures_;
-  std::array<Buffer, 11> arrays_;  // primitives .. lights, SDF objects
+  std::array<Buffer, GpuSceneData::kArrayCount> arrays_;  // GpuSceneData::arrays(), in that order
   std::unique_ptr<MeshBuffers> meshes_;
   Buffer noInstances_, noTlas_;    // bound where the scene has no meshes
   GpuSceneData uploaded_;          // what the buffers hold

@@ -77,14 +77,13 @@ FeatureSet uberFeatures(FeatureSet f) {
 }
 
 std::vector<ShaderDefine> FeatureSet::defines() const {
-  static const char* kindNames[] = {"SPHERE", "PLANE", "BOX", "DISK", "CYLINDER", "CONE"};
   auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
   std::vector<ShaderDefine> d;
   d.push_back({"VKM_DOUBLE", flag(precision == Precision::Double)});
   bool anyTransform = false;
-  for (size_t k = 0; k < 6; ++k) {
-    d.push_back({std::string("VKM_HAS_") + kindNames[k], flag(primitiveKinds[k])});
-    d.push_back({std::string("VKM_XFORM_") + kindNames[k], flag(transformedKinds[k])});
+  for (size_t k = 0; k < kPrimitiveKindCount; ++k) {
+    d.push_back({std::string("VKM_HAS_") + kPrimitiveKindDefineNames[k], flag(primitiveKinds[k])});
+    d.push_back({std::string("VKM_XFORM_") + kPrimitiveKindDefineNames[k], flag(transformedKinds[k])});
     anyTransform = anyTransform || transformedKinds[k];
   }
   d.push_back({"VKM_HAS_TRANSFORMS", flag(anyTransform)});
@@ -131,7 +130,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
 
 std::string FeatureSet::describe() const {
   std::string s;
-  for (size_t k = 0; k < 6; ++k)
+  for (size_t k = 0; k < kPrimitiveKindCount; ++k)
     if (primitiveKinds[k])
       s += std::string(s.empty() ? "" : " ") + primitiveKindName(static_cast<PrimitiveKind>(k)) +
            (transformedKinds[k] ? "(xf)" : "");

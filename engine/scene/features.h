@@ -15,8 +15,8 @@ enum class Precision { Float, Double };
 struct PlacedScene;
 
 struct FeatureSet {
-  std::array<bool, 6> primitiveKinds{};     // indexed by PrimitiveKind
-  std::array<bool, 6> transformedKinds{};   // kinds with at least one object-space record
+  std::array<bool, kPrimitiveKindCount> primitiveKinds{};     // indexed by PrimitiveKind
+  std::array<bool, kPrimitiveKindCount> transformedKinds{};   // kinds with at least one object-space record
   bool pointLights = false;
   bool directionalLights = false;
   bool spotLights = false;

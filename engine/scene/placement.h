@@ -27,7 +27,7 @@ struct PlacedPrimitive {
 
 struct PlacedScene {
   std::vector<PlacedPrimitive> primitives;    // sorted by kind (stable), as the shader expects
-  std::array<uint32_t, 6> kindCounts{};
+  std::array<uint32_t, kPrimitiveKindCount> kindCounts{};
 };
 
 PlacedScene placeScene(const SceneDesc& scene);

@@ -4,7 +4,9 @@
 #include <glm/glm.hpp>
 
 #include "scene/sdf.h"
+#include "shared/primitive_kinds.h"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -63,8 +65,25 @@ struct MaterialDesc {
   glm::dvec3 emissionSide{0.0};             // unit normal of the one side that emits (0: every side)
 };
 
-enum class PrimitiveKind : uint32_t { Sphere, Plane, Box, Disk, Cylinder, Cone };
-const char* primitiveKindName(PrimitiveKind kind);
+// The analytic kinds, from the table the shaders share (compute/shared/primitive_kinds.h).
+enum class PrimitiveKind : uint32_t {
+#define VKM_KIND_ENUMERATOR(ID, Kind, kind, KIND, array, ANCHOR) Kind = ID,
+  VKM_ANALYTIC_KINDS(VKM_KIND_ENUMERATOR)
+#undef VKM_KIND_ENUMERATOR
+};
+inline constexpr size_t kPrimitiveKindCount = VKM_PRIM_KIND_COUNT;
+// By id: the JSON "type" ("sphere", ...) and the shader defines' suffix ("SPHERE": VKM_HAS_SPHERE).
+inline constexpr std::array<const char*, kPrimitiveKindCount> kPrimitiveKindNames = {
+#define VKM_KIND_NAME(ID, Kind, kind, KIND, array, ANCHOR) #kind,
+    VKM_ANALYTIC_KINDS(VKM_KIND_NAME)
+#undef VKM_KIND_NAME
+};
+inline constexpr std::array<const char*, kPrimitiveKindCount> kPrimitiveKindDefineNames = {
+#define VKM_KIND_DEFINE(ID, Kind, kind, KIND, array, ANCHOR) #KIND,
+    VKM_ANALYTIC_KINDS(VKM_KIND_DEFINE)
+#undef VKM_KIND_DEFINE
+};
+inline const char* primitiveKindName(PrimitiveKind kind) { return kPrimitiveKindNames[static_cast<size_t>(kind)]; }
 
 // A primitive in its own placement (centre, axis, ...) followed by an affine worldFromObject
 // transform (identity unless the scene gives one).

@@ -337,9 +337,11 @@ void parseMeshObject(const Json& node, const std::string& pointer, SceneDesc& sc
 }
 
 PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const SceneDesc& scene) {
-  static const std::map<std::string, PrimitiveKind, std::less<>> kinds = {
-      {"sphere", PrimitiveKind::Sphere}, {"plane", PrimitiveKind::Plane},       {"box", PrimitiveKind::Box},
-      {"disk", PrimitiveKind::Disk},     {"cylinder", PrimitiveKind::Cylinder}, {"cone", PrimitiveKind::Cone}};
+  static const std::map<std::string, PrimitiveKind, std::less<>> kinds = [] {
+    std::map<std::string, PrimitiveKind, std::less<>> m;
+    for (size_t k = 0; k < kPrimitiveKindCount; ++k) m.emplace(kPrimitiveKindNames[k], static_cast<PrimitiveKind>(k));
+    return m;
+  }();
   if (!node.is_object()) failAt(scene.file, pointer, "expected an object, got " + jsonTypeName(node));
   if (!node.contains("type")) failAt(scene.file, pointer + "/type", "required field is missing");
   if (!node["type"].is_string()) failAt(scene.file, pointer + "/type", "expected a string, got " + jsonTypeName(node["type"]));
@@ -572,18 +574,6 @@ void parseArray(const JsonObject& root, std::string_view key, const SceneDesc& s
 }
 
 }  // namespace
-
-const char* primitiveKindName(PrimitiveKind kind) {
-  switch (kind) {
-    case PrimitiveKind::Sphere: return "sphere";
-    case PrimitiveKind::Plane: return "plane";
-    case PrimitiveKind::Box: return "box";
-    case PrimitiveKind::Disk: return "disk";
-    case PrimitiveKind::Cylinder: return "cylinder";
-    case PrimitiveKind::Cone: return "cone";
-  }
-  return "?";
-}
 
 SceneDesc sceneFromJson(const Json& json, const std::string& file) {
   SceneDesc scene;
