@@ -7,4 +7,5 @@
 #include "disk.glsl"
 #include "cylinder.glsl"
 #include "cone.glsl"
+#include "capsule.glsl"
 #endif

@@ -80,24 +80,21 @@ LightSample sampleWarnPoint(Light light, uint i, uint j, vec3r p, vec3r n) {
 }
 #endif
 
+// A point, directional or spot light (Warn lights are sampled point by point: sampleWarnPoint).
+// Only the kinds the scene has are compiled.
 LightSample sampleLight(Light light, vec3r p, vec3r n) {
-  // Only the kinds the scene has are compiled; with one kind there is no branch at all.
-#if VKM_HAS_SPOT_LIGHT
-#if VKM_HAS_POINT_LIGHT || VKM_HAS_DIRECTIONAL_LIGHT
-  if (light.kind == VKM_LIGHT_SPOT)
-#endif
-    return sampleSpotLight(light, p, n);
+  switch (light.kind) {
+#if VKM_HAS_POINT_LIGHT
+    case VKM_LIGHT_POINT: return samplePointLight(light, p, n);
 #endif
 #if VKM_HAS_DIRECTIONAL_LIGHT
-#if VKM_HAS_POINT_LIGHT
-  if (light.kind == VKM_LIGHT_DIRECTIONAL)
+    case VKM_LIGHT_DIRECTIONAL: return sampleDirectionalLight(light);
 #endif
-    return sampleDirectionalLight(light);
+#if VKM_HAS_SPOT_LIGHT
+    case VKM_LIGHT_SPOT: return sampleSpotLight(light, p, n);
 #endif
-#if VKM_HAS_POINT_LIGHT
-  return samplePointLight(light, p, n);
-#endif
-  return LightSample(n, R(0.0), vec3r(0), vec3r(0));
+    default: return LightSample(n, R(0.0), vec3r(0), vec3r(0));
+  }
 }
 
 #endif

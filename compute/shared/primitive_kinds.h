@@ -28,7 +28,8 @@
   X(2, Box, box, BOX, boxes, boxMin)                         \
   X(3, Disk, disk, DISK, disks, centerRadius)                \
   X(4, Cylinder, cylinder, CYLINDER, cylinders, baseRadius)  \
-  X(5, Cone, cone, CONE, cones, baseRadius)
+  X(5, Cone, cone, CONE, cones, baseRadius)                  \
+  X(6, Capsule, capsule, CAPSULE, capsules, baseRadius)
 
 // How many there are: (0 + 1 + 1 ...), an integer constant expression in both languages. The
 // scene header has room for 8 (SceneHeader::kindCount0..7).

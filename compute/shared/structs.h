@@ -44,6 +44,10 @@ struct Cone {          // capped frustum: radius w of baseRadius at the base, to
   real4 axisHeight;    // xyz unit axis, w height
   real4 topRadius;     // x top radius (0: a pointed cone), yzw unused
 };
+struct Capsule {       // every point within the radius of the segment from `base` along the axis for `height`
+  real4 baseRadius;    // xyz base end of the segment, w radius
+  real4 axisHeight;    // xyz unit axis, w the segment's length
+};
 
 // Rows of the affine 3x4 matrix objectFromWorld. Normals go back with its transpose.
 struct Transform {

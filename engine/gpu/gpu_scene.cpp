@@ -112,6 +112,9 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
       case PrimitiveKind::Cylinder:
         appendBytes(out.kinds[kind], typename L::Cylinder{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
         break;
+      case PrimitiveKind::Capsule:
+        appendBytes(out.kinds[kind], typename L::Capsule{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
+        break;
       case PrimitiveKind::Cone:
         appendBytes(out.kinds[kind], typename L::Cone{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height),
                                            r4<L>(glm::dvec3(p.topRadius, 0, 0))});

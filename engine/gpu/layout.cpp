@@ -18,6 +18,7 @@ constexpr bool checkLayout() {
   static_assert(sizeof(typename L::Cylinder) == 2 * r4 && offsetof(typename L::Cylinder, axisHeight) == r4);
   static_assert(sizeof(typename L::Cone) == 3 * r4 && offsetof(typename L::Cone, axisHeight) == r4 &&
                 offsetof(typename L::Cone, topRadius) == 2 * r4);
+  static_assert(sizeof(typename L::Capsule) == 2 * r4 && offsetof(typename L::Capsule, axisHeight) == r4);
   static_assert(sizeof(typename L::Transform) == 3 * r4 && offsetof(typename L::Transform, row1) == r4 &&
                 offsetof(typename L::Transform, row2) == 2 * r4);
   using M = typename L::Material;

@@ -66,7 +66,8 @@ PlacedPrimitive place(const PrimitiveDesc& d, uint32_t source) {
     }
     case PrimitiveKind::Disk:
     case PrimitiveKind::Cylinder:
-    case PrimitiveKind::Cone: {
+    case PrimitiveKind::Cone:
+    case PrimitiveKind::Capsule: {
       glm::dvec3 dir = d.kind == PrimitiveKind::Disk ? d.normal : d.axis;
       p.center = d.center;
       p.normal = dir;

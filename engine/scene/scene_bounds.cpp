@@ -26,6 +26,10 @@ SceneBounds sceneBounds(const SceneDesc& scene) {
       c = p.center + glm::normalize(p.axis) * (p.height * 0.5);
       r = std::hypot(std::max(p.radius, p.topRadius), p.height * 0.5);
     }
+    if (p.kind == PrimitiveKind::Capsule) {
+      c = p.center + glm::normalize(p.axis) * (p.height * 0.5);
+      r = p.height * 0.5 + p.radius;
+    }
     for (int k = 0; k < 8; ++k) {
       glm::dvec3 corner = c + glm::dvec3(k & 1 ? r : -r, k & 2 ? r : -r, k & 4 ? r : -r);
       add(glm::dvec3(p.worldFromObject * glm::dvec4(corner, 1.0)));

@@ -419,6 +419,16 @@ PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const Sc
       p.worldFromObject = parseTransform(o);
       break;
     }
+    case PrimitiveKind::Capsule: {
+      JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "height"});
+      p.center = o.vec3("base", glm::dvec3(0));
+      p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+      p.radius = o.positive("radius", 0.5);
+      p.height = o.nonNegative("height", 1.0);  // 0: a sphere
+      p.material = materialIndex(o, scene);
+      p.worldFromObject = parseTransform(o);
+      break;
+    }
   }
   return p;
 }

@@ -71,7 +71,7 @@ TEST_P(GoldenTest, MatchesReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenTest,
-                         ::testing::Values("default", "spheres", "sphere", "plane", "box", "disk", "cylinder", "cone",
+                         ::testing::Values("default", "spheres", "sphere", "plane", "box", "disk", "cylinder", "cone", "capsule",
                                            "transforms", "spot", "warn", "reflection", "refraction", "fresnel",
                                            "textures", "whitted", "sdf", "sdf_showcase", "mesh", "mixed", "room"),
                          [](const auto& param) { return param.param; });

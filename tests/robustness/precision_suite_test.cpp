@@ -411,6 +411,7 @@ TEST_F(PrecisionSuite, CameraInsideEachKind) {
       {"box", R"({"type": "box", "center": [0, 0, 0], "size": [2, 2, 2], "material": "m"})"},
       {"cylinder", R"({"type": "cylinder", "base": [0, -1, 0], "axis": [0, 1, 0], "radius": 1, "height": 2, "material": "m"})"},
       {"cone", R"({"type": "cone", "base": [0, -1, 0], "axis": [0, 1, 0], "radius": 2, "top_radius": 0.5, "height": 2, "material": "m"})"},
+      {"capsule", R"({"type": "capsule", "base": [0, -0.5, 0], "axis": [0, 1, 0], "radius": 1, "height": 1, "material": "m"})"},
       {"sdf sphere", R"({"type": "sdf", "material": "m", "shape": {"type": "sphere", "radius": 1}})"},
       {"sdf box", R"({"type": "sdf", "material": "m", "shape": {"type": "box", "size": [2, 2, 2]}})"},
       {"mesh icosphere", R"({"type": "mesh", "generator": {"type": "icosphere", "subdivisions": 4}, "material": "m"})"},
@@ -602,7 +603,7 @@ TEST_F(PrecisionSuite, ShippedScenesFloatAgainstDouble) {
     GTEST_SKIP() << "set VKMARCH_SLOW_TESTS=1 (or VKMARCH_PRECISION_REPORT) to compare every shipped scene";
   Sweep sweep{"Shipped scenes, float against double", "scene", "share of pixels differing by more than 1e-3",
               "below 0.1 %", {}};
-  for (const char* name : {"box", "cone", "cylinder", "default", "disk", "fresnel", "mesh", "mixed", "plane",
+  for (const char* name : {"box", "capsule", "cone", "cylinder", "default", "disk", "fresnel", "mesh", "mixed", "plane",
                            "reflection", "refraction", "room", "sdf", "sdf_showcase", "sphere", "spheres", "spot",
                            "textures", "transforms", "warn", "whitted", "bench_sdf", "bench_mesh"}) {
     SceneDesc scene = loadScene(sourcePath(std::string("../scenes/") + name + ".json"));

@@ -101,6 +101,27 @@ std::optional<Exact> exactLocal(const PrimitiveDesc& p, glm::dvec3 o, glm::dvec3
       }
       break;
     }
+    case PrimitiveKind::Capsule: {
+      // The side where 0 <= y <= h, the end spheres beyond.
+      glm::dvec3 a = p.axis, ob = o - p.center;
+      LD h = p.height, r = p.radius, oa = glm::dot(ob, a), da = glm::dot(d, a);
+      glm::dvec3 op = ob - double(oa) * a, dp = d - double(da) * a;
+      LD t0, t1;
+      if (solve(LD(glm::dot(dp, dp)), 2 * LD(glm::dot(op, dp)), LD(glm::dot(op, op)) - r * r, &t0, &t1))
+        for (LD t : {t0, t1}) {
+          LD y = oa + t * da;
+          if (y >= 0 && y <= h) better(best, t, glm::normalize(op + double(t) * dp));
+        }
+      for (int end = 0; end < 2; ++end) {
+        glm::dvec3 c = p.center + (end ? p.height : 0.0) * a, f = o - c;
+        if (!solve(glm::dot(d, d), 2 * LD(glm::dot(f, d)), LD(glm::dot(f, f)) - r * r, &t0, &t1)) continue;
+        for (LD t : {t0, t1}) {
+          LD y = oa + t * da;
+          if (end ? y >= h : y <= 0) better(best, t, (o + double(t) * d - c) / p.radius);
+        }
+      }
+      break;
+    }
   }
   return best;
 }
@@ -135,6 +156,8 @@ const std::vector<Case>& cases() {
       {"cylinder_sheared", R"({"type": "cylinder", "base": [0, -1, 0], "radius": 0.8, "height": 2, "transform": {"scale": [1, 1, 0.5], "rotate": [0, 0, 30]}})"},
       {"cone", R"({"type": "cone", "base": [0, -1, 0], "axis": [0, 1, 0.3], "radius": 1.0, "height": 2})"},
       {"frustum", R"({"type": "cone", "base": [0, -1, 0], "radius": 1.0, "top_radius": 0.4, "height": 1.8})"},
+      {"capsule", R"({"type": "capsule", "base": [0.1, -0.9, 0], "axis": [0.3, 1, -0.2], "radius": 0.6, "height": 1.7})"},
+      {"capsule_sheared", R"({"type": "capsule", "base": [0, -0.8, 0], "radius": 0.5, "height": 1.5, "transform": {"scale": [1.4, 1, 0.6], "rotate": [25, 0, 40]}})"},
   };
   return all;
 }
@@ -208,7 +231,7 @@ TEST_P(IntersectionTest, MatchesClosedForm) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Primitives, IntersectionTest,
-                         ::testing::Combine(::testing::Range<size_t>(0, 10),
+                         ::testing::Combine(::testing::Range<size_t>(0, 12),
                                             ::testing::Values(Precision::Float, Precision::Double)),
                          [](const auto& param) {
                            return cases()[std::get<0>(param.param)].name +

@@ -85,6 +85,26 @@ TEST(SceneParser, ErrorsNameThePathAndReason) {
             std::string::npos);
 }
 
+// The capsule, the newest kind: its fields, their checks, and its place among the kinds' ids.
+TEST(SceneParser, ReadsCapsules) {
+  SceneDesc s = parseScene(R"({"objects": [{"type": "capsule", "base": [1, 2, 3], "axis": [0, 0, 2], "radius": 0.25,
+                                            "height": 0}]})", "s.json");
+  ASSERT_EQ(s.primitives.size(), 1u);
+  EXPECT_EQ(s.primitives[0].kind, PrimitiveKind::Capsule);
+  EXPECT_EQ(s.primitives[0].axis, glm::dvec3(0, 0, 1));  // normalised
+  EXPECT_EQ(s.primitives[0].height, 0.0);                // a sphere
+  EXPECT_STREQ(primitiveKindName(PrimitiveKind::Capsule), "capsule");
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "capsule", "radius": 0}]})"),
+            "s.json: /objects/0/radius: must be greater than 0, got 0");
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "capsule", "height": -1}]})"),
+            "s.json: /objects/0/height: must not be negative, got -1");
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "capsule", "top_radius": 1}]})"),
+            "s.json: /objects/0/top_radius: unknown field (expected one of: type, material, transform, base, axis, "
+            "radius, height)");
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "capsul"}]})"),
+            "s.json: /objects/0/type: unknown object type 'capsul'; did you mean 'capsule'?");
+}
+
 TEST(Placement, FoldsSimilaritiesIntoWorldSpace) {
   SceneDesc s = parseScene(R"({"objects": [
     {"type": "sphere", "center": [1, 0, 0], "radius": 1, "transform": {"scale": 2, "rotate": [0, 90, 0], "translate": [0, 1, 0]}},
