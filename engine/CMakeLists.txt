@@ -27,6 +27,7 @@ add_library(engine STATIC
   scene/placement.cpp
   scene/camera_relative.cpp
   scene/features.cpp
+  scene/image_textures.cpp
   scene/sdf.cpp
   scene/light_shapes.cpp
   scene/quality_preset.cpp

@@ -44,3 +44,7 @@ add_test(NAME preview_window
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/robustness/preview_test.sh" "$<TARGET_FILE:vkmarch>"
                  "${PROJECT_SOURCE_DIR}/scenes")
 set_tests_properties(preview_window PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)
+
+# The engine's folders are layers: every include points to its own folder or a lower layer.
+add_test(NAME engine_layering
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/robustness/layering_test.sh" "${PROJECT_SOURCE_DIR}/engine")

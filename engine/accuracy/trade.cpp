@@ -153,7 +153,6 @@ TradeResult runTrade(const Context& ctx, const SceneDesc& scene, const std::stri
   RenderSettings base;
   base.width = result.width;
   base.height = result.height;
-  base.progress = false;
 
   // Which knobs: those the scene uses, or those asked for.
   std::vector<const Knob*> knobs;
@@ -177,7 +176,7 @@ TradeResult runTrade(const Context& ctx, const SceneDesc& scene, const std::stri
     RenderSettings refSettings = base;
     refSettings.precision = applyQualityPreset(refScene, QualityPreset::Reference);
     refSettings.samplesPerPixel = options.referenceSpp;
-    refSettings.progress = options.progress;
+    refSettings.progress = Progress::bar("render", options.progress);
     Stopwatch watch;
     result.reference = Renderer(ctx, refScene, refSettings).render();
     result.referenceMs = watch.ms();

@@ -306,7 +306,6 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
   int viewGroup = -1;
   uint32_t viewCapacity = 0;
   RenderSettings base;
-  base.progress = false;
   base.precision = options.precision;
   // A frame's settings: its precision (else the batch's), AOVs, alpha. Renderers are reused only
   // for frames of equal settings (the key).

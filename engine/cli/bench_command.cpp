@@ -178,7 +178,6 @@ int runBench(const BenchOptions& opt) {
   nlohmann::json results = nlohmann::json::array();
   for (const SceneDesc& scene : descs) {
     RenderSettings settings = opt.common.renderSettings();
-    settings.progress = false;
     Stopwatch setupWatch;
     Renderer renderer(ctx, scene, settings);  // compiles, creates the pipeline, uploads, pays the JIT
     double setupMs = setupWatch.ms();

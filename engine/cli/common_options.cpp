@@ -5,6 +5,7 @@
 #include "cache/disk_cache.h"
 #include "cli/number_checks.h"
 #include "core/threads.h"
+#include "io/progress.h"
 #include "scene/scene_bounds.h"
 #include "scene/quality_preset.h"
 
@@ -154,7 +155,7 @@ RenderSettings CommonOptions::renderSettings() const {
   settings.samplesPerPixel = spp;
   settings.precision = precisionValue();
   settings.tileSize = tile;
-  settings.progress = !quiet;
+  settings.progress = Progress::bar("render", !quiet);
   settings.constantKnobs = constantKnobs;
   settings.uberShader = shader == "uber";
   settings.meshBackend = meshBackend == "bvh" ? MeshBackend::Bvh : meshBackend == "rayquery" ? MeshBackend::RayQuery : MeshBackend::Auto;

@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "gpu/layout.h"
-#include "render/texture_set.h"
+#include "scene/image_textures.h"
 #include "scene/camera_basis.h"
 
 namespace vkm {

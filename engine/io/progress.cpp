@@ -41,4 +41,15 @@ void Progress::finish() {
   enabled_ = false;
 }
 
+std::function<void(uint64_t, uint64_t, const std::string&)> Progress::bar(std::string label, bool enabled) {
+  if (!enabled) return {};
+  // One bar a render: made at its first report, finished at its last.
+  auto current = std::make_shared<std::unique_ptr<Progress>>();
+  return [current, label](uint64_t done, uint64_t total, const std::string& note) {
+    if (!*current) *current = std::make_unique<Progress>(label, total, true);
+    (*current)->update(done, note);
+    if (done >= total) current->reset();
+  };
+}
+
 }  // namespace vkm

@@ -2,6 +2,8 @@
 // A progress bar on stderr for long work. It appears only on a terminal and only once the work has
 // taken more than a second; otherwise it prints nothing.
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 
 #include "core/timer.h"
@@ -20,6 +22,10 @@ class Progress {
   void finish();
 
   static bool stderrIsTerminal();
+
+  // A RenderSettings::progress that draws this bar (labelled `label`, when `enabled`) for each
+  // render it is told about.
+  static std::function<void(uint64_t done, uint64_t total, const std::string& note)> bar(std::string label, bool enabled);
 
  private:
   std::string label_;

@@ -14,7 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "scene/scene_desc.h"
+#include "desc/camera_desc.h"
+#include "desc/light_desc.h"
 
 namespace vkm {
 

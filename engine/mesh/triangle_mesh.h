@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "scene/scene_desc.h"
+#include "desc/material_desc.h"
 
 namespace vkm {
 

@@ -256,7 +256,6 @@ int runPreview(const PreviewOptions& options) {
     fullSettings.width = uint32_t(fbw);
     fullSettings.height = uint32_t(fbh);
     fullSettings.samplesPerPixel = target;
-    fullSettings.progress = false;
     fullSettings.precision = precision;
     full = std::make_unique<Renderer>(ctx, scene, fullSettings);
     // The draft: a quarter of the pixels, one sample, one bounce, small Warn grids.

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,10 @@ struct RenderSettings {
   Precision precision = Precision::Float;
   uint32_t tileSize = 256;          // pixels per tile edge (256 measured fastest on lavapipe)
   double submitBudgetMs = 100;      // aim for submissions about this long
-  bool progress = true;             // progress bar on a terminal for renders over a second
+  // Told how far each render() has got: pixel samples done of the total and a note ("sample 2/4"),
+  // and once more with done == total at the end. Empty: nothing is reported (the CLI draws a
+  // terminal bar with it: io/progress.h progressBar).
+  std::function<void(uint64_t done, uint64_t total, const std::string& note)> progress;
   // Multi-view: this many views of width x height, each with its own camera, rendered as tiles of
   // one image in one frame (renderViews); 1 renders one view.
   uint32_t views = 1;

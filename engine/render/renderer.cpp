@@ -14,7 +14,6 @@
 #include "core/timer.h"
 #include "gpu/gpu_scene.h"
 #include "gpu/layout.h"
-#include "io/progress.h"
 #include "render/dispatch_plan.h"
 #include "render/scene_buffers.h"
 #include "render/texture_set.h"
@@ -355,7 +354,7 @@ struct Renderer::Impl {
     s.refineList = true;
     s.crop = {};  // it shades the listed pixels, all inside the crop
     s.meshPackets = false;  // aovs and transparentBackground carry over: refined pixels merge both
-    s.progress = false;
+    s.progress = {};
     refiner = std::make_unique<Renderer>(ctx, extra, s);
     const SetupStats& r = refiner->setupStats();
     setup.compileMs += r.compileMs;
@@ -606,7 +605,6 @@ struct Renderer::Impl {
     // Progress in pixel samples, not dispatches: edge tiles are smaller.
     uint64_t work = 0;
     for (const DispatchRegion& r : dispatches) work += uint64_t(r.width) * r.height * (r.sampleEnd - r.sampleBegin);
-    Progress progress("render", work, settings.progress);
     uint64_t worked = 0;
     size_t done = 0, batch = 1;
     uint32_t submission = 0;
@@ -626,9 +624,10 @@ struct Renderer::Impl {
       done = last;
       ++submission;
       const DispatchRegion& r = dispatches[last - 1];
-      progress.update(worked, "sample " + std::to_string(r.sampleEnd) + "/" + std::to_string(frame.samplesPerPixel));
+      if (settings.progress)
+        settings.progress(worked, work, "sample " + std::to_string(r.sampleEnd) + "/" + std::to_string(frame.samplesPerPixel));
     }
-    progress.finish();
+    if (settings.progress) settings.progress(work, work, "");
     stats.submissions = submission;
     stats.dispatches = static_cast<uint32_t>(dispatches.size());
     if (!timestamps.valid()) stats.dispatchGpuMs = stats.dispatchWallMs;

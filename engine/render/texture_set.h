@@ -7,24 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "scene/image_textures.h"
 #include "scene/scene_desc.h"
 
 namespace vkm {
 
 class Context;
 class ComputeProgram;
-
-struct TextureKey {
-  std::string file;
-  TextureFilter filter;
-  bool clamp;
-  bool operator==(const TextureKey&) const = default;
-};
-
-// The scene's distinct image textures in order of first use; a material's texture index is its
-// position here (gpu_scene.cpp packs it the same way).
-std::vector<TextureKey> imageTextures(const SceneDesc& scene);
-uint32_t imageTextureIndex(const SceneDesc& scene, const TextureDesc& texture);
 
 class TextureSet {
  public:

@@ -1,6 +1,6 @@
 #include "scene/features.h"
 
-#include "render/texture_set.h"
+#include "scene/image_textures.h"
 #include "scene/placement.h"
 
 namespace vkm {

@@ -3,6 +3,9 @@
 // remembers where it came from (file and JSON pointer) so later stages can report errors too.
 #include <glm/glm.hpp>
 
+#include "desc/camera_desc.h"
+#include "desc/light_desc.h"
+#include "desc/material_desc.h"
 #include "scene/sdf.h"
 #include "shared/primitive_kinds.h"
 
@@ -16,54 +19,6 @@
 namespace vkm {
 
 struct TriangleMesh;
-
-struct CameraDesc {
-  glm::dvec3 position{0, 1, 5};
-  glm::dvec3 lookAt{0, 0, 0};
-  glm::dvec3 up{0, 1, 0};
-  double fovY = 45;  // vertical field of view, degrees
-};
-
-enum class SpecularModel : uint32_t { Phong, Blinn };
-enum class FresnelMode : uint32_t { None, Schlick, Dielectric, Conductor };
-
-enum class TextureKind : uint32_t { None, Checker, Stripes, Noise, Image };
-enum class TextureFilter : uint32_t { Nearest, Bilinear, Trilinear };
-enum class TextureTarget : uint32_t { Diffuse, Specular, Transparency };
-
-struct TextureDesc {
-  TextureKind kind = TextureKind::None;
-  TextureTarget target = TextureTarget::Diffuse;
-  glm::dvec3 color{0.1};        // where the pattern is 1
-  glm::dvec2 scale{1, 1};       // cells per unit of u, v
-  glm::dvec2 offset{0, 0};
-  // Image textures.
-  std::string file;             // resolved against the scene file's folder
-  std::string where;            // JSON pointer of the texture, for load errors
-  // An image a model file holds (a .glb's textures): its encoded bytes (PNG, JPEG), read from
-  // memory; `file` then names it (MODEL#texture N.EXT).
-  std::shared_ptr<const std::vector<unsigned char>> embedded;
-  TextureFilter filter = TextureFilter::Trilinear;
-  bool clamp = false;           // wrap (repeat) by default
-};
-
-struct MaterialDesc {
-  std::string name;
-  glm::dvec3 color{0.8};          // diffuse colour C
-  glm::dvec3 specularColor{1.0};  // S
-  double ka = 0.1, kd = 0.9, ks = 0.0, shininess = 32;
-  SpecularModel specularModel = SpecularModel::Phong;
-  FresnelMode fresnel = FresnelMode::None;  // W(theta) = k_s, or k_s * F(theta)
-  glm::dvec3 f0{0.04};                      // Schlick
-  glm::dvec3 conductorN{1.0}, conductorK{0.0};
-  double ior = 1.5;                         // dielectric Fresnel and refraction
-  double kr = 0, kt = 0;                    // mirror reflection, transparency
-  glm::dvec3 absorption{0.0};               // Beer-Lambert coefficient inside, per unit length
-  TextureDesc texture;
-  bool cullBackFaces = false;               // mesh triangles seen from behind are not hit
-  glm::dvec3 emission{0.0};                 // E: radiance the surface adds where a ray sees it
-  glm::dvec3 emissionSide{0.0};             // unit normal of the one side that emits (0: every side)
-};
 
 // The analytic kinds, from the table the shaders share (compute/shared/primitive_kinds.h).
 enum class PrimitiveKind : uint32_t {
@@ -104,44 +59,6 @@ struct PrimitiveDesc {
   uint32_t shapeOfLight = kNotALightShape;
   bool castsShadows = true;
   static constexpr uint32_t kNotALightShape = 0xffffffffu;
-};
-
-enum class LightKind : uint32_t { Point, Directional, Spot, Warn };
-
-enum class LightShapeKind : uint32_t { None, Sphere, Disk, Panel };
-
-struct LightShapeDesc {
-  LightShapeKind kind = LightShapeKind::None;
-  double radius = 0.1;              // sphere, disk
-  bool twoSided = false;            // disk, panel: both sides emit (else the side the light faces)
-  bool castsShadows = true;         // on the other lights' shadow rays
-  // A material of the scene's for the shape to reflect other lights with (its emission is the
-  // light's intensity either way); none: the shape only emits.
-  std::optional<uint32_t> material;
-  uint32_t primitive = 0;           // its index in SceneDesc::primitives (set by addLightShapes)
-};
-
-struct LightDesc {
-  LightKind kind = LightKind::Point;
-  std::string where;
-  glm::dvec3 position{0, 10, 0};
-  glm::dvec3 direction{0, -1, 0};   // unit, the direction the light travels
-  glm::dvec3 intensity{1.0};
-  glm::dvec3 attenuation{1, 0, 0};  // a0, a1, a2
-  double coneAngle = 30;            // spot: half-angle theta_l, degrees
-  double coneExponent = 1;          // spot: a of cos^a(phi); Warn: p of cos^p(phi)
-  // Warn: a rectangle of `size` centred at `position`, facing `direction`, its own x axis `right`.
-  glm::dvec2 size{1, 1};
-  glm::dvec3 right{1, 0, 0};        // unit, perpendicular to direction
-  glm::uvec2 grid{4, 4};
-  uint32_t samples = 0;             // Warn: grid points shadow-tested per camera sample (0: all)
-  double cutoff = 90;               // cone cut-off half-angle, degrees (90: none)
-  glm::dvec3 flapMin{-1e30}, flapMax{1e30};  // in the light's frame: x along right, z along direction
-  bool castsShadows = true;
-  double penumbra = 0;              // > 0: soft shadows from SDF occluders, penumbra factor k (larger: harder)
-  // What a camera or mirror sees of the light: nothing by default; a sphere or disk (point and spot
-  // lights) or the emitter panel (Warn), added to the scene as a primitive that emits.
-  LightShapeDesc shape;
 };
 
 enum class SdfNormals : uint32_t { Tetrahedron, Central };

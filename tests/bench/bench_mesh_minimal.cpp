@@ -141,7 +141,6 @@ int main(int argc, char** argv) {
     SceneDesc scene = loadScene(scenePath);
     Context ctx;
     RenderSettings settings;
-    settings.progress = false;
     settings.meshBackend = MeshBackend::Bvh;
     // The engine as built, then compiled from each --engine-shaders folder (VKMARCH_SHADER_DIR).
     std::vector<std::unique_ptr<Renderer>> engines;

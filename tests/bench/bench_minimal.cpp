@@ -125,7 +125,6 @@ int main(int argc, char** argv) {
     options.device = device;
     Context ctx(options);
     RenderSettings settings;
-    settings.progress = false;
     settings.tileSize = tile;
     Renderer engine(ctx, scene, settings);
     MinimalRenderer minimal(ctx, scene, VKMARCH_SOURCE_DIR "/tests/bench/minimal_spheres.comp");

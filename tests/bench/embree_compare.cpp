@@ -157,7 +157,6 @@ int main(int argc, char** argv) {
       throw std::runtime_error(scenePath + ": needs a mesh and a directional light first");
     Context ctx;
     RenderSettings settings;
-    settings.progress = false;
     settings.meshBackend = backend == "rayquery" ? MeshBackend::RayQuery : MeshBackend::Bvh;
     Renderer ours(ctx, scene, settings);
     EmbreeRenderer embree(scene, threads);

@@ -19,7 +19,6 @@ SceneDesc shipped(const std::string& name, uint32_t w = 64, uint32_t h = 36) {
 }
 
 RenderedImage render(const SceneDesc& scene, RenderSettings settings, FrameStats* stats = nullptr) {
-  settings.progress = false;
   settings.tileSize = 64;
   return Renderer(gpu(), scene, settings).render(stats);
 }

@@ -137,7 +137,6 @@ TEST_F(KnownAnswerTest, ProgressiveSamplesEqualTheOneShotRender) {
   scene.height = 45;
   scene.samplesPerPixel = 6;
   RenderSettings settings;
-  settings.progress = false;
   Renderer renderer(gpu(), scene, settings);
   RenderedImage oneShot = renderer.render();
   // One sample a pass adds in the one-shot loop's order: bit for bit.

@@ -27,7 +27,6 @@ TEST_F(OutputBuffersTest, AddressedOutputsEqualBoundOutputs) {
   for (const SceneDesc& scene : {sdf, shipped("mesh.json", 64, 36)}) {
     SCOPED_TRACE(scene.file);
     RenderSettings settings;
-    settings.progress = false;
     settings.tileSize = 32;  // several tiles: the addressed writes land at every tile's offset
     settings.sdfStats = !scene.sdfObjects.empty();
     RenderSettings addressed = settings;

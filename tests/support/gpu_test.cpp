@@ -117,7 +117,6 @@ RenderedImage renderScene(const SceneDesc& scene, Precision precision, uint32_t 
   settings.sdfStats = sdfStats;
   settings.precision = precision;
   settings.samplesPerPixel = spp;
-  settings.progress = false;
   settings.tileSize = 64;  // several tiles even for small test images
   Renderer renderer(gpu(), scene, settings);
   return renderer.render(stats);

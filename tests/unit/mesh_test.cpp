@@ -281,7 +281,6 @@ void expectPacketsMatchRayByRay(const std::string& json, size_t minCovered, bool
   FrameStats stats[2];
   for (int k = 0; k < 2; ++k) {
     RenderSettings settings;
-    settings.progress = false;
     settings.meshPackets = k == 0;
     settings.aovs = settings.transparentBackground = aovs;
     Renderer renderer(gpu(), scene, settings);
@@ -395,7 +394,6 @@ TEST_F(MeshTest, TexelAndAddressFetchesRenderTheSameImage) {
   std::vector<float> images[2];
   for (int k = 0; k < 2; ++k) {
     RenderSettings settings;
-    settings.progress = false;
     settings.width = 192, settings.height = 108;
     settings.meshBackend = MeshBackend::Bvh;
     settings.meshFetch = k == 0 ? MeshFetch::Texels : MeshFetch::Addresses;
@@ -423,7 +421,6 @@ TEST_F(MeshTest, AnSdfObjectElsewhereLeavesMeshShadingAlone) {
   SceneDesc withSdf = scene;
   withSdf.sdfObjects = hidden.sdfObjects;
   RenderSettings settings;
-  settings.progress = false;
   settings.width = 160, settings.height = 90;
   settings.meshPackets = false;  // both ray by ray (a scene with SDF objects is)
   std::vector<float> a = Renderer(gpu(), scene, settings).render().rgb, b = Renderer(gpu(), withSdf, settings).render().rgb;
@@ -450,7 +447,6 @@ TEST_P(LargeMeshTest, AMeshLargerThanTheStorageBufferRangeRenders) {
     "objects": [{"type": "mesh", "generator": {"type": "torus_knot", "triangles": 2900000}, "material": "m"}]})",
                                "<test>");
   RenderSettings settings;
-  settings.progress = false;
   settings.meshBackend = MeshBackend::Bvh;
   settings.meshFetch = GetParam();
   Renderer renderer(gpu(), scene, settings);
