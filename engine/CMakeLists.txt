@@ -86,6 +86,7 @@ add_library(vkmarch_cli STATIC
   preview/swapchain.cpp
   preview/camera_controller.cpp
   preview/help_overlay.cpp
+  preview/preview_window.cpp
   preview/preview_app.cpp)
 target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings glfw PkgConfig::OIIO PkgConfig::IMGUI)
 target_compile_definitions(vkmarch_cli PRIVATE VKMARCH_VERSION="${PROJECT_VERSION}")

@@ -20,6 +20,7 @@
 #include "io/image_writer.h"
 #include "preview/camera_controller.h"
 #include "preview/help_overlay.h"
+#include "preview/preview_window.h"
 #include "preview/swapchain.h"
 #include "render/renderer.h"
 #include "scene/quality_preset.h"
@@ -107,13 +108,6 @@ double modificationTime(const std::string& path) {
   return double(st.st_mtim.tv_sec) + 1e-9 * double(st.st_mtim.tv_nsec);
 }
 
-// What the window's callbacks collect between frames: GLFW delivers every event at the next poll,
-// so a key tapped while a 300 ms frame renders is still seen (polling key states would miss it).
-struct Input {
-  double wheel = 0;
-  std::vector<int> presses;  // one-shot keys pressed since the last frame, in order
-};
-
 // The first free PATH_NNNN.EXT after the numbers already on disk: each P keeps its snapshot.
 std::string numberedPath(const std::string& path, uint32_t& next) {
   std::filesystem::path p(path);
@@ -142,168 +136,116 @@ uint32_t targetSamples(int quality, const SceneDesc& scene) {
     default: return scene.samplesPerPixel;
   }
 }
-
-}  // namespace
-
-int runPreview(const PreviewOptions& options) {
-  // The scene with the quality preset (if any) applied, and the precision the preset asks for.
-  Precision precision = Precision::Float;
-  auto prepare = [&](SceneDesc s) {
-    if (!options.preset.empty()) precision = applyQualityPreset(s, *parseQualityPreset(options.preset));
-    return s;
-  };
-  SceneDesc scene = prepare(loadSceneOrDefault(options.scene, options.overrides));
-  checkOutputPath(options.snapshot);
-  if (!options.screenshot.empty()) checkOutputPath(options.screenshot);
-  if (!glfwInit())
-    fail(ErrorKind::Device, "vkmarch preview needs a display (set DISPLAY or WAYLAND_DISPLAY, or run under "
-                            "xvfb-run); for headless work use vkmarch render or vkmarch batch");
-  struct GlfwGuard {
-    ~GlfwGuard() { glfwTerminate(); }
-  } glfwGuard;
-  if (!glfwVulkanSupported()) fail(ErrorKind::Device, "GLFW finds no Vulkan loader for windows on this display");
-
-  // The window: the scene's size fitted into 960x540 unless given.
-  uint32_t w = options.width, h = options.height;
-  if (!w || !h) {
-    double fit = std::min({1.0, 960.0 / scene.width, 540.0 / scene.height});
-    w = std::max(1u, uint32_t(scene.width * fit));
-    h = std::max(1u, uint32_t(scene.height * fit));
-  }
-  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-  GLFWwindow* window = glfwCreateWindow(int(w), int(h), "vkmarch preview", nullptr, nullptr);
-  if (!window) fail(ErrorKind::Device, "could not create a window on this display");
-  struct WindowGuard {
-    GLFWwindow* w;
-    ~WindowGuard() { glfwDestroyWindow(w); }
-  } windowGuard{window};
-  Input input;
-  glfwSetWindowUserPointer(window, &input);
-  glfwSetScrollCallback(window, [](GLFWwindow* win, double, double dy) {
-    static_cast<Input*>(glfwGetWindowUserPointer(win))->wheel += dy;
-  });
-  glfwSetKeyCallback(window, [](GLFWwindow* win, int key, int, int action, int) {
-    if (action == GLFW_PRESS) static_cast<Input*>(glfwGetWindowUserPointer(win))->presses.push_back(key);
-  });
-
-  ContextOptions ctxOptions;
-  ctxOptions.device = options.device;
-  ctxOptions.validation = validationFromEnvironment();
-  uint32_t extensionCount = 0;
-  const char** extensions = glfwGetRequiredInstanceExtensions(&extensionCount);
-  ctxOptions.instanceExtensions.assign(extensions, extensions + extensionCount);
-  ctxOptions.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
-  ctxOptions.queueFamilyFilter = [](VkInstance instance, VkPhysicalDevice device, uint32_t family) {
-    return glfwGetPhysicalDevicePresentationSupport(instance, device, family) == GLFW_TRUE;
-  };
-  Context ctx(ctxOptions);
-  VkSurfaceKHR surface = VK_NULL_HANDLE;
-  VKM_CHECK(glfwCreateWindowSurface(ctx.instance(), window, nullptr, &surface));
-  struct SurfaceGuard {
-    VkInstance i;
-    VkSurfaceKHR s;
-    ~SurfaceGuard() { vkDestroySurfaceKHR(i, s, nullptr); }
-  } surfaceGuard{ctx.instance(), surface};
-  VkBool32 canPresent = VK_FALSE;
-  VKM_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(ctx.physicalDevice(), ctx.queueFamily(), surface, &canPresent));
-  if (!canPresent) fail(ErrorKind::Device, ctx.info().name + " cannot present to this window");
-
-  int fbw = 0, fbh = 0;
-  glfwGetFramebufferSize(window, &fbw, &fbh);
-  auto swapchain = std::make_unique<Swapchain>(ctx, surface, uint32_t(fbw), uint32_t(fbh));
-  printKeys();
-  // The help overlay needs a device that draws on the window's images; without one, H prints.
-  std::unique_ptr<HelpOverlay> overlay;
-  if (swapchain->drawable()) {
-    try {
-      overlay = std::make_unique<HelpOverlay>(ctx, window, *swapchain);
-    } catch (const Error& e) {
-      std::fprintf(stderr, "vkmarch preview: no help overlay: %s\n", e.what());
+// One preview: the window's state between frames and what each frame does.
+class PreviewSession {
+ public:
+  PreviewSession(const PreviewOptions& options, SceneDesc scene, PreviewWindow& window)
+      : options_(options), window_(window), ctx_(window.context()) {
+    scene_ = prepare(std::move(scene));
+    window.framebufferSize(fbw_, fbh_);
+    swapchain_ = std::make_unique<Swapchain>(ctx_, window.surface(), uint32_t(fbw_), uint32_t(fbh_));
+    printKeys();
+    // The help overlay needs a device that draws on the window's images; without one, H prints.
+    if (swapchain_->drawable()) {
+      try {
+        overlay_ = std::make_unique<HelpOverlay>(ctx_, window.handle(), *swapchain_);
+      } catch (const Error& e) {
+        std::fprintf(stderr, "vkmarch preview: no help overlay: %s\n", e.what());
+      }
     }
+    controller_.reset(scene_.camera, sceneBounds(scene_));
+    fileCamera_ = scene_.camera;
+    quality_ = std::clamp(options.quality, 1, 4);
+    target_ = targetSamples(quality_, scene_);
+    showHelp_ = options.showHelp;
+    lastMtime_ = options.scene.empty() ? 0 : modificationTime(options.scene);
+    glfwGetCursorPos(window.handle(), &lastX_, &lastY_);
   }
 
-  SrgbEncoder srgb;
-  CameraController controller;
-  controller.reset(scene.camera, sceneBounds(scene));
-  CameraDesc fileCamera = scene.camera;
-  int quality = std::clamp(options.quality, 1, 4);
-  std::unique_ptr<Renderer> full, draft;
-  uint32_t accumulated = 0, target = targetSamples(quality, scene);
-  bool needRebuild = true, showHelp = options.showHelp;
-  // Frames presented since H was last pressed: a converged view is presented again for a toggle,
-  // twice for a shown overlay (imgui sizes a new window on its first frame and draws it on the next).
-  uint32_t overlayFrames = 0;
-  auto overlayPending = [&] { return overlayFrames < (overlay && showHelp ? 2u : 1u); };
-  std::string status;  // a reload error, shown in the title until the scene loads again
-  double lastMtime = options.scene.empty() ? 0 : modificationTime(options.scene);
-  Stopwatch clock, sinceMove, sinceCheck;
-  double lastFrameTime = 0, fpsTime = 0;
-  uint32_t fpsFrames = 0, presented = 0;
-  double fps = 0, frameMs = 0;
-  double lastX = 0, lastY = 0;
-  glfwGetCursorPos(window, &lastX, &lastY);
-  std::vector<uint8_t> pixels;
-  uint32_t snapshotNumber = 1;
-  const bool screenshotAtConvergence = !options.screenshot.empty() && !options.frames;
-  RenderedImage shown;
-  bool moved = false;  // the first frames refine at once: nothing has moved yet
-  // For the closing report: draft frames and their time; when the last movement's refinement ended.
-  uint32_t draftFrames = 0;
-  double draftSeconds = 0, refineStart = -1, convergedAfter = -1;
+  // Runs until the window closes or the scripted frames are done; returns the exit status.
+  int run() {
+    GLFWwindow* window = window_.handle();
+    while (!glfwWindowShouldClose(window)) {
+      glfwPollEvents();
+      double now = clock_.ms() * 1e-3, dt = std::min(now - lastFrameTime_, 0.25);
+      lastFrameTime_ = now;
+      bool changed = scriptedMoves();
+      changed = pointerAndFlight(dt) || changed;
+      std::vector<int> presses;
+      presses.swap(window_.input().presses);
+      for (int key : presses) changed = keyPressed(key) || changed;
+      reloadIfChanged();
+      if (!fitWindow()) continue;
+      if (needRebuild_) rebuild();
+      if (changed) {
+        moved_ = true;
+        sinceMove_.restart();
+      }
+      Stopwatch frameWatch;
+      if (!renderStep()) {
+        glfwWaitEventsTimeout(0.05);  // converged: nothing to do until something changes
+        continue;
+      }
+      present();
+      frameMs_ = frameWatch.ms();
+      updateTitle(now);
+      // --screenshot without --frames: the first converged frame, then exit.
+      bool converged = screenshotAtConvergence() && accumulated_ >= target_ && !drafting_;
+      if ((options_.frames && presented_ >= options_.frames) || converged) {
+        report();
+        break;
+      }
+    }
+    vkDeviceWaitIdle(ctx_.device());
+    return validationFromEnvironment() == Validation::Fatal && ctx_.validationMessages() ? 5 : 0;
+  }
 
-  auto rebuild = [&] {
-    RenderSettings fullSettings;
-    fullSettings.width = uint32_t(fbw);
-    fullSettings.height = uint32_t(fbh);
-    fullSettings.samplesPerPixel = target;
-    fullSettings.precision = precision;
-    full = std::make_unique<Renderer>(ctx, scene, fullSettings);
-    // The draft: a quarter of the pixels, one sample, one bounce, small Warn grids.
-    SceneDesc quick = draftScene(scene);
-    RenderSettings draftSettings = fullSettings;
-    draftSettings.width = std::max(1, fbw / 2);
-    draftSettings.height = std::max(1, fbh / 2);
-    draftSettings.samplesPerPixel = 1;
-    draft = std::make_unique<Renderer>(ctx, quick, draftSettings);
-    accumulated = 0;
-    needRebuild = false;
-  };
+ private:
+  // The scene with the quality preset (if any) applied, and the precision the preset asks for.
+  SceneDesc prepare(SceneDesc s) {
+    if (!options_.preset.empty()) precision_ = applyQualityPreset(s, *parseQualityPreset(options_.preset));
+    return s;
+  }
+  bool screenshotAtConvergence() const { return !options_.screenshot.empty() && !options_.frames; }
+  bool overlayPending() const { return overlayFrames_ < (overlay_ && showHelp_ ? 2u : 1u); }
 
-  while (!glfwWindowShouldClose(window)) {
-    glfwPollEvents();
-    double now = clock.ms() * 1e-3, dt = std::min(now - lastFrameTime, 0.25);
-    lastFrameTime = now;
+  // Scripted moves and resizes (automation and tests).
+  bool scriptedMoves() {
     bool changed = false;
-
-    // Scripted moves and resizes (automation and tests).
-    if (presented < options.orbitFrames && options.orbitDegrees != 0) {
-      controller.orbit(-options.orbitDegrees / 0.005 * (3.14159265358979 / 180.0), 0);
+    if (presented_ < options_.orbitFrames && options_.orbitDegrees != 0) {
+      controller_.orbit(-options_.orbitDegrees / 0.005 * (3.14159265358979 / 180.0), 0);
       changed = true;
     }
-    if (options.resizeAtFrame && presented == options.resizeAtFrame && options.resizeWidth && options.resizeHeight)
-      glfwSetWindowSize(window, int(options.resizeWidth), int(options.resizeHeight));
+    if (options_.resizeAtFrame && presented_ == options_.resizeAtFrame && options_.resizeWidth && options_.resizeHeight)
+      glfwSetWindowSize(window_.handle(), int(options_.resizeWidth), int(options_.resizeHeight));
+    return changed;
+  }
 
-    // Mouse: orbit, pan; wheel: dolly.
+  // Mouse: orbit, pan; wheel: dolly; held keys: fly.
+  bool pointerAndFlight(double dt) {
+    GLFWwindow* window = window_.handle();
+    bool changed = false;
     double x = 0, y = 0;
     glfwGetCursorPos(window, &x, &y);
-    double dx = x - lastX, dy = y - lastY;
-    lastX = x;
-    lastY = y;
-    bool shift = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+    double dx = x - lastX_, dy = y - lastY_;
+    lastX_ = x;
+    lastY_ = y;
+    auto held = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS; };
+    bool shift = held(GLFW_KEY_LEFT_SHIFT) || held(GLFW_KEY_RIGHT_SHIFT);
     bool left = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
     bool middle = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
     if ((dx != 0 || dy != 0) && (left || middle)) {
-      if (middle || shift) controller.pan(dx, dy, fbh);
-      else controller.orbit(dx, dy);
+      if (middle || shift) controller_.pan(dx, dy, fbh_);
+      else controller_.orbit(dx, dy);
       changed = true;
     }
+    WindowInput& input = window_.input();
     if (input.wheel != 0) {
-      controller.dolly(input.wheel);
+      controller_.dolly(input.wheel);
       input.wheel = 0;
       changed = true;
     }
     glm::dvec3 flyDir(0);
-    auto held = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS; };
     if (held(GLFW_KEY_W)) flyDir.z += 1;
     if (held(GLFW_KEY_S)) flyDir.z -= 1;
     if (held(GLFW_KEY_D)) flyDir.x += 1;
@@ -311,176 +253,248 @@ int runPreview(const PreviewOptions& options) {
     if (held(GLFW_KEY_E)) flyDir.y += 1;
     if (held(GLFW_KEY_Q)) flyDir.y -= 1;
     if (flyDir != glm::dvec3(0)) {
-      controller.fly(flyDir, dt);
+      controller_.fly(flyDir, dt);
       changed = true;
     }
-    // One-shot keys: every press since the last frame, from the key callback.
-    std::vector<int> presses;
-    presses.swap(input.presses);
-    for (int key : presses) {
-    auto pressed = [&](int k) { return key == k; };
-    if (pressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
-    if (pressed(GLFW_KEY_R)) {
-      controller.reset(fileCamera, sceneBounds(scene));
-      changed = true;
-    }
-    if (pressed(GLFW_KEY_F)) {
-      controller.frame(sceneBounds(scene), double(w) / double(h));
-      changed = true;
-    }
-    if (pressed(GLFW_KEY_H)) {
-      showHelp = !showHelp;
-      overlayFrames = 0;
-      if (!overlay) printKeys();
-    }
-    if (pressed(GLFW_KEY_C)) {
-      const CameraDesc& c = controller.camera();
-      std::printf("\"camera\": { \"position\": [%.6g, %.6g, %.6g], \"look_at\": [%.6g, %.6g, %.6g], "
-                  "\"up\": [%.6g, %.6g, %.6g], \"fov\": %.6g }\n",
-                  c.position.x, c.position.y, c.position.z, c.lookAt.x, c.lookAt.y, c.lookAt.z, c.up.x, c.up.y, c.up.z,
-                  c.fovY);
-      std::fflush(stdout);
-    }
-    for (int q = 1; q <= 4; ++q)
-      if (pressed(GLFW_KEY_0 + q) && q != quality) {
-        quality = q;
-        target = targetSamples(quality, scene);
-        needRebuild = true;
-      }
-    if (pressed(GLFW_KEY_P) && !shown.rgb.empty()) {
-      try {
-        std::string path = numberedPath(options.snapshot, snapshotNumber);
-        writeImage(path, shown);
-        std::fprintf(stderr, "vkmarch preview: wrote %s (%u samples)\n", path.c_str(), accumulated);
-      } catch (const Error& e) {
-        std::fprintf(stderr, "vkmarch preview: %s\n", e.what());
-      }
-    }
-    }
+    return changed;
+  }
 
-    // Hot reload: the file is checked four times a second; a broken file keeps the last good scene.
-    if (!options.scene.empty() && sinceCheck.ms() > 250) {
-      sinceCheck.restart();
-      double mtime = modificationTime(options.scene);
-      if (mtime != lastMtime) {
-        lastMtime = mtime;
-        try {
-          SceneDesc next = prepare(loadScene(options.scene, options.overrides));
-          bool cameraEdited = next.camera.position != fileCamera.position || next.camera.lookAt != fileCamera.lookAt ||
-                              next.camera.fovY != fileCamera.fovY || next.camera.up != fileCamera.up;
-          CameraDesc keep = controller.camera();
-          scene = next;
-          fileCamera = next.camera;
-          controller.reset(cameraEdited ? next.camera : keep, sceneBounds(scene));
-          target = targetSamples(quality, scene);
-          needRebuild = true;
-          status.clear();
-          std::fprintf(stderr, "vkmarch preview: reloaded %s\n", options.scene.c_str());
-        } catch (const Error& e) {
-          status = e.what();
-          std::fprintf(stderr, "vkmarch preview: reload failed, keeping the last good scene: %s\n", e.what());
+  // A one-shot key from the key callback; true when it moved the camera.
+  bool keyPressed(int key) {
+    switch (key) {
+      case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE); return false;
+      case GLFW_KEY_R: controller_.reset(fileCamera_, sceneBounds(scene_)); return true;
+      case GLFW_KEY_F: controller_.frame(sceneBounds(scene_), double(fbw_) / double(fbh_)); return true;
+      case GLFW_KEY_H:
+        showHelp_ = !showHelp_;
+        overlayFrames_ = 0;
+        if (!overlay_) printKeys();
+        return false;
+      case GLFW_KEY_C: {
+        const CameraDesc& c = controller_.camera();
+        std::printf("\"camera\": { \"position\": [%.6g, %.6g, %.6g], \"look_at\": [%.6g, %.6g, %.6g], "
+                    "\"up\": [%.6g, %.6g, %.6g], \"fov\": %.6g }\n",
+                    c.position.x, c.position.y, c.position.z, c.lookAt.x, c.lookAt.y, c.lookAt.z, c.up.x, c.up.y,
+                    c.up.z, c.fovY);
+        std::fflush(stdout);
+        return false;
+      }
+      case GLFW_KEY_P: snapshot(); return false;
+      case GLFW_KEY_1:
+      case GLFW_KEY_2:
+      case GLFW_KEY_3:
+      case GLFW_KEY_4:
+        if (key - GLFW_KEY_0 != quality_) {
+          quality_ = key - GLFW_KEY_0;
+          target_ = targetSamples(quality_, scene_);
+          needRebuild_ = true;
         }
-      }
+        return false;
+      default: return false;
     }
+  }
 
-    // Window size: minimised windows wait; a new size rebuilds the swapchain and renderers.
+  // P: the accumulated image, numbered so none is overwritten.
+  void snapshot() {
+    if (shown_.rgb.empty()) return;
+    try {
+      std::string path = numberedPath(options_.snapshot, snapshotNumber_);
+      writeImage(path, shown_);
+      std::fprintf(stderr, "vkmarch preview: wrote %s (%u samples)\n", path.c_str(), accumulated_);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "vkmarch preview: %s\n", e.what());
+    }
+  }
+
+  // Hot reload: the file is checked four times a second; a broken file keeps the last good scene.
+  void reloadIfChanged() {
+    if (options_.scene.empty() || sinceCheck_.ms() <= 250) return;
+    sinceCheck_.restart();
+    double mtime = modificationTime(options_.scene);
+    if (mtime == lastMtime_) return;
+    lastMtime_ = mtime;
+    try {
+      SceneDesc next = prepare(loadScene(options_.scene, options_.overrides));
+      bool cameraEdited = next.camera.position != fileCamera_.position || next.camera.lookAt != fileCamera_.lookAt ||
+                          next.camera.fovY != fileCamera_.fovY || next.camera.up != fileCamera_.up;
+      CameraDesc keep = controller_.camera();
+      scene_ = next;
+      fileCamera_ = next.camera;
+      controller_.reset(cameraEdited ? next.camera : keep, sceneBounds(scene_));
+      target_ = targetSamples(quality_, scene_);
+      needRebuild_ = true;
+      status_.clear();
+      std::fprintf(stderr, "vkmarch preview: reloaded %s\n", options_.scene.c_str());
+    } catch (const Error& e) {
+      status_ = e.what();
+      std::fprintf(stderr, "vkmarch preview: reload failed, keeping the last good scene: %s\n", e.what());
+    }
+  }
+
+  // Window size: false while minimised (it waits); a new size rebuilds the swapchain and renderers.
+  bool fitWindow() {
     int nw = 0, nh = 0;
-    glfwGetFramebufferSize(window, &nw, &nh);
+    window_.framebufferSize(nw, nh);
     if (nw == 0 || nh == 0) {
       glfwWaitEventsTimeout(0.1);
-      continue;
+      return false;
     }
-    if (nw != fbw || nh != fbh) {
-      fbw = nw;
-      fbh = nh;
-      swapchain->recreate(uint32_t(fbw), uint32_t(fbh));
-      std::fprintf(stderr, "vkmarch preview: swapchain recreated at %dx%d\n", fbw, fbh);
-      needRebuild = true;
+    if (nw != fbw_ || nh != fbh_) {
+      fbw_ = nw;
+      fbh_ = nh;
+      swapchain_->recreate(uint32_t(fbw_), uint32_t(fbh_));
+      std::fprintf(stderr, "vkmarch preview: swapchain recreated at %dx%d\n", fbw_, fbh_);
+      needRebuild_ = true;
     }
-    if (needRebuild) rebuild();
-    if (changed) {
-      moved = true;
-      sinceMove.restart();
-    }
+    return true;
+  }
 
-    Stopwatch frameWatch;
-    SceneDesc view = scene;
-    view.camera = controller.camera();
-    bool drafting = moved && sinceMove.ms() < 150;
-    if (drafting || (moved && accumulated == 0)) {
-      if (!draft->update(draftScene(view)) || !full->update(view)) rebuild();
-      shown = draft->render();
-      accumulated = 0;
-      moved = drafting;
-      ++draftFrames;
-      draftSeconds += frameWatch.ms() * 1e-3;
-      refineStart = -1;
-      convergedAfter = -1;
-    } else if (accumulated < target) {
-      if (accumulated == 0 && !full->update(view)) rebuild();
-      if (refineStart < 0) refineStart = now;
-      shown = full->renderSamples(accumulated, accumulated + 1);
-      ++accumulated;
-      if (accumulated == target) convergedAfter = clock.ms() * 1e-3 - refineStart;
-    } else if (!options.frames && !(screenshotAtConvergence && presented > 0) && !overlayPending()) {
-      glfwWaitEventsTimeout(0.05);  // converged: nothing to do until something changes
-      continue;
+  // The full renderer at the window's size and the draft: a quarter of the pixels, one sample,
+  // one bounce, small Warn grids.
+  void rebuild() {
+    RenderSettings fullSettings;
+    fullSettings.width = uint32_t(fbw_);
+    fullSettings.height = uint32_t(fbh_);
+    fullSettings.samplesPerPixel = target_;
+    fullSettings.precision = precision_;
+    full_ = std::make_unique<Renderer>(ctx_, scene_, fullSettings);
+    RenderSettings draftSettings = fullSettings;
+    draftSettings.width = std::max(1, fbw_ / 2);
+    draftSettings.height = std::max(1, fbh_ / 2);
+    draftSettings.samplesPerPixel = 1;
+    draft_ = std::make_unique<Renderer>(ctx_, draftScene(scene_), draftSettings);
+    accumulated_ = 0;
+    needRebuild_ = false;
+  }
+
+  // A draft while the camera moves, then one more sample a frame; false when converged and
+  // nothing needs presenting.
+  bool renderStep() {
+    Stopwatch watch;
+    SceneDesc view = scene_;
+    view.camera = controller_.camera();
+    drafting_ = moved_ && sinceMove_.ms() < 150;
+    if (drafting_ || (moved_ && accumulated_ == 0)) {
+      if (!draft_->update(draftScene(view)) || !full_->update(view)) rebuild();
+      shown_ = draft_->render();
+      accumulated_ = 0;
+      moved_ = drafting_;
+      ++draftFrames_;
+      draftSeconds_ += watch.ms() * 1e-3;
+      refineStart_ = -1;
+      convergedAfter_ = -1;
+    } else if (accumulated_ < target_) {
+      if (accumulated_ == 0 && !full_->update(view)) rebuild();
+      if (refineStart_ < 0) refineStart_ = clock_.ms() * 1e-3;
+      shown_ = full_->renderSamples(accumulated_, accumulated_ + 1);
+      ++accumulated_;
+      if (accumulated_ == target_) convergedAfter_ = clock_.ms() * 1e-3 - refineStart_;
+    } else if (!options_.frames && !(screenshotAtConvergence() && presented_ > 0) && !overlayPending()) {
+      return false;
     }
-    encode(shown, uint32_t(fbw), uint32_t(fbh), swapchain->bgr(), srgb, pixels);
+    return true;
+  }
+
+  // The shown image, with the help and status over it while H has it on.
+  void present() {
+    encode(shown_, uint32_t(fbw_), uint32_t(fbh_), swapchain_->bgr(), srgb_, pixels_);
     Swapchain::Overlay drawOverlay;
-    if (overlay && showHelp) {
-      char line[3][512];
-      std::snprintf(line[0], sizeof line[0], "%s | %s", scene.file.empty() ? "built-in scene" : scene.file.c_str(),
-                    ctx.info().name.c_str());
+    if (overlay_ && showHelp_) {
+      char line[2][512];
+      std::snprintf(line[0], sizeof line[0], "%s | %s", scene_.file.empty() ? "built-in scene" : scene_.file.c_str(),
+                    ctx_.info().name.c_str());
       std::snprintf(line[1], sizeof line[1], "last frame %.0f ms (%.1f fps) | %u/%u samples | %s | quality %d",
-                    frameMs, frameMs > 0 ? 1e3 / frameMs : 0.0, accumulated, target,
-                    drafting ? "draft (moving)" : accumulated >= target ? "converged" : "refining", quality);
-      std::snprintf(line[2], sizeof line[2], "%s", status.empty() ? "" : ("reload failed: " + status).c_str());
+                    frameMs_, frameMs_ > 0 ? 1e3 / frameMs_ : 0.0, accumulated_, target_,
+                    drafting_ ? "draft (moving)" : accumulated_ >= target_ ? "converged" : "refining", quality_);
       std::vector<std::string> state = {line[0], line[1]};
-      if (!status.empty()) state.push_back(line[2]);
-      overlay->build(kKeys, state);
-      drawOverlay = [&](VkCommandBuffer cmd, uint32_t index) { overlay->record(cmd, index); };
+      if (!status_.empty()) state.push_back("reload failed: " + status_);
+      overlay_->build(kKeys, state);
+      drawOverlay = [this](VkCommandBuffer cmd, uint32_t index) { overlay_->record(cmd, index); };
     }
-    ++overlayFrames;
-    if (!swapchain->present(pixels, uint32_t(fbw), uint32_t(fbh), drawOverlay))
+    ++overlayFrames_;
+    if (!swapchain_->present(pixels_, uint32_t(fbw_), uint32_t(fbh_), drawOverlay))
       std::fprintf(stderr, "vkmarch preview: swapchain recreated\n");
-    ++presented;
-    frameMs = frameWatch.ms();
+    ++presented_;
+  }
 
-    ++fpsFrames;
-    if (now - fpsTime >= 1.0) {
-      fps = fpsFrames / (now - fpsTime);
-      fpsFrames = 0;
-      fpsTime = now;
+  void updateTitle(double now) {
+    ++fpsFrames_;
+    if (now - fpsTime_ >= 1.0) {
+      fps_ = fpsFrames_ / (now - fpsTime_);
+      fpsFrames_ = 0;
+      fpsTime_ = now;
     }
     char title[512];
     std::snprintf(title, sizeof title, "vkmarch preview | %s | %.1f fps, %.0f ms | %u/%u samples | %s q%d | %s%s%s",
-                  scene.file.c_str(), fps, frameMs, accumulated, target, drafting ? "draft" : "refining", quality,
-                  ctx.info().name.c_str(), showHelp ? "" : " | H: help",
-                  status.empty() ? "" : (" | ERROR: " + status).c_str());
-    glfwSetWindowTitle(window, title);
-
-    // --screenshot without --frames: the first converged frame, then exit.
-    bool converged = screenshotAtConvergence && accumulated >= target && !drafting;
-    if ((options.frames && presented >= options.frames) || converged) {
-      if (!options.screenshot.empty()) {
-        writeScreenshot(options.screenshot, pixels, uint32_t(fbw), uint32_t(fbh), swapchain->bgr());
-        std::fprintf(stderr, "vkmarch preview: %u frames, %u samples accumulated, wrote %s (%dx%d)\n", presented,
-                     accumulated, options.screenshot.c_str(), fbw, fbh);
-      }
-      if (draftFrames)
-        std::fprintf(stderr, "vkmarch preview: %u draft frames while moving at %.1f fps (%.0f ms each)\n", draftFrames,
-                     draftFrames / std::max(draftSeconds, 1e-9), 1e3 * draftSeconds / draftFrames);
-      if (convergedAfter >= 0)
-        std::fprintf(stderr, "vkmarch preview: converged to %u samples %.2f s after the camera stopped\n", target,
-                     convergedAfter);
-      {
-      }
-      break;
-    }
+                  scene_.file.c_str(), fps_, frameMs_, accumulated_, target_, drafting_ ? "draft" : "refining",
+                  quality_, ctx_.info().name.c_str(), showHelp_ ? "" : " | H: help",
+                  status_.empty() ? "" : (" | ERROR: " + status_).c_str());
+    glfwSetWindowTitle(window_.handle(), title);
   }
-  vkDeviceWaitIdle(ctx.device());
-  return validationFromEnvironment() == Validation::Fatal && ctx.validationMessages() ? 5 : 0;
+
+  // The scripted run's end: the screenshot, and how drafting and converging went.
+  void report() {
+    if (!options_.screenshot.empty()) {
+      writeScreenshot(options_.screenshot, pixels_, uint32_t(fbw_), uint32_t(fbh_), swapchain_->bgr());
+      std::fprintf(stderr, "vkmarch preview: %u frames, %u samples accumulated, wrote %s (%dx%d)\n", presented_,
+                   accumulated_, options_.screenshot.c_str(), fbw_, fbh_);
+    }
+    if (draftFrames_)
+      std::fprintf(stderr, "vkmarch preview: %u draft frames while moving at %.1f fps (%.0f ms each)\n", draftFrames_,
+                   draftFrames_ / std::max(draftSeconds_, 1e-9), 1e3 * draftSeconds_ / draftFrames_);
+    if (convergedAfter_ >= 0)
+      std::fprintf(stderr, "vkmarch preview: converged to %u samples %.2f s after the camera stopped\n", target_,
+                   convergedAfter_);
+  }
+
+  const PreviewOptions& options_;
+  PreviewWindow& window_;
+  const Context& ctx_;
+  Precision precision_ = Precision::Float;
+  SceneDesc scene_;
+  CameraDesc fileCamera_;
+  int fbw_ = 0, fbh_ = 0;
+  std::unique_ptr<Swapchain> swapchain_;
+  std::unique_ptr<HelpOverlay> overlay_;
+  CameraController controller_;
+  std::unique_ptr<Renderer> full_, draft_;
+  SrgbEncoder srgb_;
+  std::vector<uint8_t> pixels_;
+  RenderedImage shown_;
+  int quality_ = 3;
+  uint32_t accumulated_ = 0, target_ = 1, presented_ = 0, snapshotNumber_ = 1;
+  bool needRebuild_ = true, showHelp_ = false, moved_ = false, drafting_ = false;
+  // Frames presented since H was last pressed: a converged view is presented again for a toggle,
+  // twice for a shown overlay (imgui sizes a new window on its first frame and draws it on the next).
+  uint32_t overlayFrames_ = 0;
+  std::string status_;  // a reload error, shown in the title until the scene loads again
+  double lastMtime_ = 0;
+  Stopwatch clock_, sinceMove_, sinceCheck_;
+  double lastFrameTime_ = 0, fpsTime_ = 0, fps_ = 0, frameMs_ = 0;
+  uint32_t fpsFrames_ = 0;
+  double lastX_ = 0, lastY_ = 0;
+  // For the closing report: draft frames and their time; when the last movement's refinement ended.
+  uint32_t draftFrames_ = 0;
+  double draftSeconds_ = 0, refineStart_ = -1, convergedAfter_ = -1;
+};
+
+}  // namespace
+
+int runPreview(const PreviewOptions& options) {
+  checkOutputPath(options.snapshot);
+  if (!options.screenshot.empty()) checkOutputPath(options.screenshot);
+  // The window: the scene's size fitted into 960x540 unless given (the scene is read first, so a
+  // broken file fails before a window opens).
+  SceneDesc scene = loadSceneOrDefault(options.scene, options.overrides);
+  uint32_t w = options.width, h = options.height;
+  if (!w || !h) {
+    double fit = std::min({1.0, 960.0 / scene.width, 540.0 / scene.height});
+    w = std::max(1u, uint32_t(scene.width * fit));
+    h = std::max(1u, uint32_t(scene.height * fit));
+  }
+  PreviewWindow window(w, h, options.device);
+  PreviewSession session(options, std::move(scene), window);
+  return session.run();
 }
 
 }  // namespace vkm
