@@ -57,11 +57,12 @@ Shard checkedShard(long long index, long long count, const std::string& source) 
 }
 
 // The watchdog: a frame past its deadline cannot be interrupted on a software device (there is
-// no lost-device report for a runaway shader), so the process reports it and exits. Outputs are
+// no lost-device report for a runaway shader), so the process ends (BatchOptions::onFrameTimeout). Outputs are
 // atomic: nothing partial is left under a final name.
 class Watchdog {
  public:
-  explicit Watchdog(double seconds) : seconds_(seconds) {
+  Watchdog(double seconds, std::function<void(const std::string&, double)> onTimeout)
+      : seconds_(seconds), onTimeout_(std::move(onTimeout)) {
     if (seconds_ > 0) thread_ = std::thread([this] { watch(); });
   }
   ~Watchdog() {
@@ -90,15 +91,14 @@ class Watchdog {
     std::unique_lock lock(mutex_);
     while (!stop_) {
       if (armed_ && Clock::now() >= deadline_) {
-        std::fprintf(stderr, "\nvkmarch: error: %s ran past --frame-timeout %.3g s; stopping the batch\n",
-                     label_.c_str(), seconds_);
-        std::fflush(stderr);
-        std::_Exit(6);
+        if (onTimeout_) onTimeout_(label_, seconds_);
+        std::_Exit(exitStatus(ErrorKind::Timeout));
       }
       wake_.wait_for(lock, std::chrono::milliseconds(50));
     }
   }
   double seconds_;
+  std::function<void(const std::string&, double)> onTimeout_;
   std::thread thread_;
   std::mutex mutex_;
   std::condition_variable wake_;
@@ -298,7 +298,7 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
 
   Context ctx(options.context);
   bool batchViews = options.viewBatching == "on" || (options.viewBatching == "auto" && !ctx.info().isCpu());
-  Watchdog watchdog(options.frameTimeoutSeconds);
+  Watchdog watchdog(options.frameTimeoutSeconds, options.onFrameTimeout);
   Writer writer;
   Progress progress("batch", mine.size(), options.progress);
   bool bar = options.progress && Progress::stderrIsTerminal();

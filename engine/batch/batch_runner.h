@@ -4,6 +4,7 @@
 // thread while frame k+1 renders; outputs are written atomically, so an interrupted batch loses
 // at most the frames in flight and `resume` skips every frame whose output is complete.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ struct BatchOptions {
   Shard shard;
   bool resume = false;
   double frameTimeoutSeconds = 0;  // 0: none
+  // Called from the watchdog's thread with what ran past the timeout ("/renders/0 (out.png)"); a
+  // frame on a software device cannot be interrupted, so it must end the process (the CLI prints
+  // the error and exits with ErrorKind::Timeout's status). Empty: the process exits with that
+  // status, saying nothing.
+  std::function<void(const std::string& frame, double seconds)> onFrameTimeout;
   std::string summaryPath;         // per-frame summary JSON; empty: none
   bool progress = true;
   // Small camera-only frames many to a frame (tiles of one image): "on", "off", or "auto": on for

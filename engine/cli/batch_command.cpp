@@ -1,5 +1,6 @@
 // `vkmarch batch JOB.json`: every render and animation frame of a job on one device.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -8,6 +9,7 @@
 #include "cli/commands.h"
 #include "cli/number_checks.h"
 #include "cli/stats_json.h"
+#include "core/error.h"
 #include "core/text.h"
 #include "core/threads.h"
 #include "io/atomic_file.h"
@@ -76,6 +78,12 @@ int runBatchCommand(const BatchCliOptions& opt) {
   }
   options.precision = precision;
   options.frameTimeoutSeconds = opt.frameTimeout;
+  options.onFrameTimeout = [](const std::string& frame, double seconds) {
+    std::fprintf(stderr, "\nvkmarch: error: %s ran past --frame-timeout %.3g s; stopping the batch\n", frame.c_str(),
+                 seconds);
+    std::fflush(stderr);
+    std::_Exit(exitStatus(ErrorKind::Timeout));
+  };
   options.context.device = opt.device;
   options.context.validation = validationFromEnvironment();
   if (!opt.summary.empty()) checkWritablePath(opt.summary);

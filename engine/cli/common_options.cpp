@@ -4,6 +4,7 @@
 
 #include "cache/disk_cache.h"
 #include "cli/number_checks.h"
+#include "core/error.h"
 #include "core/threads.h"
 #include "io/progress.h"
 #include "scene/scene_bounds.h"
@@ -205,7 +206,7 @@ int validationExitCode(uint64_t messages) {
   if (validationFromEnvironment() != Validation::Fatal || messages == 0) return 0;
   std::fprintf(stderr, "vkmarch: %llu validation message(s) (VKMARCH_VALIDATION=fatal)\n",
                static_cast<unsigned long long>(messages));
-  return 5;
+  return exitStatus(ErrorKind::Validation);
 }
 
 int validationExitCode(const Context& ctx) { return validationExitCode(ctx.validationMessages()); }

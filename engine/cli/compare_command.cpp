@@ -50,7 +50,7 @@ int runCompare(const CompareOptions& opt) {
     bool holds = value <= opt.maxError;
     std::printf("%s %.6g %s the bound %.6g\n", opt.metric.c_str(), value, holds ? "is within" : "EXCEEDS", opt.maxError);
     j["bound"] = {{"metric", opt.metric}, {"max_error", opt.maxError}, {"value", value}, {"holds", holds}};
-    status = holds ? 0 : 2;
+    status = holds ? 0 : exitStatus(ErrorKind::BoundMissed);
   }
   if (!opt.json.empty()) writeStatsJson(opt.json, j);
   return status;

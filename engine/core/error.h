@@ -5,11 +5,16 @@
 
 namespace vkm {
 
+// What went wrong, and the process's exit status for it (README.md lists them).
 enum class ErrorKind {
-  Input = 1,     // bad scene, bad option, unreadable or unwritable file
-  Device = 3,    // no usable Vulkan device, device limits exceeded
-  Internal = 4,  // a Vulkan call that must not fail did, a shader that must compile did not
+  Input = 1,       // bad scene, bad option, unreadable or unwritable file
+  BoundMissed = 2, // `compare --max-error`: the metric exceeds the bound
+  Device = 3,      // no usable Vulkan device, device limits exceeded
+  Internal = 4,    // a Vulkan call that must not fail did, a shader that must compile did not
+  Validation = 5,  // validation messages under VKMARCH_VALIDATION=fatal
+  Timeout = 6,     // a batch frame ran past --frame-timeout
 };
+inline int exitStatus(ErrorKind kind) { return static_cast<int>(kind); }
 
 class Error : public std::runtime_error {
  public:

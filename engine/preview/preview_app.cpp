@@ -197,7 +197,9 @@ class PreviewSession {
       }
     }
     vkDeviceWaitIdle(ctx_.device());
-    return validationFromEnvironment() == Validation::Fatal && ctx_.validationMessages() ? 5 : 0;
+    return validationFromEnvironment() == Validation::Fatal && ctx_.validationMessages()
+               ? exitStatus(ErrorKind::Validation)
+               : 0;
   }
 
  private:
