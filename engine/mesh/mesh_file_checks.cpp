@@ -169,9 +169,21 @@ std::string checkMeshFile(const std::string& path) {
                   " MiB limit");
   std::ifstream in(path, std::ios::binary);
   if (!in) bad(path, "cannot read the mesh: " + std::string(std::strerror(errno)));
+  // By content, not by name: Assimp picks an importer by the file's signature too, so a PLY or a
+  // binary glTF under another extension would reach it unchecked (the fuzzer's PLY named .gltf
+  // crashed Assimp's PLY reader).
+  char magic[4] = {0, 0, 0, 0};
+  in.read(magic, 4);
+  in.clear();
+  in.seekg(0);
+  auto lower = [](char c) { return char(std::tolower(static_cast<unsigned char>(c))); };
+  const bool plyContent = lower(magic[0]) == 'p' && lower(magic[1]) == 'l' && lower(magic[2]) == 'y';
+  const bool glbContent = std::memcmp(magic, "glTF", 4) == 0;
   std::string ext = lowerExtension(path);
-  if (ext == ".glb") checkGlb(path, in, size);
-  if (ext != ".ply") return "";
+  if (ext == ".glb" || glbContent) checkGlb(path, in, size);
+  if (ext != ".ply" && !plyContent) return "";
+  in.clear();
+  in.seekg(0);
   std::vector<size_t> foreign = checkPly(path, in, size);
   if (foreign.empty()) return "";
   // The file with "comment " before each foreign header line.

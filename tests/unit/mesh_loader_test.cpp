@@ -135,6 +135,13 @@ TEST_F(MeshLoaderTest, BadMeshesNameTheFileAndTheField) {
   std::ofstream(path("junk.ply")) << "ply\nformat nonsense\n";
   std::string junk = message(R"({"type": "mesh", "file": "junk.ply"})");
   EXPECT_NE(junk.find("/objects/0/file"), std::string::npos) << junk;
+  // A PLY under another name is checked as a PLY (Assimp goes by the content too): the fuzzer's
+  // binary PLY named .gltf with a corrupt property line crashed Assimp's PLY reader.
+  std::ofstream(path("ply.gltf"), std::ios::binary)
+      << std::string("ply\nformat binary_little_endian 1.0\nelement vertex 642\nproperty f\x02\x00\x03\n", 66);
+  std::string disguised = message(R"({"type": "mesh", "file": "ply.gltf"})");
+  EXPECT_NE(disguised.find("/objects/0/file"), std::string::npos) << disguised;
+  EXPECT_NE(disguised.find("PLY"), std::string::npos) << disguised;
   std::string both = message(R"({"type": "mesh", "file": "a.obj", "generator": {"type": "icosphere"}})");
   EXPECT_NE(both.find("exactly one"), std::string::npos) << both;
   std::string generator = message(R"({"type": "mesh", "generator": {"type": "teapot"}})");
