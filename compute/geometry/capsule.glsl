@@ -1,7 +1,6 @@
 #ifndef VKM_CAPSULE_GLSL
 #define VKM_CAPSULE_GLSL
-#include "tangent_frame.glsl"
-#include "quadratic.glsl"
+#include "cylinder.glsl"
 
 // Capsule: every point within `radius` of the segment from `base` along the unit axis for
 // `height`; a cylinder's side between two hemispheres. Its surface is the side's points with axial
@@ -39,32 +38,11 @@ real intersectCapsule(Ray ray, Capsule capsule, real tMin, real tMax) {
   vec3r origin = ray.origin + tShift * ray.direction;
   tMin -= tShift;
   real tEnd = tMax - tShift;
-  real best = tEnd;
   // The side: a circle in the plane across the axis.
   vec3r o = origin - base;
   real oa = dot(o, axis);
   real da = dot(ray.direction, axis);
-  vec3r op = o - oa * axis;
-  vec3r dp = ray.direction - da * axis;
-  real a = dot(dp, dp);
-  if (a > R(0.0)) {
-    real h = -dot(op, dp);
-    vec3r perp = op + (h / a) * dp;
-    real lenPerp = length(perp);
-    real disc = a * (radius - lenPerp) * (radius + lenPerp);
-    if (disc >= R(0.0)) {
-      real q = h + (h >= R(0.0) ? sqrt(disc) : -sqrt(disc));
-      real lenO = length(op);
-      real c = (lenO - radius) * (lenO + radius);
-      real t0 = q / a;
-      real t1 = q != R(0.0) ? c / q : t0;
-      for (int k = 0; k < 2; ++k) {
-        real t = k == 0 ? t0 : t1;
-        real y = oa + t * da;
-        if (t > tMin && t < best && y >= R(0.0) && y <= height) best = t;
-      }
-    }
-  }
+  real best = cylinderSideHit(oa, da, o - oa * axis, ray.direction - da * axis, radius, height, tMin, tEnd);
   // The ends: the base sphere where y <= 0, the top one where y >= height.
   best = capsuleEndRoots(origin, ray.direction, base, radius, tMin, best, -VKM_REAL_MAX, R(0.0), axis, base);
   best = capsuleEndRoots(origin, ray.direction, base + height * axis, radius, tMin, best, height, VKM_REAL_MAX, axis,

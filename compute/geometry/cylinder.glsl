@@ -12,6 +12,30 @@ real capHit(real y, real radius, real oa, real da, vec3r op, vec3r dp, real tMin
   return dot(q, q) <= radius * radius ? t : tMax;
 }
 
+// The nearest root in (tMin, tBest) of the side |p_perp| = radius with axial coordinate in
+// [0, height], in cylinder coordinates (oa, op: the origin along and across the axis; da, dp: the
+// direction's), with the same stable discriminant as the sphere; tBest where there is none.
+real cylinderSideHit(real oa, real da, vec3r op, vec3r dp, real radius, real height, real tMin, real tBest) {
+  real a = dot(dp, dp);
+  if (a <= R(0.0)) return tBest;
+  real h = -dot(op, dp);
+  vec3r perp = op + (h / a) * dp;
+  real lenPerp = length(perp);
+  real disc = a * (radius - lenPerp) * (radius + lenPerp);
+  if (disc < R(0.0)) return tBest;
+  real q = h + (h >= R(0.0) ? sqrt(disc) : -sqrt(disc));
+  real lenO = length(op);
+  real c = (lenO - radius) * (lenO + radius);
+  real t0 = q / a;
+  real t1 = q != R(0.0) ? c / q : t0;
+  for (int k = 0; k < 2; ++k) {
+    real t = k == 0 ? t0 : t1;
+    real y = oa + t * da;
+    if (t > tMin && t < tBest && y >= R(0.0) && y <= height) tBest = t;
+  }
+  return tBest;
+}
+
 // Capped cylinder: the side is a 2-D circle in the plane perpendicular to the axis, solved with the
 // same stable discriminant as the sphere; side roots outside [0, height] are rejected.
 real intersectCylinder(Ray ray, Cylinder cyl, real tMin, real tMax) {
@@ -23,26 +47,7 @@ real intersectCylinder(Ray ray, Cylinder cyl, real tMin, real tMax) {
   real da = dot(ray.direction, axis);
   vec3r op = o - oa * axis;
   vec3r dp = ray.direction - da * axis;
-  real best = tMax;
-  real a = dot(dp, dp);
-  if (a > R(0.0)) {
-    real h = -dot(op, dp);
-    vec3r perp = op + (h / a) * dp;
-    real lenPerp = length(perp);
-    real disc = a * (radius - lenPerp) * (radius + lenPerp);
-    if (disc >= R(0.0)) {
-      real q = h + (h >= R(0.0) ? sqrt(disc) : -sqrt(disc));
-      real lenO = length(op);
-      real c = (lenO - radius) * (lenO + radius);
-      real t0 = q / a;
-      real t1 = q != R(0.0) ? c / q : t0;
-      for (int k = 0; k < 2; ++k) {
-        real t = k == 0 ? t0 : t1;
-        real y = oa + t * da;
-        if (t > tMin && t < best && y >= R(0.0) && y <= height) best = t;
-      }
-    }
-  }
+  real best = cylinderSideHit(oa, da, op, dp, radius, height, tMin, tMax);
   best = min(best, capHit(R(0.0), radius, oa, da, op, dp, tMin, best));
   best = min(best, capHit(height, radius, oa, da, op, dp, tMin, best));
   return best;
