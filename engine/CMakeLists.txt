@@ -11,9 +11,11 @@ add_library(engine STATIC
   core/image.cpp
   core/text.cpp
   core/threads.cpp
+  core/warning.cpp
   vulkan/check.cpp
   vulkan/context.cpp
   vulkan/resources.cpp
+  vulkan/shader_interface.cpp
   vulkan/compute_program.cpp
   vulkan/pipeline_cache_store.cpp
   shader/compiler.cpp
@@ -21,6 +23,7 @@ add_library(engine STATIC
   gpu/gpu_scene.cpp
   scene/json_reader.cpp
   scene/scene_loader.cpp
+  scene/scene_build.cpp
   scene/model_scene.cpp
   scene/scene_bounds.cpp
   scene/scene_overrides.cpp
@@ -67,12 +70,14 @@ target_include_directories(engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${VKMARC
 target_link_libraries(engine
   PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
   PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV
-          glslang::glslang-default-resource-limits PkgConfig::OIIO PkgConfig::PLPLOT assimp::assimp)
+          glslang::glslang-default-resource-limits PkgConfig::SPIRV_CROSS PkgConfig::OIIO PkgConfig::PLPLOT assimp::assimp)
 target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)
 
 add_library(vkmarch_cli STATIC
   cli/common_options.cpp
   cli/number_checks.cpp
+  cli/device_option.cpp
+  cli/shard_option.cpp
   cli/stats_json.cpp
   cli/render_command.cpp
   cli/bench_command.cpp

@@ -1,12 +1,11 @@
 // Deterministic per-pixel, per-sample random numbers (PCG hash); no state between dispatches.
 #ifndef VKM_RANDOM_GLSL
 #define VKM_RANDOM_GLSL
+#include "precision.glsl"
 
-uint pcgHash(uint v) {
-  uint state = v * 747796405u + 2891336453u;
-  uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-  return (word >> 22u) ^ word;
-}
+#define VKM_SHARED_FN
+#include "../shared/hash_noise.h"  // pcgHash, and the gradient noise of SDF displacement
+#undef VKM_SHARED_FN
 
 // The sample index a seed turns sample s into: seed 0 keeps the historical sequence; any other
 // seed moves every sample to an unrelated hash input, so renders with different seeds share no

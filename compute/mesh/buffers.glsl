@@ -6,6 +6,7 @@
 #if VKM_HAS_MESH
 #extension GL_EXT_buffer_reference : require
 #extension GL_EXT_buffer_reference_uvec2 : require
+#include "../common/affine.glsl"
 
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer BvhNodeArray { BvhNode v[]; };
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer MeshTriangleArray { MeshTriangle v[]; };
@@ -51,17 +52,10 @@ uint meshPrimitiveBase() {
 }
 
 // World to an instance's object space (t is kept: the direction is not renormalised).
-vec3r instancePoint(MeshInstance inst, vec3r p) {
-  return vec3r(dot(vec3r(inst.row0.xyz), p) + real(inst.row0.w), dot(vec3r(inst.row1.xyz), p) + real(inst.row1.w),
-               dot(vec3r(inst.row2.xyz), p) + real(inst.row2.w));
-}
-vec3r instanceVector(MeshInstance inst, vec3r d) {
-  return vec3r(dot(vec3r(inst.row0.xyz), d), dot(vec3r(inst.row1.xyz), d), dot(vec3r(inst.row2.xyz), d));
-}
+vec3r instancePoint(MeshInstance inst, vec3r p) { return affinePoint(inst.row0, inst.row1, inst.row2, p); }
+vec3r instanceVector(MeshInstance inst, vec3r d) { return affineVector(inst.row0, inst.row1, inst.row2, d); }
 // An object-space normal to world space: the transpose of objectFromWorld.
-vec3r instanceNormal(MeshInstance inst, vec3r n) {
-  return vec3r(inst.row0.xyz) * n.x + vec3r(inst.row1.xyz) * n.y + vec3r(inst.row2.xyz) * n.z;
-}
+vec3r instanceNormal(MeshInstance inst, vec3r n) { return affineTransposeVector(inst.row0, inst.row1, inst.row2, n); }
 
 #endif
 #endif

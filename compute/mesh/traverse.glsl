@@ -31,6 +31,41 @@ bool hitBox(vec3 lo, vec3 hi, WatertightRay r, real tMin, real tMax, out real tE
   return tEnter <= lessOf(lessOf(far.x, far.y), far.z) * VKM_BOX_SLACK && tEnter <= tMax;
 }
 
+// The one BVH walk, for both levels: a node holds its two children's boxes; a leaf is visited as
+// soon as its box is hit, the nearer inner child is entered first and the farther pushed.
+// NODE(i) fetches node i, ROOT is the first, RAY the watertight ray, [TMIN, BEST] the interval
+// (BEST shrinks as closer hits are found), VISIT(ref) the code run for a leaf: it may return.
+#define VKM_BVH_WALK(NODE, ROOT, RAY, TMIN, BEST, VISIT) \
+  { \
+    uint stack[VKM_BVH_STACK_SIZE]; \
+    uint depth = 0u, node = ROOT; \
+    for (;;) { \
+      BvhNode n = NODE(node); \
+      uint left = floatBitsToUint(n.leftMin.w), right = floatBitsToUint(n.leftMax.w); \
+      real tl, tr; \
+      bool hitL = hitBox(n.leftMin.xyz, n.leftMax.xyz, RAY, TMIN, BEST, tl); \
+      bool hitR = right != VKM_BVH_EMPTY && hitBox(n.rightMin.xyz, n.rightMax.xyz, RAY, TMIN, BEST, tr); \
+      if (hitL && (left & VKM_BVH_LEAF) != 0u) { \
+        VISIT(left) \
+        hitL = false; \
+      } \
+      if (hitR && (right & VKM_BVH_LEAF) != 0u) { \
+        VISIT(right) \
+        hitR = false; \
+      } \
+      if (hitL && hitR) { \
+        bool leftFirst = tl <= tr; \
+        stack[depth++] = leftFirst ? right : left; \
+        node = leftFirst ? left : right; \
+      } else if (hitL || hitR) { \
+        node = hitL ? left : right; \
+      } else { \
+        if (depth == 0u) break; \
+        node = stack[--depth]; \
+      } \
+    } \
+  }
+
 #if VKM_HAS_BACKFACE_CULLING
 // Whether a triangle seen from behind is not hit: by its instance's material override where the
 // instance has one (`instanceMaterial`), else by the triangle's own material.
@@ -68,36 +103,12 @@ bool intersectLeaf(uint ref, WatertightRay r, real tMin, bool anyHit, uint insta
 // One instance's bottom level: the closest hit below `best` (or any, for shadow rays).
 bool traverseMesh(uint root, WatertightRay r, real tMin, bool anyHit, uint instanceMaterial, inout real best,
                   inout uint triangle, inout vec2r barycentric) {
-  uint stack[VKM_BVH_STACK_SIZE];
-  uint depth = 0u, node = root;
   bool found = false;
-  for (;;) {
-    BvhNode n = VKM_MESH_NODE(node);
-    uint left = floatBitsToUint(n.leftMin.w), right = floatBitsToUint(n.leftMax.w);
-    real tl, tr;
-    bool hitL = hitBox(n.leftMin.xyz, n.leftMax.xyz, r, tMin, best, tl);
-    bool hitR = right != VKM_BVH_EMPTY && hitBox(n.rightMin.xyz, n.rightMax.xyz, r, tMin, best, tr);
-    if (hitL && (left & VKM_BVH_LEAF) != 0u) {
-      found = intersectLeaf(left, r, tMin, anyHit, instanceMaterial, best, triangle, barycentric) || found;
-      if (found && anyHit) return true;
-      hitL = false;
-    }
-    if (hitR && (right & VKM_BVH_LEAF) != 0u) {
-      found = intersectLeaf(right, r, tMin, anyHit, instanceMaterial, best, triangle, barycentric) || found;
-      if (found && anyHit) return true;
-      hitR = false;
-    }
-    if (hitL && hitR) {
-      bool leftFirst = tl <= tr;
-      stack[depth++] = leftFirst ? right : left;
-      node = leftFirst ? left : right;
-    } else if (hitL || hitR) {
-      node = hitL ? left : right;
-    } else {
-      if (depth == 0u) break;
-      node = stack[--depth];
-    }
-  }
+#define VKM_TRIANGLE_LEAF(ref) \
+  found = intersectLeaf(ref, r, tMin, anyHit, instanceMaterial, best, triangle, barycentric) || found; \
+  if (found && anyHit) return true;
+  VKM_BVH_WALK(VKM_MESH_NODE, root, r, tMin, best, VKM_TRIANGLE_LEAF)
+#undef VKM_TRIANGLE_LEAF
   return found;
 }
 
@@ -165,36 +176,18 @@ bool traceMeshesOf(Ray ray, real tMin, bool anyHit, inout Hit hit) {
   return true;
 #else
   WatertightRay world = watertightRay(ray.origin, ray.direction);
-  uint stack[VKM_BVH_STACK_SIZE];
-  uint depth = 0u, node = 0u;
   bool found = false;
-  for (;;) {
-    BvhNode n = tlasNodes[node];
-    uint refs[2] = uint[2](floatBitsToUint(n.leftMin.w), floatBitsToUint(n.leftMax.w));
-    real tl, tr;
-    bool hits[2] = bool[2](hitBox(n.leftMin.xyz, n.leftMax.xyz, world, tMin, hit.t, tl),
-                           refs[1] != VKM_BVH_EMPTY && hitBox(n.rightMin.xyz, n.rightMax.xyz, world, tMin, hit.t, tr));
-    for (int c = 0; c < 2; ++c) {
-      if (!hits[c] || (refs[c] & VKM_BVH_LEAF) == 0u) continue;
-      hits[c] = false;
-      uint first = refs[c] & VKM_BVH_FIRST_MASK, count = ((refs[c] >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
-      for (uint k = first; k < first + count; ++k) {
-        if (!traceInstance(k, ray, tMin, anyHit, hit)) continue;
-        found = true;
-        if (anyHit) return true;
-      }
-    }
-    if (hits[0] && hits[1]) {
-      bool leftFirst = tl <= tr;
-      stack[depth++] = leftFirst ? refs[1] : refs[0];
-      node = leftFirst ? refs[0] : refs[1];
-    } else if (hits[0] || hits[1]) {
-      node = hits[0] ? refs[0] : refs[1];
-    } else {
-      if (depth == 0u) break;
-      node = stack[--depth];
-    }
+  // A top-level leaf lists instances: each one's bottom level, in its object space.
+#define VKM_TLAS_NODE(i) tlasNodes[i]
+#define VKM_INSTANCE_LEAF(ref) \
+  for (uint k = (ref) & VKM_BVH_FIRST_MASK, kEnd = k + (((ref) >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u; k < kEnd; ++k) { \
+    if (!traceInstance(k, ray, tMin, anyHit, hit)) continue; \
+    found = true; \
+    if (anyHit) return true; \
   }
+  VKM_BVH_WALK(VKM_TLAS_NODE, 0u, world, tMin, hit.t, VKM_INSTANCE_LEAF)
+#undef VKM_INSTANCE_LEAF
+#undef VKM_TLAS_NODE
   if (found) resolveMeshMaterial(hit);
   return found;
 #endif

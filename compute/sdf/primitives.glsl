@@ -3,7 +3,7 @@
 // combines them per object.
 #ifndef VKM_SDF_PRIMITIVES_GLSL
 #define VKM_SDF_PRIMITIVES_GLSL
-#include "noise.glsl"
+#include "../common/random.glsl"  // gradientNoise, for displace
 
 real sdSphere(vec3r p, real r) { return length(p) - r; }
 

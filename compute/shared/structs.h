@@ -122,7 +122,7 @@ struct SceneHeader {
   uint viewWidth;        // multi-view: each view's size; views tile the image row by row
   uint viewHeight;
   uint viewsX;           // views per row
-  uint viewCount;
+  uint seed;             // decorrelates the sample sequences (0: the historical sequence)
   real4 cutoffs;         // x SDF hit threshold floor (world units), y light cut-off: a point or spot
                          // light whose attenuated intensity (max rgb) is below it is skipped (0: never), zw unused
   // Device addresses (low, high 32 bits) of the mesh arrays, which may exceed maxStorageBufferRange.
@@ -134,16 +134,16 @@ struct SceneHeader {
   uint meshInfosHi;
   uint meshVerticesLo;   // MeshVertex[]
   uint meshVerticesHi;
-  uint meshInstanceCount;
   // Run-time quality knobs: changing one needs no new pipeline (specialization constants only in
   // VKM_CONSTANT_KNOBS builds, kept to measure what run-time values cost).
   uint maxDepth;         // secondary bounces a camera ray may spawn (reflection, refraction)
   uint sdfMaxSteps;      // sphere-tracing steps per ray and SDF object
-  uint seed;             // decorrelates the sample sequences (0: the historical sequence)
   uint samplePattern;    // VKM_SAMPLER_*: where a pixel's samples lie
-  uint lightCount;
-  uint primitiveCount;
-  uint headerPad;        // to a multiple of 32 bytes (dvec4 alignment in double builds)
+  uint lightCount;       // the über shader's light count (VKM_RUNTIME_COUNTS)
+  uint headerPad0;       // to a multiple of 32 bytes (dvec4 alignment in double builds); every
+  uint headerPad1;       // other field is read by some shader (ShaderInterface test)
+  uint headerPad2;
+  uint headerPad3;
 };
 
 // One camera of a multi-view render, in the header's camera convention.

@@ -24,37 +24,11 @@
 #include "io/aov_output.h"
 #include "io/atomic_file.h"
 #include "io/image_writer.h"
-#include "io/progress.h"
 #include "render/renderer.h"
 #include "scene/camera_relative.h"
 
 namespace vkm {
 namespace {
-
-// A whole decimal integer, or nothing when it is not one or does not fit 64 bits.
-std::optional<long long> parseInteger(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  errno = 0;
-  char* end = nullptr;
-  long long n = std::strtoll(text.c_str(), &end, 10);
-  if (*end || errno == ERANGE) return std::nullopt;
-  return n;
-}
-
-std::optional<long long> envNumber(const char* name) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return std::nullopt;
-  std::optional<long long> n = parseInteger(v);
-  if (!n) fail(ErrorKind::Input, std::string(name) + "=" + v + ": expected an integer (64 bits)");
-  return n;
-}
-
-Shard checkedShard(long long index, long long count, const std::string& source) {
-  if (count < 1 || index < 0 || index >= count)
-    fail(ErrorKind::Input, source + ": shard " + std::to_string(index) + " of " + std::to_string(count) +
-                               " is out of range (need 0 <= i < N)");
-  return {static_cast<uint64_t>(index), static_cast<uint64_t>(count)};
-}
 
 // The watchdog: a frame past its deadline cannot be interrupted on a software device (there is
 // no lost-device report for a runaway shader), so the process ends (BatchOptions::onFrameTimeout). Outputs are
@@ -223,30 +197,6 @@ class Writer {
 
 }  // namespace
 
-Shard shardFromEnvironment(const std::string& flag) {
-  if (!flag.empty()) {
-    size_t slash = flag.find('/');
-    std::optional<long long> i = slash == std::string::npos ? std::nullopt : parseInteger(flag.substr(0, slash));
-    std::optional<long long> n = slash == std::string::npos ? std::nullopt : parseInteger(flag.substr(slash + 1));
-    if (!i || !n) fail(ErrorKind::Input, "--shard " + flag + ": expected i/N (integers), e.g. 0/4");
-    return checkedShard(*i, *n, "--shard " + flag);
-  }
-  if (auto id = envNumber("SLURM_ARRAY_TASK_ID")) {
-    auto count = envNumber("SLURM_ARRAY_TASK_COUNT");
-    if (!count) fail(ErrorKind::Input, "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not");
-    long long min = envNumber("SLURM_ARRAY_TASK_MIN").value_or(0), index = 0;
-    if (__builtin_sub_overflow(*id, min, &index)) index = -1;  // out of range either way
-    return checkedShard(index, *count, "SLURM_ARRAY_TASK_ID");
-  }
-  if (auto index = envNumber("JOB_COMPLETION_INDEX")) {
-    auto count = envNumber("VKMARCH_SHARD_COUNT");
-    if (!count)
-      fail(ErrorKind::Input, "JOB_COMPLETION_INDEX is set: set VKMARCH_SHARD_COUNT to the Job's completions too");
-    return checkedShard(*index, *count, "JOB_COMPLETION_INDEX");
-  }
-  return {};
-}
-
 bool outputComplete(const std::string& path, uint32_t width, uint32_t height) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return false;
@@ -268,23 +218,20 @@ std::string fileChecksum(const std::string& path) {
   return hex;
 }
 
-BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
-  Stopwatch total;
-  BatchResult result;
-  std::vector<const FrameTask*> mine;
-  for (const FrameTask& t : job.frames)
-    if (t.index % options.shard.count == options.shard.index) mine.push_back(&t);
-  // Check every output path before any work, and before making any folder: first the formats and
-  // that each missing folder can be made (its nearest existing ancestor is a writable folder),
-  // then the folders, then every path as a whole.
-  for (const FrameTask* t : mine) {
+namespace {
+
+// Every output path checked before any work, and before making any folder: first the formats and
+// that each missing folder can be made (its nearest existing ancestor is a writable folder), then
+// the folders, then every path as a whole.
+void checkOutputs(const std::vector<const FrameTask*>& frames) {
+  for (const FrameTask* t : frames) {
     checkOutputFormat(t->output);
     std::filesystem::path ancestor = std::filesystem::path(t->output).parent_path();
     std::error_code ec;
     while (!ancestor.empty() && !std::filesystem::exists(ancestor, ec)) ancestor = ancestor.parent_path();
     checkWritablePath((ancestor.empty() ? std::filesystem::path(".") : ancestor) / "x");
   }
-  for (const FrameTask* t : mine) {
+  for (const FrameTask* t : frames) {
     std::filesystem::path parent = std::filesystem::path(t->output).parent_path();
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
@@ -295,116 +242,165 @@ BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
     if (!isExr(t->output))
       for (AovKind k : aovKinds(*t)) checkOutputPath(aovImagePath(t->output, k));
   }
+}
 
-  Context ctx(options.context);
-  bool batchViews = options.viewBatching == "on" || (options.viewBatching == "auto" && !ctx.info().isCpu());
-  Watchdog watchdog(options.frameTimeoutSeconds, options.onFrameTimeout);
-  Writer writer;
-  Progress progress("batch", mine.size(), options.progress);
-  bool bar = options.progress && Progress::stderrIsTerminal();
-  std::unique_ptr<Renderer> renderer, viewRenderer;
-  int viewGroup = -1;
-  uint32_t viewCapacity = 0;
-  RenderSettings base;
-  base.precision = options.precision;
-  // A frame's settings: its precision (else the batch's), AOVs, alpha. Renderers are reused only
-  // for frames of equal settings (the key).
-  auto settingsOf = [&](const FrameTask& t) {
-    RenderSettings s = base;
-    if (t.precision) s.precision = *t.precision;
-    std::vector<AovKind> kinds = aovKinds(t);
-    bool steps = std::find(kinds.begin(), kinds.end(), AovKind::Steps) != kinds.end();
-    s.sdfStats = steps && !t.scene.sdfObjects.empty();
-    s.aovs = t.alpha || std::any_of(kinds.begin(), kinds.end(), [](AovKind k) { return k != AovKind::Steps; });
-    s.transparentBackground = t.alpha;
-    return s;
-  };
-  auto settingsKey = [](const RenderSettings& s) {
-    return std::to_string(int(s.precision)) + (s.sdfStats ? "s" : "") + (s.aovs ? "a" : "") + (s.transparentBackground ? "t" : "");
-  };
-  std::string rendererKey, viewKey;
-  size_t done = 0;
-  for (size_t ti = 0; ti < mine.size(); ++ti) {
-    const FrameTask* t = mine[ti];
-    RenderSettings settings = settingsOf(*t);
-    std::string key = t->source + "\n" + settingsKey(settings);
-    FrameRecord record{t->index, t->output, t->label, false, 0, 0, ""};
-    // Small frames of one camera-only animation: up to a megapixel of views in one frame.
+// A frame's settings: its precision (else the batch's), AOVs, alpha.
+RenderSettings frameSettings(const FrameTask& t, Precision batchPrecision) {
+  RenderSettings s;
+  s.precision = t.precision ? *t.precision : batchPrecision;
+  std::vector<AovKind> kinds = aovKinds(t);
+  bool steps = std::find(kinds.begin(), kinds.end(), AovKind::Steps) != kinds.end();
+  s.sdfStats = steps && !t.scene.sdfObjects.empty();
+  s.aovs = t.alpha || std::any_of(kinds.begin(), kinds.end(), [](AovKind k) { return k != AovKind::Steps; });
+  s.transparentBackground = t.alpha;
+  return s;
+}
+
+// Renderers are reused only for frames of equal settings: this key.
+std::string settingsKey(const RenderSettings& s) {
+  return std::to_string(int(s.precision)) + (s.sdfStats ? "s" : "") + (s.aovs ? "a" : "") +
+         (s.transparentBackground ? "t" : "");
+}
+
+// One shard's frames in order, a renderer kept while the scene keeps its shape, small camera-only
+// frames of one animation rendered many to a frame, images written behind the rendering.
+class BatchRun {
+ public:
+  BatchRun(std::vector<const FrameTask*> frames, const BatchOptions& options)
+      : frames_(std::move(frames)),
+        options_(options),
+        ctx_(options.context),
+        batchViews_(options.viewBatching == ViewBatching::On ||
+                    (options.viewBatching == ViewBatching::Auto && !ctx_.info().isCpu())),
+        watchdog_(options.frameTimeoutSeconds, options.onFrameTimeout) {}
+
+  BatchResult run() {
+    Stopwatch total;
+    for (size_t ti = 0; ti < frames_.size();) ti = tryViewGroup(ti) ? next_ : renderFrame(ti);
+    writer_.close();
+    for (auto [i, sum] : writer_.checksums()) result_.frames[i].checksum = sum;
+    result_.seconds = total.ms() * 1e-3;
+    result_.validationMessages = ctx_.validationMessages();
+    return std::move(result_);
+  }
+
+ private:
+  bool complete(const FrameTask& t) const {
+    return options_.resume && outputComplete(t.output, t.scene.width, t.scene.height);
+  }
+  std::string keyOf(const FrameTask& t) const { return t.source + "\n" + settingsKey(frameSettings(t, options_.precision)); }
+  void report(const std::string& line) {
+    if (options_.progress) options_.progress(result_.frames.size(), frames_.size(), line);
+  }
+
+  // Small frames of one camera-only animation: up to a megapixel of views in one frame. Renders
+  // the group starting at `ti` (setting next_ past it) and returns true, or returns false.
+  bool tryViewGroup(size_t ti) {
+    const FrameTask* t = frames_[ti];
     uint64_t pixels = uint64_t(t->scene.width) * t->scene.height;
-    uint32_t capacity = static_cast<uint32_t>(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(pixels, 1), 1, 256));
-    if (batchViews && t->views >= 0 && pixels <= 256 * 256 && capacity > 1 &&
-        !(options.resume && outputComplete(t->output, t->scene.width, t->scene.height))) {
-      std::vector<const FrameTask*> group{t};
-      // One frame's views share one camera-relative origin (renderOrigin).
-      while (group.size() < capacity && ti + 1 < mine.size() && mine[ti + 1]->views == t->views &&
-             settingsKey(settingsOf(*mine[ti + 1])) == settingsKey(settings) &&
-             renderOrigin(mine[ti + 1]->scene.camera.position) == renderOrigin(t->scene.camera.position) &&
-             !(options.resume && outputComplete(mine[ti + 1]->output, mine[ti + 1]->scene.width, mine[ti + 1]->scene.height)))
-        group.push_back(mine[++ti]);
-      watchdog.start(t->label + " and " + std::to_string(group.size() - 1) + " more views");
-      Stopwatch watch;
-      if (!viewRenderer || viewGroup != t->views || viewCapacity != capacity || viewKey != key ||
-          !viewRenderer->update(t->scene)) {
-        RenderSettings multi = settings;
-        multi.views = capacity;
-        viewRenderer = std::make_unique<Renderer>(ctx, t->scene, multi);
-        viewGroup = t->views;
-        viewCapacity = capacity;
-        viewKey = key;
-        ++result.renderers;
-      }
-      std::vector<CameraDesc> cameras;
-      for (const FrameTask* g : group) cameras.push_back(g->scene.camera);
-      FrameStats stats;
-      std::vector<RenderedImage> images = viewRenderer->renderViews(cameras, &stats);
-      watchdog.finish();
-      double ms = watch.ms() / double(group.size());
-      for (size_t g = 0; g < group.size(); ++g) {
-        result.frames.push_back({group[g]->index, group[g]->output, group[g]->label, false, ms,
-                                 stats.rays() / group.size(), ""});
-        writer.push(*group[g], std::move(images[g]), result.frames.size() - 1);
-        ++result.rendered;
-      }
-      ++result.batchedDispatches;
-      done += group.size();
-      if (!bar)
-        std::fprintf(stderr, "vkmarch: %s .. %s: %zu views in one frame (%.0f ms)\n", group.front()->label.c_str(),
-                     group.back()->label.c_str(), group.size(), watch.ms());
-      progress.update(done);
-      continue;
+    auto capacity = static_cast<uint32_t>(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(pixels, 1), 1, 256));
+    if (!batchViews_ || t->views < 0 || pixels > 256 * 256 || capacity <= 1 || complete(*t)) return false;
+    std::string key = keyOf(*t);
+    std::string settings = settingsKey(frameSettings(*t, options_.precision));
+    std::vector<const FrameTask*> group{t};
+    // One frame's views share one camera-relative origin (renderOrigin).
+    for (size_t n = ti + 1; group.size() < capacity && n < frames_.size(); ++n) {
+      const FrameTask* f = frames_[n];
+      if (f->views != t->views || settingsKey(frameSettings(*f, options_.precision)) != settings ||
+          renderOrigin(f->scene.camera.position) != renderOrigin(t->scene.camera.position) || complete(*f))
+        break;
+      group.push_back(f);
     }
-    if (options.resume && outputComplete(t->output, t->scene.width, t->scene.height)) {
+    next_ = ti + group.size();
+    watchdog_.start(t->label + " and " + std::to_string(group.size() - 1) + " more views");
+    Stopwatch watch;
+    if (!viewRenderer_ || viewGroup_ != t->views || viewCapacity_ != capacity || viewKey_ != key ||
+        !viewRenderer_->update(t->scene)) {
+      RenderSettings multi = frameSettings(*t, options_.precision);
+      multi.views = capacity;
+      viewRenderer_ = std::make_unique<Renderer>(ctx_, t->scene, multi);
+      viewGroup_ = t->views;
+      viewCapacity_ = capacity;
+      viewKey_ = key;
+      ++result_.renderers;
+    }
+    std::vector<CameraDesc> cameras;
+    for (const FrameTask* g : group) cameras.push_back(g->scene.camera);
+    FrameStats stats;
+    std::vector<RenderedImage> images = viewRenderer_->renderViews(cameras, &stats);
+    watchdog_.finish();
+    double ms = watch.ms() / double(group.size());
+    for (size_t g = 0; g < group.size(); ++g) {
+      result_.frames.push_back(
+          {group[g]->index, group[g]->output, group[g]->label, false, ms, stats.rays() / group.size(), ""});
+      writer_.push(*group[g], std::move(images[g]), result_.frames.size() - 1);
+      ++result_.rendered;
+    }
+    ++result_.batchedDispatches;
+    char line[64];
+    std::snprintf(line, sizeof line, ": %zu views in one frame (%.0f ms)", group.size(), watch.ms());
+    report(group.front()->label + " .. " + group.back()->label + line);
+    return true;
+  }
+
+  // One frame (or its resumed output); returns the next frame's position.
+  size_t renderFrame(size_t ti) {
+    const FrameTask* t = frames_[ti];
+    FrameRecord record{t->index, t->output, t->label, false, 0, 0, ""};
+    std::string line;
+    if (complete(*t)) {
       record.skipped = true;
       record.checksum = fileChecksum(t->output);
-      ++result.skipped;
+      ++result_.skipped;
+      line = t->label + ": already complete";
     } else {
-      watchdog.start(t->label + " (" + t->output + ")");
+      watchdog_.start(t->label + " (" + t->output + ")");
       Stopwatch watch;
       // Reuse the renderer when the scene keeps its shape; only what changed is uploaded.
-      if (!renderer || rendererKey != key || !renderer->update(t->scene)) {
-        renderer = std::make_unique<Renderer>(ctx, t->scene, settings);
-        rendererKey = key;
-        ++result.renderers;
+      std::string key = keyOf(*t);
+      if (!renderer_ || rendererKey_ != key || !renderer_->update(t->scene)) {
+        renderer_ = std::make_unique<Renderer>(ctx_, t->scene, frameSettings(*t, options_.precision));
+        rendererKey_ = key;
+        ++result_.renderers;
       }
       FrameStats stats;
-      RenderedImage image = renderer->render(&stats);
-      watchdog.finish();
+      RenderedImage image = renderer_->render(&stats);
+      watchdog_.finish();
       record.ms = watch.ms();
       record.rays = stats.rays();
-      writer.push(*t, std::move(image), result.frames.size());
-      ++result.rendered;
-      if (!bar)
-        std::fprintf(stderr, "vkmarch: %s -> %s (%.0f ms)\n", t->label.c_str(), t->output.c_str(), record.ms);
+      writer_.push(*t, std::move(image), result_.frames.size());
+      ++result_.rendered;
+      char ms[32];
+      std::snprintf(ms, sizeof ms, " (%.0f ms)", record.ms);
+      line = t->label + " -> " + t->output + ms;
     }
-    result.frames.push_back(record);
-    progress.update(++done);
+    result_.frames.push_back(record);
+    report(line);
+    return ti + 1;
   }
-  writer.close();
-  progress.finish();
-  for (auto [i, sum] : writer.checksums()) result.frames[i].checksum = sum;
-  result.seconds = total.ms() * 1e-3;
-  result.validationMessages = ctx.validationMessages();
-  return result;
+
+  std::vector<const FrameTask*> frames_;
+  const BatchOptions& options_;
+  Context ctx_;
+  bool batchViews_;
+  Watchdog watchdog_;
+  Writer writer_;
+  BatchResult result_;
+  size_t next_ = 0;  // after a view group: the frame after it
+  std::unique_ptr<Renderer> renderer_, viewRenderer_;
+  std::string rendererKey_, viewKey_;
+  int viewGroup_ = -1;
+  uint32_t viewCapacity_ = 0;
+};
+
+}  // namespace
+
+BatchResult runBatch(const JobDesc& job, const BatchOptions& options) {
+  std::vector<const FrameTask*> mine;
+  for (const FrameTask& t : job.frames)
+    if (t.index % options.shard.count == options.shard.index) mine.push_back(&t);
+  checkOutputs(mine);
+  return BatchRun(std::move(mine), options).run();
 }
 
 }  // namespace vkm

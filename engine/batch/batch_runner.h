@@ -18,9 +18,9 @@ struct Shard {
   uint64_t index = 0, count = 1;  // frames whose index % count == index (64 bits: counts are user numbers)
 };
 
-// --shard i/N, else SLURM_ARRAY_TASK_ID (minus SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT,
-// else JOB_COMPLETION_INDEX of VKMARCH_SHARD_COUNT (Kubernetes Indexed Jobs), else 0/1.
-Shard shardFromEnvironment(const std::string& flag);
+// Small camera-only frames many to a frame (tiles of one image), or one frame a dispatch; Auto: on
+// for GPUs, off for CPU devices, where encoding dominates and one dispatch a frame measured faster.
+enum class ViewBatching { Auto, On, Off };
 
 struct BatchOptions {
   Shard shard;
@@ -32,10 +32,11 @@ struct BatchOptions {
   // status, saying nothing.
   std::function<void(const std::string& frame, double seconds)> onFrameTimeout;
   std::string summaryPath;         // per-frame summary JSON; empty: none
-  bool progress = true;
-  // Small camera-only frames many to a frame (tiles of one image): "on", "off", or "auto": on for
-  // GPUs, off for CPU devices, where encoding dominates and one dispatch a frame measured faster.
-  std::string viewBatching = "auto";
+  // Told after each frame (or group of views): frames done of the shard's, and what happened
+  // ("f_003 -> out/f_003.png (41 ms)", "f_001: already complete"). The CLI draws a bar or prints
+  // the line. Empty: silent.
+  std::function<void(uint64_t done, uint64_t total, const std::string& line)> progress;
+  ViewBatching viewBatching = ViewBatching::Auto;
   Precision precision = Precision::Float;
   ContextOptions context;
 };

@@ -151,6 +151,116 @@ struct TemporaryFolder {
   }
 };
 
+// One scene's figures: set-up, the first frame, then the warm frames' medians.
+struct SceneBench {
+  SetupStats setup;
+  double setupMs = 0, firstFrameMs = 0;
+  Summary dispatch, frame, mrays;
+  FrameStats last;
+  uint32_t width = 0, height = 0, spp = 0;
+};
+
+SceneBench measureScene(const Context& ctx, const SceneDesc& scene, const RenderSettings& settings,
+                        const BenchOptions& opt) {
+  SceneBench b;
+  Stopwatch setupWatch;
+  Renderer renderer(ctx, scene, settings);  // compiles, creates the pipeline, uploads, pays the JIT
+  b.setupMs = setupWatch.ms();
+  Stopwatch firstWatch;
+  renderer.render(&b.last);
+  b.firstFrameMs = firstWatch.ms();
+  for (uint32_t i = 1; i < opt.warmup; ++i) renderer.render(&b.last);
+  std::vector<double> dispatch, whole, mrays;
+  for (uint32_t i = 0; i < opt.frames; ++i) {
+    renderer.render(&b.last);
+    dispatch.push_back(b.last.dispatchGpuMs);
+    whole.push_back(b.last.frameMs);
+    mrays.push_back(double(b.last.rays()) / (b.last.dispatchGpuMs * 1e-3) * 1e-6);
+  }
+  b.dispatch = summarize(dispatch);
+  b.frame = summarize(whole);
+  b.mrays = summarize(mrays);
+  b.setup = renderer.setupStats();
+  b.width = renderer.width();
+  b.height = renderer.height();
+  b.spp = renderer.samplesPerPixel();
+  return b;
+}
+
+void printScene(const SceneDesc& scene, const SceneBench& b, const BenchOptions& opt) {
+  const SetupStats& setup = b.setup;
+  std::printf("\nscene: %s\n", scene.file.c_str());
+  std::printf("  resolution     %ux%u, %u spp, %s\n", b.width, b.height, b.spp, setup.features.c_str());
+  std::printf("  dispatch ms    median %8.2f   min %8.2f   max %8.2f   (GPU timestamps, %u frames)\n", b.dispatch.median,
+              b.dispatch.min, b.dispatch.max, opt.frames);
+  std::printf("  frame ms       median %8.2f   min %8.2f   max %8.2f   (incl. readback)\n", b.frame.median, b.frame.min,
+              b.frame.max);
+  std::printf("  Mrays/s        median %8.1f   (%llu primary + %llu secondary: shadow, reflected, refracted; counted)\n",
+              b.mrays.median, static_cast<unsigned long long>(b.last.primaryRays),
+              static_cast<unsigned long long>(b.last.secondaryRays));
+  std::printf("  set-up ms      %.1f%s: compile %.1f (SPIR-V %s), pipeline %.1f, JIT %.1f, upload %.1f; "
+              "first frame %.1f, so %.1f ms to the first image\n",
+              b.setupMs, opt.cold ? " (cold caches)" : "", setup.compileMs, setup.spirvSource.c_str(), setup.pipelineMs,
+              setup.jitMs, setup.uploadMs, b.firstFrameMs, b.setupMs + b.firstFrameMs);
+  if (setup.meshInstances)
+    std::printf("  meshes         %llu triangles in %llu instances (%s): BVH build %.1f ms%s, %.1f MiB on the device\n",
+                static_cast<unsigned long long>(setup.meshTriangles), static_cast<unsigned long long>(setup.meshInstances),
+                (setup.meshBackend + (setup.meshFetch.empty() ? "" : ", " + setup.meshFetch) +
+                 (setup.meshPackets ? ", packets" : "")).c_str(),
+                setup.bvhBuildMs,
+                setup.accelBuildMs > 0 ? (", driver structures " + std::to_string(int(setup.accelBuildMs + 0.5)) + " ms").c_str() : "",
+                double(setup.meshGpuBytes) / double(1 << 20));
+}
+
+nlohmann::json sceneJson(const SceneDesc& scene, const SceneBench& b, const BenchOptions& opt) {
+  const SetupStats& setup = b.setup;
+  return {{"scene", scene.file},
+          {"width", b.width},
+          {"height", b.height},
+          {"samples_per_pixel", b.spp},
+          {"features", setup.features},
+          {"frames", opt.frames},
+          {"dispatch_ms", summaryJson(b.dispatch)},
+          {"frame_ms", summaryJson(b.frame)},
+          {"mrays_per_s", summaryJson(b.mrays)},
+          {"primary_rays", b.last.primaryRays},
+          {"secondary_rays", b.last.secondaryRays},
+          {"compile_ms", setup.compileMs},
+          {"spirv", setup.spirvSource},
+          {"pipeline_ms", setup.pipelineMs},
+          {"jit_ms", setup.jitMs},
+          {"upload_ms", setup.uploadMs},
+          {"setup_ms", b.setupMs},
+          {"first_frame_ms", b.firstFrameMs},
+          {"first_image_ms", b.setupMs + b.firstFrameMs},
+          {"cold", opt.cold},
+          {"mesh", setup.meshInstances ? meshStatsJson(setup) : nlohmann::json()}};
+}
+
+// --knob-compare, --shader-compare and --shaders-from: the scene's variants timed side by side.
+void compareVariants(const Context& ctx, const SceneDesc& scene, const RenderSettings& settings,
+                     const BenchOptions& opt, nlohmann::json& out) {
+  out["knobs"] = nullptr;
+  out["shader_variants"] = nlohmann::json::object();
+  if (opt.knobCompare) {
+    RenderSettings constant = settings;
+    constant.constantKnobs = true;
+    out["knobs"] = benchVariants(ctx, scene, {{"run-time", settings, ""}, {"constants", constant, ""}}, "knobs", opt.frames);
+  }
+  if (opt.shaderCompare) {
+    RenderSettings a = settings, b = settings;
+    a.uberShader = false;
+    b.uberShader = true;
+    out["shader_variants"]["uber"] =
+        benchVariants(ctx, scene, {{"specialized", a, ""}, {"uber", b, ""}}, "shader", opt.frames);
+  }
+  if (!opt.shadersFrom.empty()) {
+    std::vector<Variant> variants{{"built-in", settings, ""}};
+    for (const std::string& dir : opt.shadersFrom) variants.push_back({dir, settings, dir});
+    out["shader_variants"]["from"] = benchVariants(ctx, scene, variants, "shaders", opt.frames);
+  }
+}
+
 int runBench(const BenchOptions& opt) {
   if (!opt.json.empty() && opt.json != "-") checkStatsPath(opt.json);
   std::optional<TemporaryFolder> coldFolder;
@@ -178,85 +288,12 @@ int runBench(const BenchOptions& opt) {
   nlohmann::json results = nlohmann::json::array();
   for (const SceneDesc& scene : descs) {
     RenderSettings settings = opt.common.renderSettings();
-    Stopwatch setupWatch;
-    Renderer renderer(ctx, scene, settings);  // compiles, creates the pipeline, uploads, pays the JIT
-    double setupMs = setupWatch.ms();
-    FrameStats frame;
-    Stopwatch firstWatch;
-    renderer.render(&frame);
-    double firstFrameMs = firstWatch.ms();
-    for (uint32_t i = 1; i < opt.warmup; ++i) renderer.render(&frame);
-    std::vector<double> dispatch, whole, mrays;
-    for (uint32_t i = 0; i < opt.frames; ++i) {
-      renderer.render(&frame);
-      dispatch.push_back(frame.dispatchGpuMs);
-      whole.push_back(frame.frameMs);
-      mrays.push_back(double(frame.rays()) / (frame.dispatchGpuMs * 1e-3) * 1e-6);
-    }
-    Summary d = summarize(dispatch), w = summarize(whole), r = summarize(mrays);
-    const SetupStats& setup = renderer.setupStats();
-    std::printf("\nscene: %s\n", scene.file.c_str());
-    std::printf("  resolution     %ux%u, %u spp, %s\n", renderer.width(), renderer.height(), renderer.samplesPerPixel(),
-                setup.features.c_str());
-    std::printf("  dispatch ms    median %8.2f   min %8.2f   max %8.2f   (GPU timestamps, %u frames)\n", d.median,
-                d.min, d.max, opt.frames);
-    std::printf("  frame ms       median %8.2f   min %8.2f   max %8.2f   (incl. readback)\n", w.median, w.min, w.max);
-    std::printf("  Mrays/s        median %8.1f   (%llu primary + %llu secondary: shadow, reflected, refracted; counted)\n", r.median,
-                static_cast<unsigned long long>(frame.primaryRays), static_cast<unsigned long long>(frame.secondaryRays));
-    std::printf("  set-up ms      %.1f%s: compile %.1f (SPIR-V %s), pipeline %.1f, JIT %.1f, upload %.1f; "
-                "first frame %.1f, so %.1f ms to the first image\n",
-                setupMs, opt.cold ? " (cold caches)" : "", setup.compileMs, setup.spirvSource.c_str(), setup.pipelineMs,
-                setup.jitMs, setup.uploadMs, firstFrameMs, setupMs + firstFrameMs);
-    if (setup.meshInstances)
-      std::printf("  meshes         %llu triangles in %llu instances (%s): BVH build %.1f ms%s, %.1f MiB on the device\n",
-                  static_cast<unsigned long long>(setup.meshTriangles), static_cast<unsigned long long>(setup.meshInstances),
-                  (setup.meshBackend + (setup.meshFetch.empty() ? "" : ", " + setup.meshFetch) +
-                   (setup.meshPackets ? ", packets" : "")).c_str(),
-                  setup.bvhBuildMs,
-                  setup.accelBuildMs > 0 ? (", driver structures " + std::to_string(int(setup.accelBuildMs + 0.5)) + " ms").c_str() : "",
-                  double(setup.meshGpuBytes) / double(1 << 20));
-    nlohmann::json sdfJson, knobsJson, shadersJson = nlohmann::json::object();
-    if (!scene.sdfObjects.empty()) sdfJson = benchSdf(ctx, scene, settings, d.median, opt);
-    if (opt.knobCompare) {
-      RenderSettings constant = settings;
-      constant.constantKnobs = true;
-      knobsJson = benchVariants(ctx, scene, {{"run-time", settings, ""}, {"constants", constant, ""}}, "knobs", opt.frames);
-    }
-    if (opt.shaderCompare) {
-      RenderSettings a = settings, b = settings;
-      a.uberShader = false;
-      b.uberShader = true;
-      shadersJson["uber"] = benchVariants(ctx, scene, {{"specialized", a, ""}, {"uber", b, ""}}, "shader", opt.frames);
-    }
-    if (!opt.shadersFrom.empty()) {
-      std::vector<Variant> variants{{"built-in", settings, ""}};
-      for (const std::string& dir : opt.shadersFrom) variants.push_back({dir, settings, dir});
-      shadersJson["from"] = benchVariants(ctx, scene, variants, "shaders", opt.frames);
-    }
-    results.push_back({{"sdf", sdfJson},
-                       {"scene", scene.file},
-                       {"width", renderer.width()},
-                       {"height", renderer.height()},
-                       {"samples_per_pixel", renderer.samplesPerPixel()},
-                       {"features", setup.features},
-                       {"frames", opt.frames},
-                       {"dispatch_ms", summaryJson(d)},
-                       {"frame_ms", summaryJson(w)},
-                       {"mrays_per_s", summaryJson(r)},
-                       {"primary_rays", frame.primaryRays},
-                       {"secondary_rays", frame.secondaryRays},
-                       {"compile_ms", setup.compileMs},
-                       {"spirv", setup.spirvSource},
-                       {"pipeline_ms", setup.pipelineMs},
-                       {"jit_ms", setup.jitMs},
-                       {"upload_ms", setup.uploadMs},
-                       {"setup_ms", setupMs},
-                       {"first_frame_ms", firstFrameMs},
-                       {"first_image_ms", setupMs + firstFrameMs},
-                       {"cold", opt.cold},
-                       {"knobs", knobsJson},
-                       {"shader_variants", shadersJson},
-                       {"mesh", setup.meshInstances ? meshStatsJson(setup) : nlohmann::json()}});
+    SceneBench b = measureScene(ctx, scene, settings, opt);
+    printScene(scene, b, opt);
+    nlohmann::json j = sceneJson(scene, b, opt);
+    j["sdf"] = scene.sdfObjects.empty() ? nlohmann::json() : benchSdf(ctx, scene, settings, b.dispatch.median, opt);
+    compareVariants(ctx, scene, settings, opt, j);
+    results.push_back(std::move(j));
   }
   if (!opt.json.empty()) writeStatsJson(opt.json, {{"device", deviceJson(dev)}, {"scenes", results}});
   return validationExitCode(ctx);

@@ -34,7 +34,7 @@ void addThreadsOption(CLI::App& app, uint32_t& threads);
 
 // Options every rendering command shares.
 struct CommonOptions {
-  std::string device = "auto";
+  DeviceChoice device;
   std::string precision;  // float | double (unset: float, or the preset's)
   std::string quality;    // draft | preview | final | reference (unset: final, the scene's own)
   uint32_t width = 0, height = 0, spp = 0;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "cache/disk_cache.h"
+#include "cli/device_option.h"
 #include "cli/number_checks.h"
 #include "core/error.h"
 #include "core/threads.h"
@@ -84,8 +85,7 @@ void CommonOptions::add(CLI::App& app) {
   app.add_flag("--constant-knobs", constantKnobs,
                "compile spp, max depth and SDF steps in as specialization constants (each value a new pipeline; "
                "for measuring what run-time knobs cost)");
-  app.add_option("--device", device, "auto (prefer a GPU), cpu (lavapipe), or a device index from `vkmarch devices`")
-      ->capture_default_str();
+  addDeviceOption(app, device, "auto (prefer a GPU), cpu (lavapipe), or a device index from `vkmarch devices`");
   app.add_option("--width", width, "image width in pixels (overrides the scene)")->check(CLI::Range(1u, 32768u));
   app.add_option("--height", height, "image height in pixels (overrides the scene)")->check(CLI::Range(1u, 32768u));
   app.add_option("--spp", spp, "stratified samples per pixel (overrides the scene)")->check(CLI::Range(1u, 65536u));

@@ -1,5 +1,6 @@
 #include <memory>
 
+#include "cli/device_option.h"
 #include "cli/commands.h"
 #include "core/threads.h"
 #include "preview/preview_app.h"
@@ -13,7 +14,7 @@ Command addPreviewCommand(CLI::App& app) {
   sub->add_option("scene", opt->scene, "scene JSON file (the built-in default scene without one)");
   sub->add_option("--width", opt->width, "window width")->check(CLI::Range(16u, 8192u));
   sub->add_option("--height", opt->height, "window height")->check(CLI::Range(16u, 8192u));
-  sub->add_option("--device", opt->device, "auto, cpu or a device index")->capture_default_str();
+  addDeviceOption(*sub, opt->device, "auto, cpu or a device index");
   sub->add_option("--quality", opt->preset,
                   "a preset (draft, preview, final, reference: applied to the scene, as in render) or the starting "
                   "key: 1 draft, 2 sixteen samples, 3 the scene's (default), 4 four times the scene's")

@@ -109,18 +109,14 @@ std::vector<std::pair<AovKind, std::string>> aovFiles(const RenderOptions& opt) 
   return files;
 }
 
-int runRender(const RenderOptions& opt) {
-  Stopwatch total;
-  const bool quiet = opt.common.quiet;  // errors and warnings only
-  // Everything that can be checked before any work is checked first: no file is left behind.
+// Everything that can be checked before any work is checked first: no file is left behind. No
+// file is written twice, and no input is overwritten.
+void checkRenderOutputs(const RenderOptions& opt, bool steps) {
   checkOutputPath(opt.output);
   checkImageFormat(opt.output, opt.format);
   if (!opt.stats.empty() && opt.stats != "-") checkStatsPath(opt.stats);
-  std::vector<AovKind> kinds = aovKinds(opt);
-  bool steps = std::find(kinds.begin(), kinds.end(), AovKind::Steps) != kinds.end();
   if (!opt.aovOutput.empty() && !steps) fail(ErrorKind::Input, "--aov-output: names the steps image; add --aov steps");
   for (const auto& [kind, path] : aovFiles(opt)) checkOutputPath(path);
-  // No file is written twice, and no input is overwritten.
   std::vector<std::pair<std::string, std::string>> files{{"--output", opt.output}};
   if (!opt.stats.empty() && opt.stats != "-") files.push_back({"--stats", opt.stats});
   for (const auto& [kind, path] : aovFiles(opt))
@@ -132,7 +128,55 @@ int runRender(const RenderOptions& opt) {
       if (fileIdentity(files[i].second) == fileIdentity(files[j].second))
         fail(ErrorKind::Input, files[i].second + ": " + files[i].first + " and " + files[j].first + " name the same file");
   }
+}
 
+// The image, and the AOV files named apart from it (an EXR holds its AOVs as layers).
+void writeOutputs(const RenderOptions& opt, const RenderedImage& image, const std::vector<AovKind>& kinds,
+                  const ImageMetadata& metadata) {
+  const bool quiet = opt.common.quiet;
+  std::vector<ImageLayer> layers;
+  if (isExr(opt.output)) layers = aovLayers(image, kinds);
+  writeImage(opt.output, image, metadata, opt.format, layers);
+  for (const auto& [kind, path] : aovFiles(opt)) {
+    if (kind != AovKind::Steps) {
+      writeAovImage(path, image, kind, metadata, opt.format.bits);
+      if (!quiet) std::printf("wrote %s: %s\n", path.c_str(), aovName(kind));
+      continue;
+    }
+    bool labelled = false;
+    float top = writeStepImage(path, image, &labelled);
+    if (quiet) continue;
+    if (top > 0)
+      std::printf("wrote %s: sphere-tracing steps per pixel, colour bar 0 to %g%s\n", path.c_str(), double(top),
+                  labelled ? "" : " (no font found for the bar's numbers)");
+    else
+      std::printf("wrote %s: sphere-tracing steps per pixel (raw counts)\n", path.c_str());
+  }
+}
+
+// What the frame's counters say went wrong (and was repaired) in its pixels.
+void warnAboutFrame(const FrameStats& frame) {
+  if (frame.nonFiniteSamples)
+    std::fprintf(stderr, "vkmarch: warning: %llu sample(s) were NaN and were written as 0\n",
+                 static_cast<unsigned long long>(frame.nonFiniteSamples));
+  if (frame.sdfOvershoots)
+    std::fprintf(stderr,
+                 "vkmarch: warning: %llu SDF march step(s) crossed a surface: a shape's distance overestimates "
+                 "(its step_scale is too large); lower step_scale or expect holes\n",
+                 static_cast<unsigned long long>(frame.sdfOvershoots));
+  if (frame.clampedSamples)
+    std::fprintf(stderr,
+                 "vkmarch: warning: %llu sample(s) or pixel sum(s) exceeded float's range and were clamped to its "
+                 "largest value\n",
+                 static_cast<unsigned long long>(frame.clampedSamples));
+}
+
+int runRender(const RenderOptions& opt) {
+  Stopwatch total;
+  const bool quiet = opt.common.quiet;  // errors and warnings only
+  std::vector<AovKind> kinds = aovKinds(opt);
+  bool steps = std::find(kinds.begin(), kinds.end(), AovKind::Steps) != kinds.end();
+  checkRenderOutputs(opt, steps);
   Stopwatch loadWatch;
   SceneOverrides overrides = opt.common.sceneOverrides();
   SceneDesc scene = loadSceneOrDefault(opt.scene, overrides);
@@ -164,42 +208,13 @@ int runRender(const RenderOptions& opt) {
     for (size_t i = 0; i < image.idNames.size(); ++i) ids += (i ? ", " : "") + std::to_string(i + 1) + " " + image.idNames[i];
     metadata.text.push_back({"vkmarch:ids", ids.empty() ? "none" : ids});
   }
-  std::vector<ImageLayer> layers;
-  if (isExr(opt.output)) layers = aovLayers(image, kinds);
-  writeImage(opt.output, image, metadata, opt.format, layers);
-  for (const auto& [kind, path] : aovFiles(opt)) {
-    if (kind != AovKind::Steps) {
-      writeAovImage(path, image, kind, metadata, opt.format.bits);
-      if (!quiet) std::printf("wrote %s: %s\n", path.c_str(), aovName(kind));
-      continue;
-    }
-    bool labelled = false;
-    float top = writeStepImage(path, image, &labelled);
-    if (quiet) continue;
-    if (top > 0)
-      std::printf("wrote %s: sphere-tracing steps per pixel, colour bar 0 to %g%s\n", path.c_str(), double(top),
-                  labelled ? "" : " (no font found for the bar's numbers)");
-    else
-      std::printf("wrote %s: sphere-tracing steps per pixel (raw counts)\n", path.c_str());
-  }
+  writeOutputs(opt, image, kinds, metadata);
   double encodeMs = encodeWatch.ms();
   if (settings.sdfStats && !quiet)
     std::printf("sdf: %.1f steps per march (max %u), %llu marches, %llu at the step limit\n", frame.sdf.meanSteps(),
                 frame.sdf.maxSteps, static_cast<unsigned long long>(frame.sdf.marches),
                 static_cast<unsigned long long>(frame.sdf.stepLimitHits));
-  if (frame.nonFiniteSamples)
-    std::fprintf(stderr, "vkmarch: warning: %llu sample(s) were NaN and were written as 0\n",
-                 static_cast<unsigned long long>(frame.nonFiniteSamples));
-  if (frame.sdfOvershoots)
-    std::fprintf(stderr,
-                 "vkmarch: warning: %llu SDF march step(s) crossed a surface: a shape's distance overestimates "
-                 "(its step_scale is too large); lower step_scale or expect holes\n",
-                 static_cast<unsigned long long>(frame.sdfOvershoots));
-  if (frame.clampedSamples)
-    std::fprintf(stderr,
-                 "vkmarch: warning: %llu sample(s) or pixel sum(s) exceeded float's range and were clamped to its "
-                 "largest value\n",
-                 static_cast<unsigned long long>(frame.clampedSamples));
+  warnAboutFrame(frame);
   if (!quiet)
     std::printf("wrote %s (%ux%u, %u spp, %s) in %.0f ms on %s\n", opt.output.c_str(), image.width, image.height,
               renderer.samplesPerPixel(), settings.precision == Precision::Double ? "double" : "float", total.ms(),

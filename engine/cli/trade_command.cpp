@@ -8,6 +8,7 @@
 #include "accuracy/pareto_plot.h"
 #include "accuracy/trade_report.h"
 #include "accuracy/trade_table.h"
+#include "cli/device_option.h"
 #include "cli/commands.h"
 #include "core/threads.h"
 #include "core/error.h"
@@ -25,7 +26,7 @@ struct TradeCliOptions {
   uint32_t referenceSpp = 256;
   std::string metric = "rmse";
   bool noCombinations = false;
-  std::string device = "auto";
+  DeviceChoice device;
   std::string replot;  // a sweep's folder: draw its pareto.png again from its trade.json
   CacheOptions cache;
   std::vector<std::string> sets;  // --set POINTER=VALUE
@@ -139,7 +140,7 @@ Command addTradeCommand(CLI::App& app) {
       ->check(CLI::IsMember(errorMetricNames()))
       ->capture_default_str();
   sub->add_flag("--no-combinations", opt->noCombinations, "one knob at a time and the presets only");
-  sub->add_option("--device", opt->device, "auto, cpu or a device index")->capture_default_str();
+  addDeviceOption(*sub, opt->device, "auto, cpu or a device index");
   sub->add_option("--replot", opt->replot, "draw an earlier sweep's pareto.png again from its trade.json, render nothing");
   opt->cache.add(*sub);
   addSetOption(*sub, opt->sets);

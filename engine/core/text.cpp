@@ -39,6 +39,11 @@ std::string nearestWord(std::string_view word, std::span<const std::string_view>
   return best;
 }
 
+std::string didYouMean(std::string_view word, std::span<const std::string_view> candidates) {
+  std::string near = nearestWord(word, candidates);
+  return near.empty() ? "" : "; did you mean '" + near + "'?";
+}
+
 std::string formatNumber(double v) {
   std::ostringstream s;
   s.precision(10);

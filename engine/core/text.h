@@ -11,6 +11,10 @@ size_t editDistance(std::string_view a, std::string_view b);
 // The candidate nearest to `word`, or "" when none is plausibly a typo of it.
 std::string nearestWord(std::string_view word, std::span<const std::string_view> candidates);
 
+// The tail of an "unknown ..." message: "; did you mean 'NEAREST'?", or "" when no candidate is
+// near enough to be a typo. Every "did you mean" of a file's message is built here.
+std::string didYouMean(std::string_view word, std::span<const std::string_view> candidates);
+
 // A number as messages and metadata show it: up to 10 significant digits, no trailing zeros.
 std::string formatNumber(double v);
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "gpu/affine_rows.h"
 #include "gpu/layout.h"
 #include "scene/image_textures.h"
 #include "scene/camera_basis.h"
@@ -26,9 +27,10 @@ glm::dvec2 planeUV(glm::dvec3 n, glm::dvec3 p) {
   return {glm::dot(p, t1), glm::dot(p, t2)};
 }
 
+// The header: camera, background, quality knobs, counts, image and view sizes, mesh addresses.
 template <typename L>
-GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame, const MeshAddresses& meshes) {
-  GpuSceneData out;
+typename L::SceneHeader packHeader(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame,
+                                   const MeshAddresses& meshes) {
   // Camera basis: right and up scaled so that ndc in [-1, 1] spans the field of view.
   CameraBasis cam = cameraBasis(scene.camera);
   bool multi = frame.viewCount > 1;
@@ -59,13 +61,11 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   split(meshes.triangles, h.meshTrianglesLo, h.meshTrianglesHi);
   split(meshes.infos, h.meshInfosLo, h.meshInfosHi);
   split(meshes.vertices, h.meshVerticesLo, h.meshVerticesHi);
-  h.meshInstanceCount = meshes.instanceCount;
   uint32_t* kindCounts[] = {&h.kindCount0, &h.kindCount1, &h.kindCount2, &h.kindCount3,
                             &h.kindCount4, &h.kindCount5, &h.kindCount6, &h.kindCount7};
   static_assert(kPrimitiveKindCount <= std::size(kindCounts), "SceneHeader counts at most 8 analytic kinds");
   for (size_t k = 0; k < kPrimitiveKindCount; ++k) *kindCounts[k] = placed.kindCounts[k];
   h.lightCount = static_cast<uint32_t>(scene.lights.size());
-  h.primitiveCount = static_cast<uint32_t>(placed.primitives.size());
   h.imageWidth = frame.width;
   h.imageHeight = frame.height;
   h.samplesPerPixel = frame.samplesPerPixel;
@@ -73,9 +73,13 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
   h.viewWidth = multi ? frame.viewWidth : frame.width;
   h.viewHeight = viewHeight;
   h.viewsX = multi ? frame.viewsX : 1;
-  h.viewCount = multi ? frame.viewCount : 1;
-  appendBytes(out.header, h);
+  return h;
 
+}
+
+// The primitive list, each kind's records and the transforms of those kept in object space.
+template <typename L>
+void packPrimitives(const SceneDesc& scene, const PlacedScene& placed, GpuSceneData& out) {
   std::array<uint32_t, kPrimitiveKindCount> next{};
   uint32_t transformCount = 0;
   for (const PlacedPrimitive& p : placed.primitives) {
@@ -88,11 +92,8 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
                                0u, 0u, 0u};
     if (p.objectFromWorld) {
       prim.transform = transformCount++;
-      glm::dmat4 m = glm::transpose(*p.objectFromWorld);  // rows of objectFromWorld as columns
-      typename L::Transform t{};
-      t.row0 = r4<L>(glm::dvec3(m[0]), m[0].w);
-      t.row1 = r4<L>(glm::dvec3(m[1]), m[1].w);
-      t.row2 = r4<L>(glm::dvec3(m[2]), m[2].w);
+      auto [row0, row1, row2] = gpu::affineRows<L>(*p.objectFromWorld);
+      typename L::Transform t{row0, row1, row2};
       appendBytes(out.transforms, t);
     }
     appendBytes(out.primitives, prim);
@@ -121,70 +122,86 @@ GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup 
         break;
     }
   }
-  for (const SdfObjectDesc& o : scene.sdfObjects) {
-    BoundingSphere b = sdfBound(o.root);
-    typename L::SdfObject g{};
-    g.material = o.material;
-    if (!scene.quality.sdfBounds) b.radius = -1;  // march the whole ray (to measure what the bounds save)
-    g.bound = r4<L>(sdfAnchor(o) - scene.origin, b.radius);  // the anchor is the bound's centre
-    g.params = r4<L>(glm::dvec3(o.stepScale, scene.quality.sdfRelaxation, 0));
-    appendBytes(out.sdfObjects, g);
+}
+
+template <typename L>
+typename L::SdfObject packSdfObject(const SceneDesc& scene, const SdfObjectDesc& o) {
+  BoundingSphere b = sdfBound(o.root);
+  typename L::SdfObject g{};
+  g.material = o.material;
+  if (!scene.quality.sdfBounds) b.radius = -1;  // march the whole ray (to measure what the bounds save)
+  g.bound = r4<L>(sdfAnchor(o) - scene.origin, b.radius);  // the anchor is the bound's centre
+  g.params = r4<L>(glm::dvec3(o.stepScale, scene.quality.sdfRelaxation, 0));
+  return g;
+}
+
+template <typename L>
+typename L::Material packMaterial(const SceneDesc& scene, const MaterialDesc& m) {
+  typename L::Material g{};
+  g.flags = (m.specularModel == SpecularModel::Blinn ? VKM_MATERIAL_BLINN : 0u) |
+            (m.cullBackFaces ? VKM_MATERIAL_CULL_BACKFACES : 0u);
+  g.fresnel = static_cast<uint32_t>(m.fresnel);  // FresnelMode matches VKM_FRESNEL_*
+  g.colorAmbient = r4<L>(m.color, m.ka);
+  g.specularKs = r4<L>(m.specularColor, m.ks);
+  g.diffuseShine = r4<L>(glm::dvec3(m.kd, m.shininess, m.kr), m.kt);
+  g.optics = r4<L>(glm::dvec3(m.ior, m.emissionSide.x, m.emissionSide.y), m.emissionSide.z);
+  g.emission = r4<L>(m.emission);
+  g.fresnelF0 = r4<L>(m.f0);
+  g.conductorN = r4<L>(m.conductorN);
+  g.conductorK = r4<L>(m.conductorK);
+  g.absorption = r4<L>(m.absorption);
+  g.texture = static_cast<uint32_t>(m.texture.kind);  // TextureKind matches VKM_TEXTURE_*
+  if (m.texture.kind == TextureKind::Image) {
+    g.image = imageTextureIndex(scene, m.texture);
+    g.trilinear = m.texture.filter == TextureFilter::Trilinear ? 1u : 0u;
   }
-  for (const MaterialDesc& m : scene.materials) {
-    typename L::Material g{};
-    g.flags = (m.specularModel == SpecularModel::Blinn ? VKM_MATERIAL_BLINN : 0u) |
-              (m.cullBackFaces ? VKM_MATERIAL_CULL_BACKFACES : 0u);
-    g.fresnel = static_cast<uint32_t>(m.fresnel);  // FresnelMode matches VKM_FRESNEL_*
-    g.colorAmbient = r4<L>(m.color, m.ka);
-    g.specularKs = r4<L>(m.specularColor, m.ks);
-    g.diffuseShine = r4<L>(glm::dvec3(m.kd, m.shininess, m.kr), m.kt);
-    g.optics = r4<L>(glm::dvec3(m.ior, m.emissionSide.x, m.emissionSide.y), m.emissionSide.z);
-    g.emission = r4<L>(m.emission);
-    g.fresnelF0 = r4<L>(m.f0);
-    g.conductorN = r4<L>(m.conductorN);
-    g.conductorK = r4<L>(m.conductorK);
-    g.absorption = r4<L>(m.absorption);
-    g.texture = static_cast<uint32_t>(m.texture.kind);  // TextureKind matches VKM_TEXTURE_*
-    if (m.texture.kind == TextureKind::Image) {
-      g.image = imageTextureIndex(scene, m.texture);
-      g.trilinear = m.texture.filter == TextureFilter::Trilinear ? 1u : 0u;
-    }
-    g.textureTarget = m.texture.target == TextureTarget::Specular       ? VKM_TARGET_SPECULAR
-                      : m.texture.target == TextureTarget::Transparency ? VKM_TARGET_TRANSPARENCY
-                                                                        : VKM_TARGET_DIFFUSE;
-    g.textureColor = r4<L>(m.texture.color);
-    g.textureScale = {typename L::real(m.texture.scale.x), typename L::real(m.texture.scale.y),
-                      typename L::real(m.texture.offset.x), typename L::real(m.texture.offset.y)};
-    appendBytes(out.materials, g);
+  g.textureTarget = m.texture.target == TextureTarget::Specular       ? VKM_TARGET_SPECULAR
+                    : m.texture.target == TextureTarget::Transparency ? VKM_TARGET_TRANSPARENCY
+                                                                      : VKM_TARGET_DIFFUSE;
+  g.textureColor = r4<L>(m.texture.color);
+  g.textureScale = {typename L::real(m.texture.scale.x), typename L::real(m.texture.scale.y),
+                    typename L::real(m.texture.offset.x), typename L::real(m.texture.offset.y)};
+  return g;
+}
+
+template <typename L>
+typename L::Light packLight(const LightDesc& l) {
+  typename L::Light g{};
+  g.kind = l.kind == LightKind::Point ? VKM_LIGHT_POINT
+           : l.kind == LightKind::Spot ? VKM_LIGHT_SPOT
+           : l.kind == LightKind::Warn ? VKM_LIGHT_WARN
+                                       : VKM_LIGHT_DIRECTIONAL;
+  g.flags = l.castsShadows ? VKM_LIGHT_CASTS_SHADOWS : 0u;
+  g.position = r4<L>(l.position, l.penumbra);
+  g.direction = r4<L>(l.direction);
+  g.intensity = r4<L>(l.intensity);
+  g.attenuation = r4<L>(l.attenuation);
+  double cone = l.kind == LightKind::Warn ? l.cutoff : l.coneAngle;
+  double sinCone = std::sin(glm::radians(cone));
+  g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(cone)), l.coneExponent, double(l.samples)),
+                 cone >= 90 ? 1.0 : sinCone * sinCone);
+  if (l.kind == LightKind::Warn) {
+    glm::dvec3 lightY = glm::cross(l.direction, l.right);  // the light's own y axis
+    g.gridX = l.grid.x;
+    g.gridY = l.grid.y;
+    g.extentU = r4<L>(l.right * (0.5 * l.size.x));
+    g.extentV = r4<L>(lightY * (0.5 * l.size.y));
+    g.flapMin = r4<L>(glm::clamp(l.flapMin, glm::dvec3(-1e30), glm::dvec3(1e30)));
+    g.flapMax = r4<L>(glm::clamp(l.flapMax, glm::dvec3(-1e30), glm::dvec3(1e30)));
+    // Each of the grid's points carries an equal share of the intensity.
+    g.intensity = r4<L>(l.intensity / double(l.grid.x * l.grid.y));
   }
-  for (const LightDesc& l : scene.lights) {
-    typename L::Light g{};
-    g.kind = l.kind == LightKind::Point ? VKM_LIGHT_POINT
-             : l.kind == LightKind::Spot ? VKM_LIGHT_SPOT
-             : l.kind == LightKind::Warn ? VKM_LIGHT_WARN
-                                         : VKM_LIGHT_DIRECTIONAL;
-    g.flags = l.castsShadows ? VKM_LIGHT_CASTS_SHADOWS : 0u;
-    g.position = r4<L>(l.position, l.penumbra);
-    g.direction = r4<L>(l.direction);
-    g.intensity = r4<L>(l.intensity);
-    g.attenuation = r4<L>(l.attenuation);
-    double cone = l.kind == LightKind::Warn ? l.cutoff : l.coneAngle;
-    double sinCone = std::sin(glm::radians(cone));
-    g.cone = r4<L>(glm::dvec3(std::cos(glm::radians(cone)), l.coneExponent, double(l.samples)),
-                   cone >= 90 ? 1.0 : sinCone * sinCone);
-    if (l.kind == LightKind::Warn) {
-      glm::dvec3 lightY = glm::cross(l.direction, l.right);  // the light's own y axis
-      g.gridX = l.grid.x;
-      g.gridY = l.grid.y;
-      g.extentU = r4<L>(l.right * (0.5 * l.size.x));
-      g.extentV = r4<L>(lightY * (0.5 * l.size.y));
-      g.flapMin = r4<L>(glm::clamp(l.flapMin, glm::dvec3(-1e30), glm::dvec3(1e30)));
-      g.flapMax = r4<L>(glm::clamp(l.flapMax, glm::dvec3(-1e30), glm::dvec3(1e30)));
-      // Each of the grid's points carries an equal share of the intensity.
-      g.intensity = r4<L>(l.intensity / double(l.grid.x * l.grid.y));
-    }
-    appendBytes(out.lights, g);
-  }
+  return g;
+}
+
+template <typename L>
+GpuSceneData pack(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame, const MeshAddresses& meshes) {
+  GpuSceneData out;
+  appendBytes(out.header, packHeader<L>(scene, placed, frame, meshes));
+  packPrimitives<L>(scene, placed, out);
+  for (const SdfObjectDesc& o : scene.sdfObjects) appendBytes(out.sdfObjects, packSdfObject<L>(scene, o));
+  for (const MaterialDesc& m : scene.materials) appendBytes(out.materials, packMaterial<L>(scene, m));
+  for (const LightDesc& l : scene.lights) appendBytes(out.lights, packLight<L>(l));
   return out;
 }
 

@@ -45,7 +45,6 @@ struct GpuSceneData {
 // Where the mesh arrays live on the device (buffer device addresses), for the header.
 struct MeshAddresses {
   uint64_t nodes = 0, triangles = 0, infos = 0, vertices = 0;
-  uint32_t instanceCount = 0;
 };
 
 GpuSceneData packScene(const SceneDesc& scene, const PlacedScene& placed, Precision precision, FrameSetup frame,

@@ -51,12 +51,11 @@ constexpr bool checkLayout() {
                 offsetof(H, kindCount6) == 7 * r4 + 24 && offsetof(H, kindCount7) == 7 * r4 + 28 &&
                 offsetof(H, imageWidth) == 7 * r4 + 32 && offsetof(H, imageHeight) == 7 * r4 + 36 &&
                 offsetof(H, samplesPerPixel) == 7 * r4 + 40 && offsetof(H, strataX) == 7 * r4 + 44);
-  static_assert(offsetof(H, viewWidth) == 7 * r4 + 48 && offsetof(H, viewCount) == 7 * r4 + 60);
+  static_assert(offsetof(H, viewWidth) == 7 * r4 + 48 && offsetof(H, seed) == 7 * r4 + 60);
   static_assert(offsetof(H, cutoffs) == 7 * r4 + 64 && offsetof(H, meshNodesLo) == 8 * r4 + 64 &&
-                offsetof(H, meshInstanceCount) == 8 * r4 + 96 &&
-                offsetof(H, maxDepth) == 8 * r4 + 100 && offsetof(H, seed) == 8 * r4 + 108 &&
-                offsetof(H, samplePattern) == 8 * r4 + 112 && offsetof(H, lightCount) == 8 * r4 + 116 &&
-                offsetof(H, primitiveCount) == 8 * r4 + 120 && sizeof(H) == 8 * r4 + 128);
+                offsetof(H, maxDepth) == 8 * r4 + 96 && offsetof(H, sdfMaxSteps) == 8 * r4 + 100 &&
+                offsetof(H, samplePattern) == 8 * r4 + 104 && offsetof(H, lightCount) == 8 * r4 + 108 &&
+                offsetof(H, headerPad3) == 8 * r4 + 124 && sizeof(H) == 8 * r4 + 128);
   static_assert(sizeof(typename L::BvhNode) == 64 && offsetof(typename L::BvhNode, rightMax) == 48);
   static_assert(sizeof(typename L::MeshTriangle) == 48 && sizeof(typename L::MeshTriangleInfo) == 16 &&
                 sizeof(typename L::MeshVertex) == 32);

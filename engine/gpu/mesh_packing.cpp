@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "gpu/affine_rows.h"
 #include "gpu/layout.h"
 #include "mesh/triangle_mesh.h"
 
@@ -148,7 +149,6 @@ PackedMeshes packMeshes(const SceneDesc& scene) {
 
 template <typename L>
 PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& meshes) {
-  using R = typename L::real;
   std::vector<Aabb> boxes;
   for (const MeshInstanceDesc& inst : scene.meshInstances)
     boxes.push_back(transformBounds(meshes.bounds[inst.mesh], inst.worldFromObject));
@@ -167,9 +167,10 @@ PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& mesh
     g.material = inst.material ? *inst.material : VKM_NO_MATERIAL;
     g.firstTriangle = meshes.firstTriangle[inst.mesh];
     g.id = i;  // hits report the scene's order
-    typename L::real4* rows[] = {&g.row0, &g.row1, &g.row2};
-    for (int r = 0; r < 3; ++r)
-      *rows[r] = {R(objectFromWorld[0][r]), R(objectFromWorld[1][r]), R(objectFromWorld[2][r]), R(objectFromWorld[3][r])};
+    auto rows = gpu::affineRows<L>(objectFromWorld);
+    g.row0 = rows[0];
+    g.row1 = rows[1];
+    g.row2 = rows[2];
     appendBytes(out.instances, g);
   }
   return out;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/warning.h"
 #include "core/text.h"
 
 namespace vkm {
@@ -53,28 +54,51 @@ size_t plyTypeSize(const std::string& type) {
   return 0;
 }
 
-// PLY: the header (text up to "end_header") must end within its first MiB, and the body must be
-// large enough for every element the header declares: in a text file a line each, in a binary
-// file each element's fixed properties and list counts (lists may be empty). A truncated body
-// reaches Assimp's post-processing as faces without indices, where it aborts.
-std::vector<size_t> checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
-  std::vector<size_t> foreign;  // where header lines that are no PLY keyword start
-  constexpr size_t kMaxHeader = 1 << 20;
-  std::string head(std::min<uint64_t>(size, kMaxHeader), '\0');
-  in.read(head.data(), std::streamsize(head.size()));
-  head.resize(size_t(in.gcount()));
-  // The header line by line, as the PLY grammar has it: "ply" alone on the first line, printable
-  // text, and "end_header" alone on the last (not merely somewhere in a comment).
-  struct Element {
-    std::string name;
-    uint64_t count = 0, minBytes = 0;
-  };
-  std::vector<Element> elements;
+struct PlyElement {
+  std::string name;
+  uint64_t count = 0, minBytes = 0;
+};
+
+struct PlyHeader {
+  std::vector<PlyElement> elements;
   std::string format;
-  size_t at = 0, lineNumber = 0;
   uint64_t bodyStart = 0;
-  bool ended = false;
-  while (!ended) {
+  std::vector<size_t> foreign;  // where header lines that are no PLY keyword start
+};
+
+// One "format", "element" or "property" line of the header (after its keyword) into `h`.
+void readPlyKeyword(const std::string& path, const std::string& keyword, std::istringstream& words, PlyHeader& h) {
+  if (keyword == "property" && h.elements.empty()) bad(path, "PLY property before any element");
+  if (keyword == "format") {
+    words >> h.format;
+  } else if (keyword == "element") {
+    PlyElement e;
+    std::string count;
+    words >> e.name >> count;
+    if (count.empty() || count.size() > 18 ||
+        !std::all_of(count.begin(), count.end(), [](unsigned char c) { return std::isdigit(c); }))
+      bad(path, "PLY element '" + e.name + "' has count '" + count + "' (expected a non-negative integer)");
+    e.count = std::stoull(count);
+    h.elements.push_back(e);
+  } else {
+    std::string type, itemType;
+    words >> type;
+    if (type == "list") {
+      words >> type >> itemType;  // the list's count type is the least an entry takes
+      if (plyTypeSize(itemType) == 0) bad(path, "PLY list item type '" + itemType + "' is not a PLY type");
+    }
+    size_t bytes = plyTypeSize(type);
+    if (bytes == 0) bad(path, "PLY property type '" + type + "' is not a PLY type");
+    h.elements.back().minBytes += bytes;
+  }
+}
+
+// The header line by line, as the PLY grammar has it: "ply" alone on the first line, printable
+// text, and "end_header" alone on the last (not merely somewhere in a comment), within `head`.
+PlyHeader readPlyHeader(const std::string& path, const std::string& head) {
+  PlyHeader h;
+  size_t at = 0, lineNumber = 0;
+  for (;;) {
     size_t newline = head.find('\n', at);
     if (newline == std::string::npos)
       bad(path, "PLY header has no 'end_header' line within its first MiB (truncated or corrupt)");
@@ -91,9 +115,8 @@ std::vector<size_t> checkPly(const std::string& path, std::ifstream& in, uint64_
       continue;
     }
     if (line == "end_header") {
-      ended = true;
-      bodyStart = at;
-      continue;
+      h.bodyStart = at;
+      break;
     }
     std::istringstream words(line);
     std::string keyword;
@@ -102,60 +125,51 @@ std::vector<size_t> checkPly(const std::string& path, std::ifstream& in, uint64_
     if (keyword != "format" && keyword != "element" && keyword != "property") {
       // Some exporters write free text there (Blender 2.4: "Created by Blender3D 247 ..."): read
       // as a comment, which Assimp is then given it as (it misreads such lines otherwise).
-      foreign.push_back(lineStart);
-      std::fprintf(stderr, "vkmarch: warning: %s: PLY header line %zu ('%s') is no PLY keyword: read as a comment\n",
-                   path.c_str(), lineNumber, line.substr(0, 40).c_str());
+      h.foreign.push_back(lineStart);
+      warn(path + ": PLY header line " + std::to_string(lineNumber) + " ('" + line.substr(0, 40) +
+           "') is no PLY keyword: read as a comment");
       continue;
     }
-    if (keyword == "property" && elements.empty()) bad(path, "PLY property before any element");
-    if (keyword == "format") {
-      words >> format;
-    } else if (keyword == "element") {
-      Element e;
-      std::string count;
-      words >> e.name >> count;
-      if (count.empty() || count.size() > 18 ||
-          !std::all_of(count.begin(), count.end(), [](unsigned char c) { return std::isdigit(c); }))
-        bad(path, "PLY element '" + e.name + "' has count '" + count + "' (expected a non-negative integer)");
-      e.count = std::stoull(count);
-      elements.push_back(e);
-    } else if (keyword == "property") {
-      std::string type, itemType;
-      words >> type;
-      if (type == "list") {
-        words >> type >> itemType;  // the list's count type is the least an entry takes
-        if (plyTypeSize(itemType) == 0) bad(path, "PLY list item type '" + itemType + "' is not a PLY type");
-      }
-      size_t bytes = plyTypeSize(type);
-      if (bytes == 0) bad(path, "PLY property type '" + type + "' is not a PLY type");
-      elements.back().minBytes += bytes;
-    }
+    readPlyKeyword(path, keyword, words, h);
   }
-  for (const Element& e : elements)
+  for (const PlyElement& e : h.elements)
     if (e.minBytes == 0) bad(path, "PLY element '" + e.name + "' has no properties");
-  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
-    bad(path, "PLY format '" + format + "' (expected ascii, binary_little_endian or binary_big_endian)");
+  if (h.format != "ascii" && h.format != "binary_little_endian" && h.format != "binary_big_endian")
+    bad(path, "PLY format '" + h.format + "' (expected ascii, binary_little_endian or binary_big_endian)");
+  return h;
+}
 
+// PLY: the header (text up to "end_header") must end within its first MiB, and the body must be
+// large enough for every element the header declares: in a text file a line each, in a binary
+// file each element's fixed properties and list counts (lists may be empty). A truncated body
+// reaches Assimp's post-processing as faces without indices, where it aborts.
+std::vector<size_t> checkPly(const std::string& path, std::ifstream& in, uint64_t size) {
+  constexpr size_t kMaxHeader = 1 << 20;
+  std::string head(std::min<uint64_t>(size, kMaxHeader), '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  head.resize(size_t(in.gcount()));
+  PlyHeader h = readPlyHeader(path, head);
+  bool ascii = h.format == "ascii";
   uint64_t needed = 0;  // lines (text) or bytes (binary)
-  for (const Element& e : elements) {
-    uint64_t each = format == "ascii" ? 1 : e.minBytes;
+  for (const PlyElement& e : h.elements) {
+    uint64_t each = ascii ? 1 : e.minBytes;
     if (each != 0 && e.count > (uint64_t(1) << 62) / each) bad(path, "PLY element '" + e.name + "' count overflows");
     needed += e.count * each;
     if (needed > (uint64_t(1) << 62)) bad(path, "PLY element counts overflow");
   }
-  uint64_t body = size - bodyStart, have = body;
-  if (format == "ascii") {
+  uint64_t have = size - h.bodyStart;
+  if (ascii) {
     have = 0;  // lines with something on them
     in.clear();
-    in.seekg(std::streamoff(bodyStart));
+    in.seekg(std::streamoff(h.bodyStart));
     std::string l;
     while (have < needed && std::getline(in, l))
       if (l.find_first_not_of(" \t\r") != std::string::npos) ++have;
   }
   if (have < needed)
     bad(path, "PLY body truncated: the header declares " + std::to_string(needed) +
-                  (format == "ascii" ? " lines" : " bytes at least") + ", the file has " + std::to_string(have));
-  return foreign;
+                  (ascii ? " lines" : " bytes at least") + ", the file has " + std::to_string(have));
+  return h.foreign;
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/warning.h"
 #include "core/text.h"
 #include "mesh/mesh_file_checks.h"
 
@@ -29,9 +30,7 @@ struct LoadContext {
   std::string path;
   std::filesystem::path folder;
   std::string where;
-  void warn(const std::string& what) const {
-    std::fprintf(stderr, "vkmarch: warning: %s: %s\n", printable(where.empty() ? path : where).c_str(), printable(what).c_str());
-  }
+  void warn(const std::string& what) const { vkm::warn(printable(where.empty() ? path : where) + ": " + printable(what)); }
 };
 
 bool sameLetters(const std::string& a, const std::string& b) {
@@ -292,11 +291,9 @@ TriangleMesh loadMesh(const std::string& path, const std::string& where) {
       ++badUvs;
     }
   if (badNormals)
-    std::fprintf(stderr, "vkmarch: warning: %s: %zu vertex normal(s) NaN or infinite: their triangles are shaded flat\n",
-                 printable(path).c_str(), badNormals);
-  if (badUvs)
-    std::fprintf(stderr, "vkmarch: warning: %s: %zu texture coordinate(s) NaN or infinite: set to (0, 0)\n",
-                 printable(path).c_str(), badUvs);
+    warn(printable(path) + ": " + std::to_string(badNormals) +
+         " vertex normal(s) NaN or infinite: their triangles are shaded flat");
+  if (badUvs) warn(printable(path) + ": " + std::to_string(badUvs) + " texture coordinate(s) NaN or infinite: set to (0, 0)");
   return mesh;
 }
 

@@ -13,6 +13,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "core/warning.h"
 #include "core/text.h"
 
 namespace vkm {
@@ -77,8 +78,8 @@ ModelExtras readModelExtras(const std::string& path) {
     if (!(d.fovY > 0 && d.fovY < 180) || !std::isfinite(d.position.x + d.position.y + d.position.z + d.lookAt.x +
                                                          d.lookAt.y + d.lookAt.z + d.up.x + d.up.y + d.up.z)) {
       // Orthographic cameras (no field of view) and degenerate ones: vkmarch's camera is a pinhole.
-      std::fprintf(stderr, "vkmarch: warning: %s: camera '%s' is orthographic or has no usable position, direction or "
-                           "field of view: skipped\n", printable(path).c_str(), printable(c.mName.C_Str()).c_str());
+      warn(printable(path) + ": camera '" + printable(c.mName.C_Str()) +
+           "' is orthographic or has no usable position, direction or field of view: skipped");
       continue;
     }
     extras.cameras.push_back({c.mName.C_Str(), d});
@@ -113,8 +114,8 @@ ModelExtras readModelExtras(const std::string& path) {
         d.direction = glm::normalize(direction);
         break;
       default:
-        std::fprintf(stderr, "vkmarch: warning: %s: light '%s' is of a kind vkmarch has no match for (only point, spot "
-                             "and directional): skipped\n", printable(path).c_str(), printable(l.mName.C_Str()).c_str());
+        warn(printable(path) + ": light '" + printable(l.mName.C_Str()) +
+             "' is of a kind vkmarch has no match for (only point, spot and directional): skipped");
         continue;
     }
     bool finite = std::isfinite(d.position.x + d.position.y + d.position.z + d.direction.x + d.direction.y + d.direction.z +

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "scene/scene_overrides.h"
+#include "vulkan/context.h"
 
 namespace vkm {
 
@@ -13,7 +14,7 @@ struct PreviewOptions {
   std::string scene;              // empty: the built-in default scene
   SceneOverrides overrides;       // --set edits, applied at every (re)load
   uint32_t width = 0, height = 0; // window size; 0: the scene's, fitted into 960x540
-  std::string device = "auto";
+  DeviceChoice device;
   int quality = 3;                // 1 draft, 2 sixteen samples, 3 the scene's samples, 4 four times those
   std::string preset;             // a quality preset (draft, preview, final, reference) applied to the scene
   bool showHelp = false;          // start with the help overlay shown (H toggles it)

@@ -9,7 +9,7 @@
 
 namespace vkm {
 
-PreviewWindow::PreviewWindow(uint32_t width, uint32_t height, const std::string& device) {
+PreviewWindow::PreviewWindow(uint32_t width, uint32_t height, const DeviceChoice& device) {
   if (!glfwInit())
     fail(ErrorKind::Device, "vkmarch preview needs a display (set DISPLAY or WAYLAND_DISPLAY, or run under "
                             "xvfb-run); for headless work use vkmarch render or vkmarch batch");

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "vulkan/context.h"
+
 struct GLFWwindow;
 
 namespace vkm {
@@ -23,7 +25,7 @@ struct WindowInput {
 class PreviewWindow {
  public:
   // Throws Error(Device) without a display, a Vulkan loader for it, or a device that presents.
-  PreviewWindow(uint32_t width, uint32_t height, const std::string& device);
+  PreviewWindow(uint32_t width, uint32_t height, const DeviceChoice& device);
   ~PreviewWindow();
   PreviewWindow(const PreviewWindow&) = delete;
   PreviewWindow& operator=(const PreviewWindow&) = delete;

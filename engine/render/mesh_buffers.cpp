@@ -33,9 +33,9 @@ bool useMeshTexels(MeshFetch fetch, const SceneDesc& scene, const DeviceInfo& de
   uint64_t texels = std::max(triangles * kNodeTexels, triangles * kTriangleTexels);
   bool fits = texels <= device.maxTexelBufferElements;
   if (fetch == MeshFetch::Texels && !fits)
-    fail(ErrorKind::Device, "--mesh-fetch texels: " + scene.file + " needs up to " + std::to_string(texels) +
+    fail(ErrorKind::Device, scene.file + ": fetching its meshes as texels needs up to " + std::to_string(texels) +
                                 " texels per buffer, more than " + device.name + "'s maxTexelBufferElements (" +
-                                std::to_string(device.maxTexelBufferElements) + "); use --mesh-fetch addresses");
+                                std::to_string(device.maxTexelBufferElements) + "); fetch them by address instead");
   return fits;
 }
 
@@ -69,8 +69,7 @@ MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision p
   if (rayQuery) indices_ = upload(ctx, meshes.indices, addressed | buildInput, "mesh indices");
   instances_ = upload(ctx, instances.instances, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "mesh instances");
   tlas_ = upload(ctx, instances.tlasNodes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "mesh top-level BVH");
-  addresses_ = {nodes_.deviceAddress(), triangles_.deviceAddress(), infos_.deviceAddress(), vertices_.deviceAddress(),
-                static_cast<uint32_t>(scene.meshInstances.size())};
+  addresses_ = {nodes_.deviceAddress(), triangles_.deviceAddress(), infos_.deviceAddress(), vertices_.deviceAddress()};
   for (const Buffer* b : {&nodes_, &triangles_, &infos_, &vertices_, &indices_, &instances_, &tlas_})
     stats_.gpuBytes += b->size();
   if (rayQuery && !scene.meshInstances.empty()) {

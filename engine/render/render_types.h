@@ -102,7 +102,7 @@ struct SetupStats {
   // dispatch once warm. llvmpipe compiles at the first dispatch; GPU drivers at pipeline creation.
   double jitMs = 0;
   double uploadMs = 0;       // scene buffers
-  std::string features;      // FeatureSet::describe()
+  std::string features;      // ShaderPlan::describe()
   // Meshes (when the scene has some).
   uint64_t meshTriangles = 0, meshInstances = 0, meshNodes = 0;
   double bvhBuildMs = 0;      // the project's bottom-level BVHs, on the CPU

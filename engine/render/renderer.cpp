@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/warning.h"
 #include "core/threads.h"
 #include "core/timer.h"
 #include "gpu/gpu_scene.h"
@@ -84,7 +85,7 @@ struct Renderer::Impl {
   uint64_t perSampleLoops = 0, loopCap = 0;  // the plan's inputs (refinement passes plan again)
   TimestampPool timestamps;
   std::unique_ptr<ComputeProgram> program;
-  FeatureSet features;
+  ShaderPlan features;
   std::vector<uint32_t> specialization;
   std::vector<TextureKey> textureKeys;
   size_t lastUploadBytes = 0;
@@ -110,8 +111,8 @@ struct Renderer::Impl {
       case MeshBackend::Bvh: return false;
       case MeshBackend::RayQuery:
         if (!ctx.info().rayQuery)
-          fail(ErrorKind::Device, "--mesh-backend rayquery: " + ctx.info().name +
-                                      " lacks VK_KHR_ray_query / VK_KHR_acceleration_structure");
+          fail(ErrorKind::Device, "the ray-query mesh backend needs VK_KHR_ray_query and VK_KHR_acceleration_structure, which " +
+                                      ctx.info().name + " lacks");
         return true;
       default: return autoPrefersRayQuery(ctx.info());
     }
@@ -129,7 +130,7 @@ struct Renderer::Impl {
     if (settings.precision == Precision::Float) {
       FloatRange range = checkFloatRange(scene);
       if (!range.error.empty()) fail(ErrorKind::Input, range.error);
-      if (!range.warning.empty()) std::fprintf(stderr, "vkmarch: warning: %s\n", range.warning.c_str());
+      if (!range.warning.empty()) warn(range.warning);
     }
     // The per-pixel buffers (16 bytes a pixel): past maxStorageBufferRange they are reached by
     // device address (outputAddresses), and no buffer may exceed one allocation.
@@ -156,7 +157,7 @@ struct Renderer::Impl {
   void build() {
     SceneDesc local = cameraRelative(scene, origin);
     PlacedScene placed = placeScene(local);
-    features = analyseFeatures(local, placed, settings.precision);
+    features = scenePlan(local, placed, settings.precision);
     features.multiView = frame.viewCount > 1;
     features.sdfStats = settings.sdfStats;
     features.aovs = settings.aovs;
@@ -186,28 +187,29 @@ struct Renderer::Impl {
     // A refinement pass's grid (VKM_REFINE_ROW wide, every pixel at most) sizes its counters.
     if (settings.refineList) plan = refinePlan(uint32_t(std::min<uint64_t>(uint64_t(frame.width) * frame.height, 1u << 31)));
     if (cap && plan.passes > 1)
-      std::fprintf(stderr,
-                   "vkmarch: %s ends shader loops after %llu iterations; rendering %u sample(s) per pass in %u passes\n",
-                   ctx.info().driverInfo.c_str(), static_cast<unsigned long long>(cap), plan.samplesPerPass,
-                   plan.passes);
+      warn(ctx.info().driverInfo + " ends shader loops after " + std::to_string(cap) + " iterations; rendering " +
+           std::to_string(plan.samplesPerPass) + " sample(s) per pass in " + std::to_string(plan.passes) + " passes");
 
     CompiledShader shader = compileShader(
         {features.meshPackets ? "render_packets.comp" : "render.comp", features.defines(), features.sdfCode});
     setup.compileMs = shader.compileMs;
     setup.spirvSource = shaderOriginName(shader.origin);
     Stopwatch pipelineWatch;
-    std::vector<BindingSpec> bindings = sceneBindings(features);
     bool bound = !features.outputAddresses;  // per-pixel outputs as bindings (else by address)
-    if (bound) bindings.push_back({VKM_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-    bindings.push_back({VKM_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-    if (features.multiView) bindings.push_back({VKM_BINDING_VIEWS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     bool countSteps = features.sdfStats && !features.sdfCode.empty();
-    if (countSteps && bound) bindings.push_back({VKM_BINDING_SDF_STATS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-    if (features.refineList && bound) bindings.push_back({VKM_BINDING_REFINE_LIST, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-    if (features.aovs && bound) bindings.push_back({VKM_BINDING_AOVS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    std::vector<BindingSpec> bindings = renderBindings(features);
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
                                                static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
                                                specialization, "render");
+    // The dispatch grid (blockGrid) counts 8 x 8 pixel blocks, one a workgroup: the packet shader's
+    // invocations shade a column of VKM_PACKET_RAYS pixels each.
+    std::array<uint32_t, 3> workgroup = program->interface().workgroupSize;
+    uint32_t pixelsPerInvocation = features.meshPackets ? kPacketRays : 1u;
+    if (workgroup[0] != VKM_WORKGROUP_X || workgroup[1] * pixelsPerInvocation != VKM_WORKGROUP_Y || workgroup[2] != 1)
+      fail(ErrorKind::Internal, "render: the shader's workgroup is " + std::to_string(workgroup[0]) + " x " +
+                                    std::to_string(workgroup[1]) + " x " + std::to_string(workgroup[2]) +
+                                    " invocations; the dispatch grid is of " + std::to_string(VKM_WORKGROUP_X) + " x " +
+                                    std::to_string(VKM_WORKGROUP_Y) + " pixel blocks");
     setup.pipelineMs = pipelineWatch.ms();
 
     Stopwatch uploadWatch;
@@ -363,7 +365,7 @@ struct Renderer::Impl {
   }
 
   // What the render settings and the device add to a scene's features (build and update agree).
-  FeatureSet withSettings(FeatureSet f) const {
+  ShaderPlan withSettings(ShaderPlan f) const {
     f.constantKnobs = settings.constantKnobs;
     if (settings.uberShader) f = uberFeatures(f);
     f.refineList = settings.refineList;
@@ -728,7 +730,7 @@ bool Renderer::update(const SceneDesc& next) {
   glm::dvec3 origin = renderOrigin(next.camera.position);
   SceneDesc local = cameraRelative(next, origin);
   PlacedScene placed = placeScene(local);
-  FeatureSet features = analyseFeatures(local, placed, m.settings.precision);
+  ShaderPlan features = scenePlan(local, placed, m.settings.precision);
   features.multiView = multi;
   features.sdfStats = m.settings.sdfStats;
   features.aovs = m.settings.aovs;

@@ -14,7 +14,7 @@ const std::array<uint32_t, GpuSceneData::kArrayCount> kArrayBindings = GpuSceneD
 
 }  // namespace
 
-std::vector<BindingSpec> sceneBindings(const FeatureSet& features) {
+std::vector<BindingSpec> sceneBindings(const ShaderPlan& features) {
   uint32_t imageTextures = features.imageTextures;
   std::vector<BindingSpec> b = {{VKM_BINDING_HEADER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
   for (uint32_t binding : kArrayBindings) b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
@@ -30,8 +30,21 @@ std::vector<BindingSpec> sceneBindings(const FeatureSet& features) {
   return b;
 }
 
+std::vector<BindingSpec> renderBindings(const ShaderPlan& features) {
+  std::vector<BindingSpec> b = sceneBindings(features);
+  bool bound = !features.outputAddresses;  // per-pixel outputs as bindings (else by address)
+  auto storage = [&](uint32_t binding) { b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}); };
+  if (bound) storage(VKM_BINDING_OUTPUT);
+  storage(VKM_BINDING_COUNTERS);
+  if (features.multiView) storage(VKM_BINDING_VIEWS);
+  if (bound && features.sdfStats && !features.sdfCode.empty()) storage(VKM_BINDING_SDF_STATS);
+  if (bound && features.refineList) storage(VKM_BINDING_REFINE_LIST);
+  if (bound && features.aovs) storage(VKM_BINDING_AOVS);
+  return b;
+}
+
 std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame,
-                                          const FeatureSet& features) {
+                                          const ShaderPlan& features) {
   std::vector<uint32_t> spec(VKM_SPEC_COUNT, 0);
   // Run-time counts (the über shader) and run-time knobs (the default) leave theirs 0, so every
   // value shares one pipeline.
@@ -49,7 +62,7 @@ std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedSc
 }
 
 SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed,
-                           const FeatureSet& features, FrameSetup frame) {
+                           const ShaderPlan& features, FrameSetup frame) {
   Precision precision = features.precision;
   textures_ = std::make_unique<TextureSet>(ctx, scene);
   if (textures_->count() && !ctx.info().nonUniformSampledImages)

@@ -18,16 +18,20 @@ class Context;
 
 // The bindings of compute/scene/bindings.glsl, shared by the render pass and probe passes.
 // Image textures, and the ray-query backend's acceleration structure where the features ask for it.
-std::vector<BindingSpec> sceneBindings(const FeatureSet& features);
+std::vector<BindingSpec> sceneBindings(const ShaderPlan& features);
 
-// Specialization constants: per-kind, light and SDF counts; knobs only with FeatureSet::constantKnobs.
+// The render pass's bindings (render.comp, render_packets.comp): the scene's, the per-pixel
+// outputs where they are bindings rather than device addresses, the counters and the views.
+std::vector<BindingSpec> renderBindings(const ShaderPlan& features);
+
+// Specialization constants: per-kind, light and SDF counts; knobs only with ShaderPlan::constantKnobs.
 std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedScene& placed, FrameSetup frame,
-                                          const FeatureSet& features);
+                                          const ShaderPlan& features);
 
 class SceneBuffers {
  public:
   // features.meshRayQuery: build the driver's acceleration structures for the meshes as well.
-  SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, const FeatureSet& features,
+  SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, const ShaderPlan& features,
                FrameSetup frame);
   ~SceneBuffers();
   const MeshStats* meshStats() const { return meshes_ ? &meshes_->stats() : nullptr; }

@@ -5,7 +5,7 @@
 
 namespace vkm {
 
-FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Precision precision) {
+FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed) {
   FeatureSet f;
   for (const PlacedPrimitive& p : placed.primitives) {
     f.primitiveKinds[static_cast<size_t>(p.kind)] = true;
@@ -52,16 +52,21 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed, Pr
   }
   f.meshes = !scene.meshInstances.empty();
   f.oneMeshInstance = scene.meshInstances.size() == 1;
-  f.precision = precision;
   return f;
 }
 
-bool packetsFit(const FeatureSet& f) {
+ShaderPlan scenePlan(const SceneDesc& scene, const PlacedScene& placed, Precision precision) {
+  ShaderPlan plan{analyseFeatures(scene, placed)};
+  plan.precision = precision;
+  return plan;
+}
+
+bool packetsFit(const ShaderPlan& f) {
   return f.meshes && !f.meshRayQuery && f.meshTexels && f.precision == Precision::Float &&
          !f.reflection && !f.transparency && f.sdfCode.empty() && !f.warnLights && !f.multiView && !f.sdfStats;
 }
 
-FeatureSet uberFeatures(FeatureSet f) {
+ShaderPlan uberFeatures(ShaderPlan f) {
   f.primitiveKinds.fill(true);
   f.transformedKinds.fill(true);
   f.pointLights = f.directionalLights = f.spotLights = f.warnLights = true;
@@ -76,7 +81,7 @@ FeatureSet uberFeatures(FeatureSet f) {
   return f;
 }
 
-std::vector<ShaderDefine> FeatureSet::defines() const {
+std::vector<ShaderDefine> ShaderPlan::defines() const {
   auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
   std::vector<ShaderDefine> d;
   d.push_back({"VKM_DOUBLE", flag(precision == Precision::Double)});
@@ -128,7 +133,7 @@ std::vector<ShaderDefine> FeatureSet::defines() const {
   return d;
 }
 
-std::string FeatureSet::describe() const {
+std::string ShaderPlan::describe() const {
   std::string s;
   for (size_t k = 0; k < kPrimitiveKindCount; ++k)
     if (primitiveKinds[k])

@@ -68,10 +68,9 @@ JsonObject::JsonObject(const Json& node, std::string pointer, const std::string&
     bool known = false;
     for (std::string_view a : names) known = known || a == key;
     if (known) continue;
-    std::string hint = nearestWord(key, names);
-    std::string list;
+    std::string hint = didYouMean(key, names), list;
     for (std::string_view a : names) list += (list.empty() ? "" : ", ") + std::string(a);
-    fail(key, "unknown field" + (hint.empty() ? " (expected one of: " + list + ")" : "; did you mean '" + hint + "'?"));
+    fail(key, "unknown field" + (hint.empty() ? " (expected one of: " + list + ")" : hint));
   }
 }
 
@@ -165,6 +164,14 @@ glm::dvec3 JsonObject::vec3(std::string_view key, std::optional<glm::dvec3> fall
       failAt(file_, pointer(key) + "/" + std::to_string(i),
              "beyond the float range (magnitude at most 3.4e38), got " + formatNumber(v[i]));
   }
+  return v;
+}
+
+glm::dvec2 JsonObject::pair(std::string_view key, const std::string& shape) const {
+  const Json& j = raw(key);
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) fail(key, "expected " + shape);
+  glm::dvec2 v(j[0].get<double>(), j[1].get<double>());
+  if (!std::isfinite(v.x) || !std::isfinite(v.y)) fail(key, "expected " + shape + " of finite numbers");
   return v;
 }
 

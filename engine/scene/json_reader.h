@@ -41,6 +41,8 @@ class JsonObject {
   bool boolean(std::string_view key, std::optional<bool> fallback = std::nullopt) const;
   std::string string(std::string_view key, std::optional<std::string> fallback = std::nullopt) const;
   glm::dvec3 vec3(std::string_view key, std::optional<glm::dvec3> fallback = std::nullopt) const;
+  // Two finite numbers; anything else fails with "expected " + `shape` (e.g. "[width, height]").
+  glm::dvec2 pair(std::string_view key, const std::string& shape) const;
   glm::dvec3 direction(std::string_view key, std::optional<glm::dvec3> fallback = std::nullopt) const;  // unit
   // An RGB triple of non-negative numbers; a single number means grey.
   glm::dvec3 rgb(std::string_view key, std::optional<glm::dvec3> fallback = std::nullopt) const;

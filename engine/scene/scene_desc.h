@@ -85,9 +85,23 @@ struct QualityDesc {
   uint32_t aaSamples = 16;
 };
 
-// A mesh loaded once however many instances place it.
+// Where a mesh's triangles come from: a file (path resolved against the scene's folder) or a
+// generator with its parameters.
+struct MeshSource {
+  enum class Kind { File, Icosphere, TorusKnot };
+  Kind kind = Kind::File;
+  std::string path;
+  uint32_t subdivisions = 3;                // icosphere
+  uint32_t triangles = 100000, p = 2, q = 3;  // torus knot
+  double radius = 1, tube = 0.3;
+  std::string where;                        // the JSON pointer of the object that names it first
+};
+
+// A mesh loaded once however many instances place it: described by the parse, loaded by
+// buildScene (mesh and materials are empty until then).
 struct MeshDesc {
-  std::string source;                       // file path or generator description
+  MeshSource from;
+  std::string source;                       // file path or generator description (the loaded mesh's)
   std::shared_ptr<const TriangleMesh> mesh;
   std::vector<uint32_t> materials;          // the mesh's materials -> SceneDesc::materials
 };
@@ -118,6 +132,7 @@ struct SceneDesc {
   std::vector<MeshDesc> meshes;
   std::vector<MeshInstanceDesc> meshInstances;  // ids after the SDF objects
   std::vector<LightDesc> lights;
+  bool built = false;               // buildScene ran: meshes loaded, step scales derived, light shapes added
 };
 
 }  // namespace vkm

@@ -67,10 +67,9 @@ const Entry& namedEntry(const JsonObject& o, const std::vector<Entry>& entries, 
     if (e.name == name) return e;
     names.push_back(e.name);
   }
-  std::string near = nearestWord(name, names);
   std::string list;
   for (const Entry& e : entries) list += (list.empty() ? "" : ", ") + e.name;
-  o.fail("from", file + " has no " + what + " named '" + name + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+  o.fail("from", file + " has no " + what + " named '" + name + "'" + didYouMean(name, names) +
                      " (it has: " + (list.empty() ? std::string("none") : list) + ")");
 }
 
@@ -134,10 +133,10 @@ Enum parseChoice(const JsonObject& o, std::string_view key, std::initializer_lis
     if (value == name) return e;
     names.push_back(name);
   }
-  std::string list, hint = nearestWord(value, names);
+  std::string list;
   for (std::string_view n : names) list += (list.empty() ? "" : ", ") + std::string(n);
   o.fail(key, "unknown value '" + value + "' (expected one of: " + list + ")" +
-                  (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+                  didYouMean(value, names));
 }
 
 MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
@@ -208,10 +207,7 @@ MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
         double v = positive ? t.positive(key) : t.number(key);
         return glm::dvec2(v);
       }
-      const Json& j = t.raw(key);
-      if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
-        t.fail(key, "expected a number or [u, v]");
-      glm::dvec2 v(j[0].get<double>(), j[1].get<double>());
+      glm::dvec2 v = t.pair(key, "a number or [u, v]");
       if (positive && !(v.x > 0 && v.y > 0)) t.fail(key, "must be greater than 0");
       return v;
     };
@@ -265,78 +261,57 @@ uint32_t materialIndex(const JsonObject& obj, const SceneDesc& scene) {
     if (scene.materials[i].name == name) return i;
     names.push_back(scene.materials[i].name);
   }
-  std::string hint = nearestWord(name, names);
-  obj.fail("material", "unknown material '" + name + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+  obj.fail("material", "unknown material '" + name + "'" + didYouMean(name, names));
 }
 
 // A mesh object: a file (relative to the scene) or a generator, placed by its transform. The
-// first object naming a file loads it; later ones are instances of the same mesh.
+// first object naming a file or generator describes the mesh (buildScene loads it); later ones
+// are instances of the same mesh.
 void parseMeshObject(const Json& node, const std::string& pointer, SceneDesc& scene,
                      std::map<std::string, uint32_t>& cache) {
   JsonObject o(node, pointer, scene.file, {"type", "file", "generator", "material", "transform"});
   if (o.has("file") == o.has("generator")) o.failHere("a mesh needs exactly one of \"file\" and \"generator\"");
+  MeshSource from;
+  from.where = pointer;
   std::string key;
-  std::function<TriangleMesh()> load;
   if (o.has("file")) {
     std::filesystem::path file = o.string("file");
     if (file.is_relative()) file = std::filesystem::path(scene.file).parent_path() / file;
-    std::string path = file.lexically_normal().string();
-    key = "file:" + path;
-    load = [path, &o, where = scene.file + ": " + pointer + "/file"] {
-      try {
-        return loadMesh(path, where);
-      } catch (const Error& e) {
-        o.fail("file", e.what());
-      }
-    };
+    from.path = file.lexically_normal().string();
+    key = "file:" + from.path;
   } else {
     JsonObject g = o.object("generator", {"type", "subdivisions", "triangles", "p", "q", "radius", "tube"});
     std::string type = parseChoice(g, "type", {std::pair{"icosphere", std::string("icosphere")},
                                                std::pair{"torus_knot", std::string("torus_knot")}},
                                    std::string());
     if (type.empty()) g.fail("type", "required: icosphere or torus_knot");
-    double radius = g.positive("radius", 1.0);
+    from.radius = g.positive("radius", 1.0);
     if (type == "icosphere") {
-      uint32_t subdivisions = g.integer("subdivisions", 0, 10, 3u);
-      key = "icosphere:" + std::to_string(subdivisions) + ":" + formatNumber(radius);
-      load = [=] { return icosphere(subdivisions, radius); };
+      from.kind = MeshSource::Kind::Icosphere;
+      from.subdivisions = g.integer("subdivisions", 0, 10, 3u);
+      key = "icosphere:" + std::to_string(from.subdivisions) + ":" + formatNumber(from.radius);
     } else {
-      uint32_t triangles = g.integer("triangles", 64, 1u << 27, 100000u);
-      uint32_t p = g.integer("p", 1, 64, 2u), q = g.integer("q", 1, 64, 3u);
-      double tube = g.positive("tube", 0.3);
-      key = "torus_knot:" + std::to_string(triangles) + ":" + std::to_string(p) + ":" + std::to_string(q) + ":" +
-            formatNumber(radius) + ":" + formatNumber(tube);
-      load = [=] { return torusKnot(triangles, p, q, radius, tube); };
+      from.kind = MeshSource::Kind::TorusKnot;
+      from.triangles = g.integer("triangles", 64, 1u << 27, 100000u);
+      from.p = g.integer("p", 1, 64, 2u);
+      from.q = g.integer("q", 1, 64, 3u);
+      from.tube = g.positive("tube", 0.3);
+      key = "torus_knot:" + std::to_string(from.triangles) + ":" + std::to_string(from.p) + ":" +
+            std::to_string(from.q) + ":" + formatNumber(from.radius) + ":" + formatNumber(from.tube);
     }
   }
   MeshInstanceDesc instance;
   instance.where = pointer;
   instance.worldFromObject = parseTransform(o);
   if (o.has("material")) instance.material = materialIndex(o, scene);
-  auto cached = cache.find(key);
-  if (cached != cache.end()) {
-    instance.mesh = cached->second;
-  } else {
-    MeshDesc mesh;
-    auto loaded = std::make_shared<TriangleMesh>(load());
-    mesh.source = loaded->source;
-    // The file's materials join the scene's, named FILE#NAME (they are unused under an override).
-    for (const MaterialDesc& m : loaded->materials) {
-      mesh.materials.push_back(static_cast<uint32_t>(scene.materials.size()));
-      scene.materials.push_back(m);
-      scene.materials.back().name = std::filesystem::path(mesh.source).filename().string() + "#" + m.name;
-      // A texture the file names is reported at the object that loads the file (POINTER/file).
-      if (m.texture.kind == TextureKind::Image) scene.materials.back().texture.where = pointer;
-    }
-    mesh.mesh = std::move(loaded);
-    instance.mesh = static_cast<uint32_t>(scene.meshes.size());
-    cache.emplace(key, instance.mesh);
-    scene.meshes.push_back(std::move(mesh));
-  }
+  auto [cached, added] = cache.emplace(key, static_cast<uint32_t>(scene.meshes.size()));
+  if (added) scene.meshes.push_back({from, "", nullptr, {}});
+  instance.mesh = cached->second;
   scene.meshInstances.push_back(std::move(instance));
 }
 
-PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const SceneDesc& scene) {
+// An analytic object's kind from its "type" (sdf and mesh objects are parsed apart).
+PrimitiveKind objectKind(const Json& node, const std::string& pointer, const SceneDesc& scene) {
   static const std::map<std::string, PrimitiveKind, std::less<>> kinds = [] {
     std::map<std::string, PrimitiveKind, std::less<>> m;
     for (size_t k = 0; k < kPrimitiveKindCount; ++k) m.emplace(kPrimitiveKindNames[k], static_cast<PrimitiveKind>(k));
@@ -352,30 +327,35 @@ PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const Sc
     for (const auto& [n, k] : kinds) names.push_back(n);
     names.push_back("sdf");
     names.push_back("mesh");
-    std::string hint = nearestWord(type, names);
     failAt(scene.file, pointer + "/type",
-           "unknown object type '" + type + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+           "unknown object type '" + type + "'" + didYouMean(type, names));
   }
+  return kind->second;
+}
 
+PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const SceneDesc& scene) {
   PrimitiveDesc p;
-  p.kind = kind->second;
+  p.kind = objectKind(node, pointer, scene);
   p.where = pointer;
   const std::string& f = scene.file;
+  // Every kind's material and transform.
+  auto placeObject = [&](const JsonObject& o) {
+    p.material = materialIndex(o, scene);
+    p.worldFromObject = parseTransform(o);
+  };
   switch (p.kind) {
     case PrimitiveKind::Sphere: {
       JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "radius"});
       p.center = o.vec3("center", glm::dvec3(0));
       p.radius = o.positive("radius", 1.0);
-      p.material = materialIndex(o, scene);
-      p.worldFromObject = parseTransform(o);
+      placeObject(o);
       break;
     }
     case PrimitiveKind::Plane: {
       JsonObject o(node, pointer, f, {"type", "material", "transform", "point", "normal"});
       p.center = o.vec3("point", glm::dvec3(0));
       p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
-      p.material = materialIndex(o, scene);
-      p.worldFromObject = parseTransform(o);
+      placeObject(o);
       break;
     }
     case PrimitiveKind::Box: {
@@ -384,8 +364,7 @@ PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const Sc
       p.size = o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1));
       for (int i = 0; i < 3; ++i)
         if (!(p.size[i] > 0)) o.fail("size", "box edge lengths must be greater than 0, got " + formatNumber(p.size[i]));
-      p.material = materialIndex(o, scene);
-      p.worldFromObject = parseTransform(o);
+      placeObject(o);
       break;
     }
     case PrimitiveKind::Disk: {
@@ -393,8 +372,7 @@ PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const Sc
       p.center = o.vec3("center", glm::dvec3(0));
       p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
       p.radius = o.positive("radius", 1.0);
-      p.material = materialIndex(o, scene);
-      p.worldFromObject = parseTransform(o);
+      placeObject(o);
       break;
     }
     case PrimitiveKind::Cylinder: {
@@ -403,8 +381,7 @@ PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const Sc
       p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
       p.radius = o.positive("radius", 1.0);
       p.height = o.positive("height", 1.0);
-      p.material = materialIndex(o, scene);
-      p.worldFromObject = parseTransform(o);
+      placeObject(o);
       break;
     }
     case PrimitiveKind::Cone: {
@@ -415,8 +392,7 @@ PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const Sc
       p.topRadius = o.nonNegative("top_radius", 0.0);
       if (!(p.radius > 0 || p.topRadius > 0)) o.fail("radius", "radius and top_radius cannot both be 0");
       p.height = o.positive("height", 1.0);
-      p.material = materialIndex(o, scene);
-      p.worldFromObject = parseTransform(o);
+      placeObject(o);
       break;
     }
     case PrimitiveKind::Capsule: {
@@ -425,8 +401,7 @@ PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const Sc
       p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
       p.radius = o.positive("radius", 0.5);
       p.height = o.nonNegative("height", 1.0);  // 0: a sphere
-      p.material = materialIndex(o, scene);
-      p.worldFromObject = parseTransform(o);
+      placeObject(o);
       break;
     }
   }
@@ -476,6 +451,52 @@ LightShapeDesc parseLightShape(const JsonObject& light, LightKind kind, const Sc
   return shape;
 }
 
+// A Warn light: a grid of point sources over a rectangle, its cos^exponent falloff cut off at
+// `cutoff`, and flaps bounding its light in its own frame.
+void parseWarnLight(const Json& node, const std::string& pointer, const SceneDesc& scene, LightDesc& l) {
+  JsonObject o(node, pointer, scene.file,
+               {"type", "position", "direction", "right", "size", "intensity", "attenuation", "exponent", "cutoff",
+                "grid", "samples", "flaps", "shadows", "penumbra", "shape"});
+  l.kind = LightKind::Warn;
+  l.shape = parseLightShape(o, l.kind, scene);
+  l.position = o.vec3("position");
+  l.direction = o.direction("direction");
+  glm::dvec3 right = o.vec3("right", std::abs(l.direction.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1));
+  right -= glm::dot(right, l.direction) * l.direction;  // made perpendicular to the axis
+  if (!(glm::length(right) > 1e-9)) o.fail("right", "must not be parallel to direction");
+  l.right = glm::normalize(right);
+  if (o.has("size")) {
+    l.size = o.pair("size", "[width, height]");
+    if (!(l.size.x > 0 && l.size.y > 0)) o.fail("size", "width and height must be greater than 0");
+  }
+  l.intensity = o.rgb("intensity", glm::dvec3(1.0));
+  l.attenuation = parseAttenuation(o);
+  l.coneExponent = o.nonNegative("exponent", 1.0);
+  l.cutoff = o.number("cutoff", 90.0);
+  if (!(l.cutoff > 0 && l.cutoff <= 90)) o.fail("cutoff", "must be in (0, 90] degrees, got " + formatNumber(l.cutoff));
+  if (o.has("grid")) {
+    const char* shape = "[nx, ny], each an integer in [1, 64]";
+    glm::dvec2 g = o.pair("grid", shape);
+    for (double n : {g.x, g.y})
+      if (!(n >= 1 && n <= 64 && n == std::floor(n))) o.fail("grid", std::string("expected ") + shape);
+    l.grid = {uint32_t(g.x), uint32_t(g.y)};
+  }
+  l.samples = o.integer("samples", 0, 64 * 64, 0);
+  if (o.has("flaps")) {
+    JsonObject f = o.object("flaps", {"x", "y", "z"});
+    for (int axis = 0; axis < 3; ++axis) {
+      const char* key = axis == 0 ? "x" : axis == 1 ? "y" : "z";
+      if (!f.has(key)) continue;
+      glm::dvec2 range = f.pair(key, "[min, max] in the light's frame");
+      l.flapMin[axis] = range.x;
+      l.flapMax[axis] = range.y;
+      if (!(l.flapMin[axis] < l.flapMax[axis])) f.fail(key, "min must be less than max");
+    }
+  }
+  l.castsShadows = o.boolean("shadows", true);
+  l.penumbra = o.nonNegative("penumbra", 0.0);
+}
+
 LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDesc& scene) {
   if (!node.is_object()) failAt(scene.file, pointer, "expected an object, got " + jsonTypeName(node));
   std::string type = node.contains("type") && node["type"].is_string() ? node["type"].get<std::string>() : "";
@@ -516,61 +537,14 @@ LightDesc parseLight(const Json& node, const std::string& pointer, const SceneDe
     l.castsShadows = o.boolean("shadows", true);
     l.penumbra = o.nonNegative("penumbra", 0.0);
   } else if (type == "warn") {
-    JsonObject o(node, pointer, scene.file,
-                 {"type", "position", "direction", "right", "size", "intensity", "attenuation", "exponent", "cutoff",
-                  "grid", "samples", "flaps", "shadows", "penumbra", "shape"});
-    l.kind = LightKind::Warn;
-    l.shape = parseLightShape(o, l.kind, scene);
-    l.position = o.vec3("position");
-    l.direction = o.direction("direction");
-    glm::dvec3 right = o.vec3("right", std::abs(l.direction.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1));
-    right -= glm::dot(right, l.direction) * l.direction;  // made perpendicular to the axis
-    if (!(glm::length(right) > 1e-9)) o.fail("right", "must not be parallel to direction");
-    l.right = glm::normalize(right);
-    if (o.has("size")) {
-      const Json& sz = o.raw("size");
-      if (!sz.is_array() || sz.size() != 2 || !sz[0].is_number() || !sz[1].is_number())
-        o.fail("size", "expected [width, height]");
-      l.size = {sz[0].get<double>(), sz[1].get<double>()};
-      if (!(l.size.x > 0 && l.size.y > 0 && std::isfinite(l.size.x) && std::isfinite(l.size.y)))
-        o.fail("size", "width and height must be greater than 0");
-    }
-    l.intensity = o.rgb("intensity", glm::dvec3(1.0));
-    l.attenuation = parseAttenuation(o);
-    l.coneExponent = o.nonNegative("exponent", 1.0);
-    l.cutoff = o.number("cutoff", 90.0);
-    if (!(l.cutoff > 0 && l.cutoff <= 90)) o.fail("cutoff", "must be in (0, 90] degrees, got " + formatNumber(l.cutoff));
-    if (o.has("grid")) {
-      const Json& g = o.raw("grid");
-      if (!g.is_array() || g.size() != 2 || !g[0].is_number_unsigned() || !g[1].is_number_unsigned() ||
-          g[0].get<uint64_t>() < 1 || g[1].get<uint64_t>() < 1 || g[0].get<uint64_t>() > 64 || g[1].get<uint64_t>() > 64)
-        o.fail("grid", "expected [nx, ny], each an integer in [1, 64]");
-      l.grid = {g[0].get<uint32_t>(), g[1].get<uint32_t>()};
-    }
-    l.samples = o.integer("samples", 0, 64 * 64, 0);
-    if (o.has("flaps")) {
-      JsonObject f = o.object("flaps", {"x", "y", "z"});
-      for (int axis = 0; axis < 3; ++axis) {
-        const char* key = axis == 0 ? "x" : axis == 1 ? "y" : "z";
-        if (!f.has(key)) continue;
-        const Json& range = f.raw(key);
-        if (!range.is_array() || range.size() != 2 || !range[0].is_number() || !range[1].is_number())
-          f.fail(key, "expected [min, max] in the light's frame");
-        l.flapMin[axis] = range[0].get<double>();
-        l.flapMax[axis] = range[1].get<double>();
-        if (!(l.flapMin[axis] < l.flapMax[axis])) f.fail(key, "min must be less than max");
-      }
-    }
-    l.castsShadows = o.boolean("shadows", true);
-    l.penumbra = o.nonNegative("penumbra", 0.0);
+    parseWarnLight(node, pointer, scene, l);
   } else {
     std::vector<std::string_view> names = {"point", "directional", "spot", "warn"};
     if (!node.contains("type"))
       failAt(scene.file, pointer + "/type", "required field is missing (point, directional, spot or warn)");
-    std::string hint = nearestWord(type, names);
     failAt(scene.file, pointer + "/type",
            "unknown light type '" + (type.empty() ? jsonTypeName(node["type"]) : type) +
-               "' (expected point, directional, spot or warn)" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+               "' (expected point, directional, spot or warn)" + didYouMean(type, names));
   }
   return l;
 }
@@ -583,75 +557,82 @@ void parseArray(const JsonObject& root, std::string_view key, const SceneDesc& s
   for (size_t i = 0; i < arr.size(); ++i) out.push_back(parse(arr[i], root.pointer(key) + "/" + std::to_string(i), scene));
 }
 
+// The "quality" block: the knobs, each over the scene's default.
+void parseQuality(const JsonObject& root, SceneDesc& scene) {
+  if (!root.has("quality")) return;
+  JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold", "light_cutoff",
+                                         "seed", "sampler", "aa_threshold", "aa_samples",
+                                         "sdf_threshold_absolute", "sdf_max_distance", "sdf_relaxation",
+                                         "sdf_normals", "sdf_bounds", "bvh_quality"});
+  scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
+  scene.quality.minContribution = q.nonNegative("min_contribution", scene.quality.minContribution);
+  scene.quality.sdfMaxSteps = q.integer("sdf_max_steps", 1, 1u << 20, scene.quality.sdfMaxSteps);
+  scene.quality.sdfThreshold = q.positive("sdf_threshold", scene.quality.sdfThreshold);
+  scene.quality.sdfMaxDistance = q.positive("sdf_max_distance", scene.quality.sdfMaxDistance);
+  scene.quality.sdfRelaxation = q.number("sdf_relaxation", scene.quality.sdfRelaxation);
+  if (!(scene.quality.sdfRelaxation >= 1 && scene.quality.sdfRelaxation < 2))
+    q.fail("sdf_relaxation", "must be in [1, 2), got " + formatNumber(scene.quality.sdfRelaxation));
+  scene.quality.sdfThresholdAbsolute = q.nonNegative("sdf_threshold_absolute", scene.quality.sdfThresholdAbsolute);
+  scene.quality.sdfNormals = parseChoice(q, "sdf_normals", {std::pair{"tetrahedron", SdfNormals::Tetrahedron},
+                                                            std::pair{"central", SdfNormals::Central}},
+                                         scene.quality.sdfNormals);
+  scene.quality.sdfBounds = q.boolean("sdf_bounds", scene.quality.sdfBounds);
+  scene.quality.bvhQuality = parseChoice(q, "bvh_quality",
+                                         {std::pair{"fast", BvhBuildQuality::Fast},
+                                          std::pair{"balanced", BvhBuildQuality::Balanced},
+                                          std::pair{"high", BvhBuildQuality::High}},
+                                         scene.quality.bvhQuality);
+  scene.quality.lightCutoff = q.nonNegative("light_cutoff", scene.quality.lightCutoff);
+  scene.quality.seed = q.integer("seed", 0, 0xffffffffu, scene.quality.seed);
+  scene.quality.aaThreshold = q.nonNegative("aa_threshold", scene.quality.aaThreshold);
+  scene.quality.aaSamples = q.integer("aa_samples", 1, 65536, scene.quality.aaSamples);
+  scene.quality.sampler = parseChoice(q, "sampler",
+                                      {std::pair{"stratified", SamplerKind::Stratified},
+                                       std::pair{"regular", SamplerKind::Regular}, std::pair{"sobol", SamplerKind::Sobol}},
+                                      scene.quality.sampler);
+}
+
+// The "objects" array: analytic primitives, SDF objects and meshes, in the file's order.
+void parseObjects(const JsonObject& root, SceneDesc& scene) {
+  if (!root.has("objects")) return;
+  const Json& objects = root.raw("objects");
+  std::map<std::string, uint32_t> meshCache;  // one load per file or generator, however many instances
+  uint32_t sdfNodes = 0;
+  if (!objects.is_array()) root.fail("objects", "expected an array, got " + jsonTypeName(objects));
+  for (size_t i = 0; i < objects.size(); ++i) {
+    std::string pointer = root.pointer("objects") + "/" + std::to_string(i);
+    const Json& o = objects[i];
+    if (o.is_object() && o.contains("type") && o["type"] == "sdf") {
+      JsonObject sdf(o, pointer, scene.file, {"type", "material", "shape", "step_scale"});
+      SdfObjectDesc d;
+      d.where = pointer;
+      d.material = materialIndex(sdf, scene);
+      d.root = parseSdfNode(sdf.raw("shape"), sdf.pointer("shape"), scene.file, sdfNodes);
+      d.stepScale = sdf.positive("step_scale", 1.0);  // buildScene adds what its deformations need
+      if (d.stepScale > 1) sdf.fail("step_scale", "must be in (0, 1]: larger steps would overshoot, got " + formatNumber(d.stepScale));
+      scene.sdfObjects.push_back(std::move(d));
+    } else if (o.is_object() && o.contains("type") && o["type"] == "mesh") {
+      parseMeshObject(o, pointer, scene, meshCache);
+    } else {
+      scene.primitives.push_back(parseObject(o, pointer, scene));
+    }
+  }
+}
+
 }  // namespace
 
-SceneDesc sceneFromJson(const Json& json, const std::string& file) {
+SceneDesc describeScene(const Json& json, const std::string& file) {
   SceneDesc scene;
   scene.file = file;
   JsonObject root(json, "", scene.file,
                   {"image", "camera", "background", "ambient", "materials", "objects", "lights", "quality"});
   parseImage(root, scene);
-  if (root.has("quality")) {
-    JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold", "light_cutoff",
-                                           "seed", "sampler", "aa_threshold", "aa_samples",
-                                           "sdf_threshold_absolute", "sdf_max_distance", "sdf_relaxation",
-                                           "sdf_normals", "sdf_bounds", "bvh_quality"});
-    scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
-    scene.quality.minContribution = q.nonNegative("min_contribution", scene.quality.minContribution);
-    scene.quality.sdfMaxSteps = q.integer("sdf_max_steps", 1, 1u << 20, scene.quality.sdfMaxSteps);
-    scene.quality.sdfThreshold = q.positive("sdf_threshold", scene.quality.sdfThreshold);
-    scene.quality.sdfMaxDistance = q.positive("sdf_max_distance", scene.quality.sdfMaxDistance);
-    scene.quality.sdfRelaxation = q.number("sdf_relaxation", scene.quality.sdfRelaxation);
-    if (!(scene.quality.sdfRelaxation >= 1 && scene.quality.sdfRelaxation < 2))
-      q.fail("sdf_relaxation", "must be in [1, 2), got " + formatNumber(scene.quality.sdfRelaxation));
-    scene.quality.sdfThresholdAbsolute = q.nonNegative("sdf_threshold_absolute", scene.quality.sdfThresholdAbsolute);
-    scene.quality.sdfNormals = parseChoice(q, "sdf_normals", {std::pair{"tetrahedron", SdfNormals::Tetrahedron},
-                                                              std::pair{"central", SdfNormals::Central}},
-                                           scene.quality.sdfNormals);
-    scene.quality.sdfBounds = q.boolean("sdf_bounds", scene.quality.sdfBounds);
-    scene.quality.bvhQuality = parseChoice(q, "bvh_quality",
-                                           {std::pair{"fast", BvhBuildQuality::Fast},
-                                            std::pair{"balanced", BvhBuildQuality::Balanced},
-                                            std::pair{"high", BvhBuildQuality::High}},
-                                           scene.quality.bvhQuality);
-    scene.quality.lightCutoff = q.nonNegative("light_cutoff", scene.quality.lightCutoff);
-    scene.quality.seed = q.integer("seed", 0, 0xffffffffu, scene.quality.seed);
-    scene.quality.aaThreshold = q.nonNegative("aa_threshold", scene.quality.aaThreshold);
-    scene.quality.aaSamples = q.integer("aa_samples", 1, 65536, scene.quality.aaSamples);
-    scene.quality.sampler = parseChoice(q, "sampler",
-                                        {std::pair{"stratified", SamplerKind::Stratified},
-                                         std::pair{"regular", SamplerKind::Regular}, std::pair{"sobol", SamplerKind::Sobol}},
-                                        scene.quality.sampler);
-  }
+  parseQuality(root, scene);
   parseCamera(root, scene);
   scene.background = root.rgb("background", scene.background);
   scene.ambient = root.rgb("ambient", scene.ambient);
   parseMaterials(root, scene);
-  if (root.has("objects")) {
-    const Json& objects = root.raw("objects");
-    std::map<std::string, uint32_t> meshCache;  // one load per file or generator, however many instances
-    uint32_t sdfNodes = 0;
-    if (!objects.is_array()) root.fail("objects", "expected an array, got " + jsonTypeName(objects));
-    for (size_t i = 0; i < objects.size(); ++i) {
-      std::string pointer = root.pointer("objects") + "/" + std::to_string(i);
-      const Json& o = objects[i];
-      if (o.is_object() && o.contains("type") && o["type"] == "sdf") {
-        JsonObject sdf(o, pointer, scene.file, {"type", "material", "shape", "step_scale"});
-        SdfObjectDesc d;
-        d.where = pointer;
-        d.material = materialIndex(sdf, scene);
-        d.root = parseSdfNode(sdf.raw("shape"), sdf.pointer("shape"), scene.file, sdfNodes);
-        d.stepScale = sdf.positive("step_scale", 1.0);
-        if (d.stepScale > 1) sdf.fail("step_scale", "must be in (0, 1]: larger steps would overshoot, got " + formatNumber(d.stepScale));
-        d.stepScale = sdfStepScale(d, scene.file);  // with what its deformations and displacements need
-        scene.sdfObjects.push_back(std::move(d));
-      } else if (o.is_object() && o.contains("type") && o["type"] == "mesh") {
-        parseMeshObject(o, pointer, scene, meshCache);
-      } else {
-        scene.primitives.push_back(parseObject(o, pointer, scene));
-      }
-    }
-  }
+  parseObjects(root, scene);
   if (root.has("lights")) {
     const Json& arr = root.raw("lights");
     if (!arr.is_array()) root.fail("lights", "expected an array, got " + jsonTypeName(arr));
@@ -661,7 +642,12 @@ SceneDesc sceneFromJson(const Json& json, const std::string& file) {
       else scene.lights.push_back(parseLight(arr[i], pointer, scene));
     }
   }
-  addLightShapes(scene);
+  return scene;
+}
+
+SceneDesc sceneFromJson(const Json& json, const std::string& file) {
+  SceneDesc scene = describeScene(json, file);
+  buildScene(scene);
   return scene;
 }
 

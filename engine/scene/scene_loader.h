@@ -1,18 +1,26 @@
 #pragma once
 #include <string>
 
+#include "scene/scene_build.h"
 #include "scene/scene_desc.h"
 #include "scene/json_reader.h"
 #include "scene/scene_overrides.h"
 
 namespace vkm {
 
-// Parses and validates a scene file, after the `--set` edits. Throws Error(Input) naming the
-// file, JSON pointer and reason.
+// Reading a scene is two steps, as pbrt-v4 does: describeScene parses and validates the JSON into
+// a SceneDesc and reads no other file (meshes are MeshSources); buildScene (scene_build.h) then
+// loads the meshes, derives the SDF step scales and adds the lights' shapes. The functions below
+// do both.
+
+// Parses and validates a scene file, after the `--set` edits, and builds it. Throws Error(Input)
+// naming the file, JSON pointer and reason.
 SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides = {});
 // Same, from JSON text; `file` names it in messages.
 SceneDesc parseScene(const std::string& text, const std::string& file);
 SceneDesc sceneFromJson(const Json& root, const std::string& file);
+// The parse alone: a description to build (model lights, `"from": FILE`, still read their file).
+SceneDesc describeScene(const Json& root, const std::string& file);
 // The scene `vkmarch render` draws without arguments (scenes/default.json, embedded).
 SceneDesc defaultScene(const SceneOverrides& overrides = {});
 // The scene file at `path`, or the default scene for an empty path.

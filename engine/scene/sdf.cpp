@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/hash_noise.h"
 #include "core/text.h"
 
 namespace vkm {
@@ -203,7 +204,7 @@ class Emitter {
       std::string c = emit(n.children[0], q);
       double amplitude = n.amplitude, frequency = n.frequency;
       for (uint32_t i = 0; i < n.octaves; ++i, amplitude *= 0.5, frequency *= 2)
-        code_ << "  " << c << " += " << num(amplitude) << " * sdfNoise(" << q << " * " << num(frequency) << ");\n";
+        code_ << "  " << c << " += " << num(amplitude) << " * gradientNoise(" << q << " * " << num(frequency) << ");\n";
       return c;
     }
     std::string r = fresh("p");
@@ -261,8 +262,7 @@ SdfNode parseNode(const Json& node, const std::string& pointer, const std::strin
   if (it == opNames().end()) {
     std::vector<std::string_view> names;
     for (const auto& [n, op] : opNames()) names.push_back(n);
-    std::string hint = nearestWord(type, names);
-    failAt(file, pointer + "/type", "unknown SDF node '" + type + "'" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+    failAt(file, pointer + "/type", "unknown SDF node '" + type + "'" + didYouMean(type, names));
   }
   SdfNode n;
   n.op = it->second;
@@ -297,8 +297,7 @@ SdfNode parseNode(const Json& node, const std::string& pointer, const std::strin
   // JsonObject takes an initializer list; check the keys here against `allowed`.
   for (const auto& [key, value] : node.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    std::string hint = nearestWord(key, allowed);
-    failAt(file, pointer + "/" + key, "unknown field" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+    failAt(file, pointer + "/" + key, "unknown field" + didYouMean(key, allowed));
   }
   JsonObject o(node, pointer, file,
                {"type", "transform", "round", "onion", "radius", "size", "major", "minor", "a", "b", "height", "radii",
@@ -565,33 +564,6 @@ double sdfStepScale(const SdfObjectDesc& object, const std::string& file) {
   return std::min(object.stepScale, 1 / lipschitz(object.root, sdfBound(object.root), file));
 }
 
-namespace {
-uint32_t pcgHash(uint32_t v) {
-  uint32_t state = v * 747796405u + 2891336453u;
-  uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-  return (word >> 22u) ^ word;
-}
-double noiseGradient(uint32_t h, glm::dvec3 d) {
-  h &= 15u;
-  double u = h < 8u ? d.x : d.y;
-  double v = h < 4u ? d.y : (h == 12u || h == 14u ? d.x : d.z);
-  return ((h & 1u) == 0u ? u : -u) + ((h & 2u) == 0u ? v : -v);
-}
-}  // namespace
-
-double noise3(glm::dvec3 p) {
-  glm::dvec3 cell = glm::floor(p), f = p - cell;
-  glm::ivec3 i(cell);
-  glm::dvec3 u = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
-  double n[8];
-  for (int k = 0; k < 8; ++k) {
-    glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-    glm::ivec3 c = i + o;
-    uint32_t h = pcgHash((uint32_t(c.x) * 73856093u) ^ (uint32_t(c.y) * 19349663u) ^ (uint32_t(c.z) * 83492791u));
-    n[k] = noiseGradient(h, f - glm::dvec3(o));
-  }
-  auto mix = [](double a, double b, double t) { return a + (b - a) * t; };
-  return mix(mix(mix(n[0], n[1], u.x), mix(n[2], n[3], u.x), u.y), mix(mix(n[4], n[5], u.x), mix(n[6], n[7], u.x), u.y), u.z);
-}
+double noise3(glm::dvec3 p) { return shared::gradientNoise(p); }
 
 }  // namespace vkm

@@ -19,7 +19,7 @@ enum class SdfOp {
   Displace, Repeat, Twist, Bend,
 };
 
-// Bounds of the gradient noise that `displace` adds (compute/sdf/noise.glsl, noise3 below):
+// Bounds of the gradient noise that `displace` adds (compute/shared/hash_noise.h, noise3 below):
 // |noise| <= 1 and |grad noise| <= kNoiseLipschitz (measured 2.95 over 2e7 random points and
 // directions; the margin is deliberate).
 inline constexpr double kNoiseMax = 1.0;
@@ -88,7 +88,7 @@ std::string generateSdfCode(const std::vector<SdfObjectDesc>& objects);
 // tools); a bound where the GPU code is a bound.
 double evaluateSdf(const SdfNode& node, glm::dvec3 p);
 
-// The gradient noise of compute/sdf/noise.glsl, in double.
+// The gradient noise of compute/shared/hash_noise.h (the shaders' own text), in double.
 double noise3(glm::dvec3 p);
 
 }  // namespace vkm

@@ -1,8 +1,10 @@
 #include "vulkan/compute_program.h"
 
+#include <algorithm>
 #include <atomic>
 #include <map>
 
+#include "core/error.h"
 #include "vulkan/check.h"
 #include "vulkan/context.h"
 
@@ -14,19 +16,48 @@ std::atomic<uint64_t> gCreated{0};
 
 uint64_t ComputeProgram::created() { return gCreated.load(); }
 
+// What the engine says it binds against what the SPIR-V uses: every binding the shader reaches
+// must be one the engine binds, with the same type and element count, and the push-constant
+// block must be the size the engine pushes. Bindings the engine lists that the shader does not
+// use (a kind's array when the scene has none) are left out of the layout.
+std::vector<VkDescriptorSetLayoutBinding> ComputeProgram::layoutFor(const ShaderInterface& shader,
+                                                                    std::span<const BindingSpec> engine,
+                                                                    uint32_t pushConstantBytes, const std::string& name) {
+  std::vector<VkDescriptorSetLayoutBinding> layout;
+  for (const ShaderBinding& s : shader.bindings) {
+    std::string which = name + ": the shader's binding " + std::to_string(s.binding) + " (" + s.name + ")";
+    if (s.set != 0)
+      fail(ErrorKind::Internal, which + " is in descriptor set " + std::to_string(s.set) + "; the engine binds set 0 only");
+    auto e = std::find_if(engine.begin(), engine.end(), [&](const BindingSpec& b) { return b.binding == s.binding; });
+    if (e == engine.end()) fail(ErrorKind::Internal, which + ", a " + descriptorTypeName(s.type) + ", is bound by nothing");
+    if (e->type != s.type)
+      fail(ErrorKind::Internal, which + " is a " + descriptorTypeName(s.type) + "; the engine binds a " +
+                                    descriptorTypeName(e->type) + " there");
+    if (s.count && s.count != e->count)
+      fail(ErrorKind::Internal, which + " has " + std::to_string(s.count) + " element(s); the engine binds " +
+                                    std::to_string(e->count));
+    layout.push_back({s.binding, s.type, e->count, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+  }
+  if (shader.pushConstantBytes != pushConstantBytes)
+    fail(ErrorKind::Internal, name + ": the shader declares " + std::to_string(shader.pushConstantBytes) +
+                                  " bytes of push constants; the engine pushes " + std::to_string(pushConstantBytes));
+  return layout;
+}
+
 ComputeProgram::ComputeProgram(const Context& ctx, std::span<const uint32_t> spirv,
                                std::span<const BindingSpec> bindings, uint32_t pushConstantBytes,
                                std::span<const uint32_t> specialization, const std::string& name)
-    : ctx_(ctx) {
+    : ctx_(ctx), name_(name), interface_(reflectShader(spirv, name)), pushConstantBytes_(pushConstantBytes) {
   VkDevice device = ctx.device();
   VkShaderModule module = VK_NULL_HANDLE;
   try {
-    std::vector<VkDescriptorSetLayoutBinding> layoutBindings;
+    std::vector<VkDescriptorSetLayoutBinding> layoutBindings = layoutFor(interface_, bindings, pushConstantBytes, name);
     std::map<VkDescriptorType, uint32_t> typeCounts;
-    for (const BindingSpec& b : bindings) {
-      layoutBindings.push_back({b.binding, b.type, b.count, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-      typeCounts[b.type] += b.count;
+    for (const VkDescriptorSetLayoutBinding& b : layoutBindings) {
+      typeCounts[b.descriptorType] += b.descriptorCount;
+      declared_.push_back(b.binding);
     }
+    written_.assign(declared_.size(), false);
     VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     setInfo.bindingCount = static_cast<uint32_t>(layoutBindings.size());
     setInfo.pBindings = layoutBindings.data();
@@ -98,6 +129,10 @@ void ComputeProgram::release() {
 
 void ComputeProgram::write(uint32_t binding, VkDescriptorType type, uint32_t count,
                            const std::function<void(VkWriteDescriptorSet&)>& payload) const {
+  // The engine binds its whole list; what the shader does not use has no slot in the layout.
+  auto slot = std::find(declared_.begin(), declared_.end(), binding);
+  if (slot == declared_.end()) return;
+  written_[size_t(slot - declared_.begin())] = true;
   VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
   write.dstSet = set_;
   write.dstBinding = binding;
@@ -123,11 +158,6 @@ void ComputeProgram::bindAccelerationStructure(uint32_t binding, VkAccelerationS
   write(binding, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1, [&](VkWriteDescriptorSet& w) { w.pNext = &as; });
 }
 
-void ComputeProgram::bindStorageImage(uint32_t binding, VkImageView view) const {
-  VkDescriptorImageInfo info{VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
-  write(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, [&](VkWriteDescriptorSet& w) { w.pImageInfo = &info; });
-}
-
 void ComputeProgram::bindSampledImages(uint32_t binding, std::span<const VkDescriptorImageInfo> images) const {
   if (images.empty()) return;
   write(binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, static_cast<uint32_t>(images.size()),
@@ -135,11 +165,17 @@ void ComputeProgram::bindSampledImages(uint32_t binding, std::span<const VkDescr
 }
 
 void ComputeProgram::bind(VkCommandBuffer cmd) const {
+  for (size_t i = 0; i < declared_.size(); ++i)
+    if (!written_[i])
+      fail(ErrorKind::Internal, name_ + ": binding " + std::to_string(declared_[i]) + ", which the shader uses, was never bound");
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
 }
 
 void ComputeProgram::pushConstants(VkCommandBuffer cmd, const void* data, uint32_t bytes) const {
+  if (bytes != pushConstantBytes_)
+    fail(ErrorKind::Internal, name_ + ": " + std::to_string(bytes) + " bytes pushed; the layout holds " +
+                                  std::to_string(pushConstantBytes_));
   vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, bytes, data);
 }
 

@@ -295,6 +295,14 @@ void Context::createInstance(const ContextOptions& options) {
         vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
 }
 
+std::string DeviceChoice::describe() const {
+  switch (kind) {
+    case Kind::Cpu: return "cpu";
+    case Kind::Index: return "device " + std::to_string(index);
+    default: return "auto";
+  }
+}
+
 void Context::pickDevice(const ContextOptions& options) {
   auto devices = physicalDevices(instance_);
   std::vector<DeviceInfo> infos;
@@ -302,25 +310,25 @@ void Context::pickDevice(const ContextOptions& options) {
   auto usable = [&](uint32_t i) { return pickQueueFamily(instance_, devices[i], &options) >= 0; };
 
   int chosen = -1;
-  const std::string& want = options.device;
-  if (want == "auto" || want.empty()) {
-    for (uint32_t i = 0; i < devices.size(); ++i)
-      if (usable(i) && (chosen < 0 || typeRank(infos[i].type) < typeRank(infos[static_cast<size_t>(chosen)].type)))
-        chosen = static_cast<int>(i);
-  } else if (want == "cpu") {
-    for (uint32_t i = 0; i < devices.size() && chosen < 0; ++i)
-      if (infos[i].isCpu() && usable(i)) chosen = static_cast<int>(i);
-    if (chosen < 0) fail(ErrorKind::Device, std::string("--device cpu: no CPU Vulkan device; ") + kInstallHint);
-  } else {
-    char* end = nullptr;
-    unsigned long index = std::strtoul(want.c_str(), &end, 10);
-    if (!end || *end || want.empty())
-      fail(ErrorKind::Input, "--device: expected auto, cpu or a device index, got '" + want + "'");
-    if (index >= devices.size())
-      fail(ErrorKind::Device, "--device " + want + ": there are " + std::to_string(devices.size()) +
-                                  " devices (see `vkmarch devices`)");
-    chosen = static_cast<int>(index);
-    if (!usable(index)) fail(ErrorKind::Device, "--device " + want + ": the device has no suitable queue family");
+  const DeviceChoice& want = options.device;
+  switch (want.kind) {
+    case DeviceChoice::Kind::Auto:
+      for (uint32_t i = 0; i < devices.size(); ++i)
+        if (usable(i) && (chosen < 0 || typeRank(infos[i].type) < typeRank(infos[static_cast<size_t>(chosen)].type)))
+          chosen = static_cast<int>(i);
+      break;
+    case DeviceChoice::Kind::Cpu:
+      for (uint32_t i = 0; i < devices.size() && chosen < 0; ++i)
+        if (infos[i].isCpu() && usable(i)) chosen = static_cast<int>(i);
+      if (chosen < 0) fail(ErrorKind::Device, std::string("no CPU Vulkan device; ") + kInstallHint);
+      break;
+    case DeviceChoice::Kind::Index:
+      if (want.index >= devices.size())
+        fail(ErrorKind::Device, want.describe() + ": there are " + std::to_string(devices.size()) +
+                                    " devices (see `vkmarch devices`)");
+      chosen = static_cast<int>(want.index);
+      if (!usable(want.index)) fail(ErrorKind::Device, want.describe() + ": the device has no suitable queue family");
+      break;
   }
   if (chosen < 0) fail(ErrorKind::Device, std::string("no Vulkan device with a compute queue; ") + kInstallHint);
   physical_ = devices[static_cast<size_t>(chosen)];

@@ -13,9 +13,18 @@ namespace vkm {
 
 enum class Validation { Off, On, Fatal };
 
+// Which physical device a Context takes: the best (a GPU before a CPU device), the first CPU
+// device, or one by its index in `vkmarch devices`. The CLI's --device parses into it.
+struct DeviceChoice {
+  enum class Kind { Auto, Cpu, Index };
+  Kind kind = Kind::Auto;
+  uint32_t index = 0;  // Kind::Index
+  std::string describe() const;  // "auto", "cpu", "device 2"
+  bool operator==(const DeviceChoice&) const = default;
+};
+
 struct ContextOptions {
-  // "auto" (prefer a real GPU, fall back to a CPU device), "cpu", or a device index.
-  std::string device = "auto";
+  DeviceChoice device;
   Validation validation = Validation::Off;
   // Instance extensions a window system needs (the preview's surface).
   std::vector<const char*> instanceExtensions;

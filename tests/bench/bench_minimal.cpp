@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "bench_support.h"
+#include "cli/device_option.h"
 #include "render/renderer.h"
 #include "scene/camera_basis.h"
 #include "scene/scene_loader.h"
@@ -112,12 +113,12 @@ int main(int argc, char** argv) {
   CLI::App app{"engine vs a minimal one-file shader on the spheres scene"};
   uint32_t frames = 15;
   std::string scenePath = VKMARCH_SOURCE_DIR "/scenes/spheres.json";
-  std::string device = "auto";
+  DeviceChoice device;
   uint32_t tile = RenderSettings{}.tileSize;
   app.add_option("--tile", tile, "the engine's tile edge");
   app.add_option("--frames", frames, "interleaved frames of each");
   app.add_option("--scene", scenePath, "a scene of spheres, a ground plane y = 0 and one point light");
-  app.add_option("--device", device, "auto, cpu or an index");
+  cli::addDeviceOption(app, device, "auto, cpu or an index");
   CLI11_PARSE(app, argc, argv);
   try {
     SceneDesc scene = loadScene(scenePath);

@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // Relative mesh and texture paths resolve in this folder (the seeds use ../../scenes/...).
     vkm::SceneDesc scene = vkm::parseScene(text, VKMARCH_FUZZ_DIR "/fuzz.json");
     vkm::PlacedScene placed = vkm::placeScene(scene);
-    (void)vkm::analyseFeatures(scene, placed, vkm::Precision::Float);
+    (void)vkm::analyseFeatures(scene, placed);
     std::string code = vkm::generateSdfCode(scene.sdfObjects);
     for (const char* bad : {"R(nan", "R(-nan", "R(inf", "R(-inf"})
       if (code.find(bad) != std::string::npos) std::abort();

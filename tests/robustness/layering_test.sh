@@ -8,7 +8,8 @@ engine=$1
 dot=${3:-}
 # Lowest first; folders on one line are one layer and may not include each other.
 layers=(
-  "core shared generated"     # errors, text, the image type; the C++/GLSL layout; generated sources
+  "shared generated"          # what C++ and GLSL both compile (layout, kinds, hash and noise); generated sources
+  "core"                      # errors, text, the image type, the C++ view of the shared hash and noise
   "cache desc"                # content-addressed files; plain descriptions of materials, cameras, lights
   "shader vulkan io"          # GLSL compiling; the device; image files and progress
   "mesh"                      # triangle meshes, loaders, BVHs

@@ -21,7 +21,6 @@ namespace vkm::test {
 Context& gpu() {
   static std::unique_ptr<Context> ctx = [] {
     ContextOptions options;
-    options.device = "auto";
     options.validation = Validation::On;
     return std::make_unique<Context>(options);
   }();
@@ -37,7 +36,7 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
   Context& ctx = gpu();
   PlacedScene placed = placeScene(scene);
   FrameSetup frame{16, 16, 1};
-  FeatureSet features = analyseFeatures(scene, placed, precision);
+  ShaderPlan features = scenePlan(scene, placed, precision);
   features.sdfStats = true;  // the probe reports the steps of each closest-hit march
   features.meshRayQuery = rayQuery;
   features.meshTexels = !rayQuery && useMeshTexels(fetch, scene, ctx.info());
@@ -63,10 +62,11 @@ std::vector<ProbeResult> runProbe(const SceneDesc& scene, const std::vector<Ray3
   program.bindBuffer(VKM_BINDING_PROBE_OUTPUT, out.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
   uint32_t push[2] = {static_cast<uint32_t>(rays.size()), object};
   uint32_t count = push[0];
+  uint32_t groupSize = program.interface().workgroupSize[0];
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
     program.bind(cmd);
     program.pushConstants(cmd, push, sizeof(push));
-    vkCmdDispatch(cmd, (count + VKM_WORKGROUP_LINEAR - 1) / VKM_WORKGROUP_LINEAR, 1, 1);
+    vkCmdDispatch(cmd, (count + groupSize - 1) / groupSize, 1, 1);
     VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
     barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;

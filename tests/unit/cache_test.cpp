@@ -180,7 +180,7 @@ TEST(RuntimeKnobs, ChangeNeitherDefinesNorSpecialization) {
     for (LightDesc& l : b.lights) l.samples = 3;
     for (bool constant : {false, true}) {
       PlacedScene pa = placeScene(a), pb = placeScene(b);
-      FeatureSet fa = analyseFeatures(a, pa, Precision::Float), fb = analyseFeatures(b, pb, Precision::Float);
+      ShaderPlan fa = scenePlan(a, pa, Precision::Float), fb = scenePlan(b, pb, Precision::Float);
       fa.constantKnobs = fb.constantKnobs = constant;
       FrameSetup frameA{64, 32, 1}, frameB{64, 32, 7};
       EXPECT_EQ(fa.defines().size(), fb.defines().size());

@@ -14,8 +14,8 @@
 namespace vkm {
 namespace {
 
-FeatureSet allFeatures(Precision precision) {
-  FeatureSet f;
+ShaderPlan allFeatures(Precision precision) {
+  ShaderPlan f;
   f.primitiveKinds.fill(true);
   f.transformedKinds.fill(true);
   f.pointLights = f.directionalLights = f.spotLights = f.warnLights = f.shadows = true;
@@ -58,7 +58,7 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
       for (MeshPath path : {MeshPath::RayQuery, MeshPath::Texels, MeshPath::Addresses})
         for (bool oneInstance : {false, true}) {
           if (packets && (p == Precision::Double || path != MeshPath::Texels)) continue;
-          FeatureSet f = allFeatures(p);
+          ShaderPlan f = allFeatures(p);
           f.meshRayQuery = path == MeshPath::RayQuery;
           f.meshTexels = path == MeshPath::Texels;
           f.oneMeshInstance = oneInstance;
@@ -92,7 +92,7 @@ TEST(ShaderCompile, ErrorsNameFileAndLine) {
   }
   setenv("VKMARCH_SHADER_DIR", dir.c_str(), 1);
   try {
-    FeatureSet f = allFeatures(Precision::Float);
+    ShaderPlan f = allFeatures(Precision::Float);
     compileShader({"render.comp", f.defines(), f.sdfCode});
     ADD_FAILURE() << "a broken shader compiled";
   } catch (const Error& e) {
