@@ -79,14 +79,16 @@ TEST_F(AccuracyTest, RuntimeKnobsRenderWhatConstantsRender) {
 }
 
 // The über shader against the specialized one, on scenes that share its one pipeline (float, no
-// image textures, no SDF objects: its cold JIT costs 25-90 s on lavapipe, so one is enough).
+// image textures, no SDF objects: its cold JIT costs 25-90 s on lavapipe, so one is enough). The
+// scenes cover every kind of light and primitive and every material feature between them (box.json
+// and reflection.json add none: transforms and spot have boxes, refraction and fresnel mirrors).
 // (textures.json, with its own über pipeline, measured a largest difference of 3e-8, one float
 // rounding, where LLVM contracts the bigger shader differently.)
 TEST_F(AccuracyTest, UberShaderRendersWhatSpecializedRenders) {
   RenderSettings uber;
   uber.uberShader = true;
-  expectSamePixels({"spheres.json", "box.json", "transforms.json", "spot.json", "fresnel.json", "reflection.json",
-                    "refraction.json", "warn.json", "cone.json"},
+  expectSamePixels({"spheres.json", "transforms.json", "spot.json", "fresnel.json", "refraction.json", "warn.json",
+                    "cone.json"},
                    uber, "über shader");
 }
 
