@@ -39,7 +39,7 @@ void traceClosestPacket(Ray rays[N], bool inside[N], out Hit hits[N]) {
   bool found[N];
   uint instance[N], triangle[N];
   vec2r barycentric[N];
-  tracePacket(rays, R(0.0), false, best, found, instance, triangle, barycentric);
+  tracePacket(rays, R(0.0), /* anyHit= */ false, best, found, instance, triangle, barycentric);
   [[unroll]] for (int k = 0; k < N; ++k) {
     if (!found[k]) continue;
     // The instance's id and material override (MeshInstance.id: its index in the scene).
@@ -137,13 +137,13 @@ void main() {
             ++rays[k];
             real segment = shadowSegment(ls[k], shadowOrigin[k]);
             shadow[k] = Ray(shadowOrigin[k], ls[k].toLight);
-            lit[k] = !traceAnyOf(shadow[k], R(0.0), segment, true, l);  // analytic occluders
+            lit[k] = !traceAnyOf(shadow[k], R(0.0), segment, /* sdf= */ true, l);  // analytic occluders
             tMax[k] = lit[k] ? segment : R(-1.0);
           }
           bool occluded[N];
           uint instance[N], triangle[N];
           vec2r barycentric[N];
-          tracePacket(shadow, R(0.0), true, tMax, occluded, instance, triangle, barycentric);
+          tracePacket(shadow, R(0.0), /* anyHit= */ true, tMax, occluded, instance, triangle, barycentric);
           [[unroll]] for (int k = 0; k < N; ++k) lit[k] = lit[k] && !occluded[k];
         }
 #endif

@@ -31,7 +31,10 @@ add_library(engine STATIC
   scene/camera_relative.cpp
   scene/features.cpp
   scene/image_textures.cpp
-  scene/sdf.cpp
+  scene/sdf_parse.cpp
+  scene/sdf_bounds.cpp
+  scene/sdf_emit.cpp
+  scene/sdf_evaluate.cpp
   scene/light_shapes.cpp
   scene/quality_preset.cpp
   mesh/mesh_loader.cpp

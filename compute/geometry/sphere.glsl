@@ -23,14 +23,14 @@ real intersectSphereRoots(Ray ray, Sphere sphere, real tMin, real tMax, bool cul
 }
 
 real intersectSphere(Ray ray, Sphere sphere, real tMin, real tMax) {
-  return intersectSphereRoots(ray, sphere, tMin, tMax, true);
+  return intersectSphereRoots(ray, sphere, tMin, tMax, /* cull= */ true);
 }
 
 // For a ray started at its closest approach to the centre (trace.glsl's transformed records),
 // whose roots may lie behind its origin: no early miss (rounding along the ray can put that origin
 // just outside a sphere it passes through).
 real intersectSphereAround(Ray ray, Sphere sphere, real tMin, real tMax) {
-  return intersectSphereRoots(ray, sphere, tMin, tMax, false);
+  return intersectSphereRoots(ray, sphere, tMin, tMax, /* cull= */ false);
 }
 
 vec3r sphereNormal(Sphere sphere, vec3r p) {

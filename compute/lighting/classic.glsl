@@ -129,7 +129,7 @@ vec3r lightContribution(Light light, uint l, LightSample ls, Material mat, vec3r
     for (uint i = 0u; penumbra > R(0.0) && i < kSdfCount && radiance != vec3r(0); ++i)
       radiance *= sdfSoftVisibility(i, shadowRay, R(0.0), tMax, penumbra);
 #else
-    radiance *= shadowTransmittance(shadowRay, tMax, true, l, rays);
+    radiance *= shadowTransmittance(shadowRay, tMax, /* sdf= */ true, l, rays);
 #endif
     if (radiance == vec3r(0)) return vec3r(0);
   }

@@ -73,11 +73,11 @@ Hit traceClosestOf(Ray ray, real tMin, real tMax, bool sdf, uint shadowOf) {
   }
 #endif
 #if VKM_HAS_MESH && !VKM_MESH_PACKETS  // packets: the caller traces meshes (mesh/packet.glsl)
-  traceMeshesOf(ray, tMin, false, hit);
+  traceMeshesOf(ray, tMin, /* anyHit= */ false, hit);
 #endif
   return hit;
 }
-Hit traceClosest(Ray ray, real tMin, real tMax) { return traceClosestOf(ray, tMin, tMax, true, VKM_NOT_SHADOW_RAY); }
+Hit traceClosest(Ray ray, real tMin, real tMax) { return traceClosestOf(ray, tMin, tMax, /* sdf= */ true, VKM_NOT_SHADOW_RAY); }
 
 // True when anything lies on the open segment (tMin, tMax) of the ray (for a shadow ray of light
 // `shadowOf`: anything but what that light's shadow rays pass).
@@ -90,10 +90,10 @@ bool traceAnyOf(Ray ray, real tMin, real tMax, bool sdf, uint shadowOf) {
 #endif
 #if VKM_HAS_MESH && !VKM_MESH_PACKETS
   Hit meshHit = VKM_MISS(tMax);
-  if (traceMeshesOf(ray, tMin, true, meshHit)) return true;
+  if (traceMeshesOf(ray, tMin, /* anyHit= */ true, meshHit)) return true;
 #endif
   return false;
 }
-bool traceAny(Ray ray, real tMin, real tMax) { return traceAnyOf(ray, tMin, tMax, true, VKM_NOT_SHADOW_RAY); }
+bool traceAny(Ray ray, real tMin, real tMax) { return traceAnyOf(ray, tMin, tMax, /* sdf= */ true, VKM_NOT_SHADOW_RAY); }
 
 #endif

@@ -199,7 +199,7 @@ void CommonOptions::applyTo(SceneDesc& scene) const {
   if (!sampler.empty())
     q.sampler = sampler == "sobol" ? SamplerKind::Sobol : sampler == "regular" ? SamplerKind::Regular : SamplerKind::Stratified;
   if (!bvhQuality.empty())
-    q.bvhQuality = bvhQuality == "fast" ? BvhBuildQuality::Fast : bvhQuality == "high" ? BvhBuildQuality::High : BvhBuildQuality::Balanced;
+    q.bvhQuality = bvhQuality == "fast" ? BvhQuality::Fast : bvhQuality == "high" ? BvhQuality::High : BvhQuality::Balanced;
 }
 
 int validationExitCode(uint64_t messages) {

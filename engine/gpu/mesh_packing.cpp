@@ -21,14 +21,6 @@ using GpuNode = gpu::LayoutF::BvhNode;
 F4 f4(glm::vec3 v, uint32_t bits) { return {v.x, v.y, v.z, std::bit_cast<float>(bits)}; }
 F4 f4(glm::vec3 v, float w = 0) { return {v.x, v.y, v.z, w}; }
 
-BvhQuality toBvhQuality(BvhBuildQuality q) {
-  switch (q) {
-    case BvhBuildQuality::Fast: return BvhQuality::Fast;
-    case BvhBuildQuality::High: return BvhQuality::High;
-    default: return BvhQuality::Balanced;
-  }
-}
-
 // Flattens a binary BVH depth first, the left child right after its parent, each node written
 // by `write(leftBox, leftRef, rightBox, rightRef)`. Leaves refer to `leafBase` + their first
 // primitive in leaf order, or with `byId` (leaves of one primitive) to the primitive's own id.
@@ -101,7 +93,7 @@ PackedMeshes packMeshes(const SceneDesc& scene) {
       for (int k = 0; k < 3; ++k) boxes[t].grow(mesh.positions[tri[k]]);
       meshBounds.grow(boxes[t]);
     }
-    Bvh bvh = buildBvh(boxes, {toBvhQuality(scene.quality.bvhQuality), 0});
+    Bvh bvh = buildBvh(boxes, {.quality = scene.quality.bvhQuality, .threads = 0});
     out.buildMs += bvh.buildMs;
     out.maxDepth = std::max(out.maxDepth, bvh.depth);
     out.firstVertex.push_back(vertexBase);
@@ -154,7 +146,7 @@ PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& mesh
     boxes.push_back(transformBounds(meshes.bounds[inst.mesh], inst.worldFromObject));
   PackedInstances out;
   // Leaves of one instance each, referring to it by id: the instance array stays in scene order.
-  Bvh top = buildBvh(boxes, {BvhQuality::High, 1, 1});
+  Bvh top = buildBvh(boxes, {.quality = BvhQuality::High, .threads = 1, .maxLeafSize = 1});
   out.depth = top.depth;
   flatten(top, 0, 0, true, [&](const Aabb& l, uint32_t lref, const Aabb& r, uint32_t rref) {
     writeFloatNode(out.tlasNodes, l, lref, r, rref);

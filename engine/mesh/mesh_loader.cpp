@@ -207,15 +207,14 @@ bool isMeshFile(const std::string& path) {
   return Assimp::Importer().IsExtensionSupported(ext);
 }
 
-TriangleMesh loadMesh(const std::string& path, const std::string& where) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) fail(ErrorKind::Input, path + ": no such mesh file");
+namespace {
+
+// Assimp's scene of `path`: read and validated first, post-processed only after the faces are
+// checked: Assimp's loaders can leave a mesh's primitive types at odds with its faces (a fuzzed
+// binary PLY), and its triangulation aborts the process on that (an assertion in Debian's build).
+const aiScene& readScene(Assimp::Importer& importer, const std::string& path) {
   std::string patched = checkMeshFile(path);
-  Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Read and validated first; post-processed only after the faces are checked: Assimp's loaders
-  // can leave a mesh's primitive types at odds with its faces (a fuzzed binary PLY), and its
-  // triangulation aborts the process on that (an assertion in Debian's build).
   const aiScene* scene = patched.empty() ? importer.ReadFile(path, aiProcess_ValidateDataStructure)
                                          : importer.ReadFileFromMemory(patched.data(), patched.size(),
                                                                        aiProcess_ValidateDataStructure, "ply");
@@ -234,22 +233,19 @@ TriangleMesh loadMesh(const std::string& path, const std::string& where) {
   scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                        aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) fail(ErrorKind::Input, path + ": cannot read the mesh: " + importer.GetErrorString());
-  std::string ext = lowerExtension(path);
-  bool gltf = ext == ".gltf" || ext == ".glb";
-  LoadContext ctx{*scene, path, std::filesystem::path(path).parent_path(), where};
+  return *scene;
+}
 
-  TriangleMesh mesh;
-  mesh.source = path;
-  for (unsigned i = 0; i < scene->mNumMaterials; ++i)
-    mesh.materials.push_back(gltf ? gltfMaterial(*scene->mMaterials[i], ctx) : classicMaterial(*scene->mMaterials[i], ctx));
-  if (mesh.materials.empty()) mesh.materials.emplace_back();
+// Every triangle mesh of the (pre-transformed) scene into one vertex and triangle list; normals
+// and uvs for all vertices where any mesh has them.
+void gatherTriangles(const aiScene& scene, const std::string& path, TriangleMesh& mesh) {
   bool anyNormals = false, anyUvs = false;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    anyNormals = anyNormals || scene->mMeshes[m]->HasNormals();
-    anyUvs = anyUvs || scene->mMeshes[m]->HasTextureCoords(0);
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    anyNormals = anyNormals || scene.mMeshes[m]->HasNormals();
+    anyUvs = anyUvs || scene.mMeshes[m]->HasTextureCoords(0);
   }
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh& am = *scene->mMeshes[m];
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh& am = *scene.mMeshes[m];
     if (!(am.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
     uint32_t base = static_cast<uint32_t>(mesh.positions.size());
     for (unsigned v = 0; v < am.mNumVertices; ++v) {
@@ -273,12 +269,15 @@ TriangleMesh loadMesh(const std::string& path, const std::string& where) {
       mesh.triangleMaterial.push_back(material);
     }
   }
-  if (mesh.triangles.empty()) fail(ErrorKind::Input, path + ": the file has no triangles");
+}
+
+// Non-finite positions are refused; non-finite normals and texture coordinates are dropped, not
+// silently rendered: a normal becomes 0 (its triangles are shaded flat, mesh_packing.cpp), a uv
+// (0, 0); the file is named once.
+void repairAttributes(const std::string& path, TriangleMesh& mesh) {
   for (const glm::vec3& p : mesh.positions)
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       fail(ErrorKind::Input, path + ": a vertex position is NaN or infinite");
-  // Non-finite normals and texture coordinates are dropped, not silently rendered: a normal becomes
-  // 0 (its triangles are shaded flat, mesh_packing.cpp), a uv (0, 0); the file is named once.
   size_t badNormals = 0, badUvs = 0;
   for (glm::vec3& n : mesh.normals)
     if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z)) {
@@ -294,6 +293,26 @@ TriangleMesh loadMesh(const std::string& path, const std::string& where) {
     warn(printable(path) + ": " + std::to_string(badNormals) +
          " vertex normal(s) NaN or infinite: their triangles are shaded flat");
   if (badUvs) warn(printable(path) + ": " + std::to_string(badUvs) + " texture coordinate(s) NaN or infinite: set to (0, 0)");
+}
+
+}  // namespace
+
+TriangleMesh loadMesh(const std::string& path, const std::string& where) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) fail(ErrorKind::Input, path + ": no such mesh file");
+  Assimp::Importer importer;
+  const aiScene& scene = readScene(importer, path);
+  std::string ext = lowerExtension(path);
+  bool gltf = ext == ".gltf" || ext == ".glb";
+  LoadContext ctx{scene, path, std::filesystem::path(path).parent_path(), where};
+  TriangleMesh mesh;
+  mesh.source = path;
+  for (unsigned i = 0; i < scene.mNumMaterials; ++i)
+    mesh.materials.push_back(gltf ? gltfMaterial(*scene.mMaterials[i], ctx) : classicMaterial(*scene.mMaterials[i], ctx));
+  if (mesh.materials.empty()) mesh.materials.emplace_back();
+  gatherTriangles(scene, path, mesh);
+  if (mesh.triangles.empty()) fail(ErrorKind::Input, path + ": the file has no triangles");
+  repairAttributes(path, mesh);
   return mesh;
 }
 

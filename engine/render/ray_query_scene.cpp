@@ -49,21 +49,44 @@ RayQueryScene::RayQueryScene(const Context& ctx, const SceneDesc& scene, const P
   }
 }
 
-void RayQueryScene::buildAll(const SceneDesc& scene, const PackedMeshes& meshes, const Buffer& vertices,
-                             const Buffer& indices, VkDeviceSize scratchAlign) {
-  VkDevice device = ctx_.device();
-  const Context& ctx = ctx_;
-  Stopwatch watch;
-  // Bottom levels: one geometry per mesh, over its slices of the shared vertex and index buffers.
+// One level's builds: their geometries (which the build infos point into), infos, ranges and
+// scratch sizes.
+struct RayQueryScene::LevelBuilds {
+  std::vector<VkAccelerationStructureGeometryKHR> geometries;
+  std::vector<VkAccelerationStructureBuildGeometryInfoKHR> builds;
+  std::vector<VkAccelerationStructureBuildRangeInfoKHR> ranges;
+  std::vector<VkDeviceSize> scratch;
+  explicit LevelBuilds(size_t n) : geometries(n), builds(n), ranges(n), scratch(n) {}
+};
+
+// Sizes build `i` of `level` (its geometry and primitive count set), creates its structure and
+// points the build at it.
+void RayQueryScene::prepare(LevelBuilds& level, size_t i, VkAccelerationStructureTypeKHR type, uint32_t primitives,
+                            const char* name, Structure& into) {
+  VkAccelerationStructureBuildGeometryInfoKHR& b = level.builds[i];
+  b = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
+  b.type = type;
+  b.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
+  b.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
+  b.geometryCount = 1;
+  b.pGeometries = &level.geometries[i];
+  VkAccelerationStructureBuildSizesInfoKHR size{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
+  sizes_(ctx_.device(), VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &b, &primitives, &size);
+  into = create(type, size.accelerationStructureSize, name);
+  b.dstAccelerationStructure = into.handle;
+  level.scratch[i] = size.buildScratchSize;
+  level.ranges[i] = {primitives, 0, 0, 0};
+}
+
+// Bottom levels: one geometry per mesh, over its slices of the shared vertex and index buffers.
+RayQueryScene::LevelBuilds RayQueryScene::bottomLevels(const SceneDesc& scene, const PackedMeshes& meshes,
+                                                       const Buffer& vertices, const Buffer& indices) {
   size_t meshCount = scene.meshes.size();
-  std::vector<VkAccelerationStructureGeometryKHR> geometries(meshCount);
-  std::vector<VkAccelerationStructureBuildGeometryInfoKHR> builds(meshCount);
-  std::vector<VkAccelerationStructureBuildRangeInfoKHR> ranges(meshCount);
-  std::vector<VkDeviceSize> scratchOffsets(meshCount);
-  VkDeviceSize scratchBytes = 0;
+  LevelBuilds level(meshCount);
+  bottom_.resize(meshCount);
   for (size_t m = 0; m < meshCount; ++m) {
     const TriangleMesh& mesh = *scene.meshes[m].mesh;
-    VkAccelerationStructureGeometryKHR& g = geometries[m];
+    VkAccelerationStructureGeometryKHR& g = level.geometries[m];
     g = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
     g.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
     g.flags = VK_GEOMETRY_OPAQUE_BIT_KHR;
@@ -75,24 +98,14 @@ void RayQueryScene::buildAll(const SceneDesc& scene, const PackedMeshes& meshes,
     t.maxVertex = static_cast<uint32_t>(mesh.positions.size() - 1);
     t.indexType = VK_INDEX_TYPE_UINT32;
     t.indexData.deviceAddress = indices.deviceAddress() + VkDeviceSize(meshes.firstTriangle[m]) * 12;
-    VkAccelerationStructureBuildGeometryInfoKHR& b = builds[m];
-    b = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
-    b.type = VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR;
-    b.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
-    b.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
-    b.geometryCount = 1;
-    b.pGeometries = &g;
-    uint32_t primitives = static_cast<uint32_t>(mesh.triangles.size());
-    VkAccelerationStructureBuildSizesInfoKHR size{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
-    sizes_(device, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &b, &primitives, &size);
-    bottom_.push_back(create(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, size.accelerationStructureSize, "mesh BLAS"));
-    b.dstAccelerationStructure = bottom_.back().handle;
-    scratchOffsets[m] = scratchBytes;
-    scratchBytes = alignUp(scratchBytes + size.buildScratchSize, scratchAlign);
-    ranges[m] = {primitives, 0, 0, 0};
+    prepare(level, m, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, static_cast<uint32_t>(mesh.triangles.size()),
+            "mesh BLAS", bottom_[m]);
   }
+  return level;
+}
 
-  // The top level: the instances, custom index = their id.
+// The top level: the instances, custom index = their id.
+RayQueryScene::LevelBuilds RayQueryScene::topLevel(const SceneDesc& scene) {
   std::vector<VkAccelerationStructureInstanceKHR> instances;
   for (uint32_t i = 0; i < scene.meshInstances.size(); ++i) {
     const MeshInstanceDesc& inst = scene.meshInstances[i];
@@ -104,52 +117,58 @@ void RayQueryScene::buildAll(const SceneDesc& scene, const PackedMeshes& meshes,
     vi.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
     VkAccelerationStructureDeviceAddressInfoKHR addressInfo{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
     addressInfo.accelerationStructure = bottom_[inst.mesh].handle;
-    vi.accelerationStructureReference = address_(device, &addressInfo);
+    vi.accelerationStructureReference = address_(ctx_.device(), &addressInfo);
     instances.push_back(vi);
   }
-  instances_ = Buffer(ctx, instances.size() * sizeof(instances[0]),
+  instances_ = Buffer(ctx_, instances.size() * sizeof(instances[0]),
                       VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR |
                           VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
                       MemoryUse::Upload, "mesh TLAS instances");
   instances_.write(instances.data(), instances.size() * sizeof(instances[0]));
-  VkAccelerationStructureGeometryKHR topGeometry{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
-  topGeometry.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
-  topGeometry.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
-  topGeometry.geometry.instances.data.deviceAddress = instances_.deviceAddress();
-  VkAccelerationStructureBuildGeometryInfoKHR topBuild{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
-  topBuild.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
-  topBuild.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
-  topBuild.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
-  topBuild.geometryCount = 1;
-  topBuild.pGeometries = &topGeometry;
-  uint32_t instanceCount = static_cast<uint32_t>(instances.size());
-  VkAccelerationStructureBuildSizesInfoKHR topSize{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
-  sizes_(device, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &topBuild, &instanceCount, &topSize);
-  top_ = create(VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, topSize.accelerationStructureSize, "mesh TLAS");
-  topBuild.dstAccelerationStructure = top_.handle;
-  VkDeviceSize topScratch = scratchBytes;
-  scratchBytes = alignUp(scratchBytes + topSize.buildScratchSize, scratchAlign);
+  LevelBuilds level(1);
+  VkAccelerationStructureGeometryKHR& g = level.geometries[0];
+  g = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+  g.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
+  g.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
+  g.geometry.instances.data.deviceAddress = instances_.deviceAddress();
+  prepare(level, 0, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, static_cast<uint32_t>(instances.size()), "mesh TLAS",
+          top_);
+  return level;
+}
 
-  Buffer scratch(ctx, scratchBytes + scratchAlign, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
+void RayQueryScene::buildAll(const SceneDesc& scene, const PackedMeshes& meshes, const Buffer& vertices,
+                             const Buffer& indices, VkDeviceSize scratchAlign) {
+  Stopwatch watch;
+  LevelBuilds bottom = bottomLevels(scene, meshes, vertices, indices);
+  LevelBuilds top = topLevel(scene);
+  // One scratch buffer, each build at its aligned offset.
+  std::vector<VkDeviceSize> offsets;
+  VkDeviceSize scratchBytes = 0;
+  for (const LevelBuilds* level : {&bottom, &top})
+    for (VkDeviceSize bytes : level->scratch) {
+      offsets.push_back(scratchBytes);
+      scratchBytes = alignUp(scratchBytes + bytes, scratchAlign);
+    }
+  Buffer scratch(ctx_, scratchBytes + scratchAlign, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
                  MemoryUse::Device, "acceleration structure scratch");
   VkDeviceAddress scratchBase = alignUp(scratch.deviceAddress(), scratchAlign);
-  for (size_t m = 0; m < meshCount; ++m) builds[m].scratchData.deviceAddress = scratchBase + scratchOffsets[m];
-  topBuild.scratchData.deviceAddress = scratchBase + topScratch;
-  VkAccelerationStructureBuildRangeInfoKHR topRange{instanceCount, 0, 0, 0};
-  ctx.submitAndWait([&](VkCommandBuffer cmd) {
-    std::vector<const VkAccelerationStructureBuildRangeInfoKHR*> rangePointers;
-    for (auto& r : ranges) rangePointers.push_back(&r);
-    build_(cmd, static_cast<uint32_t>(builds.size()), builds.data(), rangePointers.data());
+  size_t next = 0;
+  for (LevelBuilds* level : {&bottom, &top})
+    for (auto& b : level->builds) b.scratchData.deviceAddress = scratchBase + offsets[next++];
+  ctx_.submitAndWait([&](VkCommandBuffer cmd) {
     VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     barrier.srcAccessMask = VK_ACCESS_ACCELERATION_STRUCTURE_WRITE_BIT_KHR;
-    barrier.dstAccessMask = VK_ACCESS_ACCELERATION_STRUCTURE_READ_BIT_KHR;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR,
-                         VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR, 0, 1, &barrier, 0, nullptr, 0, nullptr);
-    const VkAccelerationStructureBuildRangeInfoKHR* topRanges = &topRange;
-    build_(cmd, 1, &topBuild, &topRanges);
-    barrier.dstAccessMask = VK_ACCESS_ACCELERATION_STRUCTURE_READ_BIT_KHR | VK_ACCESS_SHADER_READ_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR,
-                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+    for (LevelBuilds* level : {&bottom, &top}) {
+      std::vector<const VkAccelerationStructureBuildRangeInfoKHR*> rangePointers;
+      for (auto& r : level->ranges) rangePointers.push_back(&r);
+      build_(cmd, static_cast<uint32_t>(level->builds.size()), level->builds.data(), rangePointers.data());
+      // The top level reads the bottom levels; the shaders read the top level.
+      bool last = level == &top;
+      barrier.dstAccessMask = VkAccessFlags(VK_ACCESS_ACCELERATION_STRUCTURE_READ_BIT_KHR) | (last ? VkAccessFlags(VK_ACCESS_SHADER_READ_BIT) : 0u);
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR,
+                           last ? VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT : VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR,
+                           0, 1, &barrier, 0, nullptr, 0, nullptr);
+    }
   });
   buildMs_ = watch.ms();
 }

@@ -33,6 +33,12 @@ class RayQueryScene {
     Buffer storage;
   };
   Structure create(VkAccelerationStructureTypeKHR type, VkDeviceSize size, const char* name);
+  struct LevelBuilds;
+  void prepare(LevelBuilds& level, size_t i, VkAccelerationStructureTypeKHR type, uint32_t primitives, const char* name,
+               Structure& into);
+  LevelBuilds bottomLevels(const SceneDesc& scene, const PackedMeshes& meshes, const Buffer& vertices,
+                           const Buffer& indices);
+  LevelBuilds topLevel(const SceneDesc& scene);
   void buildAll(const SceneDesc& scene, const PackedMeshes& meshes, const Buffer& vertices, const Buffer& indices,
                 VkDeviceSize scratchAlign);
   void release();

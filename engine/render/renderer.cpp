@@ -392,9 +392,9 @@ struct Renderer::Impl {
     mask.assign(size_t(w) * h, 0u);
     // Inside the crop only, whose neighbours were traced too (tracedRegion): a cropped frame
     // refines as the whole does.
-    const RenderSettings::Crop& c = settings.crop;
-    const uint32_t xa = c.active() ? c.x0 : 0, ya = c.active() ? c.y0 : 0;
-    const uint32_t xb = c.active() ? c.x1 : w, yb = c.active() ? c.y1 : h;
+    const RenderSettings::Crop& crop = settings.crop;
+    const uint32_t xa = crop.active() ? crop.x0 : 0, ya = crop.active() ? crop.y0 : 0;
+    const uint32_t xb = crop.active() ? crop.x1 : w, yb = crop.active() ? crop.y1 : h;
     auto value = [&](uint32_t x, uint32_t y, int c) { return std::clamp(image.rgb[(size_t(y) * w + x) * 3 + c], 0.0f, 1.0f); };
     auto differ = [&](uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
       for (int c = 0; c < 3; ++c)
@@ -557,11 +557,25 @@ struct Renderer::Impl {
       BlockGrid grid = blockGrid(r.width, r.height, ctx.info().isCpu() ? cpuThreads : 1u);
       auto lo = [](const Buffer& b) { return static_cast<uint32_t>(b.deviceAddress()); };
       auto hi = [](const Buffer& b) { return static_cast<uint32_t>(b.deviceAddress() >> 32); };
-      gpu::LayoutF::DispatchParams params{r.x,         r.y,        r.width,         r.height,
-                                          r.sampleBegin, r.sampleEnd, static_cast<uint32_t>(i), r.firstPass ? 1u : 0u,
-                                          grid.blocksX, grid.blockCount, grid.rows,
-                                          lo(accumulator), hi(accumulator), lo(sdfStats), hi(sdfStats),
-                                          lo(refineList), hi(refineList), lo(aovs), hi(aovs)};
+      gpu::LayoutF::DispatchParams params{.tileX = r.x,
+                                          .tileY = r.y,
+                                          .tileWidth = r.width,
+                                          .tileHeight = r.height,
+                                          .sampleBegin = r.sampleBegin,
+                                          .sampleEnd = r.sampleEnd,
+                                          .counterSlot = static_cast<uint32_t>(i),
+                                          .firstPass = r.firstPass ? 1u : 0u,
+                                          .blocksX = grid.blocksX,
+                                          .blockCount = grid.blockCount,
+                                          .rows = grid.rows,
+                                          .outputLo = lo(accumulator),
+                                          .outputHi = hi(accumulator),
+                                          .sdfStatsLo = lo(sdfStats),
+                                          .sdfStatsHi = hi(sdfStats),
+                                          .refineLo = lo(refineList),
+                                          .refineHi = hi(refineList),
+                                          .aovLo = lo(aovs),
+                                          .aovHi = hi(aovs)};
       program->pushConstants(cmd, &params, sizeof(params));
       vkCmdDispatch(cmd, grid.columns, grid.rows, 1);
     }

@@ -6,6 +6,7 @@
 #include "desc/camera_desc.h"
 #include "desc/light_desc.h"
 #include "desc/material_desc.h"
+#include "mesh/bvh.h"
 #include "scene/sdf.h"
 #include "shared/primitive_kinds.h"
 
@@ -62,7 +63,6 @@ struct PrimitiveDesc {
 };
 
 enum class SdfNormals : uint32_t { Tetrahedron, Central };
-enum class BvhBuildQuality : uint32_t { Fast, Balanced, High };
 enum class SamplerKind : uint32_t { Stratified, Regular, Sobol };  // VKM_SAMPLER_*
 
 struct QualityDesc {
@@ -75,7 +75,7 @@ struct QualityDesc {
   double sdfThresholdAbsolute = 0;  // and never below this (world units)
   SdfNormals sdfNormals = SdfNormals::Tetrahedron;  // 4 evaluations, or central differences (6)
   bool sdfBounds = true;            // march only inside each object's bounding volume
-  BvhBuildQuality bvhQuality = BvhBuildQuality::Balanced;  // mesh BVH: faster build or faster traversal
+  BvhQuality bvhQuality = BvhQuality::Balanced;  // mesh BVH: faster build or faster traversal
   double lightCutoff = 0;           // point and spot lights weaker than this at a point are skipped there (0: never)
   uint32_t seed = 0;                // decorrelates sample sequences: renders with different seeds share no positions
   SamplerKind sampler = SamplerKind::Stratified;  // where a pixel's samples lie

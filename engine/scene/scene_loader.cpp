@@ -139,6 +139,53 @@ Enum parseChoice(const JsonObject& o, std::string_view key, std::initializer_lis
                   didYouMean(value, names));
 }
 
+// A material's "texture": a procedural pattern or an image file, what it modulates, its scale
+// and offset in texture space.
+TextureDesc parseTexture(const JsonObject& m) {
+  JsonObject t = m.object("texture", {"type", "target", "color", "scale", "offset", "file", "filter", "wrap"});
+  TextureDesc tex;
+  tex.where = t.pointer();
+  tex.kind = parseChoice(t, "type",
+                         {{"checker", TextureKind::Checker},
+                          {"stripes", TextureKind::Stripes},
+                          {"noise", TextureKind::Noise},
+                          {"image", TextureKind::Image}},
+                         TextureKind::None);
+  if (tex.kind == TextureKind::None) t.fail("type", "required: checker, stripes, noise or image");
+  if (tex.kind == TextureKind::Image) {
+    std::filesystem::path file = t.string("file");
+    if (file.is_relative()) file = std::filesystem::path(t.file()).parent_path() / file;
+    tex.file = file.lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(tex.file, ec)) t.fail("file", "cannot read image '" + tex.file + "'");
+    tex.filter = parseChoice(t, "filter",
+                             {{"nearest", TextureFilter::Nearest},
+                              {"bilinear", TextureFilter::Bilinear},
+                              {"trilinear", TextureFilter::Trilinear}},
+                             tex.filter);
+    tex.clamp = parseChoice(t, "wrap", {{"repeat", false}, {"clamp", true}}, tex.clamp);
+  }
+  tex.target = parseChoice(t, "target",
+                           {{"diffuse", TextureTarget::Diffuse},
+                            {"specular", TextureTarget::Specular},
+                            {"transparency", TextureTarget::Transparency}},
+                           tex.target);
+  tex.color = t.rgb("color", tex.color);
+  auto pair = [&](std::string_view key, glm::dvec2 fallback, bool positive) {
+    if (!t.has(key)) return fallback;
+    if (t.raw(key).is_number()) {
+      double v = positive ? t.positive(key) : t.number(key);
+      return glm::dvec2(v);
+    }
+    glm::dvec2 v = t.pair(key, "a number or [u, v]");
+    if (positive && !(v.x > 0 && v.y > 0)) t.fail(key, "must be greater than 0");
+    return v;
+  };
+  tex.scale = pair("scale", tex.scale, true);
+  tex.offset = pair("offset", tex.offset, false);
+  return tex;
+}
+
 MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
   MaterialDesc d;
   d.name = name;
@@ -171,49 +218,7 @@ MaterialDesc parseMaterial(const JsonObject& m, const std::string& name) {
   d.emission = m.rgb("emission", d.emission);
   for (int i = 0; i < 3; ++i)
     if (d.emission[i] < 0) m.fail("emission", "radiance must not be negative, got " + formatNumber(d.emission[i]));
-  if (m.has("texture")) {
-    JsonObject t = m.object("texture", {"type", "target", "color", "scale", "offset", "file", "filter", "wrap"});
-    TextureDesc& tex = d.texture;
-    tex.where = t.pointer();
-    tex.kind = parseChoice(t, "type",
-                           {{"checker", TextureKind::Checker},
-                            {"stripes", TextureKind::Stripes},
-                            {"noise", TextureKind::Noise},
-                            {"image", TextureKind::Image}},
-                           TextureKind::None);
-    if (tex.kind == TextureKind::None) t.fail("type", "required: checker, stripes, noise or image");
-    if (tex.kind == TextureKind::Image) {
-      std::filesystem::path file = t.string("file");
-      if (file.is_relative()) file = std::filesystem::path(t.file()).parent_path() / file;
-      tex.file = file.lexically_normal().string();
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(tex.file, ec)) t.fail("file", "cannot read image '" + tex.file + "'");
-      tex.filter = parseChoice(t, "filter",
-                               {{"nearest", TextureFilter::Nearest},
-                                {"bilinear", TextureFilter::Bilinear},
-                                {"trilinear", TextureFilter::Trilinear}},
-                               tex.filter);
-      tex.clamp = parseChoice(t, "wrap", {{"repeat", false}, {"clamp", true}}, tex.clamp);
-    }
-    tex.target = parseChoice(t, "target",
-                             {{"diffuse", TextureTarget::Diffuse},
-                              {"specular", TextureTarget::Specular},
-                              {"transparency", TextureTarget::Transparency}},
-                             tex.target);
-    tex.color = t.rgb("color", tex.color);
-    auto pair = [&](std::string_view key, glm::dvec2 fallback, bool positive) {
-      if (!t.has(key)) return fallback;
-      if (t.raw(key).is_number()) {
-        double v = positive ? t.positive(key) : t.number(key);
-        return glm::dvec2(v);
-      }
-      glm::dvec2 v = t.pair(key, "a number or [u, v]");
-      if (positive && !(v.x > 0 && v.y > 0)) t.fail(key, "must be greater than 0");
-      return v;
-    };
-    tex.scale = pair("scale", tex.scale, true);
-    tex.offset = pair("offset", tex.offset, false);
-  }
+  if (m.has("texture")) d.texture = parseTexture(m);
   return d;
 }
 
@@ -578,9 +583,9 @@ void parseQuality(const JsonObject& root, SceneDesc& scene) {
                                          scene.quality.sdfNormals);
   scene.quality.sdfBounds = q.boolean("sdf_bounds", scene.quality.sdfBounds);
   scene.quality.bvhQuality = parseChoice(q, "bvh_quality",
-                                         {std::pair{"fast", BvhBuildQuality::Fast},
-                                          std::pair{"balanced", BvhBuildQuality::Balanced},
-                                          std::pair{"high", BvhBuildQuality::High}},
+                                         {std::pair{"fast", BvhQuality::Fast},
+                                          std::pair{"balanced", BvhQuality::Balanced},
+                                          std::pair{"high", BvhQuality::High}},
                                          scene.quality.bvhQuality);
   scene.quality.lightCutoff = q.nonNegative("light_cutoff", scene.quality.lightCutoff);
   scene.quality.seed = q.integer("seed", 0, 0xffffffffu, scene.quality.seed);
