@@ -120,6 +120,54 @@ TEST_F(MeshLoaderTest, InstancesShareOneMeshAndOverrideMaterials) {
   EXPECT_EQ(scene.meshes[1].mesh->triangles.size(), 80u);
 }
 
+// describeScene reads no mesh file; buildScene loads several at once and still joins their
+// materials in the scene's order, whichever load ends first; a file that cannot be read names the
+// object that names it, however many others load beside it.
+TEST_F(MeshLoaderTest, TheDescriptionReadsNoMeshAndTheBuildKeepsTheScenesOrder) {
+  std::ofstream(path("a.obj")) << "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl first\nf 1 2 3\n";
+  std::ofstream(path("a.mtl")) << "newmtl first\nKd 1 0 0\n";
+  std::ofstream(path("b.obj")) << "mtllib b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl second\nf 1 2 3\n";
+  std::ofstream(path("b.mtl")) << "newmtl second\nKd 0 1 0\n";
+  test::writeMeshFile(icosphere(4), path("big.ply"), "plyb");  // the slowest load, named first
+  Json json = parseJson(R"({"objects": [{"type": "mesh", "file": "big.ply"}, {"type": "mesh", "file": "a.obj"},
+                                        {"type": "mesh", "file": "b.obj"}]})", path("scene.json"));
+  SceneDesc described = describeScene(json, path("scene.json"));
+  ASSERT_EQ(described.meshes.size(), 3u);
+  for (const MeshDesc& m : described.meshes) EXPECT_EQ(m.mesh, nullptr) << m.from.path;
+  EXPECT_EQ(described.meshes[1].from.path, path("a.obj"));
+  size_t jsonMaterials = described.materials.size();
+  SceneDesc built = described;
+  buildScene(built);
+  // Each file's materials in a block of their own, the blocks in the order of the objects.
+  size_t next = jsonMaterials;
+  for (const MeshDesc& m : built.meshes)
+    for (uint32_t index : m.materials) EXPECT_EQ(index, next++) << m.source;
+  EXPECT_EQ(built.materials.size(), next);
+  auto named = [&](const MeshDesc& m, const std::string& name) {
+    for (uint32_t index : m.materials)
+      if (built.materials[index].name == name) return true;
+    return false;
+  };
+  EXPECT_TRUE(named(built.meshes[1], "a.obj#first"));
+  EXPECT_TRUE(named(built.meshes[2], "b.obj#second"));
+  EXPECT_EQ(built.meshes[0].mesh->triangles.size(), 5120u);
+  buildScene(built);  // once: a second build adds nothing
+  EXPECT_EQ(built.materials.size(), next);
+
+  std::ofstream(path("broken.ply")) << "ply\nformat nonsense\n";
+  Json bad = parseJson(R"({"objects": [{"type": "mesh", "file": "big.ply"}, {"type": "mesh", "file": "a.obj"},
+                                       {"type": "mesh", "file": "broken.ply"}]})", path("scene.json"));
+  SceneDesc broken = describeScene(bad, path("scene.json"));
+  try {
+    buildScene(broken);
+    FAIL() << "built a scene with an unreadable mesh";
+  } catch (const Error& e) {
+    std::string what = e.what();
+    EXPECT_NE(what.find("/objects/2/file"), std::string::npos) << what;
+    EXPECT_NE(what.find("broken.ply"), std::string::npos) << what;
+  }
+}
+
 TEST_F(MeshLoaderTest, BadMeshesNameTheFileAndTheField) {
   auto message = [&](const std::string& objects) {
     try {
