@@ -37,6 +37,7 @@ uint32_t flatten(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId
     uint32_t leftRef = 0, rightRef = 0;
   };
   std::vector<Slot> slots;
+  slots.reserve(bvh.nodes.size() / 2 + 1);  // a node a pair of children
   const BvhNode& root = bvh.nodes[0];
   if (root.leaf()) {  // a tiny mesh: one node with the leaf left and nothing right
     slots.push_back({root.bounds, root.bounds, leafRef(root), VKM_BVH_EMPTY});
@@ -78,8 +79,20 @@ Aabb transformBounds(const Aabb& box, const glm::dmat4& m) {
   return out;
 }
 
-PackedMeshes packMeshes(const SceneDesc& scene) {
+PackedMeshes packMeshes(const SceneDesc& scene, bool withIndices) {
   PackedMeshes out;
+  // Every array reserved once (nodes by their bound: a BVH over n triangles has at most n nodes,
+  // each holding both children), so the appends below never reallocate.
+  size_t triangles = 0, vertices = 0;
+  for (const MeshDesc& desc : scene.meshes) {
+    triangles += desc.mesh->triangles.size();
+    vertices += desc.mesh->positions.size();
+  }
+  out.nodes.reserve(triangles * sizeof(GpuNode));
+  out.triangles.reserve(triangles * sizeof(gpu::LayoutF::MeshTriangle));
+  out.infos.reserve(triangles * sizeof(gpu::LayoutF::MeshTriangleInfo));
+  if (withIndices) out.indices.reserve(triangles * sizeof(glm::uvec3));
+  out.vertices.reserve(vertices * sizeof(gpu::LayoutF::MeshVertex));
   uint32_t vertexBase = 0, triangleBase = 0, nodeBase = 0;
   for (const MeshDesc& desc : scene.meshes) {
     const TriangleMesh& mesh = *desc.mesh;
@@ -124,7 +137,7 @@ PackedMeshes packMeshes(const SceneDesc& scene) {
       bool triangleFlat = flat || !usable(tri.x) || !usable(tri.y) || !usable(tri.z);
       uint32_t material = desc.materials[mesh.triangleMaterial[t]] | (triangleFlat ? VKM_MESH_FLAT : 0u);
       appendBytes(out.infos, gpu::LayoutF::MeshTriangleInfo{vertexBase + tri.x, vertexBase + tri.y, vertexBase + tri.z, material});
-      for (int k = 0; k < 3; ++k) appendBytes(out.indices, tri[k]);
+      if (withIndices) appendBytes(out.indices, glm::uvec3(tri));
     }
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];

@@ -12,7 +12,7 @@ namespace vkm {
 
 struct PackedMeshes {
   Bytes nodes, triangles, infos, vertices;  // BvhNode[], MeshTriangle[], MeshTriangleInfo[], MeshVertex[]
-  Bytes indices;                            // uint32 x 3 per triangle, for driver-built structures
+  Bytes indices;                            // uint32 x 3 per triangle, for driver-built structures (withIndices)
   std::vector<uint32_t> roots;              // per mesh: its root in `nodes`
   std::vector<uint32_t> firstVertex, firstTriangle;  // per mesh, into vertices / infos
   std::vector<Aabb> bounds;                 // per mesh, object space
@@ -21,7 +21,8 @@ struct PackedMeshes {
   double buildMs = 0;                       // every bottom-level BVH
 };
 
-PackedMeshes packMeshes(const SceneDesc& scene);
+// `withIndices`: also the index array driver-built structures read (the ray-query backend).
+PackedMeshes packMeshes(const SceneDesc& scene, bool withIndices = false);
 
 struct PackedInstances {
   Bytes instances;  // MeshInstance[] in scene order

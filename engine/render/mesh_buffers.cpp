@@ -41,7 +41,7 @@ bool useMeshTexels(MeshFetch fetch, const SceneDesc& scene, const DeviceInfo& de
 
 MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery,
                          bool texels) {
-  PackedMeshes meshes = packMeshes(scene);
+  PackedMeshes meshes = packMeshes(scene, rayQuery);
   PackedInstances instances = packInstances(scene, meshes, precision);
   stats_.triangles = meshes.triangleCount;
   stats_.instances = scene.meshInstances.size();
