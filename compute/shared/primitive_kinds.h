@@ -16,7 +16,7 @@
 //             vec2  kindUv(Kind rec, vec3 p, vec3 n, out float density)   texture coordinates
 //                   and uv units per unit length there
 //           and its JSON "type" (scene_loader.cpp parses it)
-//   KIND    the suffix of its defines: VKM_HAS_KIND, VKM_XFORM_KIND (FeatureSet::defines)
+//   KIND    the suffix of its defines: VKM_HAS_KIND, VKM_XFORM_KIND (ShaderPlan::defines)
 //   array   its GLSL array of records, bound at VKM_BINDING_FIRST_KIND + ID
 //   ANCHOR  a field of its record whose xyz is a point of it: a transformed ray starts near it
 #ifndef VKM_SHARED_PRIMITIVE_KINDS_H

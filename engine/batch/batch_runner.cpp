@@ -276,7 +276,10 @@ class BatchRun {
 
   BatchResult run() {
     Stopwatch total;
-    for (size_t ti = 0; ti < frames_.size();) ti = tryViewGroup(ti) ? next_ : renderFrame(ti);
+    for (size_t ti = 0; ti < frames_.size();) {
+      std::optional<size_t> next = renderViewGroup(ti);
+      ti = next ? *next : renderFrame(ti);
+    }
     writer_.close();
     for (auto [i, sum] : writer_.checksums()) result_.frames[i].checksum = sum;
     result_.seconds = total.ms() * 1e-3;
@@ -294,12 +297,12 @@ class BatchRun {
   }
 
   // Small frames of one camera-only animation: up to a megapixel of views in one frame. Renders
-  // the group starting at `ti` (setting next_ past it) and returns true, or returns false.
-  bool tryViewGroup(size_t ti) {
+  // the group starting at `ti` and returns the position after it, or nothing when `ti` starts none.
+  std::optional<size_t> renderViewGroup(size_t ti) {
     const FrameTask* t = frames_[ti];
     uint64_t pixels = uint64_t(t->scene.width) * t->scene.height;
     auto capacity = static_cast<uint32_t>(std::clamp<uint64_t>((1u << 20) / std::max<uint64_t>(pixels, 1), 1, 256));
-    if (!batchViews_ || t->views < 0 || pixels > 256 * 256 || capacity <= 1 || complete(*t)) return false;
+    if (!batchViews_ || t->views < 0 || pixels > 256 * 256 || capacity <= 1 || complete(*t)) return std::nullopt;
     std::string key = keyOf(*t);
     std::string settings = settingsKey(frameSettings(*t, options_.precision));
     std::vector<const FrameTask*> group{t};
@@ -311,7 +314,6 @@ class BatchRun {
         break;
       group.push_back(f);
     }
-    next_ = ti + group.size();
     watchdog_.start(t->label + " and " + std::to_string(group.size() - 1) + " more views");
     Stopwatch watch;
     if (!viewRenderer_ || viewGroup_ != t->views || viewCapacity_ != capacity || viewKey_ != key ||
@@ -340,7 +342,7 @@ class BatchRun {
     char line[64];
     std::snprintf(line, sizeof line, ": %zu views in one frame (%.0f ms)", group.size(), watch.ms());
     report(group.front()->label + " .. " + group.back()->label + line);
-    return true;
+    return ti + group.size();
   }
 
   // One frame (or its resumed output); returns the next frame's position.
@@ -386,7 +388,6 @@ class BatchRun {
   Watchdog watchdog_;
   Writer writer_;
   BatchResult result_;
-  size_t next_ = 0;  // after a view group: the frame after it
   std::unique_ptr<Renderer> renderer_, viewRenderer_;
   std::string rendererKey_, viewKey_;
   int viewGroup_ = -1;

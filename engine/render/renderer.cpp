@@ -195,8 +195,7 @@ struct Renderer::Impl {
     setup.compileMs = shader.compileMs;
     setup.spirvSource = shaderOriginName(shader.origin);
     Stopwatch pipelineWatch;
-    bool bound = !features.outputAddresses;  // per-pixel outputs as bindings (else by address)
-    bool countSteps = features.sdfStats && !features.sdfCode.empty();
+    bool bound = features.outputsBound(), countSteps = features.countsSdfSteps();
     std::vector<BindingSpec> bindings = renderBindings(features);
     program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
                                                static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),

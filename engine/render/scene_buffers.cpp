@@ -32,12 +32,12 @@ std::vector<BindingSpec> sceneBindings(const ShaderPlan& features) {
 
 std::vector<BindingSpec> renderBindings(const ShaderPlan& features) {
   std::vector<BindingSpec> b = sceneBindings(features);
-  bool bound = !features.outputAddresses;  // per-pixel outputs as bindings (else by address)
+  bool bound = features.outputsBound();
   auto storage = [&](uint32_t binding) { b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}); };
   if (bound) storage(VKM_BINDING_OUTPUT);
   storage(VKM_BINDING_COUNTERS);
   if (features.multiView) storage(VKM_BINDING_VIEWS);
-  if (bound && features.sdfStats && !features.sdfCode.empty()) storage(VKM_BINDING_SDF_STATS);
+  if (bound && features.countsSdfSteps()) storage(VKM_BINDING_SDF_STATS);
   if (bound && features.refineList) storage(VKM_BINDING_REFINE_LIST);
   if (bound && features.aovs) storage(VKM_BINDING_AOVS);
   return b;

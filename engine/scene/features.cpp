@@ -98,7 +98,7 @@ std::vector<ShaderDefine> ShaderPlan::defines() const {
   d.push_back({"VKM_HAS_SDF", flag(!sdfCode.empty())});
   d.push_back({"VKM_HAS_SOFT_SHADOWS", flag(softShadows)});
   d.push_back({"VKM_SDF_CENTRAL_NORMALS", flag(sdfCentralNormals)});
-  d.push_back({"VKM_SDF_STATS", flag(sdfStats && !sdfCode.empty())});
+  d.push_back({"VKM_SDF_STATS", flag(countsSdfSteps())});
   d.push_back({"VKM_AOVS", flag(aovs)});
   d.push_back({"VKM_TRANSPARENT_BACKGROUND", flag(transparentBackground)});
   d.push_back({"VKM_HAS_MESH", flag(meshes)});

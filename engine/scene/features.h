@@ -64,6 +64,11 @@ struct ShaderPlan : FeatureSet {
   bool outputAddresses = false;             // per-pixel outputs through device addresses (images past
                                             // maxStorageBufferRange)
 
+  // Derived: the shader counts sphere-tracing steps (asked for, and there is something to march);
+  // the per-pixel outputs are bindings (else reached by device address).
+  bool countsSdfSteps() const { return sdfStats && !sdfCode.empty(); }
+  bool outputsBound() const { return !outputAddresses; }
+
   std::vector<ShaderDefine> defines() const;
   std::string describe() const;             // e.g. "sphere plane | point | shadows | float"
   bool operator==(const ShaderPlan&) const = default;

@@ -29,9 +29,10 @@ TriangleMesh loadSource(const MeshSource& from, const std::string& sceneFile) {
 // scene in order, so material indices do not depend on which load finished first.
 void loadMeshes(SceneDesc& scene) {
   std::vector<std::future<TriangleMesh>> loads;
+  // Each load gets its own copy of what it reads: the loop below writes to the scene meanwhile.
   for (const MeshDesc& m : scene.meshes)
     loads.push_back(std::async(scene.meshes.size() > 1 ? std::launch::async : std::launch::deferred,
-                               [&m, &scene] { return loadSource(m.from, scene.file); }));
+                               [from = m.from, file = scene.file] { return loadSource(from, file); }));
   for (size_t i = 0; i < scene.meshes.size(); ++i) {
     MeshDesc& mesh = scene.meshes[i];
     auto loaded = std::make_shared<TriangleMesh>(loads[i].get());
