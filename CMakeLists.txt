@@ -22,6 +22,7 @@ find_package(glfw3 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)        # parallel BVH builds and mesh packing
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # its CMake config is broken on Debian 12
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)   # the speed/accuracy plots

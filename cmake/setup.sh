@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev libassimp-dev assimp-testmodels libembree-dev fonts-dejavu-core
   libplplot-dev plplot-driver-cairo
   clang libclang-rt-14-dev
-  xvfb x11-apps xdotool ffmpeg libimgui-dev libspirv-cross-c-shared-dev
+  xvfb x11-apps xdotool ffmpeg libimgui-dev libspirv-cross-c-shared-dev libtbb-dev
   slurm-wlm munge
 )
 

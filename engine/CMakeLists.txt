@@ -42,6 +42,8 @@ add_library(engine STATIC
   mesh/mesh_file_checks.cpp
   mesh/mesh_generator.cpp
   mesh/bvh.cpp
+  mesh/bvh_sah_build.cpp
+  mesh/bvh_morton_build.cpp
   gpu/mesh_packing.cpp
   render/mesh_buffers.cpp
   render/ray_query_scene.cpp
@@ -73,7 +75,7 @@ target_include_directories(engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${VKMARC
 target_link_libraries(engine
   PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
   PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV
-          glslang::glslang-default-resource-limits PkgConfig::SPIRV_CROSS PkgConfig::OIIO PkgConfig::PLPLOT assimp::assimp)
+          glslang::glslang-default-resource-limits PkgConfig::SPIRV_CROSS PkgConfig::OIIO PkgConfig::PLPLOT assimp::assimp TBB::tbb)
 target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)
 
 add_library(vkmarch_cli STATIC
@@ -108,7 +110,8 @@ if(VKMARCH_FUZZ)
   # libFuzzer's coverage slows hot numeric loops about 4x and guides no fuzz target there: without
   # it in the BVH builder, the mesh generator and the mesh packer, the 2.9M-triangle mesh test
   # takes 21 s, not 80 s, in the sanitize build.
-  set_source_files_properties(mesh/bvh.cpp mesh/mesh_generator.cpp gpu/mesh_packing.cpp
+  set_source_files_properties(mesh/bvh.cpp mesh/bvh_sah_build.cpp mesh/bvh_morton_build.cpp
+    mesh/mesh_generator.cpp gpu/mesh_packing.cpp
     PROPERTIES COMPILE_OPTIONS -fno-sanitize=fuzzer-no-link)
 endif()
 

@@ -1,157 +1,71 @@
 #include "mesh/bvh.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
-#include <array>
-#include <atomic>
-#include <future>
-#include <thread>
 
 #include "core/error.h"
 #include "core/threads.h"
 #include "core/timer.h"
+#include "mesh/bvh_build_detail.h"
 
 namespace vkm {
+namespace bvh_detail {
+
+RangeBounds makeRefs(std::span<const Aabb> bounds, bool parallel, std::vector<PrimRef>& refs) {
+  refs.resize(bounds.size());
+  auto fill = [&](const tbb::blocked_range<size_t>& r, RangeBounds acc) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      f4 lo = f4of(bounds[i].min);
+      lo[3] = std::bit_cast<float>(static_cast<uint32_t>(i));
+      refs[i] = {lo, f4of(bounds[i].max)};
+      acc.grow(refs[i]);
+    }
+    return acc;
+  };
+  if (!parallel) return fill(tbb::blocked_range<size_t>(0, bounds.size()), RangeBounds{});
+  return tbb::parallel_reduce(tbb::blocked_range<size_t>(0, bounds.size(), 16384), RangeBounds{}, fill,
+                              [](RangeBounds a, const RangeBounds& b) { a.grow(b); return a; });
+}
+
+}  // namespace bvh_detail
+
 namespace {
 
-constexpr uint32_t kMaxBins = 32;
-
 struct Settings {
+  bool morton;  // Morton order (LBVH) rather than binned SAH
   uint32_t bins;
   uint32_t maxLeaf;
-  float traversalCost;  // a node visit, in triangle tests
 };
 
 Settings settingsFor(BvhQuality q) {
   switch (q) {
-    case BvhQuality::Fast: return {8, 8, 1.0f};
-    case BvhQuality::High: return {32, 4, 1.0f};
-    default: return {16, 8, 1.0f};
+    case BvhQuality::Fast: return {true, 0, 8};
+    case BvhQuality::High: return {false, 32, 4};
+    default: return {false, 16, 8};
   }
 }
 
-class Builder {
- public:
-  Builder(std::span<const Aabb> bounds, Settings settings, uint32_t threads)
-      : bounds_(bounds), settings_(settings), nodes_(std::max<size_t>(1, 2 * bounds.size())) {
-    centroids_.resize(bounds.size());
-    for (size_t i = 0; i < bounds.size(); ++i) centroids_[i] = 0.5f * (bounds[i].min + bounds[i].max);
-    primitives_.resize(bounds.size());
-    for (uint32_t i = 0; i < primitives_.size(); ++i) primitives_[i] = i;
-    uint32_t levels = 0;
-    while ((1u << levels) < threads) ++levels;
-    spawnDepth_ = threads > 1 ? levels + 2 : 0;  // a few tasks per thread keep both cores busy
-  }
-
-  Bvh build() {
-    next_ = 1;
-    uint32_t depth = buildNode(0, 0, static_cast<uint32_t>(primitives_.size()), 1);
-    Bvh bvh;
-    nodes_.resize(next_);
-    bvh.nodes = std::move(nodes_);
-    bvh.primitives = std::move(primitives_);
-    bvh.maxLeafSize = settings_.maxLeaf;
-    bvh.depth = depth;
-    return bvh;
-  }
-
- private:
-  struct Bin {
-    Aabb bounds;
-    uint32_t count = 0;
+Bvh build(std::span<const Aabb> bounds, const Settings& settings, bool parallel) {
+  using namespace bvh_detail;
+  std::vector<PrimRef> refs;
+  RangeBounds all = makeRefs(bounds, parallel, refs);
+  Bvh bvh;
+  if (settings.morton) buildMorton(refs, all, settings.maxLeaf, parallel, bvh);
+  else buildSah(refs, all, settings.bins, settings.maxLeaf, parallel, bvh);
+  bvh.primitives.resize(refs.size());
+  auto ids = [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) bvh.primitives[i] = refs[i].id();
   };
-
-  // Builds node `index` over primitives_[begin, end); returns the subtree's depth.
-  uint32_t buildNode(uint32_t index, uint32_t begin, uint32_t end, uint32_t depth) {
-    BvhNode& node = nodes_[index];
-    Aabb centroidBounds;
-    node.bounds = Aabb{};
-    for (uint32_t i = begin; i < end; ++i) {
-      node.bounds.grow(bounds_[primitives_[i]]);
-      centroidBounds.grow(centroids_[primitives_[i]]);
-    }
-    uint32_t count = end - begin;
-    auto makeLeaf = [&] {
-      node.first = begin;
-      node.count = count;
-      return depth;
-    };
-    if (count == 1) return makeLeaf();
-
-    // The best split over every axis by SAH, in units of the node's area.
-    float bestCost = std::numeric_limits<float>::max();
-    int bestAxis = -1;
-    uint32_t bestSplit = 0;
-    const uint32_t bins = settings_.bins;
-    for (int axis = 0; axis < 3; ++axis) {
-      float lo = centroidBounds.min[axis], extent = centroidBounds.max[axis] - lo;
-      if (!(extent > 0)) continue;
-      std::array<Bin, kMaxBins> bin{};
-      float scale = float(bins) / extent;
-      for (uint32_t i = begin; i < end; ++i) {
-        uint32_t p = primitives_[i];
-        uint32_t b = std::min(bins - 1, static_cast<uint32_t>((centroids_[p][axis] - lo) * scale));
-        bin[b].bounds.grow(bounds_[p]);
-        ++bin[b].count;
-      }
-      std::array<float, kMaxBins> rightCost{};
-      Aabb right;
-      uint32_t rightCount = 0;
-      for (uint32_t b = bins - 1; b > 0; --b) {
-        right.grow(bin[b].bounds);
-        rightCount += bin[b].count;
-        rightCost[b] = right.area() * float(rightCount);
-      }
-      Aabb left;
-      uint32_t leftCount = 0;
-      for (uint32_t b = 0; b + 1 < bins; ++b) {
-        left.grow(bin[b].bounds);
-        leftCount += bin[b].count;
-        float cost = left.area() * float(leftCount) + rightCost[b + 1];
-        if (leftCount > 0 && leftCount < count && cost < bestCost) {
-          bestCost = cost;
-          bestAxis = axis;
-          bestSplit = b + 1;
-        }
-      }
-    }
-    float area = node.bounds.area();
-    float splitCost = settings_.traversalCost + (area > 0 ? bestCost / area : float(count));
-    if (bestAxis < 0) {
-      if (count <= settings_.maxLeaf) return makeLeaf();
-    } else if (count <= settings_.maxLeaf && float(count) <= splitCost) {
-      return makeLeaf();
-    }
-
-    uint32_t middle;
-    if (bestAxis >= 0) {
-      float lo = centroidBounds.min[bestAxis];
-      float scale = float(bins) / (centroidBounds.max[bestAxis] - lo);
-      uint32_t* split = std::partition(&primitives_[begin], &primitives_[begin] + count, [&](uint32_t p) {
-        return std::min(bins - 1, static_cast<uint32_t>((centroids_[p][bestAxis] - lo) * scale)) < bestSplit;
-      });
-      middle = static_cast<uint32_t>(split - primitives_.data());
-    } else {
-      middle = begin + count / 2;  // every centroid in one place: split by count
-    }
-    uint32_t left = next_.fetch_add(2);
-    node.first = left;
-    node.count = 0;
-    if (depth <= spawnDepth_ && count > 16384) {
-      auto task = std::async(std::launch::async, [=, this] { return buildNode(left, begin, middle, depth + 1); });
-      uint32_t rightDepth = buildNode(left + 1, middle, end, depth + 1);
-      return std::max(task.get(), rightDepth);
-    }
-    return std::max(buildNode(left, begin, middle, depth + 1), buildNode(left + 1, middle, end, depth + 1));
-  }
-
-  std::span<const Aabb> bounds_;
-  Settings settings_;
-  std::vector<glm::vec3> centroids_;
-  std::vector<uint32_t> primitives_;
-  std::vector<BvhNode> nodes_;
-  std::atomic<uint32_t> next_{1};
-  uint32_t spawnDepth_ = 0;
-};
+  if (parallel) tbb::parallel_for(tbb::blocked_range<size_t>(0, refs.size(), 65536), ids);
+  else ids(tbb::blocked_range<size_t>(0, refs.size()));
+  bvh.maxLeafSize = settings.maxLeaf;
+  return bvh;
+}
 
 }  // namespace
 
@@ -161,8 +75,16 @@ Bvh buildBvh(std::span<const Aabb> bounds, const BvhBuildOptions& options) {
   uint32_t threads = options.threads ? options.threads : threadCount();
   Settings settings = settingsFor(options.quality);
   if (options.maxLeafSize) settings.maxLeaf = std::min(options.maxLeafSize, kBvhMaxLeafSize);
-  Builder builder(bounds, settings, threads);
-  Bvh bvh = builder.build();
+  Bvh bvh;
+  // No more than the machine runs at once (TBB warns on a bigger arena and ignores the rest).
+  threads = std::min<uint32_t>(threads, static_cast<uint32_t>(tbb::info::default_concurrency()));
+  if (threads > 1) {
+    // An arena of the requested size, so `--threads` bounds the build too.
+    tbb::task_arena arena(static_cast<int>(threads));
+    arena.execute([&] { bvh = build(bounds, settings, true); });
+  } else {
+    bvh = build(bounds, settings, false);
+  }
   bvh.buildMs = watch.ms();
   return bvh;
 }

@@ -1,8 +1,8 @@
 #pragma once
 // Bounding volume hierarchies over boxes (triangles of a mesh, or instances of meshes), built on
-// the CPU with binned SAH (Wald 2007) in parallel over subtrees: every node tries `bins` split
-// planes per axis over its centroids' bounds and keeps the cheapest by the surface area heuristic,
-// or becomes a leaf when that is cheaper.
+// the CPU: binned SAH (mesh/bvh_sah_build.cpp) or Morton order (mesh/bvh_morton_build.cpp) over
+// 32-byte primitive references sorted in place, in parallel with TBB (`threads`); the tree does
+// not depend on the thread count.
 #include <glm/glm.hpp>
 
 #include <cstdint>
@@ -29,7 +29,8 @@ struct Aabb {
   }
 };
 
-// Build quality: fewer bins and bigger leaves build faster; more bins trace faster.
+// Build quality. Fast: Morton order (LBVH), no SAH, leaves up to 8; Balanced: binned SAH, 16
+// bins, leaves up to 8; High: 32 bins, leaves up to 4 (slower builds, cheaper trees).
 enum class BvhQuality { Fast, Balanced, High };
 
 struct BvhBuildOptions {

@@ -63,9 +63,51 @@ TEST(Bvh, InvariantsHoldForEveryQuality) {
     EXPECT_LT(cost, previousCost * 1.02) << "higher quality, no worse tree";
     previousCost = cost;
   }
-  // Single-threaded and parallel builds make trees of the same quality.
-  Bvh serial = buildBvh(boxes, {BvhQuality::Balanced, 1}), parallel = buildBvh(boxes, {BvhQuality::Balanced, 4});
-  EXPECT_NEAR(sahCost(serial), sahCost(parallel), 1e-6 * sahCost(serial));
+}
+
+// Threads change how fast a tree is built, never the tree: the parallel builds (parallel
+// binning of big nodes, subtrees as tasks, each in a block of nodes of its own, packed after)
+// give the serial build's nodes and primitive order exactly.
+TEST(Bvh, ParallelBuildsEqualSerialOnes) {
+  TriangleMesh knot = torusKnot(200000);  // big enough for parallel binning (64K) and subtrees (4K)
+  std::vector<Aabb> boxes = triangleBoxes(knot);
+  for (BvhQuality q : {BvhQuality::Fast, BvhQuality::Balanced, BvhQuality::High}) {
+    Bvh serial = buildBvh(boxes, {q, 1});
+    for (uint32_t threads : {2u, 4u}) {
+      Bvh parallel = buildBvh(boxes, {q, threads});
+      ASSERT_EQ(parallel.nodes.size(), serial.nodes.size()) << int(q) << " on " << threads << " threads";
+      EXPECT_EQ(parallel.primitives, serial.primitives);
+      EXPECT_EQ(parallel.depth, serial.depth);
+      for (size_t i = 0; i < serial.nodes.size(); ++i) {
+        const BvhNode &a = serial.nodes[i], &b = parallel.nodes[i];
+        ASSERT_TRUE(a.first == b.first && a.count == b.count && a.bounds.min == b.bounds.min &&
+                    a.bounds.max == b.bounds.max)
+            << "node " << i << ", quality " << int(q) << ", " << threads << " threads";
+      }
+    }
+  }
+}
+
+// The Morton build (quality fast) on points that share codes: leaves within the limit, every
+// primitive once, and a depth the GPU stack holds even when 2^16 boxes sit in one place.
+TEST(Bvh, MortonBuildSplitsSharedCodesByCount) {
+  std::vector<Aabb> boxes;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int i = 0; i < 30000; ++i) {
+    glm::vec3 p(u(rng), u(rng), u(rng));
+    Aabb b;
+    b.grow(p);
+    b.grow(p + 0.001f);
+    boxes.push_back(b);
+  }
+  Aabb same;
+  same.grow(glm::vec3(0.5f));
+  same.grow(glm::vec3(0.5f + 1e-7f));
+  boxes.insert(boxes.end(), 1 << 16, same);
+  Bvh bvh = buildBvh(boxes, {BvhQuality::Fast, 0});
+  checkInvariants(bvh, boxes, kBvhMaxLeafSize);
+  EXPECT_LE(bvh.depth, 64u) << "the traversal stack's size (VKM_BVH_STACK_SIZE)";
 }
 
 TEST(Bvh, DegenerateInputs) {
