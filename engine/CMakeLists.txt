@@ -15,6 +15,7 @@ add_library(engine STATIC
   vulkan/check.cpp
   vulkan/context.cpp
   vulkan/resources.cpp
+  vulkan/upload_batch.cpp
   vulkan/shader_interface.cpp
   vulkan/compute_program.cpp
   vulkan/pipeline_cache_store.cpp

@@ -1,8 +1,11 @@
 #include "gpu/mesh_packing.h"
 
-#include <array>
-#include <bit>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -17,53 +20,71 @@ namespace {
 
 using F4 = gpu::LayoutF::f32x4;
 using GpuNode = gpu::LayoutF::BvhNode;
+using GpuTriangle = gpu::LayoutF::MeshTriangle;
+using GpuInfo = gpu::LayoutF::MeshTriangleInfo;
+using GpuVertex = gpu::LayoutF::MeshVertex;
 
 F4 f4(glm::vec3 v, uint32_t bits) { return {v.x, v.y, v.z, std::bit_cast<float>(bits)}; }
 F4 f4(glm::vec3 v, float w = 0) { return {v.x, v.y, v.z, w}; }
 
-// Flattens a binary BVH depth first, the left child right after its parent, each node written
-// by `write(leftBox, leftRef, rightBox, rightRef)`. Leaves refer to `leafBase` + their first
-// primitive in leaf order, or with `byId` (leaves of one primitive) to the primitive's own id.
-template <typename Write>
-uint32_t flatten(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId, Write&& write) {
-  auto leafRef = [&](const BvhNode& leaf) {
-    uint32_t first = byId ? bvh.primitives[leaf.first] : leafBase + leaf.first;
-    if (first > VKM_BVH_FIRST_MASK || leaf.count > kBvhMaxLeafSize)
-      fail(ErrorKind::Input, "meshes: more than " + std::to_string(VKM_BVH_FIRST_MASK + 1u) + " triangles in one scene");
-    return VKM_BVH_LEAF | ((leaf.count - 1) << VKM_BVH_COUNT_SHIFT) | first;
-  };
-  struct Slot {
-    Aabb left, right;
-    uint32_t leftRef = 0, rightRef = 0;
-  };
-  std::vector<Slot> slots;
-  slots.reserve(bvh.nodes.size() / 2 + 1);  // a node a pair of children
-  const BvhNode& root = bvh.nodes[0];
-  if (root.leaf()) {  // a tiny mesh: one node with the leaf left and nothing right
-    slots.push_back({root.bounds, root.bounds, leafRef(root), VKM_BVH_EMPTY});
-  } else {
-    auto emit = [&](const BvhNode& node, auto&& self) -> uint32_t {
-      uint32_t index = static_cast<uint32_t>(slots.size());
-      slots.emplace_back();
-      const BvhNode& l = bvh.nodes[node.first];
-      const BvhNode& r = bvh.nodes[node.first + 1];
-      uint32_t lref = l.leaf() ? leafRef(l) : self(l, self);
-      uint32_t rref = r.leaf() ? leafRef(r) : self(r, self);
-      slots[index] = {l.bounds, r.bounds, lref, rref};
-      return nodeBase + index;
-    };
-    emit(root, emit);
-  }
-  for (const Slot& s : slots) write(s.left, s.leftRef, s.right, s.rightRef);
-  return nodeBase;  // the root comes first
+// Runs body(i) for i in [0, n) in parallel chunks.
+template <typename Body>
+void forEach(size_t n, Body&& body) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) body(i);
+  });
 }
 
-// A node of both children's float boxes.
-void writeFloatNode(Bytes& out, const Aabb& l, uint32_t lref, const Aabb& r, uint32_t rref) {
-  appendBytes(out, GpuNode{f4(l.min, lref), f4(l.max, rref), f4(r.min), f4(r.max)});
+template <typename T>
+T* as(std::span<std::byte> bytes) {
+  return reinterpret_cast<T*>(bytes.data());
+}
+
+// GPU nodes of a binary BVH: one for the BVH's root when it is a leaf (the leaf left, nothing
+// right), else one per interior node holding both children's boxes.
+size_t gpuNodeCount(const Bvh& bvh) { return bvh.nodes[0].leaf() ? 1 : (bvh.nodes.size() - 1) / 2; }
+
+// Writes a BVH's GPU nodes to out[0, gpuNodeCount) in the order of its interior nodes (the
+// root first; Bvh's nodes are depth first, pairs of children together). Leaves refer to
+// `leafBase` + their first primitive in leaf order, or with `byId` (leaves of one primitive) to
+// the primitive's own id; interior children to `nodeBase` + their GPU index.
+void writeNodes(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId, GpuNode* out) {
+  auto leafRef = [&](const BvhNode& leaf) {
+    uint32_t first = byId ? bvh.primitives[leaf.first] : leafBase + leaf.first;
+    return VKM_BVH_LEAF | ((leaf.count - 1) << VKM_BVH_COUNT_SHIFT) | first;
+  };
+  const BvhNode& root = bvh.nodes[0];
+  if (root.leaf()) {  // a tiny mesh: one node with the leaf left and nothing right
+    out[0] = {f4(root.bounds.min, leafRef(root)), f4(root.bounds.max, VKM_BVH_EMPTY), f4(root.bounds.min),
+              f4(root.bounds.max)};
+    return;
+  }
+  // Each interior node's GPU index: how many interior nodes come before it.
+  std::vector<uint32_t> rank(bvh.nodes.size());
+  uint32_t interior = 0;
+  for (size_t i = 0; i < bvh.nodes.size(); ++i) {
+    rank[i] = interior;
+    interior += bvh.nodes[i].leaf() ? 0 : 1;
+  }
+  auto ref = [&](uint32_t child) {
+    const BvhNode& c = bvh.nodes[child];
+    return c.leaf() ? leafRef(c) : nodeBase + rank[child];
+  };
+  forEach(bvh.nodes.size(), [&](size_t i) {
+    const BvhNode& n = bvh.nodes[i];
+    if (n.leaf()) return;
+    const Aabb &l = bvh.nodes[n.first].bounds, &r = bvh.nodes[n.first + 1].bounds;
+    out[rank[i]] = {f4(l.min, ref(n.first)), f4(l.max, ref(n.first + 1)), f4(r.min), f4(r.max)};
+  });
 }
 
 }  // namespace
+
+size_t MeshLayout::nodeBytes() const { return nodeCount * sizeof(GpuNode); }
+size_t MeshLayout::triangleBytes() const { return triangleCount * sizeof(GpuTriangle); }
+size_t MeshLayout::infoBytes() const { return triangleCount * sizeof(GpuInfo); }
+size_t MeshLayout::vertexBytes() const { return vertexCount * sizeof(GpuVertex); }
+size_t MeshLayout::indexBytes() const { return triangleCount * sizeof(glm::uvec3); }
 
 Aabb transformBounds(const Aabb& box, const glm::dmat4& m) {
   Aabb out;
@@ -79,81 +100,101 @@ Aabb transformBounds(const Aabb& box, const glm::dmat4& m) {
   return out;
 }
 
-PackedMeshes packMeshes(const SceneDesc& scene, bool withIndices) {
-  PackedMeshes out;
-  // Every array reserved once (nodes by their bound: a BVH over n triangles has at most n nodes,
-  // each holding both children), so the appends below never reallocate.
-  size_t triangles = 0, vertices = 0;
-  for (const MeshDesc& desc : scene.meshes) {
-    triangles += desc.mesh->triangles.size();
-    vertices += desc.mesh->positions.size();
-  }
-  out.nodes.reserve(triangles * sizeof(GpuNode));
-  out.triangles.reserve(triangles * sizeof(gpu::LayoutF::MeshTriangle));
-  out.infos.reserve(triangles * sizeof(gpu::LayoutF::MeshTriangleInfo));
-  if (withIndices) out.indices.reserve(triangles * sizeof(glm::uvec3));
-  out.vertices.reserve(vertices * sizeof(gpu::LayoutF::MeshVertex));
-  uint32_t vertexBase = 0, triangleBase = 0, nodeBase = 0;
+MeshBvhs buildMeshBvhs(const SceneDesc& scene) {
+  MeshBvhs out;
+  MeshLayout& layout = out.layout;
   for (const MeshDesc& desc : scene.meshes) {
     const TriangleMesh& mesh = *desc.mesh;
-    for (const glm::uvec3& tri : mesh.triangles)
-      if (std::max({tri.x, tri.y, tri.z}) >= mesh.positions.size())
-        fail(ErrorKind::Input, mesh.source + ": a triangle uses a vertex the mesh does not have");
+    const size_t vertices = mesh.positions.size();
     std::vector<Aabb> boxes(mesh.triangles.size());
-    Aabb meshBounds;
-    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    std::atomic<bool> valid{true};
+    forEach(mesh.triangles.size(), [&](size_t t) {
       const glm::uvec3& tri = mesh.triangles[t];
+      if (std::max({tri.x, tri.y, tri.z}) >= vertices) {
+        valid.store(false, std::memory_order_relaxed);
+        return;
+      }
       for (int k = 0; k < 3; ++k) boxes[t].grow(mesh.positions[tri[k]]);
-      meshBounds.grow(boxes[t]);
-    }
+    });
+    if (!valid) fail(ErrorKind::Input, mesh.source + ": a triangle uses a vertex the mesh does not have");
+    Aabb meshBounds;
+    for (const Aabb& b : boxes) meshBounds.grow(b);
     Bvh bvh = buildBvh(boxes, {.quality = scene.quality.bvhQuality, .threads = 0});
-    out.buildMs += bvh.buildMs;
-    out.maxDepth = std::max(out.maxDepth, bvh.depth);
-    out.firstVertex.push_back(vertexBase);
-    out.firstTriangle.push_back(triangleBase);
-    out.bounds.push_back(meshBounds);
+    layout.buildMs += bvh.buildMs;
+    layout.maxDepth = std::max(layout.maxDepth, bvh.depth);
+    layout.roots.push_back(static_cast<uint32_t>(layout.nodeCount));  // the root comes first
+    layout.firstVertex.push_back(static_cast<uint32_t>(layout.vertexCount));
+    layout.firstTriangle.push_back(static_cast<uint32_t>(layout.triangleCount));
+    layout.bounds.push_back(meshBounds);
+    layout.nodeCount += gpuNodeCount(bvh);
+    layout.triangleCount += mesh.triangles.size();
+    layout.vertexCount += vertices;
+    out.bvhs.push_back(std::move(bvh));
+  }
+  if (layout.triangleCount > uint64_t(VKM_BVH_FIRST_MASK) + 1)
+    fail(ErrorKind::Input, "meshes: more than " + std::to_string(VKM_BVH_FIRST_MASK + 1u) + " triangles in one scene");
+  return out;
+}
 
-    size_t before = out.nodes.size() / sizeof(GpuNode);
-    out.roots.push_back(flatten(bvh, nodeBase, triangleBase, false, [&](const Aabb& l, uint32_t lref, const Aabb& r, uint32_t rref) {
-      writeFloatNode(out.nodes, l, lref, r, rref);
-    }));
-    nodeBase += static_cast<uint32_t>(out.nodes.size() / sizeof(GpuNode) - before);
+void writeMeshArrays(const SceneDesc& scene, const MeshBvhs& built, const MeshArrays& out) {
+  const MeshLayout& layout = built.layout;
+  if (out.nodes.size() != layout.nodeBytes() || out.triangles.size() != layout.triangleBytes() ||
+      out.infos.size() != layout.infoBytes() || out.vertices.size() != layout.vertexBytes() ||
+      (!out.indices.empty() && out.indices.size() != layout.indexBytes()))
+    fail(ErrorKind::Internal, "writeMeshArrays: a destination of the wrong size");
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const MeshDesc& desc = scene.meshes[m];
+    const TriangleMesh& mesh = *desc.mesh;
+    const Bvh& bvh = built.bvhs[m];
+    const uint32_t vertexBase = layout.firstVertex[m], triangleBase = layout.firstTriangle[m];
+    writeNodes(bvh, layout.roots[m], triangleBase, false, as<GpuNode>(out.nodes) + layout.roots[m]);
 
-    bool flat = mesh.normals.empty();
-    for (uint32_t t : bvh.primitives) {
+    GpuTriangle* triangles = as<GpuTriangle>(out.triangles) + triangleBase;
+    forEach(bvh.primitives.size(), [&](size_t k) {
+      uint32_t t = bvh.primitives[k];
       const glm::uvec3& tri = mesh.triangles[t];
-      gpu::LayoutF::MeshTriangle g{f4(mesh.positions[tri.x], triangleBase + t), f4(mesh.positions[tri.y]),
-                                   f4(mesh.positions[tri.z])};
-      appendBytes(out.triangles, g);
-    }
+      triangles[k] = {f4(mesh.positions[tri.x], triangleBase + t), f4(mesh.positions[tri.y]), f4(mesh.positions[tri.z])};
+    });
     // A triangle with a vertex without a usable normal (zero, or not finite in the file) is
     // shaded flat: interpolating towards it would bend the normal.
+    const bool flat = mesh.normals.empty();
     auto usable = [&](uint32_t v) {
       const glm::vec3& n = mesh.normals[v];
       return std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && glm::dot(n, n) > 0;
     };
-    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    GpuInfo* infos = as<GpuInfo>(out.infos) + triangleBase;
+    glm::uvec3* indices = out.indices.empty() ? nullptr : as<glm::uvec3>(out.indices) + triangleBase;
+    forEach(mesh.triangles.size(), [&](size_t t) {
       const glm::uvec3& tri = mesh.triangles[t];
       bool triangleFlat = flat || !usable(tri.x) || !usable(tri.y) || !usable(tri.z);
       uint32_t material = desc.materials[mesh.triangleMaterial[t]] | (triangleFlat ? VKM_MESH_FLAT : 0u);
-      appendBytes(out.infos, gpu::LayoutF::MeshTriangleInfo{vertexBase + tri.x, vertexBase + tri.y, vertexBase + tri.z, material});
-      if (withIndices) appendBytes(out.indices, glm::uvec3(tri));
-    }
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      infos[t] = {vertexBase + tri.x, vertexBase + tri.y, vertexBase + tri.z, material};
+      if (indices) indices[t] = tri;
+    });
+    GpuVertex* vertices = as<GpuVertex>(out.vertices) + vertexBase;
+    forEach(mesh.positions.size(), [&](size_t v) {
       glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];
       glm::vec3 n = flat || !usable(uint32_t(v)) ? glm::vec3(0) : mesh.normals[v];
-      appendBytes(out.vertices, gpu::LayoutF::MeshVertex{f4(mesh.positions[v], uv.x), f4(n, uv.y)});
-    }
-    vertexBase += static_cast<uint32_t>(mesh.positions.size());
-    triangleBase += static_cast<uint32_t>(mesh.triangles.size());
+      vertices[v] = {f4(mesh.positions[v], uv.x), f4(n, uv.y)};
+    });
   }
-  out.triangleCount = triangleBase;
-  out.nodeCount = nodeBase;
+}
+
+PackedMeshes packMeshes(const SceneDesc& scene, bool withIndices) {
+  MeshBvhs built = buildMeshBvhs(scene);
+  PackedMeshes out;
+  static_cast<MeshLayout&>(out) = built.layout;
+  out.nodes.resize(out.nodeBytes());
+  out.triangles.resize(out.triangleBytes());
+  out.infos.resize(out.infoBytes());
+  out.vertices.resize(out.vertexBytes());
+  if (withIndices) out.indices.resize(out.indexBytes());
+  writeMeshArrays(scene, built, {out.nodes, out.triangles, out.infos, out.vertices, out.indices});
   return out;
 }
 
 template <typename L>
-PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& meshes) {
+PackedInstances packInstancesIn(const SceneDesc& scene, const MeshLayout& meshes) {
   std::vector<Aabb> boxes;
   for (const MeshInstanceDesc& inst : scene.meshInstances)
     boxes.push_back(transformBounds(meshes.bounds[inst.mesh], inst.worldFromObject));
@@ -161,9 +202,8 @@ PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& mesh
   // Leaves of one instance each, referring to it by id: the instance array stays in scene order.
   Bvh top = buildBvh(boxes, {.quality = BvhQuality::High, .threads = 1, .maxLeafSize = 1});
   out.depth = top.depth;
-  flatten(top, 0, 0, true, [&](const Aabb& l, uint32_t lref, const Aabb& r, uint32_t rref) {
-    writeFloatNode(out.tlasNodes, l, lref, r, rref);
-  });
+  out.tlasNodes.resize(gpuNodeCount(top) * sizeof(GpuNode));
+  writeNodes(top, 0, 0, true, as<GpuNode>(out.tlasNodes));
   for (uint32_t i = 0; i < scene.meshInstances.size(); ++i) {
     const MeshInstanceDesc& inst = scene.meshInstances[i];
     glm::dmat4 objectFromWorld = glm::inverse(inst.worldFromObject);
@@ -181,7 +221,7 @@ PackedInstances packInstancesIn(const SceneDesc& scene, const PackedMeshes& mesh
   return out;
 }
 
-PackedInstances packInstances(const SceneDesc& scene, const PackedMeshes& meshes, Precision precision) {
+PackedInstances packInstances(const SceneDesc& scene, const MeshLayout& meshes, Precision precision) {
   if (scene.meshInstances.empty()) return {};
   return precision == Precision::Double ? packInstancesIn<gpu::LayoutD>(scene, meshes)
                                         : packInstancesIn<gpu::LayoutF>(scene, meshes);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "core/timer.h"
 #include "gpu/layout.h"
 #include "mesh/triangle_mesh.h"
 #include "render/ray_query_scene.h"
@@ -11,12 +12,6 @@
 
 namespace vkm {
 namespace {
-
-Buffer upload(const Context& ctx, const Bytes& bytes, VkBufferUsageFlags usage, const char* name) {
-  Buffer b(ctx, std::max<size_t>(bytes.size(), 64), usage, MemoryUse::Upload, name);
-  if (!bytes.empty()) b.write(bytes.data(), bytes.size());
-  return b;
-}
 
 // Texels per node and per triangle (RGBA32F, 16 bytes each).
 constexpr uint64_t kNodeTexels = sizeof(gpu::LayoutF::BvhNode) / 16;
@@ -40,46 +35,59 @@ bool useMeshTexels(MeshFetch fetch, const SceneDesc& scene, const DeviceInfo& de
 }
 
 MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery,
-                         bool texels) {
-  PackedMeshes meshes = packMeshes(scene, rayQuery);
-  PackedInstances instances = packInstances(scene, meshes, precision);
-  stats_.triangles = meshes.triangleCount;
+                         bool texels, UploadPath path) {
+  MeshBvhs built = buildMeshBvhs(scene);
+  const MeshLayout& layout = built.layout;
+  PackedInstances instances = packInstances(scene, layout, precision);
+  stats_.triangles = layout.triangleCount;
   stats_.instances = scene.meshInstances.size();
-  stats_.nodes = meshes.nodeCount;
-  stats_.buildMs = meshes.buildMs;
-  stats_.depth = meshes.maxDepth;
-  if (meshes.maxDepth > VKM_BVH_STACK_SIZE || instances.depth > VKM_BVH_STACK_SIZE)
-    fail(ErrorKind::Input, scene.file + ": a mesh BVH is " + std::to_string(std::max(meshes.maxDepth, instances.depth)) +
+  stats_.nodes = layout.nodeCount;
+  stats_.buildMs = layout.buildMs;
+  stats_.depth = layout.maxDepth;
+  if (layout.maxDepth > VKM_BVH_STACK_SIZE || instances.depth > VKM_BVH_STACK_SIZE)
+    fail(ErrorKind::Input, scene.file + ": a mesh BVH is " + std::to_string(std::max(layout.maxDepth, instances.depth)) +
                                " levels deep, more than the traversal stack's " + std::to_string(VKM_BVH_STACK_SIZE));
   if (!scene.meshes.empty() && !ctx.info().bufferDeviceAddress)
     fail(ErrorKind::Device, scene.file + ": meshes need bufferDeviceAddress, which " + ctx.info().name + " lacks");
 
+  // The arrays are written once, by writeMeshArrays, straight into the memory the device reads
+  // (or its staging buffers on a discrete GPU).
+  Stopwatch watch;
   VkBufferUsageFlags addressed = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
   VkBufferUsageFlags buildInput = rayQuery ? VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR : 0;
   VkBufferUsageFlags texelUse = texels ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT : 0;
-  nodes_ = upload(ctx, meshes.nodes, addressed | texelUse, "mesh BVH nodes");
-  triangles_ = upload(ctx, meshes.triangles, addressed | texelUse, "mesh triangles");
+  UploadBatch batch(ctx, path);
+  MeshArrays arrays;
+  arrays.nodes = batch.add(nodes_, layout.nodeBytes(), addressed | texelUse, "mesh BVH nodes");
+  arrays.triangles = batch.add(triangles_, layout.triangleBytes(), addressed | texelUse, "mesh triangles");
+  arrays.infos = batch.add(infos_, layout.infoBytes(), addressed, "mesh triangle infos");
+  arrays.vertices = batch.add(vertices_, layout.vertexBytes(), addressed | buildInput, "mesh vertices");
+  if (rayQuery) arrays.indices = batch.add(indices_, layout.indexBytes(), addressed | buildInput, "mesh indices");
+  writeMeshArrays(scene, built, arrays);
+  // The instances stay host-visible: updateInstances rewrites them in place as they move.
+  auto hostVisible = [&](const Bytes& bytes, const char* name) {
+    Buffer b(ctx, std::max<size_t>(bytes.size(), 64), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, name);
+    if (!bytes.empty()) b.write(bytes.data(), bytes.size());
+    return b;
+  };
+  instances_ = hostVisible(instances.instances, "mesh instances");
+  tlas_ = hostVisible(instances.tlasNodes, "mesh top-level BVH");
+  batch.finish();
+  stats_.writeMs = watch.ms();
   if (texels) {
     nodeTexels_ = BufferView(ctx, nodes_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, VK_WHOLE_SIZE, "mesh BVH node texels");
     triangleTexels_ =
         BufferView(ctx, triangles_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, VK_WHOLE_SIZE, "mesh triangle texels");
   }
-  infos_ = upload(ctx, meshes.infos, addressed, "mesh triangle infos");
-  vertices_ = upload(ctx, meshes.vertices, addressed | buildInput, "mesh vertices");
-  if (rayQuery) indices_ = upload(ctx, meshes.indices, addressed | buildInput, "mesh indices");
-  instances_ = upload(ctx, instances.instances, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "mesh instances");
-  tlas_ = upload(ctx, instances.tlasNodes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "mesh top-level BVH");
   addresses_ = {nodes_.deviceAddress(), triangles_.deviceAddress(), infos_.deviceAddress(), vertices_.deviceAddress()};
   for (const Buffer* b : {&nodes_, &triangles_, &infos_, &vertices_, &indices_, &instances_, &tlas_})
     stats_.gpuBytes += b->size();
   if (rayQuery && !scene.meshInstances.empty()) {
-    rayQuery_ = std::make_unique<RayQueryScene>(ctx, scene, meshes, vertices_, indices_);
+    rayQuery_ = std::make_unique<RayQueryScene>(ctx, scene, layout, vertices_, indices_);
     stats_.accelBuildMs = rayQuery_->buildMs();
     stats_.gpuBytes += rayQuery_->bytes();
   }
-  layout_ = std::move(meshes);
-  for (Bytes* b : {&layout_.nodes, &layout_.triangles, &layout_.infos, &layout_.vertices, &layout_.indices})
-    Bytes().swap(*b);
+  layout_ = std::move(built.layout);
 }
 
 MeshBuffers::~MeshBuffers() = default;

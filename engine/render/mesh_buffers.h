@@ -10,6 +10,7 @@
 #include "render/render_types.h"
 #include "vulkan/compute_program.h"
 #include "vulkan/resources.h"
+#include "vulkan/upload_batch.h"
 
 namespace vkm {
 
@@ -27,6 +28,7 @@ struct MeshStats {
   uint64_t triangles = 0, instances = 0, nodes = 0;
   double buildMs = 0;       // bottom-level BVHs (CPU)
   double accelBuildMs = 0;  // driver-built acceleration structures (ray-query backend)
+  double writeMs = 0;       // the arrays written into device memory (or staging, and copied)
   uint64_t gpuBytes = 0;    // device memory of the mesh buffers
   uint32_t depth = 0;       // deepest bottom-level BVH
 };
@@ -35,7 +37,9 @@ class MeshBuffers {
  public:
   // rayQuery: also build the driver's acceleration structures (VK_KHR_acceleration_structure);
   // texels: views of the nodes and triangles for the texel-fetch traversal (VKM_MESH_TEXELS).
-  MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery, bool texels);
+  // path: how the arrays reach device memory (UploadBatch).
+  MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision precision, bool rayQuery, bool texels,
+              UploadPath path = UploadPath::Auto);
   ~MeshBuffers();
   MeshBuffers(const MeshBuffers&) = delete;
   MeshBuffers& operator=(const MeshBuffers&) = delete;
@@ -50,7 +54,7 @@ class MeshBuffers {
   bool updateInstances(const SceneDesc& scene, Precision precision);
 
  private:
-  PackedMeshes layout_;  // the bottom levels' roots, offsets and bounds (their bytes are on the GPU)
+  MeshLayout layout_;  // the bottom levels' roots, offsets and bounds (their bytes are on the GPU)
   MeshAddresses addresses_;
   MeshStats stats_;
   Buffer nodes_, triangles_, infos_, vertices_, indices_, instances_, tlas_;

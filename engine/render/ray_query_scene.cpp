@@ -24,7 +24,7 @@ VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * 
 
 }  // namespace
 
-RayQueryScene::RayQueryScene(const Context& ctx, const SceneDesc& scene, const PackedMeshes& meshes,
+RayQueryScene::RayQueryScene(const Context& ctx, const SceneDesc& scene, const MeshLayout& meshes,
                              const Buffer& vertices, const Buffer& indices)
     : ctx_(ctx) {
   VkDevice device = ctx.device();
@@ -79,7 +79,7 @@ void RayQueryScene::prepare(LevelBuilds& level, size_t i, VkAccelerationStructur
 }
 
 // Bottom levels: one geometry per mesh, over its slices of the shared vertex and index buffers.
-RayQueryScene::LevelBuilds RayQueryScene::bottomLevels(const SceneDesc& scene, const PackedMeshes& meshes,
+RayQueryScene::LevelBuilds RayQueryScene::bottomLevels(const SceneDesc& scene, const MeshLayout& meshes,
                                                        const Buffer& vertices, const Buffer& indices) {
   size_t meshCount = scene.meshes.size();
   LevelBuilds level(meshCount);
@@ -136,7 +136,7 @@ RayQueryScene::LevelBuilds RayQueryScene::topLevel(const SceneDesc& scene) {
   return level;
 }
 
-void RayQueryScene::buildAll(const SceneDesc& scene, const PackedMeshes& meshes, const Buffer& vertices,
+void RayQueryScene::buildAll(const SceneDesc& scene, const MeshLayout& meshes, const Buffer& vertices,
                              const Buffer& indices, VkDeviceSize scratchAlign) {
   Stopwatch watch;
   LevelBuilds bottom = bottomLevels(scene, meshes, vertices, indices);

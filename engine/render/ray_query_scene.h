@@ -17,7 +17,7 @@ class Context;
 
 class RayQueryScene {
  public:
-  RayQueryScene(const Context& ctx, const SceneDesc& scene, const PackedMeshes& meshes, const Buffer& vertices,
+  RayQueryScene(const Context& ctx, const SceneDesc& scene, const MeshLayout& meshes, const Buffer& vertices,
                 const Buffer& indices);
   ~RayQueryScene();
   RayQueryScene(const RayQueryScene&) = delete;
@@ -36,10 +36,10 @@ class RayQueryScene {
   struct LevelBuilds;
   void prepare(LevelBuilds& level, size_t i, VkAccelerationStructureTypeKHR type, uint32_t primitives, const char* name,
                Structure& into);
-  LevelBuilds bottomLevels(const SceneDesc& scene, const PackedMeshes& meshes, const Buffer& vertices,
+  LevelBuilds bottomLevels(const SceneDesc& scene, const MeshLayout& meshes, const Buffer& vertices,
                            const Buffer& indices);
   LevelBuilds topLevel(const SceneDesc& scene);
-  void buildAll(const SceneDesc& scene, const PackedMeshes& meshes, const Buffer& vertices, const Buffer& indices,
+  void buildAll(const SceneDesc& scene, const MeshLayout& meshes, const Buffer& vertices, const Buffer& indices,
                 VkDeviceSize scratchAlign);
   void release();
 

@@ -6,6 +6,7 @@
 
 #include "core/image.h"
 #include "scene/features.h"
+#include "vulkan/upload_batch.h"
 
 namespace vkm {
 
@@ -47,6 +48,9 @@ struct RenderSettings {
   // faster on lavapipe).
   MeshBackend meshBackend = MeshBackend::Auto;
   MeshFetch meshFetch = MeshFetch::Auto;
+  // How mesh arrays reach device memory: written in place on CPU and integrated devices,
+  // through staging buffers on discrete GPUs (UploadBatch); tests force either.
+  UploadPath meshUploads = UploadPath::Auto;
   // Trace the mesh in packets (a subgroup's 8 lanes, kPacketRays rays each) where the scene and
   // device allow (packetsFit and an 8-lane subgroup with ballot and shuffle: lavapipe), about 2x
   // faster there; false: ray by ray.
@@ -107,6 +111,7 @@ struct SetupStats {
   uint64_t meshTriangles = 0, meshInstances = 0, meshNodes = 0;
   double bvhBuildMs = 0;      // the project's bottom-level BVHs, on the CPU
   double accelBuildMs = 0;    // the driver's acceleration structures (ray-query backend)
+  double meshWriteMs = 0;     // the mesh arrays written into device memory (staged and copied on GPUs)
   uint64_t meshGpuBytes = 0;  // device memory of the mesh data
   std::string meshBackend;    // "bvh" or "rayquery"
   std::string meshFetch;      // the BVH backend's reads: "texels" or "addresses" (empty for rayquery)

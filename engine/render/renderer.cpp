@@ -212,7 +212,7 @@ struct Renderer::Impl {
     setup.pipelineMs = pipelineWatch.ms();
 
     Stopwatch uploadWatch;
-    sceneBuffers = std::make_unique<SceneBuffers>(ctx, local, placed, features, frame);
+    sceneBuffers = std::make_unique<SceneBuffers>(ctx, local, placed, features, frame, settings.meshUploads);
     sceneBuffers->bind(*program);
     if (const MeshStats* m = sceneBuffers->meshStats()) {
       setup.meshTriangles = m->triangles;
@@ -220,6 +220,7 @@ struct Renderer::Impl {
       setup.meshNodes = m->nodes;
       setup.bvhBuildMs = m->buildMs;
       setup.accelBuildMs = m->accelBuildMs;
+      setup.meshWriteMs = m->writeMs;
       setup.meshGpuBytes = m->gpuBytes;
       setup.meshBackend = features.meshRayQuery ? "rayquery" : "bvh";
       setup.meshFetch = features.meshRayQuery ? "" : features.meshTexels ? "texels" : "addresses";

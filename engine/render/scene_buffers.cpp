@@ -62,14 +62,15 @@ std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedSc
 }
 
 SceneBuffers::SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed,
-                           const ShaderPlan& features, FrameSetup frame) {
+                           const ShaderPlan& features, FrameSetup frame, UploadPath meshUploads) {
   Precision precision = features.precision;
   textures_ = std::make_unique<TextureSet>(ctx, scene);
   if (textures_->count() && !ctx.info().nonUniformSampledImages)
     fail(ErrorKind::Device, scene.file + ": image textures need shaderSampledImageArrayNonUniformIndexing, which " +
                                 ctx.info().name + " lacks");
   if (!scene.meshInstances.empty()) {
-    meshes_ = std::make_unique<MeshBuffers>(ctx, scene, precision, features.meshRayQuery, features.meshTexels);
+    meshes_ =
+        std::make_unique<MeshBuffers>(ctx, scene, precision, features.meshRayQuery, features.meshTexels, meshUploads);
   } else {
     noInstances_ = Buffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "no mesh instances");
     noTlas_ = Buffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "no mesh TLAS");

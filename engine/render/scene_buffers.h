@@ -30,9 +30,10 @@ std::vector<uint32_t> sceneSpecialization(const SceneDesc& scene, const PlacedSc
 
 class SceneBuffers {
  public:
-  // features.meshRayQuery: build the driver's acceleration structures for the meshes as well.
+  // features.meshRayQuery: build the driver's acceleration structures for the meshes as well;
+  // meshUploads: how the mesh arrays reach device memory.
   SceneBuffers(const Context& ctx, const SceneDesc& scene, const PlacedScene& placed, const ShaderPlan& features,
-               FrameSetup frame);
+               FrameSetup frame, UploadPath meshUploads = UploadPath::Auto);
   ~SceneBuffers();
   const MeshStats* meshStats() const { return meshes_ ? &meshes_->stats() : nullptr; }
   void bind(const ComputeProgram& program) const;

@@ -409,6 +409,44 @@ TEST_F(MeshTest, TexelAndAddressFetchesRenderTheSameImage) {
   EXPECT_GT(covered, images[0].size() / 3 / 10);  // the meshes are in the picture
 }
 
+// Mesh arrays written straight into mapped device memory (CPU devices) and through staging
+// buffers copied on the queue (discrete GPUs, forced here) render the same image bit for bit,
+// and the staged path really staged (an in-place write cannot stand in for it).
+TEST_F(MeshTest, StagedAndInPlaceUploadsRenderTheSameImage) {
+  SceneDesc scene = loadScene(sourcePath("../scenes/mesh.json"));
+  std::vector<float> images[2];
+  for (int k = 0; k < 2; ++k) {
+    RenderSettings settings;
+    settings.width = 160, settings.height = 90;
+    settings.meshBackend = MeshBackend::Bvh;
+    settings.meshUploads = k == 0 ? UploadPath::InPlace : UploadPath::Staged;
+    Renderer renderer(gpu(), scene, settings);
+    images[k] = renderer.render().rgb;
+  }
+  size_t differ = 0, covered = 0;
+  for (size_t i = 0; i < images[0].size(); ++i) differ += images[0][i] != images[1][i];
+  for (size_t i = 0; i < images[0].size(); i += 3) covered += images[0][i] != images[0][0];
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(covered, images[0].size() / 3 / 10);  // the meshes are in the picture
+
+  UploadBatch batch(gpu(), UploadPath::Staged);
+  ASSERT_TRUE(batch.staged());
+  Buffer target;
+  std::span<std::byte> bytes =
+      batch.add(target, 1000, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, "staged test");
+  EXPECT_NE(static_cast<void*>(bytes.data()), target.mapped()) << "the host writes a staging buffer, not the target";
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = std::byte(i * 7);
+  batch.finish();
+  Buffer readback(gpu(), 1000, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback, "staged test readback");
+  gpu().submitAndWait([&](VkCommandBuffer cmd) {
+    VkBufferCopy region{0, 0, 1000};
+    vkCmdCopyBuffer(cmd, target.handle(), readback.handle(), 1, &region);
+  });
+  readback.invalidate();
+  const auto* read = static_cast<const std::byte*>(readback.mapped());
+  for (size_t i = 0; i < 1000; ++i) ASSERT_EQ(read[i], std::byte(i * 7)) << "byte " << i;
+}
+
 // Secondary rays leave a mesh hit by the mesh's own offset, whatever else the scene holds: an SDF
 // object out of sight (under the ground) leaves every pixel as it was. Mesh ids follow the SDF
 // ids, and a test by id once gave mesh hits the SDF's larger offset (one pixel of the knot read
