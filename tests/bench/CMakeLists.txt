@@ -6,6 +6,10 @@ add_executable(bench_mesh_minimal bench_mesh_minimal.cpp)
 target_link_libraries(bench_mesh_minimal PRIVATE engine CLI11::CLI11 vkmarch_warnings)
 target_compile_definitions(bench_mesh_minimal PRIVATE VKMARCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The meshes for tests/bench/mitsuba_compare.py, written by the tests' Assimp exporter.
+add_executable(export_mesh export_mesh.cpp ../support/mesh_files.cpp)
+target_include_directories(export_mesh PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+target_link_libraries(export_mesh PRIVATE engine assimp::assimp vkmarch_warnings)
 add_executable(bench_bvh_build bench_bvh_build.cpp)
 target_link_libraries(bench_bvh_build PRIVATE engine CLI11::CLI11 vkmarch_warnings)
 
