@@ -70,6 +70,7 @@ class Sweep {
     if (stats.frameMs > 0) frames = std::clamp(uint32_t(2000.0 / stats.frameMs), std::min(3u, frames), frames);
     std::vector<double> dispatch, frame;
     for (uint32_t i = 0; i < frames; ++i) {
+      renderer.recycle(std::move(out));  // the next frame converts into this one's memory
       out = renderer.render(&stats);
       dispatch.push_back(stats.dispatchGpuMs);
       frame.push_back(stats.frameMs);

@@ -167,12 +167,12 @@ SceneBench measureScene(const Context& ctx, const SceneDesc& scene, const Render
   Renderer renderer(ctx, scene, settings);  // compiles, creates the pipeline, uploads, pays the JIT
   b.setupMs = setupWatch.ms();
   Stopwatch firstWatch;
-  renderer.render(&b.last);
+  renderer.recycle(renderer.render(&b.last));  // each frame converts into the last one's memory
   b.firstFrameMs = firstWatch.ms();
-  for (uint32_t i = 1; i < opt.warmup; ++i) renderer.render(&b.last);
+  for (uint32_t i = 1; i < opt.warmup; ++i) renderer.recycle(renderer.render(&b.last));
   std::vector<double> dispatch, whole, mrays;
   for (uint32_t i = 0; i < opt.frames; ++i) {
-    renderer.render(&b.last);
+    renderer.recycle(renderer.render(&b.last));
     dispatch.push_back(b.last.dispatchGpuMs);
     whole.push_back(b.last.frameMs);
     mrays.push_back(double(b.last.rays()) / (b.last.dispatchGpuMs * 1e-3) * 1e-6);

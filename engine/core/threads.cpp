@@ -5,6 +5,9 @@
 #include <string>
 #include <thread>
 
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
 namespace vkm {
 namespace {
 uint32_t gThreads = 0;
@@ -13,6 +16,12 @@ uint32_t gThreads = 0;
 void setThreadCount(uint32_t n) {
   gThreads = n;
   if (n) setenv("LP_NUM_THREADS", std::to_string(n).c_str(), 1);
+}
+
+void inHostThreads(const std::function<void()>& work) {
+  static tbb::task_arena arena(
+      static_cast<int>(std::min<uint32_t>(threadCount(), static_cast<uint32_t>(tbb::info::default_concurrency()))));
+  arena.execute(work);
 }
 
 uint32_t threadCount() {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/threads.h"
 #include "gpu/affine_rows.h"
 #include "gpu/layout.h"
 #include "mesh/triangle_mesh.h"
@@ -27,11 +28,13 @@ using GpuVertex = gpu::LayoutF::MeshVertex;
 F4 f4(glm::vec3 v, uint32_t bits) { return {v.x, v.y, v.z, std::bit_cast<float>(bits)}; }
 F4 f4(glm::vec3 v, float w = 0) { return {v.x, v.y, v.z, w}; }
 
-// Runs body(i) for i in [0, n) in parallel chunks.
+// Runs body(i) for i in [0, n) in parallel chunks, in the host's threads.
 template <typename Body>
 void forEach(size_t n, Body&& body) {
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i < r.end(); ++i) body(i);
+  inHostThreads([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i < r.end(); ++i) body(i);
+    });
   });
 }
 

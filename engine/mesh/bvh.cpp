@@ -78,9 +78,10 @@ Bvh buildBvh(std::span<const Aabb> bounds, const BvhBuildOptions& options) {
   Bvh bvh;
   // No more than the machine runs at once (TBB warns on a bigger arena and ignores the rest).
   threads = std::min<uint32_t>(threads, static_cast<uint32_t>(tbb::info::default_concurrency()));
-  if (threads > 1) {
-    // An arena of the requested size, so `--threads` bounds the build too.
-    tbb::task_arena arena(static_cast<int>(threads));
+  if (threads > 1 && !options.threads) {
+    inHostThreads([&] { bvh = build(bounds, settings, true); });  // --threads bounds the build
+  } else if (threads > 1) {
+    tbb::task_arena arena(static_cast<int>(threads));  // a count of the caller's own
     arena.execute([&] { bvh = build(bounds, settings, true); });
   } else {
     bvh = build(bounds, settings, false);

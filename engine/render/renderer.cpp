@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <future>
-#include <thread>
+#include <functional>
 #include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include "core/error.h"
 #include "core/warning.h"
@@ -52,14 +54,15 @@ uint64_t convertAccumulator(const float* src, float* dst, size_t pixels, float s
     }
     return rays;
   };
-  size_t threads = std::clamp<size_t>(threadCount(), 1, 8);
-  if (pixels < (size_t(1) << 18) || threads == 1) return convert(0, pixels);
-  std::vector<std::future<uint64_t>> parts;
-  size_t chunk = (pixels + threads - 1) / threads;
-  for (size_t t = 1; t < threads; ++t)
-    parts.push_back(std::async(std::launch::async, convert, std::min(pixels, t * chunk), std::min(pixels, (t + 1) * chunk)));
-  uint64_t rays = convert(0, std::min(pixels, chunk));
-  for (auto& part : parts) rays += part.get();
+  if (pixels < (size_t(1) << 16) || threadCount() == 1) return convert(0, pixels);
+  // In the host's TBB threads (none started a frame).
+  uint64_t rays = 0;
+  inHostThreads([&] {
+    rays = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, pixels, 1 << 15), uint64_t(0),
+        [&](const tbb::blocked_range<size_t>& r, uint64_t sum) { return sum + convert(r.begin(), r.end()); },
+        std::plus<uint64_t>());
+  });
   return rays;
 }
 
@@ -67,6 +70,7 @@ uint64_t convertAccumulator(const float* src, float* dst, size_t pixels, float s
 
 struct Renderer::Impl {
   const Context& ctx;
+  std::vector<float> spareRgb;  // a frame's colour memory handed back by recycle()
   SceneDesc scene;
   RenderSettings settings;
   FrameSetup frame;
@@ -450,7 +454,8 @@ struct Renderer::Impl {
 
   RenderedImage cropped(RenderedImage image) const {
     const RenderSettings::Crop& c = settings.crop;
-    return c.active() ? cropImage(image, c.x0, c.y0, c.x1 - c.x0, c.y1 - c.y0) : image;
+    if (c.active()) return cropImage(image, c.x0, c.y0, c.x1 - c.x0, c.y1 - c.y0);
+    return image;  // moved (a conditional expression here copied every frame's pixels)
   }
 
   // Pixel p of `more` (b samples) joins `into` (a samples): means weighted by the samples that hit.
@@ -664,6 +669,9 @@ struct Renderer::Impl {
     image.width = frame.width;
     image.height = frame.height;
     size_t pixels = size_t(frame.width) * frame.height;
+    // The recycled frame's memory where there is one (a resize to its own size writes nothing).
+    image.rgb = std::move(spareRgb);
+    spareRgb = {};
     image.rgb.resize(pixels * 3);
     const auto* src = static_cast<const float*>(result.mapped());
     const float scale = 1.0f / static_cast<float>(accumulated);
@@ -812,6 +820,10 @@ RenderedImage Renderer::render(FrameStats* stats) {
   RenderedImage image = impl_->render(impl_->plan.dispatches, spp, spp, s);
   if (impl_->refiner) impl_->refine(image, s);
   return impl_->cropped(std::move(image));
+}
+
+void Renderer::recycle(RenderedImage&& image) {
+  if (image.rgb.capacity() > impl_->spareRgb.capacity()) impl_->spareRgb = std::move(image.rgb);
 }
 
 RenderedImage Renderer::renderSamples(uint32_t begin, uint32_t end, FrameStats* stats) {

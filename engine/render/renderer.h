@@ -28,6 +28,10 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   RenderedImage render(FrameStats* stats = nullptr);
+  // Hands a frame's pixel memory back for the next frame to reuse: a loop of frames of one size
+  // then neither allocates, faults in nor clears 25 MB a 1080p frame (15 ms on lavapipe's
+  // host), only converts into memory already there.
+  void recycle(RenderedImage&& image);
 
   // Progressive rendering: adds samples [begin, end) of the frame's samples to those already
   // accumulated (begin = 0 starts afresh) and returns the mean of samples [0, end). After the last

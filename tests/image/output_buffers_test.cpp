@@ -48,5 +48,27 @@ TEST_F(OutputBuffersTest, AddressedOutputsEqualBoundOutputs) {
   }
 }
 
+// A frame handed back by recycle() lends the next frame its memory: the same pixels as a frame
+// rendered into fresh memory, in the recycled block, and a recycled frame of another size (a
+// bigger or a smaller one) leaves the next frame whole.
+TEST_F(OutputBuffersTest, RecycledFramesGiveTheSamePixels) {
+  SceneDesc scene = shipped("spheres.json", 96, 54);
+  Renderer renderer(gpu(), scene, RenderSettings{});
+  RenderedImage fresh = renderer.render();
+  RenderedImage first = renderer.render();
+  const float* block = first.rgb.data();
+  renderer.recycle(std::move(first));
+  RenderedImage second = renderer.render();
+  EXPECT_EQ(second.rgb.data(), block) << "the recycled memory was not reused";
+  EXPECT_EQ(second.rgb, fresh.rgb);
+  for (uint32_t w : {192u, 32u}) {
+    RenderedImage other;
+    other.rgb.assign(size_t(w) * w * 3, 7.0f);  // stale values where the frame has no pixel of its own
+    renderer.recycle(std::move(other));
+    RenderedImage next = renderer.render();
+    EXPECT_EQ(next.rgb, fresh.rgb) << "after recycling a frame of " << w << " x " << w;
+  }
+}
+
 }  // namespace
 }  // namespace vkm::test
