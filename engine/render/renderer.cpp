@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <future>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -158,6 +159,30 @@ struct Renderer::Impl {
   uint64_t accumulatorBytes() const { return uint64_t(frame.width) * frame.height * 4 * sizeof(float); }
   uint64_t aovBytes() const { return 3 * accumulatorBytes(); }  // three vec4 a pixel (scene/aov.glsl)
 
+  // Compiles the render shader (or takes it from the caches) and creates its pipeline; checks its
+  // workgroup against the dispatch grid.
+  void makeProgram() {
+    CompiledShader shader = compileShader(
+        {features.meshPackets ? "render_packets.comp" : "render.comp", features.defines(), features.sdfCode});
+    setup.compileMs = shader.compileMs;
+    setup.spirvSource = shaderOriginName(shader.origin);
+    Stopwatch pipelineWatch;
+    std::vector<BindingSpec> bindings = renderBindings(features);
+    program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
+                                               static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
+                                               specialization, "render");
+    // The dispatch grid (blockGrid) counts 8 x 8 pixel blocks, one a workgroup: the packet shader's
+    // invocations shade a column of VKM_PACKET_RAYS pixels each.
+    std::array<uint32_t, 3> workgroup = program->interface().workgroupSize;
+    uint32_t pixelsPerInvocation = features.meshPackets ? kPacketRays : 1u;
+    if (workgroup[0] != VKM_WORKGROUP_X || workgroup[1] * pixelsPerInvocation != VKM_WORKGROUP_Y || workgroup[2] != 1)
+      fail(ErrorKind::Internal, "render: the shader's workgroup is " + std::to_string(workgroup[0]) + " x " +
+                                    std::to_string(workgroup[1]) + " x " + std::to_string(workgroup[2]) +
+                                    " invocations; the dispatch grid is of " + std::to_string(VKM_WORKGROUP_X) + " x " +
+                                    std::to_string(VKM_WORKGROUP_Y) + " pixel blocks");
+    setup.pipelineMs = pipelineWatch.ms();
+  }
+
   void build() {
     SceneDesc local = cameraRelative(scene, origin);
     PlacedScene placed = placeScene(local);
@@ -194,30 +219,17 @@ struct Renderer::Impl {
       warn(ctx.info().driverInfo + " ends shader loops after " + std::to_string(cap) + " iterations; rendering " +
            std::to_string(plan.samplesPerPass) + " sample(s) per pass in " + std::to_string(plan.passes) + " passes");
 
-    CompiledShader shader = compileShader(
-        {features.meshPackets ? "render_packets.comp" : "render.comp", features.defines(), features.sdfCode});
-    setup.compileMs = shader.compileMs;
-    setup.spirvSource = shaderOriginName(shader.origin);
-    Stopwatch pipelineWatch;
-    bool bound = features.outputsBound(), countSteps = features.countsSdfSteps();
-    std::vector<BindingSpec> bindings = renderBindings(features);
-    program = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings,
-                                               static_cast<uint32_t>(sizeof(gpu::LayoutF::DispatchParams)),
-                                               specialization, "render");
-    // The dispatch grid (blockGrid) counts 8 x 8 pixel blocks, one a workgroup: the packet shader's
-    // invocations shade a column of VKM_PACKET_RAYS pixels each.
-    std::array<uint32_t, 3> workgroup = program->interface().workgroupSize;
-    uint32_t pixelsPerInvocation = features.meshPackets ? kPacketRays : 1u;
-    if (workgroup[0] != VKM_WORKGROUP_X || workgroup[1] * pixelsPerInvocation != VKM_WORKGROUP_Y || workgroup[2] != 1)
-      fail(ErrorKind::Internal, "render: the shader's workgroup is " + std::to_string(workgroup[0]) + " x " +
-                                    std::to_string(workgroup[1]) + " x " + std::to_string(workgroup[2]) +
-                                    " invocations; the dispatch grid is of " + std::to_string(VKM_WORKGROUP_X) + " x " +
-                                    std::to_string(VKM_WORKGROUP_Y) + " pixel blocks");
-    setup.pipelineMs = pipelineWatch.ms();
-
+    // The shader and its pipeline are made on a thread of their own while this one builds and
+    // uploads the scene's buffers (BVHs, textures): neither needs the other until the bind. The
+    // future joins the thread on every way out, an exception in either included.
+    auto pipelineTask = std::async(std::launch::async, [this] { makeProgram(); });
     Stopwatch uploadWatch;
     sceneBuffers = std::make_unique<SceneBuffers>(ctx, local, placed, features, frame, settings.meshUploads);
+    double sceneBuffersMs = uploadWatch.ms();
+    pipelineTask.get();
+    uploadWatch.restart();
     sceneBuffers->bind(*program);
+    bool bound = features.outputsBound(), countSteps = features.countsSdfSteps();
     if (const MeshStats* m = sceneBuffers->meshStats()) {
       setup.meshTriangles = m->triangles;
       setup.meshInstances = m->instances;
@@ -268,7 +280,7 @@ struct Renderer::Impl {
     // CPU devices and unified memory: read the accumulator in place; otherwise copy it out.
     if (!accumulator.mapped())
       readback = Buffer(ctx, imageBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback, "readback");
-    setup.uploadMs = uploadWatch.ms();
+    setup.uploadMs = sceneBuffersMs + uploadWatch.ms();  // not the wait for the pipeline
 
     if (ctx.info().timestamps) timestamps = TimestampPool(ctx, 2 * static_cast<uint32_t>(plan.dispatches.size()));
     VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};

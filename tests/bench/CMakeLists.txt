@@ -10,6 +10,8 @@ target_compile_definitions(bench_mesh_minimal PRIVATE VKMARCH_SOURCE_DIR="${PROJ
 add_executable(export_mesh export_mesh.cpp ../support/mesh_files.cpp)
 target_include_directories(export_mesh PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_link_libraries(export_mesh PRIVATE engine assimp::assimp vkmarch_warnings)
+add_executable(bench_chart bench_chart.cpp)  # tests/bench/peers.py's bar chart
+target_link_libraries(bench_chart PRIVATE nlohmann_json::nlohmann_json PkgConfig::PLPLOT vkmarch_warnings)
 add_executable(bench_bvh_build bench_bvh_build.cpp)
 target_link_libraries(bench_bvh_build PRIVATE engine CLI11::CLI11 vkmarch_warnings)
 
