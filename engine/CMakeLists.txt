@@ -84,6 +84,7 @@ add_library(vkmarch_cli STATIC
   cli/number_checks.cpp
   cli/device_option.cpp
   cli/shard_option.cpp
+  cli/set_option.cpp
   cli/stats_json.cpp
   cli/render_command.cpp
   cli/bench_command.cpp

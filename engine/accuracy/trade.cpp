@@ -162,7 +162,7 @@ TradeResult runTrade(const Context& ctx, const SceneDesc& scene, const std::stri
     if (options.knobs.empty() ? k.usedBy(scene) : asked) knobs.push_back(&k);
   }
   for (const std::string& name : options.knobs)
-    if (!findKnob(name)) fail(ErrorKind::Input, "--knobs: unknown knob '" + name + "'");
+    if (!findKnob(name)) fail(ErrorKind::Input, "unknown knob '" + name + "'");
 
   // The reference, from the cache when the same scene, size and shaders made one before.
   std::string key = referenceKey(sceneText, options, result.width, result.height);

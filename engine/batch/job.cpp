@@ -10,6 +10,7 @@
 
 #include "batch/keyframes.h"
 #include "core/error.h"
+#include "io/image_writer.h"
 #include "io/aov_output.h"
 #include "core/text.h"
 #include "io/atomic_file.h"
@@ -82,11 +83,9 @@ void applyFrameSettings(const JsonObject& o, FrameTask& task) {
     }
   }
   if (o.has("alpha")) task.alpha = o.boolean("alpha");
-  if (task.alpha) {
-    std::string ext = lowerExtension(task.output);
-    if (!task.output.empty() && ext != ".exr" && ext != ".png")
-      o.fail("alpha", task.output + ": '" + ext + "' files have no alpha channel (use .exr or .png)");
-  }
+  if (!task.output.empty())
+    if (auto problem = imageFormatProblem(task.output, ImageFormat{.alpha = task.alpha}))
+      o.fail(problem->field, task.output + ": " + problem->reason);
 }
 
 // width, height, samples overrides shared by renders and animations.

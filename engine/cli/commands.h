@@ -11,7 +11,7 @@
 #include "render/render_types.h"
 #include "scene/features.h"
 #include "scene/scene_desc.h"
-#include "scene/scene_overrides.h"
+#include "cli/set_option.h"
 #include "vulkan/context.h"
 
 namespace vkm::cli {
@@ -65,7 +65,7 @@ struct CommonOptions {
   bool frame = false;             // --frame: the camera moved to see the whole scene
 
   void add(CLI::App& app);
-  SceneOverrides sceneOverrides() const { return parseOverrides(sets); }
+  SceneOverrides sceneOverrides() const { return overridesFromCommandLine(sets); }
   // Applies the cache options too: call it before creating the Context.
   ContextOptions contextOptions() const;
   RenderSettings renderSettings() const;

@@ -38,7 +38,7 @@ Command addPreviewCommand(CLI::App& app) {
     cache->apply();
     setThreadCount(*threads);
     PreviewOptions options = *opt;
-    options.overrides = parseOverrides(*sets);
+    options.overrides = overridesFromCommandLine(*sets);
     if (options.preset.size() == 1) {  // a key, 1-4
       options.quality = options.preset[0] - '0';
       options.preset.clear();

@@ -62,8 +62,7 @@ ImageMetadata renderMetadata(const RenderOptions& opt, const SceneOverrides& ove
             {"vkmarch:driver", ctx.info().driverInfo}};
   if (!opt.reproducible) m.text.push_back({"vkmarch:render_ms", num(std::round(renderMs * 10) / 10)});
   if (opt.format.exposure != 0) m.text.push_back({"vkmarch:exposure", num(opt.format.exposure) + " stops"});
-  std::string edits = overridesText(overrides);
-  if (!edits.empty()) m.text.push_back({"vkmarch:set", edits.substr(0, edits.size() - 1)});
+  if (!overrides.empty()) m.text.push_back({"vkmarch:set", overridesAsArguments(overrides)});
   const CameraDesc& c = scene.camera;
   glm::dmat4 view = glm::lookAt(c.position, c.lookAt, c.up);
   double aspect = double(renderer.width()) / double(renderer.height());
@@ -92,7 +91,7 @@ bool isExr(const std::string& path) { return lowerExtension(path) == ".exr"; }
 std::vector<AovKind> aovKinds(const RenderOptions& opt) {
   std::vector<AovKind> kinds;
   for (const std::string& name : opt.aov) {
-    AovKind k = aovKind(name);
+    AovKind k = aovKind(name);  // CLI11 has checked the name
     if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
   }
   return kinds;
@@ -113,7 +112,9 @@ std::vector<std::pair<AovKind, std::string>> aovFiles(const RenderOptions& opt) 
 // file is written twice, and no input is overwritten.
 void checkRenderOutputs(const RenderOptions& opt, bool steps) {
   checkOutputPath(opt.output);
-  checkImageFormat(opt.output, opt.format);
+  if (auto problem = imageFormatProblem(opt.output, opt.format))  // named by its option
+    fail(ErrorKind::Input, opt.output + ": --" + problem->field + (problem->field == "bits" ? " " + problem->value : "") +
+                               ": " + problem->reason);
   if (!opt.stats.empty() && opt.stats != "-") checkStatsPath(opt.stats);
   if (!opt.aovOutput.empty() && !steps) fail(ErrorKind::Input, "--aov-output: names the steps image; add --aov steps");
   for (const auto& [kind, path] : aovFiles(opt)) checkOutputPath(path);

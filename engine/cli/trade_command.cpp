@@ -67,7 +67,7 @@ std::vector<std::string> splitList(const std::string& text) {
 
 int runTradeCommand(const TradeCliOptions& opt) {
   if (!opt.replot.empty()) return replot(opt.replot);
-  SceneOverrides overrides = parseOverrides(opt.sets);
+  SceneOverrides overrides = overridesFromCommandLine(opt.sets);
   SceneDesc scene = loadSceneOrDefault(opt.scene, overrides);
   std::string identity = sceneIdentity(opt.scene, overrides);
   TradeOptions options;
@@ -75,6 +75,8 @@ int runTradeCommand(const TradeCliOptions& opt) {
   options.referenceSpp = opt.referenceSpp;
   options.metric = opt.metric;
   options.knobs = splitList(opt.knobs);
+  for (const std::string& name : options.knobs)
+    if (!findKnob(name)) fail(ErrorKind::Input, "--knobs: unknown knob '" + name + "'");
   options.combinations = !opt.noCombinations;
   parseTradeSize(opt.size, scene, options.width, options.height);
   options.log = [](const std::string& line) {

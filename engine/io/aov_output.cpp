@@ -58,7 +58,7 @@ AovKind aovKind(const std::string& name) {
   if (it == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    fail(ErrorKind::Input, "--aov: unknown output '" + name + "' (one of " + list + ")");
+    fail(ErrorKind::Input, "unknown auxiliary output '" + name + "' (one of " + list + ")");
   }
   return AovKind(it - names.begin());
 }

@@ -107,18 +107,26 @@ ImageEncoding checkOutputPath(const std::string& path) {
   return encoding;
 }
 
-void checkImageFormat(const std::string& path, const ImageFormat& format) {
+std::optional<ImageFormatProblem> imageFormatProblem(const std::string& path, const ImageFormat& format) {
   std::string ext = lowerExtension(path);
   if (format.alpha && ext != ".exr" && ext != ".png")
-    fail(ErrorKind::Input, path + ": --alpha: '" + ext + "' files have no alpha channel (use .exr or .png)");
+    return ImageFormatProblem{"alpha", "true", "'" + ext + "' files have no alpha channel (use .exr or .png)"};
   if (format.half && ext != ".exr")
-    fail(ErrorKind::Input, path + ": --half: only .exr stores half floats (" + ext + " is written as " +
-                               (ext == ".hdr" ? "RGBE" : ext == ".pfm" ? "32-bit float" : "integers") + ")");
-  if (format.bits != 8 && format.bits != 16) fail(ErrorKind::Input, "--bits: must be 8 or 16");
+    return ImageFormatProblem{"half", "true", "only .exr stores half floats (" + ext + " is written as " +
+                                                  (ext == ".hdr" ? "RGBE" : ext == ".pfm" ? "32-bit float" : "integers") +
+                                                  ")"};
+  if (format.bits != 8 && format.bits != 16)
+    return ImageFormatProblem{"bits", std::to_string(format.bits), "must be 8 or 16"};
   if (format.bits == 16 && ext != ".png")
-    fail(ErrorKind::Input, path + ": --bits 16: only .png stores 16-bit integers (use .exr for more than 8 bits of " + ext + ")");
+    return ImageFormatProblem{"bits", "16", "only .png stores 16-bit integers (use .exr for more than 8 bits of " + ext + ")"};
   if (!std::isfinite(format.exposure) || std::abs(format.exposure) > 100)
-    fail(ErrorKind::Input, "--exposure: must be a number of stops from -100 to 100");
+    return ImageFormatProblem{"exposure", formatNumber(format.exposure), "must be a number of stops from -100 to 100"};
+  return std::nullopt;
+}
+
+void checkImageFormat(const std::string& path, const ImageFormat& format) {
+  if (auto problem = imageFormatProblem(path, format))
+    fail(ErrorKind::Input, path + ": " + problem->field + ": " + problem->reason);
 }
 
 void writeImage(const std::string& path, const RenderedImage& image, const ImageMetadata& metadata,
@@ -128,7 +136,7 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
   std::string ext = lowerExtension(path);
   if (!layers.empty() && ext != ".exr") fail(ErrorKind::Internal, path + ": only EXR files hold layers");
   const size_t pixels = size_t(image.width) * image.height;
-  if (format.alpha && image.aovs.alpha.size() != pixels) fail(ErrorKind::Internal, path + ": no coverage for --alpha");
+  if (format.alpha && image.aovs.alpha.size() != pixels) fail(ErrorKind::Internal, path + ": alpha: no coverage to write");
   const float gain = float(std::exp2(format.exposure));
   const int colour = format.alpha ? 4 : 3;
   std::vector<float> rgba(pixels * size_t(colour));

@@ -38,8 +38,16 @@ struct ImageLayer {
 ImageEncoding checkOutputPath(const std::string& path);
 // The same without the folder checks (for outputs whose folders are yet to be made).
 ImageEncoding checkOutputFormat(const std::string& path);
-// Whether the path's format can store `format` (alpha: EXR and PNG; half: EXR; 16 bits: PNG);
-// throws Error(Input) naming the option otherwise.
+// What keeps the path's format from storing `format` (alpha: EXR and PNG; half: EXR; 16 bits:
+// PNG; exposure within +-100 stops): the ImageFormat field, its value and why. Callers name the
+// field in their own terms (a command-line option, a job file's JSON path).
+struct ImageFormatProblem {
+  std::string field;  // alpha, half, bits or exposure
+  std::string value;  // the field's value as written, for a message
+  std::string reason;
+};
+std::optional<ImageFormatProblem> imageFormatProblem(const std::string& path, const ImageFormat& format);
+// Throws Error(Input) "PATH: FIELD: REASON" for a problem.
 void checkImageFormat(const std::string& path, const ImageFormat& format);
 
 // What an image says about how it was made: name/value text (EXR string attributes, PNG text

@@ -81,7 +81,7 @@ void checkVideoOutput(const std::string& path) {
     fail(ErrorKind::Input, path + ": a video is written as .mp4, .mov or .mkv (H.264), not '" + ext + "'");
   checkWritablePath(path);
   if (findFfmpeg().empty())
-    fail(ErrorKind::Input, path + ": --video needs the ffmpeg program on PATH (Debian: apt install ffmpeg)");
+    fail(ErrorKind::Input, path + ": writing video needs the ffmpeg program on PATH (Debian: apt install ffmpeg)");
 }
 
 void writeVideo(const std::string& path, const std::vector<std::string>& frames, double fps) {

@@ -147,7 +147,7 @@ struct Renderer::Impl {
                                   info.name + " allocates at once (" + mib(info.maxMemoryAllocationSize) + ")");
     if (settings.aovs && info.maxMemoryAllocationSize && aovBytes() > info.maxMemoryAllocationSize)
       fail(ErrorKind::Device, scene.file + ": image " + image + " needs " + mib(aovBytes()) +
-                                  " for its auxiliary outputs (--aov, --alpha), more than " + info.name +
+                                  " for its auxiliary outputs (AOVs and alpha), more than " + info.name +
                                   " allocates at once (" + mib(info.maxMemoryAllocationSize) + ")");
     if (std::max(bytes, settings.aovs ? aovBytes() : 0) > info.maxStorageBufferRange && !info.bufferDeviceAddress)
       fail(ErrorKind::Device, scene.file + ": image " + image + " needs a " + mib(bytes) + " accumulator; " + info.name +
@@ -737,9 +737,9 @@ Renderer::Renderer(const Context& ctx, const SceneDesc& scene, const RenderSetti
   }
   const RenderSettings::Crop& c = settings.crop;
   if (c.active()) {
-    if (settings.views > 1) fail(ErrorKind::Input, "--crop: not with multi-view rendering");
+    if (settings.views > 1) fail(ErrorKind::Input, "crop: not with multi-view rendering");
     if (!(c.x0 < c.x1 && c.y0 < c.y1 && c.x1 <= m.frame.width && c.y1 <= m.frame.height))
-      fail(ErrorKind::Input, scene.file + ": --crop " + std::to_string(c.x0) + "," + std::to_string(c.y0) + "," +
+      fail(ErrorKind::Input, scene.file + ": crop " + std::to_string(c.x0) + "," + std::to_string(c.y0) + "," +
                                  std::to_string(c.x1) + "," + std::to_string(c.y1) + ": must be x0,y0,x1,y1 with x0 < x1 <= " +
                                  std::to_string(m.frame.width) + " and y0 < y1 <= " + std::to_string(m.frame.height) +
                                  " (the image's size; x1 and y1 exclusive)");

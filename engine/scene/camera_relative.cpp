@@ -66,7 +66,7 @@ FloatRange checkFloatRange(const SceneDesc& scene) {
     if (out.error.empty() && largest * scale > squarable)
       out.error = scene.file + ": " + p.where + ": a size of " + formatNumber(largest * scale) +
                   " is beyond what float can square (" + formatNumber(squarable) +
-                  "); render this scene with --precision double";
+                  "); render this scene in double precision";
     if (p.kind != PrimitiveKind::Plane)
       consider(p.where, glm::dvec3(p.worldFromObject * glm::dvec4(p.center, 1.0)), size * scale);
   }
@@ -77,7 +77,7 @@ FloatRange checkFloatRange(const SceneDesc& scene) {
   if (worstRatio > 8388608.0)
     out.warning = scene.file + ": " + worstWhere + " lies " + formatNumber(worstDistance) + " from the camera, " +
                   formatNumber(worstRatio) +
-                  " times its own size: beyond 2^23 float cannot resolve it at that distance; use --precision double";
+                  " times its own size: beyond 2^23 float cannot resolve it at that distance; render it in double precision";
   return out;
 }
 

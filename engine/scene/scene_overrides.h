@@ -1,9 +1,7 @@
 #pragma once
-// `--set /json/pointer=value`: edits of a scene's JSON before it is read, as Mitsuba's -D edits
-// its parameters, but of any field. The value is JSON (a number, an array, true, "text"); text that
-// is not JSON is taken as a string, so `--set /objects/0/material=glass` needs no quotes. Every
-// edit is applied before validation, so a misspelt field is refused as in a file, with its
-// pointer and the nearest valid name.
+// Edits of a scene's JSON before it is read (the command line's --set, a batch job's "set"), as
+// Mitsuba's -D edits its parameters, but of any field. Every edit is applied before validation,
+// so a misspelt field is refused as in a file, with its pointer and the nearest valid name.
 #include <string>
 #include <vector>
 
@@ -17,13 +15,11 @@ struct SceneOverride {
 };
 using SceneOverrides = std::vector<SceneOverride>;
 
-// Parses "POINTER=VALUE" arguments; a malformed one is an Error(Input) naming it.
-SceneOverrides parseOverrides(const std::vector<std::string>& arguments);
 // Sets each pointer's value in `root`, in order. The parent of every pointer must exist (an object
 // gains the key, an array the index: one of its elements, or its size to append); otherwise an
 // Error(Input) names the file, the pointer and the part that is missing.
 void applyOverrides(Json& root, const SceneOverrides& overrides, const std::string& file);
-// The overrides as text, for identities of cached results ("" when there are none).
+// The overrides as text, POINTER=VALUE a line, for identities of cached results ("" when none).
 std::string overridesText(const SceneOverrides& overrides);
 
 }  // namespace vkm

@@ -68,11 +68,11 @@ TEST_F(SceneOverridesTest, BadEditsAreOneLineNamingTheEdit) {
   // Edits are validated as the file is: a misspelt field gets the nearest name, a wrong type says so.
   expectFailure("render " + s + " --set /camera/fvo=20", "a.json: /camera/fvo: unknown field; did you mean 'fov'?");
   expectFailure("render " + s + " --set /camera/fov=wide", "a.json: /camera/fov: expected a number, got a string");
-  expectFailure("render " + s + " --set /camra/fov=20", "a.json: /camra/fov: --set: /camra is not in the scene");
-  expectFailure("render " + s + " --set /objects/5/radius=1", "a.json: /objects/5/radius: --set: /objects/5 is not in the scene");
-  expectFailure("render " + s + " --set /objects/9=1", "a.json: /objects/9: --set: index 9 is past the end of /objects (2 elements");
-  expectFailure("render " + s + " --set /objects/x=1", "a.json: /objects/x: --set: 'x' is not an index of the array /objects");
-  expectFailure("render " + s + " --set /camera/fov/x=1", "a.json: /camera/fov/x: --set: /camera/fov is a number, not an object or array");
+  expectFailure("render " + s + " --set /camra/fov=20", "a.json: /camra/fov: scene edit: /camra is not in the scene");
+  expectFailure("render " + s + " --set /objects/5/radius=1", "a.json: /objects/5/radius: scene edit: /objects/5 is not in the scene");
+  expectFailure("render " + s + " --set /objects/9=1", "a.json: /objects/9: scene edit: index 9 is past the end of /objects (2 elements");
+  expectFailure("render " + s + " --set /objects/x=1", "a.json: /objects/x: scene edit: 'x' is not an index of the array /objects");
+  expectFailure("render " + s + " --set /camera/fov/x=1", "a.json: /camera/fov/x: scene edit: /camera/fov is a number, not an object or array");
   // The built-in default scene takes edits too.
   expectFailure("render --set /camera/fvo=20", "<built-in default scene>: /camera/fvo: unknown field");
 }

@@ -259,8 +259,8 @@ TEST_F(ImageOutputsTest, CropIsTheRegionOfTheWholeRender) {
         ASSERT_EQ(c->at(ch, x - x0, y - y0), w->at(ch, x, y)) << ch << " at " << x << ", " << y;
   fs::remove(whole);
   fs::remove(part);
-  expectFailure("render " + s + " --crop 0,0,49,10", "--crop 0,0,49,10: must be x0,y0,x1,y1 with x0 < x1 <= 48");
-  expectFailure("render " + s + " --crop 5,5,5,10", "--crop 5,5,5,10: must be x0,y0,x1,y1");
+  expectFailure("render " + s + " --crop 0,0,49,10", "crop 0,0,49,10: must be x0,y0,x1,y1 with x0 < x1 <= 48");
+  expectFailure("render " + s + " --crop 5,5,5,10", "crop 5,5,5,10: must be x0,y0,x1,y1");
   expectFailure("render " + s + " --crop 1,2,3", "--crop: At least 4 required but received 3");
 }
 
