@@ -292,6 +292,53 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
   }
 }
 
+// A render's frames into job.frames: one, or one a variant (each variant's fields over the
+// render's).
+void expandRender(const JsonObject& r, const std::string& label, JobDesc& job, std::map<std::string, SceneDesc>& scenes) {
+  std::string scenePath = resolve(job.file, r.string("scene"));
+  SceneOverrides edits = sceneEdits(r);
+  // One frame, or one a variant: each variant's fields over the render's.
+  std::vector<std::optional<JsonObject>> variants{std::nullopt};
+  std::string output = r.string("output");
+  if (r.has("variants")) {
+    const Json& list = arrayField(r, "variants");
+    if (output.find("{variant}") == std::string::npos)
+      r.fail("output", "a render with variants needs {variant} in its output, e.g. out_{variant}.png");
+    variants.clear();
+    for (size_t v = 0; v < list.size(); ++v)
+      variants.emplace_back(JsonObject(list[v], r.pointer("variants") + "/" + std::to_string(v), job.file,
+                                       {"name", "width", "height", "samples", "camera", "set", "quality",
+                                        "precision", "aov", "alpha"}));
+  }
+  for (const std::optional<JsonObject>& v : variants) {
+    std::string name, path = output;
+    SceneOverrides all = edits;
+    if (v) {
+      name = v->string("name");
+      if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
+                              std::string::npos)
+        v->fail("name", "expected letters, digits, '_', '-' or '.', got '" + name + "'");
+      for (size_t at = path.find("{variant}"); at != std::string::npos; at = path.find("{variant}", at + name.size()))
+        path.replace(at, 9, name);
+      SceneOverrides mine = sceneEdits(*v);
+      all.insert(all.end(), mine.begin(), mine.end());
+    }
+    FrameTask task{static_cast<uint32_t>(job.frames.size()), resolve(job.file, path),
+                   v ? label + " variant " + name : label, scenePath, sceneFile(scenes, scenePath, all)};
+    applyImageOverrides(r, task.scene);
+    if (r.has("camera"))
+      task.scene.camera = parseCameraFields(r.object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
+    applyFrameSettings(r, task);
+    if (v) {
+      applyImageOverrides(*v, task.scene);
+      if (v->has("camera"))
+        task.scene.camera = parseCameraFields(v->object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
+      applyFrameSettings(*v, task);
+    }
+    job.frames.push_back(std::move(task));
+  }
+}
+
 }  // namespace
 
 std::string formatFramePath(const std::string& pattern, int64_t frame, const std::string& file, const std::string& where) {
@@ -324,48 +371,7 @@ JobDesc jobFromJson(const Json& json, const std::string& file) {
       JsonObject r(renders[i], label, job.file,
                    {"scene", "output", "width", "height", "samples", "camera", "set", "quality", "precision", "aov",
                     "alpha", "variants"});
-      std::string scenePath = resolve(job.file, r.string("scene"));
-      SceneOverrides edits = sceneEdits(r);
-      // One frame, or one a variant: each variant's fields over the render's.
-      std::vector<std::optional<JsonObject>> variants{std::nullopt};
-      std::string output = r.string("output");
-      if (r.has("variants")) {
-        const Json& list = arrayField(r, "variants");
-        if (output.find("{variant}") == std::string::npos)
-          r.fail("output", "a render with variants needs {variant} in its output, e.g. out_{variant}.png");
-        variants.clear();
-        for (size_t v = 0; v < list.size(); ++v)
-          variants.emplace_back(JsonObject(list[v], r.pointer("variants") + "/" + std::to_string(v), job.file,
-                                           {"name", "width", "height", "samples", "camera", "set", "quality",
-                                            "precision", "aov", "alpha"}));
-      }
-      for (const std::optional<JsonObject>& v : variants) {
-        std::string name, path = output;
-        SceneOverrides all = edits;
-        if (v) {
-          name = v->string("name");
-          if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
-                                  std::string::npos)
-            v->fail("name", "expected letters, digits, '_', '-' or '.', got '" + name + "'");
-          for (size_t at = path.find("{variant}"); at != std::string::npos; at = path.find("{variant}", at + name.size()))
-            path.replace(at, 9, name);
-          SceneOverrides mine = sceneEdits(*v);
-          all.insert(all.end(), mine.begin(), mine.end());
-        }
-        FrameTask task{static_cast<uint32_t>(job.frames.size()), resolve(job.file, path),
-                       v ? label + " variant " + name : label, scenePath, sceneFile(scenes, scenePath, all)};
-        applyImageOverrides(r, task.scene);
-        if (r.has("camera"))
-          task.scene.camera = parseCameraFields(r.object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
-        applyFrameSettings(r, task);
-        if (v) {
-          applyImageOverrides(*v, task.scene);
-          if (v->has("camera"))
-            task.scene.camera = parseCameraFields(v->object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
-          applyFrameSettings(*v, task);
-        }
-        job.frames.push_back(std::move(task));
-      }
+      expandRender(r, label, job, scenes);
     }
   }
   if (root.has("animations")) {

@@ -65,6 +65,7 @@ struct CommonOptions {
   bool frame = false;             // --frame: the camera moved to see the whole scene
 
   void add(CLI::App& app);
+
   SceneOverrides sceneOverrides() const { return overridesFromCommandLine(sets); }
   // Applies the cache options too: call it before creating the Context.
   ContextOptions contextOptions() const;
@@ -72,6 +73,14 @@ struct CommonOptions {
   // Applies the quality knobs that live in the scene (Warn grids, secondary-ray limits).
   void applyTo(SceneDesc& scene) const;
   Precision precisionValue() const;
+
+ private:
+  // add's groups of options.
+  void addSamplingOptions(CLI::App& app);
+  void addShaderOptions(CLI::App& app);
+  void addImageOptions(CLI::App& app);
+  void addSdfOptions(CLI::App& app);
+  void addMeshOptions(CLI::App& app);
 };
 
 // Registers a subcommand; the returned function runs it and gives the exit status.

@@ -62,6 +62,21 @@ void CommonOptions::add(CLI::App& app) {
   app.add_flag("--frame", frame,
                "move the camera along its view direction to look at the whole scene (its objects' bounds; planes "
                "are unbounded), keeping its up and field of view");
+  addSamplingOptions(app);
+  addShaderOptions(app);
+  addImageOptions(app);
+  addSdfOptions(app);
+  addMeshOptions(app);
+  app.add_option("--precision", precision, "shader arithmetic: float (default), or double (the reference)")
+      ->check(CLI::IsMember({"float", "double"}));
+  app.add_option("--quality", quality,
+                 "knob preset: draft, preview, final (the scene's own settings) or reference (double, 256 spp, "
+                 "depth 15, every ray, a seed of its own); explicit knobs apply after it")
+      ->check(CLI::IsMember({"draft", "preview", "final", "reference"}));
+}
+
+// Light culling, seeds, the sample pattern and adaptive antialiasing.
+void CommonOptions::addSamplingOptions(CLI::App& app) {
   app.add_option("--light-cutoff", lightCutoff,
                  "light culling: a point, spot or Warn light sample weaker than this (attenuated, max rgb) is "
                  "skipped with its shadow ray (0: never)")
@@ -77,6 +92,10 @@ void CommonOptions::add(CLI::App& app) {
       ->check(finiteRange(0.0, 1.0));
   app.add_option("--aa-samples", aaSamples, "adaptive antialiasing: extra samples of a refined pixel")
       ->check(CLI::Range(1u, 65536u));
+}
+
+// Which shader is built: specialized or über, knobs as constants or run-time values.
+void CommonOptions::addShaderOptions(CLI::App& app) {
   app.add_option("--shader", shader,
                  "specialized (only what the scene uses: fastest frames) or uber (every analytic, light and material "
                  "feature, counts at run time: one pipeline for all such scenes, one JIT)")
@@ -85,6 +104,10 @@ void CommonOptions::add(CLI::App& app) {
   app.add_flag("--constant-knobs", constantKnobs,
                "compile spp, max depth and SDF steps in as specialization constants (each value a new pipeline; "
                "for measuring what run-time knobs cost)");
+}
+
+// The device, the image's size and samples, tiles, Warn lights and secondary rays.
+void CommonOptions::addImageOptions(CLI::App& app) {
   addDeviceOption(app, device, "auto (prefer a GPU), cpu (lavapipe), or a device index from `vkmarch devices`");
   app.add_option("--width", width, "image width in pixels (overrides the scene)")->check(CLI::Range(1u, 32768u));
   app.add_option("--height", height, "image height in pixels (overrides the scene)")->check(CLI::Range(1u, 32768u));
@@ -101,6 +124,10 @@ void CommonOptions::add(CLI::App& app) {
       ->check(CLI::Range(0, VKM_RAY_STACK_SIZE - 1));
   app.add_option("--min-contribution", minContribution, "secondary rays weighing less are not traced")
       ->check(finiteRange(0.0, 1.0));
+}
+
+// Sphere tracing.
+void CommonOptions::addSdfOptions(CLI::App& app) {
   app.add_option("--sdf-max-steps", sdfMaxSteps, "sphere-tracing steps per ray and SDF object")
       ->check(CLI::Range(1u, 1u << 20));
   app.add_option("--sdf-threshold", sdfThreshold, "SDF hit threshold relative to the distance t (pixel footprint)")
@@ -117,6 +144,10 @@ void CommonOptions::add(CLI::App& app) {
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--penumbra", penumbra, "K: every light casts soft SDF shadows with penumbra factor K (0: hard)")
       ->check(nonNegativeNumber());
+}
+
+// Mesh traversal and BVH builds.
+void CommonOptions::addMeshOptions(CLI::App& app) {
   app.add_option("--mesh-backend", meshBackend,
                  "mesh traversal: bvh (the project's), rayquery (the driver's acceleration structures), auto")
       ->check(CLI::IsMember({"auto", "bvh", "rayquery"}))
@@ -130,14 +161,8 @@ void CommonOptions::add(CLI::App& app) {
                  "trace meshes in packets of 8 x 4 rays where scene and device allow (on), or ray by ray")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
-  app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast, balanced or high (slower build, faster traversal)")
+  app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast (Morton order), balanced or high (binned SAH: slower build, cheaper tree)")
       ->check(CLI::IsMember({"fast", "balanced", "high"}));
-  app.add_option("--precision", precision, "shader arithmetic: float (default), or double (the reference)")
-      ->check(CLI::IsMember({"float", "double"}));
-  app.add_option("--quality", quality,
-                 "knob preset: draft, preview, final (the scene's own settings) or reference (double, 256 spp, "
-                 "depth 15, every ray, a seed of its own); explicit knobs apply after it")
-      ->check(CLI::IsMember({"draft", "preview", "final", "reference"}));
 }
 
 ContextOptions CommonOptions::contextOptions() const {

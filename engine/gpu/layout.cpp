@@ -4,8 +4,9 @@
 namespace vkm::gpu {
 namespace {
 
+// The primitives' records and transforms.
 template <typename L>
-constexpr bool checkLayout() {
+constexpr bool checkPrimitiveLayout() {
   constexpr size_t r4 = sizeof(typename L::real4);  // 16 or 32
   using P = typename L::Primitive;
   static_assert(sizeof(P) == 32 && offsetof(P, kind) == 0 && offsetof(P, index) == 4 &&
@@ -21,6 +22,13 @@ constexpr bool checkLayout() {
   static_assert(sizeof(typename L::Capsule) == 2 * r4 && offsetof(typename L::Capsule, axisHeight) == r4);
   static_assert(sizeof(typename L::Transform) == 3 * r4 && offsetof(typename L::Transform, row1) == r4 &&
                 offsetof(typename L::Transform, row2) == 2 * r4);
+  return true;
+}
+
+// Materials and lights.
+template <typename L>
+constexpr bool checkMaterialAndLightLayout() {
+  constexpr size_t r4 = sizeof(typename L::real4);  // 16 or 32
   using M = typename L::Material;
   static_assert(offsetof(M, flags) == 0 && offsetof(M, fresnel) == 4 && offsetof(M, texture) == 8 &&
                 offsetof(M, textureTarget) == 12 && offsetof(M, image) == 16 && offsetof(M, trilinear) == 20);
@@ -41,6 +49,12 @@ constexpr bool checkLayout() {
                 offsetof(Li, cone) == 5 * r4 && offsetof(Li, extentU) == 6 * r4 &&
                 offsetof(Li, extentV) == 7 * r4 && offsetof(Li, flapMin) == 8 * r4 && offsetof(Li, flapMax) == 9 * r4 &&
                 sizeof(Li) == 10 * r4);
+  return true;
+}
+
+template <typename L>
+constexpr bool checkHeaderLayout() {
+  constexpr size_t r4 = sizeof(typename L::real4);  // 16 or 32
   using H = typename L::SceneHeader;
   static_assert(offsetof(H, cameraOrigin) == 0 && offsetof(H, cameraRight) == r4 && offsetof(H, cameraUp) == 2 * r4 &&
                 offsetof(H, cameraForward) == 3 * r4 && offsetof(H, background) == 4 * r4 &&
@@ -56,6 +70,13 @@ constexpr bool checkLayout() {
                 offsetof(H, maxDepth) == 8 * r4 + 96 && offsetof(H, sdfMaxSteps) == 8 * r4 + 100 &&
                 offsetof(H, samplePattern) == 8 * r4 + 104 && offsetof(H, lightCount) == 8 * r4 + 108 &&
                 offsetof(H, headerPad3) == 8 * r4 + 124 && sizeof(H) == 8 * r4 + 128);
+  return true;
+}
+
+// Meshes, views, dispatch parameters, SDF objects and probes.
+template <typename L>
+constexpr bool checkMeshAndPassLayout() {
+  constexpr size_t r4 = sizeof(typename L::real4);  // 16 or 32
   static_assert(sizeof(typename L::BvhNode) == 64 && offsetof(typename L::BvhNode, rightMax) == 48);
   static_assert(sizeof(typename L::MeshTriangle) == 48 && sizeof(typename L::MeshTriangleInfo) == 16 &&
                 sizeof(typename L::MeshVertex) == 32);
@@ -75,6 +96,12 @@ constexpr bool checkLayout() {
   using PH = typename L::ProbeHit;
   static_assert(offsetof(PH, anyHit) == 4 && offsetof(PH, normalT) == r4 && sizeof(PH) == 2 * r4);
   return true;
+}
+
+template <typename L>
+constexpr bool checkLayout() {
+  return checkPrimitiveLayout<L>() && checkMaterialAndLightLayout<L>() && checkHeaderLayout<L>() &&
+         checkMeshAndPassLayout<L>();
 }
 
 static_assert(checkLayout<LayoutF>());

@@ -19,6 +19,34 @@ std::string label(float v) {
   return text;
 }
 
+// The scale's ticks: bottom, middle and top (linear), or each decade (logarithmic).
+std::vector<float> scaleTicks(const HeatMapScale& scale, bool logScale) {
+  if (!logScale) return {scale.low, 0.5f * (scale.low + scale.high), scale.high};
+  std::vector<float> ticks;
+  for (float e = std::ceil(std::log10(scale.low)); e <= std::floor(std::log10(scale.high)) + 1e-3f; ++e)
+    ticks.push_back(std::pow(10.0f, e));
+  return ticks;
+}
+
+// Where the bar's text goes, in pixels.
+struct LabelPlaces {
+  int barX, textX, barTop, barBottom, margin, fontSize;
+};
+
+// Each tick's number beside the bar at its height (`position`: a value's place on the bar, 0 to
+// 1), then the title above; false where text could not be drawn (no font).
+template <typename Position>
+bool drawLabels(OIIO::ImageBuf& display, const std::vector<float>& ticks, Position&& position, const std::string& title,
+                const LabelPlaces& at) {
+  const float white[3] = {1, 1, 1};
+  for (float t : ticks) {
+    int y = at.barBottom - 1 - int(position(t) * float(at.barBottom - 1 - at.barTop)) + at.fontSize / 3;
+    if (!OIIO::ImageBufAlgo::render_text(display, at.textX, y, label(t), at.fontSize, "DejaVuSans", white)) return false;
+  }
+  return title.empty() ||
+         OIIO::ImageBufAlgo::render_text(display, at.barX, at.margin + at.fontSize, title, at.fontSize, "DejaVuSans", white);
+}
+
 }  // namespace
 
 float niceCeiling(float v) {
@@ -66,27 +94,11 @@ HeatMap drawHeatMap(std::span<const float> values, uint32_t width, uint32_t heig
   OIIO::ImageBufAlgo::fill(display, black, OIIO::ROI(w + gap, w + gap + barWidth, 0, std::min(barTop, h)));
   if (barBottom < h) OIIO::ImageBufAlgo::fill(display, black, OIIO::ROI(w + gap, w + gap + barWidth, barBottom, h));
 
-  // The scale: bottom, middle and top (linear), or each decade (logarithmic); then the title.
   // Only where the image is tall enough for text: OIIO asserts on text outside the image.
   HeatMap map;
-  map.labelled = h >= 6 * fontSize;
-  std::vector<float> ticks;
-  if (logScale) {
-    for (float e = std::ceil(std::log10(scale.low)); e <= std::floor(std::log10(scale.high)) + 1e-3f; ++e)
-      ticks.push_back(std::pow(10.0f, e));
-  } else {
-    ticks = {scale.low, 0.5f * (scale.low + scale.high), scale.high};
-  }
-  const float white[3] = {1, 1, 1};
-  int textX = w + gap + barWidth + gap / 2;
-  for (float t : ticks) {
-    if (!map.labelled) break;
-    int y = barBottom - 1 - int(position(t) * float(barBottom - 1 - barTop)) + fontSize / 3;
-    map.labelled = OIIO::ImageBufAlgo::render_text(display, textX, y, label(t), fontSize, "DejaVuSans", white);
-  }
-  if (map.labelled && !scale.title.empty())
-    map.labelled = OIIO::ImageBufAlgo::render_text(display, w + gap, margin + fontSize, scale.title, fontSize,
-                                                   "DejaVuSans", white);
+  map.labelled = h >= 6 * fontSize &&
+                 drawLabels(display, scaleTicks(scale, logScale), position, scale.title,
+                            {w + gap, w + gap + barWidth + gap / 2, barTop, barBottom, margin, fontSize});
   (void)display.geterror();  // a missing font leaves the bar without numbers: not an error
 
   OIIO::ImageBuf linear;

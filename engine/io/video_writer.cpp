@@ -73,6 +73,47 @@ bool writeAll(int fd, const unsigned char* data, size_t size) {
   return true;
 }
 
+// The frame with the most pixels sets the video's size, rounded down to even (H.264 4:2:0; headers
+// only: the pixels are read one frame at a time).
+std::pair<int, int> videoSize(const std::vector<std::string>& frames) {
+  int width = 0, height = 0;
+  for (const std::string& f : frames) {
+    OIIO::ImageBuf header(f);
+    if (!header.init_spec(f, 0, 0)) fail(ErrorKind::Input, "cannot read image '" + f + "': " + header.geterror());
+    const OIIO::ImageSpec& spec = header.spec();
+    if (int64_t(spec.width) * spec.height > int64_t(width) * height) width = spec.width, height = spec.height;
+  }
+  return {std::max(2, width & ~1), std::max(2, height & ~1)};
+}
+
+// ffmpeg (args[0]) running with a pipe as its standard input.
+struct Encoder {
+  pid_t pid;
+  int input;  // the pipe's end to write frames into
+};
+
+Encoder startEncoder(std::vector<std::string> args, const std::string& path, const std::string& temp) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int pipeFds[2];
+  if (::pipe(pipeFds) != 0) fail(ErrorKind::Internal, path + ": pipe() failed: " + std::strerror(errno));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipeFds[0], STDIN_FILENO);
+  posix_spawn_file_actions_addclose(&actions, pipeFds[1]);
+  pid_t child = 0;
+  int spawned = posix_spawn(&child, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(pipeFds[0]);
+  if (spawned != 0) {
+    ::close(pipeFds[1]);
+    discardTemporary(temp);
+    fail(ErrorKind::Input, path + ": cannot run " + args[0] + ": " + std::strerror(spawned));
+  }
+  return {child, pipeFds[1]};
+}
+
 }  // namespace
 
 void checkVideoOutput(const std::string& path) {
@@ -87,15 +128,7 @@ void checkVideoOutput(const std::string& path) {
 void writeVideo(const std::string& path, const std::vector<std::string>& frames, double fps) {
   checkVideoOutput(path);
   if (frames.empty()) fail(ErrorKind::Input, path + ": a video needs at least one frame");
-  // The frame with the most pixels sets the size (headers only; the pixels are read one at a time).
-  int width = 0, height = 0;
-  for (const std::string& f : frames) {
-    OIIO::ImageBuf header(f);
-    if (!header.init_spec(f, 0, 0)) fail(ErrorKind::Input, "cannot read image '" + f + "': " + header.geterror());
-    const OIIO::ImageSpec& spec = header.spec();
-    if (int64_t(spec.width) * spec.height > int64_t(width) * height) width = spec.width, height = spec.height;
-  }
-  width = std::max(2, width & ~1), height = std::max(2, height & ~1);
+  auto [width, height] = videoSize(frames);
   const std::string temp = temporaryPathFor(path);
   const std::string size = std::to_string(width) + "x" + std::to_string(height), rate = formatNumber(fps);
   const std::string ffmpeg = findFfmpeg();
@@ -104,24 +137,8 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
                                    "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "pipe:0",
                                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-movflags", "+faststart",
                                    temp};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  int pipeFds[2];
-  if (::pipe(pipeFds) != 0) fail(ErrorKind::Internal, path + ": pipe() failed: " + std::strerror(errno));
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, pipeFds[0], STDIN_FILENO);
-  posix_spawn_file_actions_addclose(&actions, pipeFds[1]);
-  pid_t child = 0;
-  int spawned = posix_spawn(&child, ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(pipeFds[0]);
-  if (spawned != 0) {
-    ::close(pipeFds[1]);
-    discardTemporary(temp);
-    fail(ErrorKind::Input, path + ": cannot run " + ffmpeg + ": " + std::strerror(spawned));
-  }
+  Encoder encoder = startEncoder(args, path, temp);
+  pid_t child = encoder.pid;
   // A dead encoder makes write() fail with EPIPE instead of killing vkmarch with SIGPIPE.
   auto previous = std::signal(SIGPIPE, SIG_IGN);
   bool fed = true;
@@ -129,12 +146,12 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
   try {
     for (size_t i = 0; i < frames.size() && fed; ++i) {
       std::vector<unsigned char> bytes = encodeFrame(frames[i], width, height);
-      fed = writeAll(pipeFds[1], bytes.data(), bytes.size());
+      fed = writeAll(encoder.input, bytes.data(), bytes.size());
     }
   } catch (...) {
     error = std::current_exception();
   }
-  ::close(pipeFds[1]);
+  ::close(encoder.input);
   std::signal(SIGPIPE, previous);
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {

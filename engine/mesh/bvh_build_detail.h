@@ -2,6 +2,8 @@
 // What the BVH builders share (private to engine/mesh): four-float SIMD vectors through the
 // compilers' vector extension (GCC and Clang, any target), boxes of them, and the 32-byte
 // primitive references both builders sort in place.
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -125,6 +127,31 @@ class NodeStore {
   BvhNode* nodes_;
   std::atomic<uint32_t> next_{1};
 };
+
+// Makes `node` (over `count` primitives) interior: takes its pair of children (from the subtree's
+// block, which the first node below the parallel levels reserves) and builds them,
+// buildLeft(index, block) and buildRight(index, block), as two TBB tasks when the node has
+// `parallelSubtree` primitives or more.
+template <typename BuildLeft, typename BuildRight>
+void buildChildren(NodeStore& nodes, BvhNode& node, uint32_t count, bool parallel, uint32_t parallelSubtree,
+                   NodeStore::Block* block, BuildLeft&& buildLeft, BuildRight&& buildRight) {
+  NodeStore::Block own;
+  if (parallel && !block && count < parallelSubtree) {
+    own = nodes.reserve(count);
+    block = &own;
+  }
+  uint32_t left = nodes.allocatePair(block);
+  node.first = left;
+  node.count = 0;
+  auto leftTask = [&] { buildLeft(left, block); };
+  auto rightTask = [&] { buildRight(left + 1, block); };
+  if (parallel && count >= parallelSubtree) {
+    tbb::parallel_invoke(leftTask, rightTask);
+  } else {
+    leftTask();
+    rightTask();
+  }
+}
 
 // The primitives' references (in input order) and their bounds, filled in parallel chunks when
 // `parallel`.

@@ -4,7 +4,6 @@
 // a build a few times faster than binned SAH for a tree that traces slower (the `fast` quality).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <atomic>
@@ -76,25 +75,12 @@ class MortonBuilder {
                            [bit](uint32_t code, uint32_t p) { return (code >> bit) < p; }) -
           codes_.begin());
     }
-    // The first node below the parallel levels takes its subtree's block.
-    NodeStore::Block own;
-    if (parallel_ && !block && count < kParallelSubtree) {
-      own = nodes_.reserve(count);
-      block = &own;
-    }
-    uint32_t left = nodes_.allocatePair(block);
-    node.first = left;
-    node.count = 0;
     Box4 leftBox, rightBox;  // each written by its subtree
     uint32_t leftDepth = 0, rightDepth = 0;
-    auto buildLeft = [&] { leftDepth = buildNode(left, begin, middle, depth + 1, leftBox, block); };
-    auto buildRight = [&] { rightDepth = buildNode(left + 1, middle, end, depth + 1, rightBox, block); };
-    if (parallel_ && count >= kParallelSubtree) {
-      tbb::parallel_invoke(buildLeft, buildRight);
-    } else {
-      buildLeft();
-      buildRight();
-    }
+    buildChildren(
+        nodes_, node, count, parallel_, kParallelSubtree, block,
+        [&](uint32_t at, NodeStore::Block* b) { leftDepth = buildNode(at, begin, middle, depth + 1, leftBox, b); },
+        [&](uint32_t at, NodeStore::Block* b) { rightDepth = buildNode(at, middle, end, depth + 1, rightBox, b); });
     box = leftBox;
     box.grow(rightBox);
     node.bounds = box.aabb();

@@ -3,7 +3,6 @@
 // and partitions its references in place. Big nodes bin in parallel chunks; big subtrees build
 // as TBB tasks.
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
@@ -204,24 +203,11 @@ class SahBuilder {
       for (uint32_t i = begin; i < middle; ++i) leftBounds.grow(refs_[i]);
       for (uint32_t i = middle; i < end; ++i) rightBounds.grow(refs_[i]);
     }
-    // The first node below the parallel levels takes its subtree's block.
-    NodeStore::Block own;
-    if (parallel_ && !block && count < kParallelSubtree) {
-      own = nodes_.reserve(count);
-      block = &own;
-    }
-    uint32_t left = nodes_.allocatePair(block);
-    node.first = left;
-    node.count = 0;
     uint32_t leftDepth = 0, rightDepth = 0;
-    auto buildLeft = [&] { leftDepth = buildNode(left, begin, middle, leftBounds, depth + 1, block); };
-    auto buildRight = [&] { rightDepth = buildNode(left + 1, middle, end, rightBounds, depth + 1, block); };
-    if (parallel_ && count >= kParallelSubtree) {
-      tbb::parallel_invoke(buildLeft, buildRight);
-    } else {
-      buildLeft();
-      buildRight();
-    }
+    buildChildren(
+        nodes_, node, count, parallel_, kParallelSubtree, block,
+        [&](uint32_t at, NodeStore::Block* b) { leftDepth = buildNode(at, begin, middle, leftBounds, depth + 1, b); },
+        [&](uint32_t at, NodeStore::Block* b) { rightDepth = buildNode(at, middle, end, rightBounds, depth + 1, b); });
     return std::max(leftDepth, rightDepth);
   }
 

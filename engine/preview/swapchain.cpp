@@ -102,22 +102,9 @@ void Swapchain::recreate(uint32_t width, uint32_t height) {
   ++recreations_;
 }
 
-bool Swapchain::present(const std::vector<uint8_t>& pixels, uint32_t width, uint32_t height, const Overlay& overlay) {
-  if (width != extent_.width || height != extent_.height) {
-    recreate(width, height);
-    return false;
-  }
-  VKM_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
-  uint32_t index = 0;
-  VkResult acquired = vkAcquireNextImageKHR(ctx_.device(), swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
-  if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
-    recreate(width, height);
-    return false;
-  }
-  if (acquired != VK_SUBOPTIMAL_KHR) VKM_CHECK(acquired);
-  VKM_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
-  staging_.write(pixels.data(), std::min(pixels.size(), size_t(staging_.size())));
-
+// Records the staged pixels' copy into swapchain image `index`, then the overlay (which moves
+// the image to present layout) or the barrier to it.
+void Swapchain::recordCopy(uint32_t index, const Overlay& overlay) {
   VKM_CHECK(vkResetCommandBuffer(cmd_, 0));
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -148,6 +135,10 @@ bool Swapchain::present(const std::vector<uint8_t>& pixels, uint32_t width, uint
   }
   VKM_CHECK(vkEndCommandBuffer(cmd_));
 
+}
+
+// Submits the recorded copy (after the acquire, before the present) and presents image `index`.
+VkResult Swapchain::submitAndPresent(uint32_t index) {
   VkPipelineStageFlags wait = VK_PIPELINE_STAGE_TRANSFER_BIT;
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.waitSemaphoreCount = 1;
@@ -164,7 +155,27 @@ bool Swapchain::present(const std::vector<uint8_t>& pixels, uint32_t width, uint
   present.swapchainCount = 1;
   present.pSwapchains = &swapchain_;
   present.pImageIndices = &index;
-  VkResult presented = vkQueuePresentKHR(ctx_.queue(), &present);
+  return vkQueuePresentKHR(ctx_.queue(), &present);
+}
+
+bool Swapchain::present(const std::vector<uint8_t>& pixels, uint32_t width, uint32_t height, const Overlay& overlay) {
+  if (width != extent_.width || height != extent_.height) {
+    recreate(width, height);
+    return false;
+  }
+  VKM_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+  uint32_t index = 0;
+  VkResult acquired = vkAcquireNextImageKHR(ctx_.device(), swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
+  if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
+    recreate(width, height);
+    return false;
+  }
+  if (acquired != VK_SUBOPTIMAL_KHR) VKM_CHECK(acquired);
+  VKM_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
+  staging_.write(pixels.data(), std::min(pixels.size(), size_t(staging_.size())));
+
+  recordCopy(index, overlay);
+  VkResult presented = submitAndPresent(index);
   if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) {
     recreate(width, height);
     return false;

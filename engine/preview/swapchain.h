@@ -41,6 +41,8 @@ class Swapchain {
   void recreate(uint32_t width, uint32_t height);
 
  private:
+  void recordCopy(uint32_t index, const Overlay& overlay);
+  VkResult submitAndPresent(uint32_t index);
   void create(uint32_t width, uint32_t height);
   void destroy();
 

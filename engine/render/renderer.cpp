@@ -183,23 +183,8 @@ struct Renderer::Impl {
     setup.pipelineMs = pipelineWatch.ms();
   }
 
-  void build() {
-    SceneDesc local = cameraRelative(scene, origin);
-    PlacedScene placed = placeScene(local);
-    features = scenePlan(local, placed, settings.precision);
-    features.multiView = frame.viewCount > 1;
-    features.sdfStats = settings.sdfStats;
-    features.aovs = settings.aovs;
-    features.transparentBackground = settings.transparentBackground;
-    features.meshRayQuery = useRayQuery();
-    features.meshTexels = !features.meshRayQuery && useMeshTexels(settings.meshFetch, scene, ctx.info());
-    features.meshPackets = settings.meshPackets && packetsFit(features) &&
-                           ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
-    features = withSettings(features);
-    specialization = sceneSpecialization(local, placed, frame, features);
-    textureKeys = imageTextures(scene);
-    setup.features = features.describe();
-
+  // The dispatch plan: tiles, samples a pass under the driver's loop cap, the crop, refinement.
+  void planFrame(const PlacedScene& placed) {
     // Plan: an upper bound of the loop iterations one sample costs (primitive loops for the camera
     // ray and each shadow ray, the light loop, the box slab loop, pow's series in double).
     uint64_t prims = placed.primitives.size();
@@ -218,18 +203,9 @@ struct Renderer::Impl {
     if (cap && plan.passes > 1)
       warn(ctx.info().driverInfo + " ends shader loops after " + std::to_string(cap) + " iterations; rendering " +
            std::to_string(plan.samplesPerPass) + " sample(s) per pass in " + std::to_string(plan.passes) + " passes");
+  }
 
-    // The shader and its pipeline are made on a thread of their own while this one builds and
-    // uploads the scene's buffers (BVHs, textures): neither needs the other until the bind. The
-    // future joins the thread on every way out, an exception in either included.
-    auto pipelineTask = std::async(std::launch::async, [this] { makeProgram(); });
-    Stopwatch uploadWatch;
-    sceneBuffers = std::make_unique<SceneBuffers>(ctx, local, placed, features, frame, settings.meshUploads);
-    double sceneBuffersMs = uploadWatch.ms();
-    pipelineTask.get();
-    uploadWatch.restart();
-    sceneBuffers->bind(*program);
-    bool bound = features.outputsBound(), countSteps = features.countsSdfSteps();
+  void recordMeshStats() {
     if (const MeshStats* m = sceneBuffers->meshStats()) {
       setup.meshTriangles = m->triangles;
       setup.meshInstances = m->instances;
@@ -242,13 +218,12 @@ struct Renderer::Impl {
       setup.meshFetch = features.meshRayQuery ? "" : features.meshTexels ? "texels" : "addresses";
       setup.meshPackets = features.meshPackets;
     }
-    if (features.multiView) {
-      Bytes initial = packViews(std::span<const CameraDesc>(&local.camera, 1), settings.precision, frame);
-      views = Buffer(ctx, initial.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "views");
-      views.write(initial.data(), initial.size());
-      program->bindBuffer(VKM_BINDING_VIEWS, views.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    }
+  }
 
+  // The per-frame outputs (ray counters, the accumulator, SDF step counts, AOVs, the refinement
+  // list, a readback copy where the accumulator is not mapped), bound where the shader binds them.
+  void createOutputs(const SceneDesc& local, const PlacedScene& placed) {
+    bool bound = features.outputsBound(), countSteps = features.countsSdfSteps();
     size_t counterBytes = plan.dispatches.size() * VKM_COUNTER_COUNT * sizeof(uint32_t);
     counters = Buffer(ctx, counterBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                       MemoryUse::Readback, "ray counters");
@@ -280,8 +255,9 @@ struct Renderer::Impl {
     // CPU devices and unified memory: read the accumulator in place; otherwise copy it out.
     if (!accumulator.mapped())
       readback = Buffer(ctx, imageBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback, "readback");
-    setup.uploadMs = sceneBuffersMs + uploadWatch.ms();  // not the wait for the pipeline
+  }
 
+  void createCommandBuffer() {
     if (ctx.info().timestamps) timestamps = TimestampPool(ctx, 2 * static_cast<uint32_t>(plan.dispatches.size()));
     VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
     alloc.commandPool = ctx.commandPool();
@@ -290,6 +266,49 @@ struct Renderer::Impl {
     VKM_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd));
     VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     VKM_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &fence));
+  }
+
+  void build() {
+    SceneDesc local = cameraRelative(scene, origin);
+    PlacedScene placed = placeScene(local);
+    features = scenePlan(local, placed, settings.precision);
+    features.multiView = frame.viewCount > 1;
+    features.sdfStats = settings.sdfStats;
+    features.aovs = settings.aovs;
+    features.transparentBackground = settings.transparentBackground;
+    features.meshRayQuery = useRayQuery();
+    features.meshTexels = !features.meshRayQuery && useMeshTexels(settings.meshFetch, scene, ctx.info());
+    features.meshPackets = settings.meshPackets && packetsFit(features) &&
+                           ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
+    features = withSettings(features);
+    specialization = sceneSpecialization(local, placed, frame, features);
+    textureKeys = imageTextures(scene);
+    setup.features = features.describe();
+
+    planFrame(placed);
+
+    // The shader and its pipeline are made on a thread of their own while this one builds and
+    // uploads the scene's buffers (BVHs, textures): neither needs the other until the bind. The
+    // future joins the thread on every way out, an exception in either included.
+    auto pipelineTask = std::async(std::launch::async, [this] { makeProgram(); });
+    Stopwatch uploadWatch;
+    sceneBuffers = std::make_unique<SceneBuffers>(ctx, local, placed, features, frame, settings.meshUploads);
+    double sceneBuffersMs = uploadWatch.ms();
+    pipelineTask.get();
+    uploadWatch.restart();
+    sceneBuffers->bind(*program);
+    recordMeshStats();
+    if (features.multiView) {
+      Bytes initial = packViews(std::span<const CameraDesc>(&local.camera, 1), settings.precision, frame);
+      views = Buffer(ctx, initial.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload, "views");
+      views.write(initial.data(), initial.size());
+      program->bindBuffer(VKM_BINDING_VIEWS, views.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    }
+
+    createOutputs(local, placed);
+    setup.uploadMs = sceneBuffersMs + uploadWatch.ms();  // not the wait for the pipeline
+
+    createCommandBuffer();
     if (settings.warmUp) setup.jitMs = warmUp();
     if (scene.quality.aaThreshold > 0 && frame.viewCount == 1 && !settings.refineList) buildRefiner();
   }

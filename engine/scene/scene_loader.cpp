@@ -338,78 +338,87 @@ PrimitiveKind objectKind(const Json& node, const std::string& pointer, const Sce
   return kind->second;
 }
 
+// Each analytic kind's fields, read into p: readKind for every Kind of the kinds table
+// (shared/primitive_kinds.h), each naming the keys its objects may have (besides type, material
+// and transform, which every kind takes).
+JsonObject readSphere(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
+  JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "radius"});
+  p.center = o.vec3("center", glm::dvec3(0));
+  p.radius = o.positive("radius", 1.0);
+  return o;
+}
+
+JsonObject readPlane(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
+  JsonObject o(node, pointer, f, {"type", "material", "transform", "point", "normal"});
+  p.center = o.vec3("point", glm::dvec3(0));
+  p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
+  return o;
+}
+
+JsonObject readBox(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
+  JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "size"});
+  p.center = o.vec3("center", glm::dvec3(0));
+  p.size = o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1));
+  for (int i = 0; i < 3; ++i)
+    if (!(p.size[i] > 0)) o.fail("size", "box edge lengths must be greater than 0, got " + formatNumber(p.size[i]));
+  return o;
+}
+
+JsonObject readDisk(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
+  JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "normal", "radius"});
+  p.center = o.vec3("center", glm::dvec3(0));
+  p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
+  p.radius = o.positive("radius", 1.0);
+  return o;
+}
+
+JsonObject readCylinder(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
+  JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "height"});
+  p.center = o.vec3("base", glm::dvec3(0));
+  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+  p.radius = o.positive("radius", 1.0);
+  p.height = o.positive("height", 1.0);
+  return o;
+}
+
+JsonObject readCone(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
+  JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "top_radius", "height"});
+  p.center = o.vec3("base", glm::dvec3(0));
+  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+  p.radius = o.nonNegative("radius", 1.0);
+  p.topRadius = o.nonNegative("top_radius", 0.0);
+  if (!(p.radius > 0 || p.topRadius > 0)) o.fail("radius", "radius and top_radius cannot both be 0");
+  p.height = o.positive("height", 1.0);
+  return o;
+}
+
+JsonObject readCapsule(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
+  JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "height"});
+  p.center = o.vec3("base", glm::dvec3(0));
+  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+  p.radius = o.positive("radius", 0.5);
+  p.height = o.nonNegative("height", 1.0);  // 0: a sphere
+  return o;
+}
+
 PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const SceneDesc& scene) {
   PrimitiveDesc p;
   p.kind = objectKind(node, pointer, scene);
   p.where = pointer;
-  const std::string& f = scene.file;
-  // Every kind's material and transform.
-  auto placeObject = [&](const JsonObject& o) {
-    p.material = materialIndex(o, scene);
-    p.worldFromObject = parseTransform(o);
+  auto read = [&]() -> JsonObject {
+    const std::string& f = scene.file;
+    switch (p.kind) {  // readKind for every kind of the table
+#define VKM_READ_KIND_(ID, Kind, kind, KIND, array, ANCHOR) \
+  case PrimitiveKind::Kind: return read##Kind(node, pointer, f, p);
+      VKM_ANALYTIC_KINDS(VKM_READ_KIND_)
+#undef VKM_READ_KIND_
+    }
+    fail(ErrorKind::Internal, scene.file + ": " + pointer + ": an analytic kind without a reader");
   };
-  switch (p.kind) {
-    case PrimitiveKind::Sphere: {
-      JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "radius"});
-      p.center = o.vec3("center", glm::dvec3(0));
-      p.radius = o.positive("radius", 1.0);
-      placeObject(o);
-      break;
-    }
-    case PrimitiveKind::Plane: {
-      JsonObject o(node, pointer, f, {"type", "material", "transform", "point", "normal"});
-      p.center = o.vec3("point", glm::dvec3(0));
-      p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
-      placeObject(o);
-      break;
-    }
-    case PrimitiveKind::Box: {
-      JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "size"});
-      p.center = o.vec3("center", glm::dvec3(0));
-      p.size = o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1));
-      for (int i = 0; i < 3; ++i)
-        if (!(p.size[i] > 0)) o.fail("size", "box edge lengths must be greater than 0, got " + formatNumber(p.size[i]));
-      placeObject(o);
-      break;
-    }
-    case PrimitiveKind::Disk: {
-      JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "normal", "radius"});
-      p.center = o.vec3("center", glm::dvec3(0));
-      p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
-      p.radius = o.positive("radius", 1.0);
-      placeObject(o);
-      break;
-    }
-    case PrimitiveKind::Cylinder: {
-      JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "height"});
-      p.center = o.vec3("base", glm::dvec3(0));
-      p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
-      p.radius = o.positive("radius", 1.0);
-      p.height = o.positive("height", 1.0);
-      placeObject(o);
-      break;
-    }
-    case PrimitiveKind::Cone: {
-      JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "top_radius", "height"});
-      p.center = o.vec3("base", glm::dvec3(0));
-      p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
-      p.radius = o.nonNegative("radius", 1.0);
-      p.topRadius = o.nonNegative("top_radius", 0.0);
-      if (!(p.radius > 0 || p.topRadius > 0)) o.fail("radius", "radius and top_radius cannot both be 0");
-      p.height = o.positive("height", 1.0);
-      placeObject(o);
-      break;
-    }
-    case PrimitiveKind::Capsule: {
-      JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "height"});
-      p.center = o.vec3("base", glm::dvec3(0));
-      p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
-      p.radius = o.positive("radius", 0.5);
-      p.height = o.nonNegative("height", 1.0);  // 0: a sphere
-      placeObject(o);
-      break;
-    }
-  }
+  JsonObject o = read();
+  // Every kind's material and transform, after its own fields.
+  p.material = materialIndex(o, scene);
+  p.worldFromObject = parseTransform(o);
   return p;
 }
 

@@ -59,20 +59,67 @@ double lipschitz(const SdfNode& n, BoundingSphere region, const std::string& fil
   }
 }
 
+// A leaf shape's sphere, in its local space.
+BoundingSphere shapeBound(const SdfNode& n) {
+  switch (n.op) {
+    case SdfOp::Sphere: return {glm::dvec3(0), n.radius};
+    case SdfOp::Box:
+    case SdfOp::RoundBox: return {glm::dvec3(0), glm::length(n.size) * 0.5};
+    case SdfOp::Torus: return {glm::dvec3(0), n.major + n.minor};
+    case SdfOp::Capsule: return {(n.a + n.b) * 0.5, glm::length(n.b - n.a) * 0.5 + n.radius};
+    case SdfOp::Cylinder:
+    case SdfOp::Cone: return {glm::dvec3(0), std::hypot(n.radius, 0.5 * n.height)};
+    case SdfOp::HexPrism: return {glm::dvec3(0), std::hypot(n.radius * 1.1547005383792515, 0.5 * n.height)};
+    case SdfOp::Ellipsoid: return {glm::dvec3(0), std::max({n.radii.x, n.radii.y, n.radii.z})};
+    default: fail(ErrorKind::Internal, "shapeBound: not a leaf shape");
+  }
+}
+
+// A finite repetition of a bounded child: its sphere grown by the copies' half extent; infinite
+// repetition (a count of 0) is unbounded.
+BoundingSphere repeatBound(const SdfNode& n, BoundingSphere child) {
+  if (child.radius < 0) return {};
+  glm::dvec3 halfExtent(0);
+  for (int a = 0; a < 3; ++a) {
+    if (n.period[a] <= 0) continue;
+    if (n.count[a] == 0) return {};  // infinite
+    halfExtent[a] = 0.5 * n.period[a] * (n.count[a] - 1);
+  }
+  child.radius += glm::length(halfExtent);
+  return child;
+}
+
+// Twist (about y) and bend (about z) rotate about an axis through the origin: distances to it
+// stay, so the child's sphere becomes one on the axis holding every rotation of it.
+BoundingSphere rotatedBound(bool twist, const BoundingSphere& b) {
+  double axial = twist ? b.center.y : b.center.z;
+  double radial = (twist ? glm::length(glm::dvec2(b.center.x, b.center.z)) : glm::length(glm::dvec2(b.center))) + b.radius;
+  return {twist ? glm::dvec3(0, axial, 0) : glm::dvec3(0, 0, axial), std::hypot(radial, b.radius)};
+}
+
+// A sphere around every one of `all` (centred on their mean).
+BoundingSphere enclosing(const std::vector<BoundingSphere>& all) {
+  glm::dvec3 center(0);
+  for (const BoundingSphere& s : all) center += s.center / double(all.size());
+  double r = 0;
+  for (const BoundingSphere& s : all) r = std::max(r, glm::length(s.center - center) + s.radius);
+  return {center, r};
+}
+
 }  // namespace
 
 BoundingSphere sdfBound(const SdfNode& n) {
   BoundingSphere b;
   switch (n.op) {
-    case SdfOp::Sphere: b = {glm::dvec3(0), n.radius}; break;
+    case SdfOp::Sphere:
     case SdfOp::Box:
-    case SdfOp::RoundBox: b = {glm::dvec3(0), glm::length(n.size) * 0.5}; break;
-    case SdfOp::Torus: b = {glm::dvec3(0), n.major + n.minor}; break;
-    case SdfOp::Capsule: b = {(n.a + n.b) * 0.5, glm::length(n.b - n.a) * 0.5 + n.radius}; break;
+    case SdfOp::RoundBox:
+    case SdfOp::Torus:
+    case SdfOp::Capsule:
     case SdfOp::Cylinder:
-    case SdfOp::Cone: b = {glm::dvec3(0), std::hypot(n.radius, 0.5 * n.height)}; break;
-    case SdfOp::HexPrism: b = {glm::dvec3(0), std::hypot(n.radius * 1.1547005383792515, 0.5 * n.height)}; break;
-    case SdfOp::Ellipsoid: b = {glm::dvec3(0), std::max({n.radii.x, n.radii.y, n.radii.z})}; break;
+    case SdfOp::Cone:
+    case SdfOp::HexPrism:
+    case SdfOp::Ellipsoid: b = shapeBound(n); break;
     case SdfOp::Plane: return {};  // unbounded
     case SdfOp::Displace: {
       b = sdfBound(n.children[0]);
@@ -80,28 +127,16 @@ BoundingSphere sdfBound(const SdfNode& n) {
       b.radius += std::abs(n.amplitude) * kNoiseMax * (2 - std::ldexp(1.0, 1 - int(n.octaves)));
       break;
     }
-    case SdfOp::Repeat: {
-      b = sdfBound(n.children[0]);
+    case SdfOp::Repeat:
+      b = repeatBound(n, sdfBound(n.children[0]));
       if (b.radius < 0) return {};
-      glm::dvec3 halfExtent(0);
-      for (int a = 0; a < 3; ++a) {
-        if (n.period[a] <= 0) continue;
-        if (n.count[a] == 0) return {};  // infinite
-        halfExtent[a] = 0.5 * n.period[a] * (n.count[a] - 1);
-      }
-      b.radius += glm::length(halfExtent);
       break;
-    }
     case SdfOp::Twist:
-    case SdfOp::Bend: {  // both rotate about an axis through the origin: distances to it stay
+    case SdfOp::Bend:
       b = sdfBound(n.children[0]);
       if (b.radius < 0) return {};
-      bool twist = n.op == SdfOp::Twist;
-      double axial = twist ? b.center.y : b.center.z;
-      double radial = (twist ? glm::length(glm::dvec2(b.center.x, b.center.z)) : glm::length(glm::dvec2(b.center))) + b.radius;
-      b = {twist ? glm::dvec3(0, axial, 0) : glm::dvec3(0, 0, axial), std::hypot(radial, b.radius)};
+      b = rotatedBound(n.op == SdfOp::Twist, b);
       break;
-    }
     case SdfOp::Intersection:
     case SdfOp::SmoothIntersection: {  // inside every child: the smallest bounded child bounds it
       for (const SdfNode& c : n.children) {
@@ -119,11 +154,7 @@ BoundingSphere sdfBound(const SdfNode& n) {
         all.push_back(sdfBound(c));
         if (all.back().radius < 0) return {};
       }
-      glm::dvec3 center(0);
-      for (const BoundingSphere& s : all) center += s.center / double(all.size());
-      double r = 0;
-      for (const BoundingSphere& s : all) r = std::max(r, glm::length(s.center - center) + s.radius);
-      b = {center, r};
+      b = enclosing(all);
     }
   }
   if (isSmooth(n.op)) b.radius += n.k;  // smooth blends bulge by at most k/4

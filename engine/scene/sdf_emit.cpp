@@ -25,18 +25,8 @@ class Emitter {
  public:
   // Emits statements computing the node's distance at point variable `p`; returns its variable.
   std::string emit(const SdfNode& n, const std::string& p) {
-    std::string q = p;
-    double scale = 1;
-    if (n.worldFromLocal != glm::dmat4(1.0)) {
-      glm::dmat4 inv = glm::inverse(n.worldFromLocal);
-      scale = uniformScale(n.worldFromLocal);
-      q = fresh("p");
-      code_ << "  vec3r " << q << " = vec3r(";
-      for (int r = 0; r < 3; ++r)
-        code_ << (r ? ", " : "") << "dot(" << vec(glm::dvec3(inv[0][r], inv[1][r], inv[2][r])) << ", " << p << ") + "
-              << num(inv[3][r]);
-      code_ << ");\n";
-    }
+    double scale = n.worldFromLocal != glm::dmat4(1.0) ? uniformScale(n.worldFromLocal) : 1.0;
+    std::string q = emitLocalPoint(n, p);
     std::string d = fresh("d");
     code_ << "  real " << d << " = ";
     switch (n.op) {
@@ -63,29 +53,8 @@ class Emitter {
       }
       default: {
         code_ << "R(0.0);\n";
-        std::string acc;
-        for (size_t i = 0; i < n.children.size(); ++i) {
-          std::string c = emit(n.children[i], q);
-          if (i == 0) {
-            acc = c;
-            continue;
-          }
-          std::string next = fresh("d");
-          code_ << "  real " << next << " = ";
-          switch (n.op) {
-            case SdfOp::Union: code_ << "opUnion(" << acc << ", " << c << ")"; break;
-            case SdfOp::Intersection: code_ << "opIntersection(" << acc << ", " << c << ")"; break;
-            case SdfOp::Subtraction: code_ << "opSubtraction(" << acc << ", " << c << ")"; break;
-            case SdfOp::SmoothUnion: code_ << "opSmoothUnion(" << acc << ", " << c << ", " << num(n.k) << ")"; break;
-            case SdfOp::SmoothIntersection:
-              code_ << "opSmoothIntersection(" << acc << ", " << c << ", " << num(n.k) << ")";
-              break;
-            default: code_ << "opSmoothSubtraction(" << acc << ", " << c << ", " << num(n.k) << ")"; break;
-          }
-          code_ << ";\n";
-          acc = next;
-        }
-        code_ << "  " << d << " = " << acc;
+        std::string c = emitCombination(n, q);
+        code_ << "  " << d << " = " << c;
       }
     }
     code_ << ";\n";
@@ -97,6 +66,47 @@ class Emitter {
   std::string take() { return code_.str(); }
 
  private:
+  // The node's point: `p` itself, or a new variable of p in the node's local space.
+  std::string emitLocalPoint(const SdfNode& n, const std::string& p) {
+    if (n.worldFromLocal == glm::dmat4(1.0)) return p;
+    glm::dmat4 inv = glm::inverse(n.worldFromLocal);
+    std::string q = fresh("p");
+    code_ << "  vec3r " << q << " = vec3r(";
+    for (int r = 0; r < 3; ++r)
+      code_ << (r ? ", " : "") << "dot(" << vec(glm::dvec3(inv[0][r], inv[1][r], inv[2][r])) << ", " << p << ") + "
+            << num(inv[3][r]);
+    code_ << ");\n";
+    return q;
+  }
+
+  // A combination of the children (union, intersection, subtraction, smooth or not), folded left
+  // to right; returns the variable holding it.
+  std::string emitCombination(const SdfNode& n, const std::string& q) {
+    std::string acc;
+    for (size_t i = 0; i < n.children.size(); ++i) {
+      std::string c = emit(n.children[i], q);
+      if (i == 0) {
+        acc = c;
+        continue;
+      }
+      std::string next = fresh("d");
+      code_ << "  real " << next << " = ";
+      switch (n.op) {
+        case SdfOp::Union: code_ << "opUnion(" << acc << ", " << c << ")"; break;
+        case SdfOp::Intersection: code_ << "opIntersection(" << acc << ", " << c << ")"; break;
+        case SdfOp::Subtraction: code_ << "opSubtraction(" << acc << ", " << c << ")"; break;
+        case SdfOp::SmoothUnion: code_ << "opSmoothUnion(" << acc << ", " << c << ", " << num(n.k) << ")"; break;
+        case SdfOp::SmoothIntersection:
+          code_ << "opSmoothIntersection(" << acc << ", " << c << ", " << num(n.k) << ")";
+          break;
+        default: code_ << "opSmoothSubtraction(" << acc << ", " << c << ", " << num(n.k) << ")"; break;
+      }
+      code_ << ";\n";
+      acc = next;
+    }
+    return acc;
+  }
+
   // The child of a unary node: its domain deformed first (repeat, twist, bend), or its distance
   // displaced after.
   std::string emitUnary(const SdfNode& n, const std::string& q) {

@@ -125,32 +125,10 @@ std::vector<std::string> shaderFiles() {
   return files;
 }
 
-CompiledShader compileShader(const ShaderProgramSource& source) {
-  static GlslangProcess process;
-  static std::mutex mutex;
-  static std::map<std::string, std::vector<uint32_t>> cache;
-  std::lock_guard lock(mutex);
+namespace {
 
-  std::string key = cacheKey(source);
-  if (cacheable()) {
-    if (auto it = cache.find(key); it != cache.end()) {
-      ++gMemoryHits;
-      return {it->second, 0.0, true, ShaderOrigin::Memory};
-    }
-    // SPIR-V is a sequence of 32-bit words starting with the magic number.
-    if (auto bytes = processCache().load("spirv", key); bytes && bytes->size() % 4 == 0 && bytes->size() >= 20) {
-      std::vector<uint32_t> words(bytes->size() / 4);
-      std::memcpy(words.data(), bytes->data(), bytes->size());
-      if (words[0] == 0x07230203u) {
-        ++gDiskHits;
-        cache.emplace(key, words);
-        return {std::move(words), 0.0, true, ShaderOrigin::Disk};
-      }
-    }
-  }
-  ++gCompiles;
-
-  Stopwatch watch;
+// GLSL to SPIR-V with glslang (the entry's text, the preamble of defines, the generated includes).
+std::vector<uint32_t> glslToSpirv(const ShaderProgramSource& source) {
   auto text = source.text.empty() ? readSource(source.entry) : std::optional<std::string>(source.text);
   if (!text) fail(ErrorKind::Internal, "shader " + source.entry + " not found");
   EShLanguage stage = EShLangCompute;
@@ -182,6 +160,38 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
   glslang::GlslangToSpv(*program.getIntermediate(stage), spirv, &logger, &options);
   if (!logger.getAllMessages().empty() && spirv.empty())
     fail(ErrorKind::Internal, "SPIR-V generation failed (" + source.entry + "): " + logger.getAllMessages());
+  return spirv;
+}
+
+}  // namespace
+
+CompiledShader compileShader(const ShaderProgramSource& source) {
+  static GlslangProcess process;
+  static std::mutex mutex;
+  static std::map<std::string, std::vector<uint32_t>> cache;
+  std::lock_guard lock(mutex);
+
+  std::string key = cacheKey(source);
+  if (cacheable()) {
+    if (auto it = cache.find(key); it != cache.end()) {
+      ++gMemoryHits;
+      return {it->second, 0.0, true, ShaderOrigin::Memory};
+    }
+    // SPIR-V is a sequence of 32-bit words starting with the magic number.
+    if (auto bytes = processCache().load("spirv", key); bytes && bytes->size() % 4 == 0 && bytes->size() >= 20) {
+      std::vector<uint32_t> words(bytes->size() / 4);
+      std::memcpy(words.data(), bytes->data(), bytes->size());
+      if (words[0] == 0x07230203u) {
+        ++gDiskHits;
+        cache.emplace(key, words);
+        return {std::move(words), 0.0, true, ShaderOrigin::Disk};
+      }
+    }
+  }
+  ++gCompiles;
+
+  Stopwatch watch;
+  std::vector<uint32_t> spirv = glslToSpirv(source);
   double ms = watch.ms();
   if (cacheable()) {
     cache.emplace(key, spirv);

@@ -90,6 +90,17 @@ bool hasDeviceExtension(VkPhysicalDevice device, const char* name) {
   return false;
 }
 
+// Whether the queue family vkmarch would use counts timestamps.
+bool queueHasTimestamps(VkInstance instance, VkPhysicalDevice device, const VkPhysicalDeviceLimits& limits) {
+  int family = pickQueueFamily(instance, device, nullptr);
+  if (family < 0) return false;
+  uint32_t count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(device, &count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(count);
+  vkGetPhysicalDeviceQueueFamilyProperties(device, &count, families.data());
+  return families[static_cast<size_t>(family)].timestampValidBits > 0 && limits.timestampComputeAndGraphics;
+}
+
 DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index) {
   VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
   VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
@@ -140,15 +151,7 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   info.maxTexelBufferElements = props.properties.limits.maxTexelBufferElements;
   info.maxStorageBufferRange = props.properties.limits.maxStorageBufferRange;
   info.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
-  int family = pickQueueFamily(instance, device, nullptr);
-  if (family >= 0) {
-    uint32_t count = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(device, &count, nullptr);
-    std::vector<VkQueueFamilyProperties> families(count);
-    vkGetPhysicalDeviceQueueFamilyProperties(device, &count, families.data());
-    info.timestamps = families[static_cast<size_t>(family)].timestampValidBits > 0 &&
-                      props.properties.limits.timestampComputeAndGraphics;
-  }
+  info.timestamps = queueHasTimestamps(instance, device, props.properties.limits);
   return info;
 }
 

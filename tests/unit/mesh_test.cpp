@@ -123,6 +123,47 @@ TEST_F(MeshTest, HitsMatchBruteForceOnRandomRays) {
   }
 }
 
+// Every BVH quality (Morton order, binned SAH with 16 and 32 bins) is a different tree over the
+// same triangles, never a different answer: each finds what brute force finds, and renders
+// mesh.json as the default (balanced) tree does.
+TEST_F(MeshTest, EveryBvhQualityFindsTheSameHits) {
+  SceneDesc scene = instancedScene();
+  std::mt19937 rng(53);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Ray3> rays;
+  for (int i = 0; i < 800; ++i) {
+    glm::dvec3 o = 7.0 * glm::normalize(glm::dvec3{u(rng), u(rng), u(rng)}) + glm::dvec3(1, 0, -1.5);
+    rays.push_back({o, glm::dvec3{1.5 * u(rng) + 1, 1.5 * u(rng), 2.5 * u(rng) - 1.5} - o});
+  }
+  std::vector<float> images[3];
+  const BvhQuality qualities[3] = {BvhQuality::Balanced, BvhQuality::Fast, BvhQuality::High};
+  for (int q = 0; q < 3; ++q) {
+    SCOPED_TRACE("quality " + std::to_string(int(qualities[q])));
+    scene.quality.bvhQuality = qualities[q];
+    std::vector<ProbeResult> got = probe(scene, rays, Precision::Float);
+    size_t hits = 0;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      CpuHit want = bruteForce(scene, rays[i]);
+      ASSERT_EQ(got[i].hit, want.hit) << "ray " << i;
+      if (!want.hit) continue;
+      ++hits;
+      EXPECT_NEAR(got[i].t, want.t, 1e-5 * want.t) << "ray " << i;
+      if (want.second - want.t >= 1e-5 * want.t) EXPECT_EQ(got[i].triangle, want.triangle) << "ray " << i;
+    }
+    EXPECT_GT(hits, 250u);
+    SceneDesc file = loadScene(sourcePath("../scenes/mesh.json"));
+    file.quality.bvhQuality = qualities[q];
+    RenderSettings settings;
+    settings.width = 160, settings.height = 90;
+    images[q] = Renderer(gpu(), file, settings).render().rgb;
+  }
+  for (int q = 1; q < 3; ++q) {
+    size_t differ = 0;
+    for (size_t i = 0; i < images[0].size(); ++i) differ += std::abs(images[q][i] - images[0][i]) > 1e-5f;
+    EXPECT_EQ(differ, 0u) << "quality " << int(qualities[q]) << " against balanced";
+  }
+}
+
 // Rays aimed exactly at the vertices and edge midpoints of a closed mesh, from outside: with the
 // watertight test none slips through (a miss would show the background behind the sphere).
 TEST_F(MeshTest, RaysThroughSharedEdgesAndVerticesNeverMiss) {
