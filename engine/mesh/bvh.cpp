@@ -16,7 +16,7 @@
 namespace vkm {
 namespace bvh_detail {
 
-RangeBounds makeRefs(std::span<const Aabb> bounds, bool parallel, std::vector<PrimRef>& refs) {
+RangeBounds makeRefs(std::span<const Aabb> bounds, bool parallel, PrimRefs& refs) {
   refs.resize(bounds.size());
   auto fill = [&](const tbb::blocked_range<size_t>& r, RangeBounds acc) {
     for (size_t i = r.begin(); i < r.end(); ++i) {
@@ -52,7 +52,7 @@ Settings settingsFor(BvhQuality q) {
 
 Bvh build(std::span<const Aabb> bounds, const Settings& settings, bool parallel) {
   using namespace bvh_detail;
-  std::vector<PrimRef> refs;
+  PrimRefs refs;
   RangeBounds all = makeRefs(bounds, parallel, refs);
   Bvh bvh;
   if (settings.morton) buildMorton(refs, all, settings.maxLeaf, parallel, bvh);

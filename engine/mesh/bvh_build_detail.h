@@ -8,6 +8,7 @@
 #include <atomic>
 #include <bit>
 #include <memory>
+#include <utility>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -54,6 +55,23 @@ struct PrimRef {
   f4 centroid2() const { return std::bit_cast<f4>(std::bit_cast<i4>(lo) & i4{-1, -1, -1, 0}) + hi; }
 };
 static_assert(sizeof(PrimRef) == 32);
+
+// Vectors whose resize leaves trivial elements uninitialised: the builders write every reference
+// before reading it, so clearing 32 MB for a million (and faulting its pages in on one thread)
+// would be wasted.
+template <typename T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    if constexpr (sizeof...(Args) == 0) ::new (static_cast<void*>(p)) U;
+    else ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+using PrimRefs = std::vector<PrimRef, UninitialisedAllocator<PrimRef>>;
 
 // A range's box and its centroids' box (centroids doubled, as PrimRef gives them).
 struct RangeBounds {
@@ -155,12 +173,12 @@ void buildChildren(NodeStore& nodes, BvhNode& node, uint32_t count, bool paralle
 
 // The primitives' references (in input order) and their bounds, filled in parallel chunks when
 // `parallel`.
-RangeBounds makeRefs(std::span<const Aabb> bounds, bool parallel, std::vector<PrimRef>& refs);
+RangeBounds makeRefs(std::span<const Aabb> bounds, bool parallel, PrimRefs& refs);
 
 // Builds over `refs` (sorted in place) into `bvh` (nodes, primitives, depth) by binned SAH, or by
 // Morton order (LBVH): split where the centroids' Morton codes first differ.
-void buildSah(std::vector<PrimRef>& refs, const RangeBounds& bounds, uint32_t bins, uint32_t maxLeaf, bool parallel,
+void buildSah(PrimRefs& refs, const RangeBounds& bounds, uint32_t bins, uint32_t maxLeaf, bool parallel,
               Bvh& bvh);
-void buildMorton(std::vector<PrimRef>& refs, const RangeBounds& bounds, uint32_t maxLeaf, bool parallel, Bvh& bvh);
+void buildMorton(PrimRefs& refs, const RangeBounds& bounds, uint32_t maxLeaf, bool parallel, Bvh& bvh);
 
 }  // namespace vkm::bvh_detail

@@ -39,7 +39,7 @@ void radixSortByHighWord(std::vector<uint64_t>& keys) {
 
 class MortonBuilder {
  public:
-  MortonBuilder(std::vector<PrimRef>& refs, std::vector<uint32_t> codes, uint32_t maxLeaf, bool parallel)
+  MortonBuilder(PrimRefs& refs, std::vector<uint32_t> codes, uint32_t maxLeaf, bool parallel)
       : refs_(refs), codes_(std::move(codes)), maxLeaf_(maxLeaf), parallel_(parallel),
         nodes_(refs.size(), kParallelSubtree) {}
 
@@ -87,7 +87,7 @@ class MortonBuilder {
     return std::max(leftDepth, rightDepth);
   }
 
-  std::vector<PrimRef>& refs_;
+  PrimRefs& refs_;
   std::vector<uint32_t> codes_;
   uint32_t maxLeaf_;
   bool parallel_;
@@ -96,7 +96,7 @@ class MortonBuilder {
 
 }  // namespace
 
-void buildMorton(std::vector<PrimRef>& refs, const RangeBounds& bounds, uint32_t maxLeaf, bool parallel, Bvh& bvh) {
+void buildMorton(PrimRefs& refs, const RangeBounds& bounds, uint32_t maxLeaf, bool parallel, Bvh& bvh) {
   const size_t n = refs.size();
   // Codes of the centroids in the centroids' box, 10 bits an axis.
   f4 lo = bounds.centroids.lo, extent = bounds.centroids.hi - lo, scale;
@@ -112,7 +112,7 @@ void buildMorton(std::vector<PrimRef>& refs, const RangeBounds& bounds, uint32_t
   if (parallel) tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), encode);
   else encode(tbb::blocked_range<size_t>(0, n));
   radixSortByHighWord(keys);
-  std::vector<PrimRef> sorted(n);
+  PrimRefs sorted(n);
   std::vector<uint32_t> codes(n);
   auto gather = [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i < r.end(); ++i) {

@@ -64,7 +64,7 @@ struct BinSet {
 
 class SahBuilder {
  public:
-  SahBuilder(std::vector<PrimRef>& refs, uint32_t bins, uint32_t maxLeaf, bool parallel)
+  SahBuilder(PrimRefs& refs, uint32_t bins, uint32_t maxLeaf, bool parallel)
       : bins_(bins), maxLeaf_(maxLeaf), parallel_(parallel), refs_(refs.data()), refCount_(refs.size()),
         nodes_(refs.size(), kParallelSubtree) {}
 
@@ -220,7 +220,7 @@ class SahBuilder {
 
 }  // namespace
 
-void buildSah(std::vector<PrimRef>& refs, const RangeBounds& bounds, uint32_t bins, uint32_t maxLeaf, bool parallel,
+void buildSah(PrimRefs& refs, const RangeBounds& bounds, uint32_t bins, uint32_t maxLeaf, bool parallel,
               Bvh& bvh) {
   SahBuilder(refs, std::min(bins, kMaxBins), maxLeaf, parallel).build(bounds, bvh);
 }
