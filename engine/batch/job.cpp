@@ -292,12 +292,19 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
   }
 }
 
+// A render's or a variant's image size, samples, camera and frame settings, over what the task has.
+void applyRenderFields(const JsonObject& o, FrameTask& task) {
+  applyImageOverrides(o, task.scene);
+  if (o.has("camera"))
+    task.scene.camera = parseCameraFields(o.object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
+  applyFrameSettings(o, task);
+}
+
 // A render's frames into job.frames: one, or one a variant (each variant's fields over the
 // render's).
 void expandRender(const JsonObject& r, const std::string& label, JobDesc& job, std::map<std::string, SceneDesc>& scenes) {
   std::string scenePath = resolve(job.file, r.string("scene"));
   SceneOverrides edits = sceneEdits(r);
-  // One frame, or one a variant: each variant's fields over the render's.
   std::vector<std::optional<JsonObject>> variants{std::nullopt};
   std::string output = r.string("output");
   if (r.has("variants")) {
@@ -325,16 +332,8 @@ void expandRender(const JsonObject& r, const std::string& label, JobDesc& job, s
     }
     FrameTask task{static_cast<uint32_t>(job.frames.size()), resolve(job.file, path),
                    v ? label + " variant " + name : label, scenePath, sceneFile(scenes, scenePath, all)};
-    applyImageOverrides(r, task.scene);
-    if (r.has("camera"))
-      task.scene.camera = parseCameraFields(r.object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
-    applyFrameSettings(r, task);
-    if (v) {
-      applyImageOverrides(*v, task.scene);
-      if (v->has("camera"))
-        task.scene.camera = parseCameraFields(v->object("camera", {"position", "look_at", "up", "fov"}), task.scene.camera);
-      applyFrameSettings(*v, task);
-    }
+    applyRenderFields(r, task);
+    if (v) applyRenderFields(*v, task);  // a variant's fields over the render's
     job.frames.push_back(std::move(task));
   }
 }
