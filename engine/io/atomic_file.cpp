@@ -6,6 +6,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -35,6 +36,12 @@ struct TemporarySlot {
 };
 std::array<TemporarySlot, 64> gTemporaries;
 std::mutex gTemporariesMutex;
+// A signal's cleanup sets gStopping, then waits while gCreating counts writers between naming a
+// temporary and its file existing: each of those either finishes creating it before the cleanup
+// removes the temporaries, or sees gStopping and never creates it (sequentially consistent
+// atomics, so one of the two sees the other's write).
+std::atomic<bool> gStopping{false};
+std::atomic<int> gCreating{0};
 
 void track(const std::string& temp) {
   if (temp.size() >= sizeof(TemporarySlot::path)) return;
@@ -54,6 +61,12 @@ void untrack(const std::string& temp) {
 }
 
 extern "C" void removeTemporariesAndExit(int signal) {
+  gStopping.store(true);
+  // Bounded: a writer the signal interrupted on this very thread never leaves its creation.
+  for (int waited = 0; gCreating.load() > 0 && waited < 500; ++waited) {
+    timespec millisecond{0, 1000000};
+    nanosleep(&millisecond, nullptr);
+  }
   for (TemporarySlot& slot : gTemporaries)
     if (slot.used.load(std::memory_order_acquire)) unlink(slot.path);
   const char* what = signal == SIGINT ? "vkmarch: interrupted (SIGINT); unfinished output files removed\n"
@@ -65,6 +78,16 @@ extern "C" void removeTemporariesAndExit(int signal) {
 }
 
 }  // namespace
+
+TemporaryCreation::TemporaryCreation() {
+  gCreating.fetch_add(1);
+  if (gStopping.load()) {
+    gCreating.fetch_sub(1);
+    for (;;) pause();  // the process is ending: create nothing the cleanup would miss
+  }
+}
+
+TemporaryCreation::~TemporaryCreation() { gCreating.fetch_sub(1); }
 
 void removeTemporariesOnSignals() {
   for (int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, removeTemporariesAndExit);
@@ -108,9 +131,14 @@ void commitTemporary(const std::string& temp, const std::string& path) {
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
   checkWritablePath(path);
-  std::string temp = temporaryPathFor(path);
+  std::string temp;
+  std::ofstream out;
   {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    TemporaryCreation creating;
+    temp = temporaryPathFor(path);
+    out.open(temp, std::ios::binary | std::ios::trunc);
+  }
+  {
     out << text;
     out.flush();
     if (!out) {

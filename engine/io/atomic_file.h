@@ -17,6 +17,16 @@ void discardTemporary(const std::string& temp);
 // SIGINT, SIGTERM and SIGHUP remove every temporary being written, then end the process as that
 // signal would (status 128 + signal), after one line on stderr.
 void removeTemporariesOnSignals();
+// Held from naming a temporary (temporaryPathFor) until its file exists, where a writer controls
+// both: a signal's cleanup waits for it, so no temporary appears after the cleanup removed the
+// others. Once a signal has come, it blocks until the process ends.
+class TemporaryCreation {
+ public:
+  TemporaryCreation();
+  ~TemporaryCreation();
+  TemporaryCreation(const TemporaryCreation&) = delete;
+  TemporaryCreation& operator=(const TemporaryCreation&) = delete;
+};
 // Throws Error(Input) when the file's folder does not exist or is not writable, or its name is
 // longer than a file name can be.
 void checkWritablePath(const std::string& path);

@@ -48,9 +48,16 @@ void applyMetadata(OIIO::ImageSpec& s, const ImageMetadata& metadata) {
 // per-channel formats, each channel in its own (`format` TypeUnknown: native data).
 void writeThroughOiio(const std::string& path, const OIIO::ImageSpec& fileSpec, const void* pixels,
                       OIIO::TypeDesc format = OIIO::TypeDesc::FLOAT) {
-  std::string temp = temporaryPathFor(path);
-  auto file = OIIO::ImageOutput::create(temp);
-  bool ok = file && file->open(temp, fileSpec) && file->write_image(format, pixels) && file->close();
+  std::string temp;
+  std::unique_ptr<OIIO::ImageOutput> file;
+  bool ok = false;
+  {
+    TemporaryCreation creating;  // until the file exists (open creates it)
+    temp = temporaryPathFor(path);
+    file = OIIO::ImageOutput::create(temp);
+    ok = file && file->open(temp, fileSpec);
+  }
+  ok = ok && file->write_image(format, pixels) && file->close();
   if (!ok) {
     std::string reason = file ? file->geterror() : OIIO::geterror();
     if (file) file->close();
