@@ -7,7 +7,12 @@ vkmarch_embed_files(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp" BA
 vkmarch_embed_files(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp" BASE "${PROJECT_SOURCE_DIR}/scenes"
   NAMESPACE vkm::builtin_scenes FILES "${PROJECT_SOURCE_DIR}/scenes/default.json")
 
+# Every analytic primitive kind's C++ file (scene/kinds/KIND.cpp, one for each entry of
+# compute/shared/primitive_kinds.h): a new kind's file is built without an edit here.
+file(GLOB VKMARCH_KIND_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/scene/kinds/*.cpp")
+
 add_library(engine STATIC
+  ${VKMARCH_KIND_SOURCES}
   core/image.cpp
   core/text.cpp
   core/threads.cpp
@@ -24,6 +29,7 @@ add_library(engine STATIC
   gpu/gpu_scene.cpp
   scene/json_reader.cpp
   scene/scene_loader.cpp
+  scene/camera_fields.cpp
   scene/scene_build.cpp
   scene/model_scene.cpp
   scene/scene_bounds.cpp

@@ -15,6 +15,7 @@
 #include "core/text.h"
 #include "io/atomic_file.h"
 #include "scene/light_shapes.h"
+#include "scene/camera_fields.h"
 #include "scene/json_reader.h"
 #include "scene/quality_preset.h"
 #include "scene/scene_loader.h"

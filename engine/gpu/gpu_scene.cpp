@@ -13,18 +13,15 @@ namespace vkm {
 namespace {
 
 template <typename L>
+typename L::real4 r4(glm::dvec4 v) {
+  using R = typename L::real;
+  return {static_cast<R>(v.x), static_cast<R>(v.y), static_cast<R>(v.z), static_cast<R>(v.w)};
+}
+
+template <typename L>
 typename L::real4 r4(glm::dvec3 v, double w = 0) {
   using R = typename L::real;
   return {static_cast<R>(v.x), static_cast<R>(v.y), static_cast<R>(v.z), static_cast<R>(w)};
-}
-
-// compute/scene/uv.glsl's planar texture coordinates of world point p (its tangentFrame, in double).
-glm::dvec2 planeUV(glm::dvec3 n, glm::dvec3 p) {
-  glm::dvec3 helper = std::abs(n.z) < 0.999 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0);
-  glm::dvec3 t1 = glm::normalize(glm::cross(n, helper));
-  if (std::abs(n.z) < 0.999 && std::abs(n.y) > 0.999) t1 = glm::dvec3(n.y > 0 ? 1 : -1, 0, 0);
-  glm::dvec3 t2 = glm::cross(t1, n);
-  return {glm::dot(p, t1), glm::dot(p, t2)};
 }
 
 // The header: camera, background, quality knobs, counts, image and view sizes, mesh addresses.
@@ -77,6 +74,21 @@ typename L::SceneHeader packHeader(const SceneDesc& scene, const PlacedScene& pl
 
 }
 
+// Every record is real4 members only (structs.h): how many, by kind.
+template <typename L>
+constexpr std::array<size_t, kPrimitiveKindCount> recordVectors = {
+#define VKM_RECORD_VECTORS_(ID, Kind, kind, KIND, array, ANCHOR) sizeof(typename L::Kind) / sizeof(typename L::real4),
+    VKM_ANALYTIC_KINDS(VKM_RECORD_VECTORS_)
+#undef VKM_RECORD_VECTORS_
+};
+#define VKM_RECORD_IS_VECTORS_(ID, Kind, kind, KIND, array, ANCHOR)                                  \
+  static_assert(sizeof(gpu::LayoutF::Kind) % sizeof(gpu::LayoutF::real4) == 0 &&                     \
+                    sizeof(gpu::LayoutD::Kind) % sizeof(gpu::LayoutD::real4) == 0 &&                 \
+                    sizeof(gpu::LayoutF::Kind) <= kMaxRecordVectors * sizeof(gpu::LayoutF::real4), \
+                #Kind " must be real4 members only, at most kMaxRecordVectors of them");
+VKM_ANALYTIC_KINDS(VKM_RECORD_IS_VECTORS_)
+#undef VKM_RECORD_IS_VECTORS_
+
 // The primitive list, each kind's records and the transforms of those kept in object space.
 template <typename L>
 void packPrimitives(const SceneDesc& scene, const PlacedScene& placed, GpuSceneData& out) {
@@ -97,30 +109,7 @@ void packPrimitives(const SceneDesc& scene, const PlacedScene& placed, GpuSceneD
       appendBytes(out.transforms, t);
     }
     appendBytes(out.primitives, prim);
-    switch (p.kind) {
-      case PrimitiveKind::Sphere: appendBytes(out.kinds[kind], typename L::Sphere{r4<L>(p.center, p.radius)}); break;
-      case PrimitiveKind::Plane: {
-        // Texture coordinates are world distances along the plane's tangent frame; the shader
-        // measures them from the scene's coordinate 0, the world's origin.uv here.
-        glm::dvec2 uv = planeUV(p.normal, scene.origin);
-        appendBytes(out.kinds[kind], typename L::Plane{r4<L>(p.normal, p.planeOffset), r4<L>(glm::dvec3(uv, 0.0))});
-        break;
-      }
-      case PrimitiveKind::Box: appendBytes(out.kinds[kind], typename L::Box{r4<L>(p.boxMin), r4<L>(p.boxMax)}); break;
-      case PrimitiveKind::Disk:
-        appendBytes(out.kinds[kind], typename L::Disk{r4<L>(p.center, p.radius), r4<L>(p.normal)});
-        break;
-      case PrimitiveKind::Cylinder:
-        appendBytes(out.kinds[kind], typename L::Cylinder{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
-        break;
-      case PrimitiveKind::Capsule:
-        appendBytes(out.kinds[kind], typename L::Capsule{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height)});
-        break;
-      case PrimitiveKind::Cone:
-        appendBytes(out.kinds[kind], typename L::Cone{r4<L>(p.center, p.radius), r4<L>(p.normal, p.height),
-                                           r4<L>(glm::dvec3(p.topRadius, 0, 0))});
-        break;
-    }
+    for (size_t v = 0; v < recordVectors<L>[kind]; ++v) appendBytes(out.kinds[kind], r4<L>(p.record[v]));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "scene/json_reader.h"
+#include "scene/kinds/primitive_kind.h"
 
 namespace vkm {
 
@@ -54,21 +55,13 @@ FloatRange checkFloatRange(const SceneDesc& scene) {
   };
   for (const PrimitiveDesc& p : scene.primitives) {
     double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(p.worldFromObject))));
-    double size = 0;
-    switch (p.kind) {
-      case PrimitiveKind::Plane: break;
-      case PrimitiveKind::Box: size = std::min({p.size.x, p.size.y, p.size.z}); break;
-      case PrimitiveKind::Cylinder:
-      case PrimitiveKind::Cone: size = std::min(p.radius, p.height); break;
-      default: size = p.radius;
-    }
-    double largest = p.kind == PrimitiveKind::Box ? std::max({p.size.x, p.size.y, p.size.z}) : p.radius;
-    if (out.error.empty() && largest * scale > squarable)
-      out.error = scene.file + ": " + p.where + ": a size of " + formatNumber(largest * scale) +
+    kinds::KindExtent size = kinds::extent(p);
+    if (out.error.empty() && size.largest * scale > squarable)
+      out.error = scene.file + ": " + p.where + ": a size of " + formatNumber(size.largest * scale) +
                   " is beyond what float can square (" + formatNumber(squarable) +
                   "); render this scene in double precision";
-    if (p.kind != PrimitiveKind::Plane)
-      consider(p.where, glm::dvec3(p.worldFromObject * glm::dvec4(p.center, 1.0)), size * scale);
+    if (size.bound.radius >= 0)
+      consider(p.where, glm::dvec3(p.worldFromObject * glm::dvec4(size.bound.center, 1.0)), size.smallest * scale);
   }
   for (const SdfObjectDesc& o : scene.sdfObjects) {
     BoundingSphere b = sdfBound(o.root);

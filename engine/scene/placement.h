@@ -14,14 +14,14 @@
 
 namespace vkm {
 
+inline constexpr size_t kMaxRecordVectors = 4;  // real4 members of the largest record
+
 struct PlacedPrimitive {
   PrimitiveKind kind;
   uint32_t material;
   uint32_t source;                    // index in SceneDesc::primitives
-  glm::dvec3 center{0};               // sphere/disk centre, cylinder/cone base
-  glm::dvec3 normal{0, 1, 0};         // plane, disk; cylinder/cone axis
-  glm::dvec3 boxMin{0}, boxMax{0};
-  double radius = 0, topRadius = 0, height = 0, planeOffset = 0;
+  // The kind's structs.h record, its real4 members in order (scene/kinds/KIND.cpp's placeKind).
+  std::array<glm::dvec4, kMaxRecordVectors> record{};
   std::optional<glm::dmat4> objectFromWorld;  // set when the record is in object space
 };
 

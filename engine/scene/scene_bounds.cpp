@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mesh/triangle_mesh.h"
+#include "scene/kinds/primitive_kind.h"
 #include "scene/sdf.h"
 
 namespace vkm {
@@ -20,16 +21,9 @@ SceneBounds sceneBounds(const SceneDesc& scene) {
   for (const PrimitiveDesc& p : scene.primitives) {
     if (p.kind == PrimitiveKind::Plane || p.shapeOfLight != PrimitiveDesc::kNotALightShape) continue;
     // A sphere around the primitive in its own placement, its box's corners through the transform.
-    double r = std::max({p.radius, p.topRadius, glm::length(p.size) * 0.5});
-    glm::dvec3 c = p.center;
-    if (p.kind == PrimitiveKind::Cylinder || p.kind == PrimitiveKind::Cone) {
-      c = p.center + glm::normalize(p.axis) * (p.height * 0.5);
-      r = std::hypot(std::max(p.radius, p.topRadius), p.height * 0.5);
-    }
-    if (p.kind == PrimitiveKind::Capsule) {
-      c = p.center + glm::normalize(p.axis) * (p.height * 0.5);
-      r = p.height * 0.5 + p.radius;
-    }
+    BoundingSphere sphere = kinds::extent(p).bound;
+    glm::dvec3 c = sphere.center;
+    double r = sphere.radius;
     for (int k = 0; k < 8; ++k) {
       glm::dvec3 corner = c + glm::dvec3(k & 1 ? r : -r, k & 2 ? r : -r, k & 4 ? r : -r);
       add(glm::dvec3(p.worldFromObject * glm::dvec4(corner, 1.0)));

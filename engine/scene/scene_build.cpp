@@ -6,6 +6,8 @@
 #include "core/error.h"
 #include "mesh/mesh_generator.h"
 #include "mesh/mesh_loader.h"
+#include "mesh/model_extras.h"
+#include "scene/camera_fields.h"
 #include "scene/light_shapes.h"
 #include "scene/sdf.h"
 
@@ -48,10 +50,95 @@ void loadMeshes(SceneDesc& scene) {
   }
 }
 
+// The model files references name, and failures at the reference.
+class ModelFiles {
+ public:
+  explicit ModelFiles(const std::string& sceneFile) : sceneFile_(sceneFile) {}
+
+  // The reference's file (relative to the scene's folder) and name ("" for none). A file whose own
+  // name holds '#' is taken whole.
+  std::pair<std::string, std::string> resolve(const ModelReference& r) const {
+    auto path = [&](const std::string& f) {
+      std::filesystem::path p(f);
+      if (p.is_relative()) p = std::filesystem::path(sceneFile_).parent_path() / p;
+      return p.lexically_normal().string();
+    };
+    std::error_code ec;
+    size_t hash = r.text.rfind('#');
+    if (hash == std::string::npos || std::filesystem::is_regular_file(path(r.text), ec)) return {path(r.text), ""};
+    return {path(r.text.substr(0, hash)), r.text.substr(hash + 1)};
+  }
+
+  // Its cameras and lights (read once per process however many references name it).
+  ModelExtras extras(const ModelReference& r, const std::string& file) const {
+    try {
+      return readModelExtras(file);
+    } catch (const Error& e) {
+      fail(r, e.what());
+    }
+  }
+
+  // The name's entry of a model's cameras or lights, or a "did you mean" failure.
+  template <typename Entry>
+  const Entry& named(const ModelReference& r, const std::vector<Entry>& entries, const std::string& name,
+                     const std::string& file, const char* what) const {
+    std::vector<std::string_view> names;
+    for (const Entry& e : entries) {
+      if (e.name == name) return e;
+      names.push_back(e.name);
+    }
+    std::string list;
+    for (const Entry& e : entries) list += (list.empty() ? "" : ", ") + e.name;
+    fail(r, file + " has no " + what + " named '" + name + "'" + didYouMean(name, names) +
+                " (it has: " + (list.empty() ? std::string("none") : list) + ")");
+  }
+
+  [[noreturn]] void fail(const ModelReference& r, const std::string& reason) const {
+    failAt(sceneFile_, r.where + "/from", reason);
+  }
+
+ private:
+  const std::string& sceneFile_;
+};
+
+// The model cameras and lights the scene names, in their places; the scene's camera fields over
+// the model's camera.
+void readModelReferences(SceneDesc& scene) {
+  ModelFiles files(scene.file);
+  if (scene.cameraFromModel) {
+    const CameraFromModel& c = *scene.cameraFromModel;
+    auto [file, name] = files.resolve(c.from);
+    ModelExtras extras = files.extras(c.from, file);
+    if (extras.cameras.empty()) files.fail(c.from, file + " holds no camera");
+    CameraDesc base =
+        name.empty() ? extras.cameras.front().camera : files.named(c.from, extras.cameras, name, file, "camera").camera;
+    scene.camera = applyCameraEdit(base, c.edit, scene.file, c.from.where);
+    scene.cameraFromModel.reset();
+  }
+  // Last first: an insertion leaves the places of those before it as they were.
+  for (auto l = scene.lightsFromModels.rbegin(); l != scene.lightsFromModels.rend(); ++l) {
+    auto [file, name] = files.resolve(l->from);
+    ModelExtras extras = files.extras(l->from, file);
+    if (extras.lights.empty()) files.fail(l->from, file + " holds no light vkmarch can use (point, spot or directional)");
+    std::vector<ModelLight> chosen = extras.lights;
+    if (!name.empty()) chosen = {files.named(l->from, extras.lights, name, file, "light")};
+    std::vector<LightDesc> lights;
+    for (ModelLight& m : chosen) {
+      m.light.where = l->from.where;
+      m.light.intensity *= l->intensityScale;
+      m.light.castsShadows = l->castsShadows;
+      lights.push_back(m.light);
+    }
+    scene.lights.insert(scene.lights.begin() + static_cast<std::ptrdiff_t>(l->at), lights.begin(), lights.end());
+  }
+  scene.lightsFromModels.clear();
+}
+
 }  // namespace
 
 void buildScene(SceneDesc& scene) {
   if (scene.built) return;
+  readModelReferences(scene);
   loadMeshes(scene);
   for (SdfObjectDesc& d : scene.sdfObjects) d.stepScale = sdfStepScale(d, scene.file);
   addLightShapes(scene);

@@ -113,6 +113,25 @@ struct MeshInstanceDesc {
   std::optional<uint32_t> material;         // overrides every triangle's
 };
 
+// A camera or lights a scene file takes from a model file ("from": "FILE" or "FILE#NAME"): the parse
+// records the reference and buildScene reads the file.
+struct ModelReference {
+  std::string where;  // JSON pointer of the object holding "from"
+  std::string text;   // the field as written: FILE (relative to the scene's folder) or FILE#NAME
+};
+
+struct CameraFromModel {
+  ModelReference from;
+  CameraEdit edit;  // the scene's own camera fields, over the model's camera
+};
+
+struct LightsFromModel {
+  ModelReference from;
+  size_t at = 0;               // they go before SceneDesc::lights[at], in the file's order
+  double intensityScale = 1;
+  bool castsShadows = true;
+};
+
 struct SceneDesc {
   std::string file;                 // path, or "<built-in default scene>"
   // The world point at coordinate 0 of every position here: 0 as loaded; the renderer moves it to
@@ -132,7 +151,9 @@ struct SceneDesc {
   std::vector<MeshDesc> meshes;
   std::vector<MeshInstanceDesc> meshInstances;  // ids after the SDF objects
   std::vector<LightDesc> lights;
-  bool built = false;               // buildScene ran: meshes loaded, step scales derived, light shapes added
+  std::optional<CameraFromModel> cameraFromModel;  // until built: then `camera` is it
+  std::vector<LightsFromModel> lightsFromModels;   // until built: then in `lights`
+  bool built = false;  // buildScene ran: model cameras and lights read, meshes loaded, step scales derived, light shapes added
 };
 
 }  // namespace vkm

@@ -4,7 +4,6 @@
 
 #include "mesh/mesh_generator.h"
 #include "mesh/mesh_loader.h"
-#include "mesh/model_extras.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -15,6 +14,8 @@
 #include "core/embedded_files.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "scene/camera_fields.h"
+#include "scene/kinds/primitive_kind.h"
 #include "scene/light_shapes.h"
 #include "scene/model_scene.h"
 #include "scene/scene_bounds.h"
@@ -34,94 +35,31 @@ void parseImage(const JsonObject& root, SceneDesc& scene) {
   scene.samplesPerPixel = image.integer("samples", 1, kMaxSamples, scene.samplesPerPixel);
 }
 
-// "FILE" or "FILE#NAME" of a `from` field: the model file, relative to the scene's folder, and the
-// name ("" for none). A file whose own name holds '#' is taken whole.
-std::pair<std::string, std::string> modelReference(const JsonObject& o, const std::string& sceneFile) {
+// A `from` field: "FILE" or "FILE#NAME", read by buildScene.
+ModelReference modelReference(const JsonObject& o) {
   std::string text = o.string("from");
   if (text.empty()) o.fail("from", "expected a model file, FILE or FILE#NAME");
-  auto resolve = [&](const std::string& f) {
-    std::filesystem::path p(f);
-    if (p.is_relative()) p = std::filesystem::path(sceneFile).parent_path() / p;
-    return p.lexically_normal().string();
-  };
-  std::error_code ec;
-  size_t hash = text.rfind('#');
-  if (hash == std::string::npos || std::filesystem::is_regular_file(resolve(text), ec)) return {resolve(text), ""};
-  return {resolve(text.substr(0, hash)), text.substr(hash + 1)};
-}
-
-ModelExtras modelExtrasFor(const JsonObject& o, const std::string& file) {
-  try {
-    return readModelExtras(file);
-  } catch (const Error& e) {
-    o.fail("from", e.what());
-  }
-}
-
-// The name's entry of a model's cameras or lights, or a "did you mean" failure.
-template <typename Entry>
-const Entry& namedEntry(const JsonObject& o, const std::vector<Entry>& entries, const std::string& name,
-                        const std::string& file, const char* what) {
-  std::vector<std::string_view> names;
-  for (const Entry& e : entries) {
-    if (e.name == name) return e;
-    names.push_back(e.name);
-  }
-  std::string list;
-  for (const Entry& e : entries) list += (list.empty() ? "" : ", ") + e.name;
-  o.fail("from", file + " has no " + what + " named '" + name + "'" + didYouMean(name, names) +
-                     " (it has: " + (list.empty() ? std::string("none") : list) + ")");
+  return {o.pointer(), text};
 }
 
 void parseCamera(const JsonObject& root, SceneDesc& scene) {
   if (!root.has("camera")) return;
   JsonObject cam = root.object("camera", {"position", "look_at", "up", "fov", "from"});
-  CameraDesc base = scene.camera;
   if (cam.has("from")) {
-    // A camera of a model file (glTF and others), which the other fields then edit.
-    auto [file, name] = modelReference(cam, scene.file);
-    ModelExtras extras = modelExtrasFor(cam, file);
-    if (extras.cameras.empty()) cam.fail("from", file + " holds no camera");
-    base = name.empty() ? extras.cameras.front().camera : namedEntry(cam, extras.cameras, name, file, "camera").camera;
+    // A camera of a model file (glTF and others), which the other fields then edit: buildScene.
+    scene.cameraFromModel = CameraFromModel{modelReference(cam), readCameraEdit(cam)};
+  } else {
+    scene.camera = parseCameraFields(cam, scene.camera);
   }
-  scene.camera = parseCameraFields(cam, base);
 }
 
 // A `lights` entry {"from": "FILE" or "FILE#NAME", "intensity_scale": s, "shadows": b}: the model
-// file's lights (all, or the one named), intensities times s.
+// file's lights (all, or the one named), intensities times s, in this entry's place.
 void parseModelLights(const Json& node, const std::string& pointer, SceneDesc& scene) {
   JsonObject o(node, pointer, scene.file, {"from", "intensity_scale", "shadows"});
-  auto [file, name] = modelReference(o, scene.file);
-  double scale = o.nonNegative("intensity_scale", 1.0);
-  bool shadows = o.boolean("shadows", true);
-  ModelExtras extras = modelExtrasFor(o, file);
-  if (extras.lights.empty()) o.fail("from", file + " holds no light vkmarch can use (point, spot or directional)");
-  std::vector<ModelLight> chosen = extras.lights;
-  if (!name.empty()) chosen = {namedEntry(o, extras.lights, name, file, "light")};
-  for (ModelLight& l : chosen) {
-    l.light.where = pointer;
-    l.light.intensity *= scale;
-    l.light.castsShadows = shadows;
-    scene.lights.push_back(l.light);
-  }
+  scene.lightsFromModels.push_back(
+      {modelReference(o), scene.lights.size(), o.nonNegative("intensity_scale", 1.0), o.boolean("shadows", true)});
 }
-
-}  // namespace
-
-CameraDesc parseCameraFields(const JsonObject& cam, CameraDesc c) {
-  c.position = cam.vec3("position", c.position);
-  c.lookAt = cam.vec3("look_at", c.lookAt);
-  c.up = cam.direction("up", c.up);
-  c.fovY = cam.number("fov", c.fovY);
-  if (!(c.fovY > 0 && c.fovY < 180)) cam.fail("fov", "must be in (0, 180) degrees, got " + formatNumber(c.fovY));
-  glm::dvec3 view = c.lookAt - c.position;
-  if (!(glm::length(view) > 0)) cam.fail("look_at", "must differ from the camera position");
-  glm::dvec3 side = glm::cross(view / glm::length(view), c.up);
-  if (!(glm::length(side) > 1e-9)) cam.fail("up", "must not be parallel to the view direction");
-  return c;
-}
-
-namespace {
 
 template <typename Enum>
 Enum parseChoice(const JsonObject& o, std::string_view key, std::initializer_list<std::pair<const char*, Enum>> choices,
@@ -338,84 +276,11 @@ PrimitiveKind objectKind(const Json& node, const std::string& pointer, const Sce
   return kind->second;
 }
 
-// Each analytic kind's fields, read into p: readKind for every Kind of the kinds table
-// (shared/primitive_kinds.h), each naming the keys its objects may have (besides type, material
-// and transform, which every kind takes).
-JsonObject readSphere(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
-  JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "radius"});
-  p.center = o.vec3("center", glm::dvec3(0));
-  p.radius = o.positive("radius", 1.0);
-  return o;
-}
-
-JsonObject readPlane(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
-  JsonObject o(node, pointer, f, {"type", "material", "transform", "point", "normal"});
-  p.center = o.vec3("point", glm::dvec3(0));
-  p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
-  return o;
-}
-
-JsonObject readBox(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
-  JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "size"});
-  p.center = o.vec3("center", glm::dvec3(0));
-  p.size = o.has("size") && o.raw("size").is_number() ? glm::dvec3(o.positive("size")) : o.vec3("size", glm::dvec3(1));
-  for (int i = 0; i < 3; ++i)
-    if (!(p.size[i] > 0)) o.fail("size", "box edge lengths must be greater than 0, got " + formatNumber(p.size[i]));
-  return o;
-}
-
-JsonObject readDisk(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
-  JsonObject o(node, pointer, f, {"type", "material", "transform", "center", "normal", "radius"});
-  p.center = o.vec3("center", glm::dvec3(0));
-  p.normal = o.direction("normal", glm::dvec3(0, 1, 0));
-  p.radius = o.positive("radius", 1.0);
-  return o;
-}
-
-JsonObject readCylinder(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
-  JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "height"});
-  p.center = o.vec3("base", glm::dvec3(0));
-  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
-  p.radius = o.positive("radius", 1.0);
-  p.height = o.positive("height", 1.0);
-  return o;
-}
-
-JsonObject readCone(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
-  JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "top_radius", "height"});
-  p.center = o.vec3("base", glm::dvec3(0));
-  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
-  p.radius = o.nonNegative("radius", 1.0);
-  p.topRadius = o.nonNegative("top_radius", 0.0);
-  if (!(p.radius > 0 || p.topRadius > 0)) o.fail("radius", "radius and top_radius cannot both be 0");
-  p.height = o.positive("height", 1.0);
-  return o;
-}
-
-JsonObject readCapsule(const Json& node, const std::string& pointer, const std::string& f, PrimitiveDesc& p) {
-  JsonObject o(node, pointer, f, {"type", "material", "transform", "base", "axis", "radius", "height"});
-  p.center = o.vec3("base", glm::dvec3(0));
-  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
-  p.radius = o.positive("radius", 0.5);
-  p.height = o.nonNegative("height", 1.0);  // 0: a sphere
-  return o;
-}
-
 PrimitiveDesc parseObject(const Json& node, const std::string& pointer, const SceneDesc& scene) {
   PrimitiveDesc p;
   p.kind = objectKind(node, pointer, scene);
   p.where = pointer;
-  auto read = [&]() -> JsonObject {
-    const std::string& f = scene.file;
-    switch (p.kind) {  // readKind for every kind of the table
-#define VKM_READ_KIND_(ID, Kind, kind, KIND, array, ANCHOR) \
-  case PrimitiveKind::Kind: return read##Kind(node, pointer, f, p);
-      VKM_ANALYTIC_KINDS(VKM_READ_KIND_)
-#undef VKM_READ_KIND_
-    }
-    fail(ErrorKind::Internal, scene.file + ": " + pointer + ": an analytic kind without a reader");
-  };
-  JsonObject o = read();
+  JsonObject o = kinds::readFields(p.kind, node, pointer, scene.file, p);  // scene/kinds/KIND.cpp
   // Every kind's material and transform, after its own fields.
   p.material = materialIndex(o, scene);
   p.worldFromObject = parseTransform(o);

@@ -9,8 +9,9 @@
 namespace vkm {
 
 // Reading a scene is two steps, as pbrt-v4 does: describeScene parses and validates the JSON into
-// a SceneDesc and reads no other file (meshes are MeshSources); buildScene (scene_build.h) then
-// loads the meshes, derives the SDF step scales and adds the lights' shapes. The functions below
+// a SceneDesc and reads no other file (meshes are MeshSources, a model file's camera and lights
+// references); buildScene (scene_build.h) then reads those, loads the meshes, derives the SDF step
+// scales and adds the lights' shapes. The functions below
 // do both.
 
 // Parses and validates a scene file, after the `--set` edits, and builds it. Throws Error(Input)
@@ -19,7 +20,7 @@ SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides = {
 // Same, from JSON text; `file` names it in messages.
 SceneDesc parseScene(const std::string& text, const std::string& file);
 SceneDesc sceneFromJson(const Json& root, const std::string& file);
-// The parse alone: a description to build (model lights, `"from": FILE`, still read their file).
+// The parse alone: a description to build; it reads no file.
 SceneDesc describeScene(const Json& root, const std::string& file);
 // The scene `vkmarch render` draws without arguments (scenes/default.json, embedded).
 SceneDesc defaultScene(const SceneOverrides& overrides = {});
@@ -30,7 +31,5 @@ SceneDesc loadSceneOrDefault(const std::string& path, const SceneOverrides& over
 // of the built-in default scene for an empty path, with its edits: what persistent keys of a
 // scene's results use.
 std::string sceneIdentity(const std::string& path, const SceneOverrides& overrides = {});
-// Camera fields of `cam` (position, look_at, up, fov) over `base`, validated.
-CameraDesc parseCameraFields(const JsonObject& cam, CameraDesc base);
 
 }  // namespace vkm

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The engine's folders are layers, and an include may only point to the same folder or a lower
-# layer: no arrow upwards, hence no circle. Reads every #include "folder/..." in engine/, prints the
+# layer: no arrow upwards, hence no circle. Reads every #include "folder/..." in engine/ (a folder's
+# subfolders, such as scene/kinds/, are part of it), prints the
 # folder graph (with --dot FILE, also as Graphviz), and fails naming each upward include.
 # Usage: layering_test.sh ENGINE_DIR [--dot FILE]
 set -euo pipefail
@@ -37,7 +38,7 @@ for dir in "$engine"/*/; do
       echo "layering_test: ${file#"$engine"/}:$line: $from/ (layer ${layer[$from]}) includes $to/ (layer ${layer[$to]}): an arrow upwards or sideways"
       status=1
     fi
-  done < <(grep -Hn '^#include "[a-z_]*/' "$dir"*.h "$dir"*.cpp 2>/dev/null || true)
+  done < <(grep -rHn --include='*.h' --include='*.cpp' '^#include "[a-z_]*/' "$dir" 2>/dev/null || true)
 done
 echo "layering_test: folder graph (from -> to: includes)"
 sort "$edges" | uniq -c | awk '{printf "  %s -> %s: %d\n", $2, $3, $1}'

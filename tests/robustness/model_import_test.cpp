@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/error.h"
+#include "scene/scene_loader.h"
 #include "support/cli_fixture.h"
 
 namespace {
@@ -253,3 +255,37 @@ TEST_F(ModelImportTest, GltfCamerasAndLightsAreTheirHandWrittenEquivalents) {
 }
 
 }  // namespace
+
+// A model file's camera and lights are references until the build: the description reads no
+// file (a missing one fails only when built, at its "from"), and the build puts the file's lights
+// in the place of the entry that names them, the scene's camera fields over the file's camera.
+TEST_F(ModelImportTest, ModelCamerasAndLightsAreReadByTheBuildInTheirPlaces) {
+  using namespace vkm;
+  const std::string file = (dir / "scene.json").string();
+  SceneDesc missing = describeScene(parseJson(R"({"camera": {"from": "missing.gltf"}, "lights": [{"from": "missing.gltf"}]})", file), file);
+  EXPECT_TRUE(missing.cameraFromModel.has_value());
+  EXPECT_TRUE(missing.lights.empty());
+  try {
+    buildScene(missing);
+    FAIL() << "built a scene whose model file is missing";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.json: /camera/from: "), std::string::npos) << e.what();
+  }
+
+  std::ofstream(dir / "lit.gltf") << kGltfWithCamerasAndLights;
+  SceneDesc s = describeScene(parseJson(R"({"camera": {"from": "lit.gltf#Top", "fov": 50},
+    "lights": [{"type": "point", "position": [0, 9, 0]}, {"from": "lit.gltf#BulbNode", "intensity_scale": 2, "shadows": false},
+               {"type": "directional", "direction": [0, -1, 0]}]})", file), file);
+  ASSERT_EQ(s.lights.size(), 2u);
+  buildScene(s);
+  ASSERT_EQ(s.lights.size(), 3u);
+  EXPECT_EQ(s.lights[0].kind, LightKind::Point);
+  EXPECT_EQ(s.lights[1].where, "/lights/1");
+  EXPECT_NEAR(s.lights[1].position.x, 2.0, 1e-6);  // BulbNode at (2, 3, 1)
+  EXPECT_NEAR(s.lights[1].intensity.x, 4.0, 1e-6);  // 2 cd of red 1, times 2
+  EXPECT_FALSE(s.lights[1].castsShadows);
+  EXPECT_EQ(s.lights[2].kind, LightKind::Directional);
+  EXPECT_NEAR(s.camera.position.y, 6.0, 1e-6);  // Top, at (0, 6, 0)
+  EXPECT_EQ(s.camera.fovY, 50.0);               // the scene's field over the file's
+  EXPECT_FALSE(s.cameraFromModel.has_value());
+}

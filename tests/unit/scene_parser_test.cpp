@@ -5,12 +5,14 @@
 #include <vulkan/vulkan.h>
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
 #include "core/error.h"
 #include "render/dispatch_plan.h"
 #include "scene/placement.h"
+#include "scene/scene_bounds.h"
 #include "scene/scene_loader.h"
 
 namespace vkm {
@@ -114,13 +116,36 @@ TEST(Placement, FoldsSimilaritiesIntoWorldSpace) {
   ASSERT_EQ(placed.primitives.size(), 3u);
   const PlacedPrimitive& a = placed.primitives[0];
   EXPECT_FALSE(a.objectFromWorld.has_value());
-  EXPECT_NEAR(a.radius, 2.0, 1e-12);
-  EXPECT_NEAR(a.center.x, 0.0, 1e-12);   // (1,0,0) rotated 90 about y is (0,0,-1), scaled, moved up
-  EXPECT_NEAR(a.center.y, 1.0, 1e-12);
-  EXPECT_NEAR(a.center.z, -2.0, 1e-12);
+  EXPECT_NEAR(a.record[0].w, 2.0, 1e-12);  // the Sphere record: centre, radius
+  EXPECT_NEAR(a.record[0].x, 0.0, 1e-12);  // (1,0,0) rotated 90 about y is (0,0,-1), scaled, moved up
+  EXPECT_NEAR(a.record[0].y, 1.0, 1e-12);
+  EXPECT_NEAR(a.record[0].z, -2.0, 1e-12);
   EXPECT_TRUE(placed.primitives[1].objectFromWorld.has_value());  // an ellipsoid stays in object space
   EXPECT_FALSE(placed.primitives[2].objectFromWorld.has_value());  // axis-aligned scale keeps an AABB
-  EXPECT_NEAR(placed.primitives[2].boxMax.y, 3.0, 1e-12);
+  EXPECT_NEAR(placed.primitives[2].record[1].y, 3.0, 1e-12);  // the Box record: min, max
+}
+
+// Scene bounds come from each kind's extent (scene/kinds/KIND.cpp): the box around its bounding
+// sphere, through its transform. A small sphere's bounds are its own, not a unit cube's.
+TEST(SceneBounds, EachKindIsBoundedByItsOwnExtent) {
+  auto bounds = [](const std::string& object) {
+    return sceneBounds(parseScene(R"({"objects": [)" + object + "]}", "s.json"));
+  };
+  auto expectBox = [](const SceneBounds& b, glm::dvec3 lo, glm::dvec3 hi) {
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(b.lo[i], lo[i], 1e-12) << i;
+      EXPECT_NEAR(b.hi[i], hi[i], 1e-12) << i;
+    }
+  };
+  expectBox(bounds(R"({"type": "sphere", "center": [1, 2, 3], "radius": 0.1})"), {0.9, 1.9, 2.9}, {1.1, 2.1, 3.1});
+  expectBox(bounds(R"({"type": "disk", "radius": 0.25})"), glm::dvec3(-0.25), glm::dvec3(0.25));
+  // A capsule of radius 0.5 along +y for 2: the sphere of radius 1.5 about (0, 1, 0).
+  expectBox(bounds(R"({"type": "capsule", "radius": 0.5, "height": 2})"), {-1.5, -0.5, -1.5}, {1.5, 2.5, 1.5});
+  // A cylinder of radius 1 and height 2: about (0, 1, 0), radius sqrt(2); moved by its transform.
+  double r = std::sqrt(2.0);
+  expectBox(bounds(R"({"type": "cylinder", "height": 2, "transform": {"translate": [5, 0, 0]}})"),
+            {5 - r, 1 - r, -r}, {5 + r, 1 + r, r});
+  EXPECT_TRUE(bounds(R"({"type": "plane"})").empty);  // unbounded: left out
 }
 
 TEST(DispatchPlan, TilesCoverTheImageOnce) {
