@@ -53,6 +53,90 @@ void traceClosestPacket(Ray rays[N], bool inside[N], out Hit hits[N]) {
   }
 }
 
+// The block's shadow rays towards light l as one packet (lightContribution's rules), and what each
+// lit pixel gains.
+void addLightPacket(uint l, bool shaded[N], Surface surf[N], Material mat[N], vec3r n[N], vec3r viewDir[N],
+                    vec3r shadowOrigin[N], inout vec3r radiance[N], inout uint rays[N]) {
+  Light light = lights[l];
+  LightSample ls[N];
+  real nDotL[N], tMax[N];
+  bool lit[N];
+  Ray shadow[N];
+  [[unroll]] for (int k = 0; k < N; ++k) {
+    lit[k] = false;
+    tMax[k] = R(-1.0);
+    shadow[k] = Ray(vec3r(0), vec3r(0, 0, 1));
+    if (!shaded[k]) continue;
+    ls[k] = sampleLight(light, surf[k].position, n[k]);
+    nDotL[k] = dot(n[k], ls[k].toLight);
+    lit[k] = lightSampleCounts(ls[k], nDotL[k]);
+  }
+#if VKM_HAS_SHADOWS
+  if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
+    [[unroll]] for (int k = 0; k < N; ++k) {
+      if (!lit[k]) continue;
+      ++rays[k];
+      real segment = shadowSegment(ls[k], shadowOrigin[k]);
+      shadow[k] = Ray(shadowOrigin[k], ls[k].toLight);
+      lit[k] = !traceAnyOf(shadow[k], R(0.0), segment, /* sdf= */ true, l);  // analytic occluders
+      tMax[k] = lit[k] ? segment : R(-1.0);
+    }
+    bool occluded[N];
+    uint instance[N], triangle[N];
+    vec2r barycentric[N];
+    tracePacket(shadow, R(0.0), /* anyHit= */ true, tMax, occluded, instance, triangle, barycentric);
+    [[unroll]] for (int k = 0; k < N; ++k) lit[k] = lit[k] && !occluded[k];
+  }
+#endif
+  [[unroll]] for (int k = 0; k < N; ++k)
+    if (lit[k]) radiance[k] += ls[k].radiance * lightTerm(ls[k], mat[k], n[k], viewDir[k], nDotL[k]);
+}
+
+// One sample of the block: its camera rays traced as a packet, the hits shaded (render.comp's
+// traceSample and shadeClassic: the surface, the ambient term, then light by light).
+void samplePacket(uvec2 pixel[N], bool inside[N], uint s, out vec3r radiance[N], inout uint rays[N]
+#if VKM_AOVS
+                  , inout AovSum aov[N]
+#endif
+) {
+  Ray camera[N];
+  [[unroll]] for (int k = 0; k < N; ++k) {
+    camera[k] = cameraRay(samplePosition(pixel[k], s));
+    rays[k] += inside[k] ? 1u : 0u;
+  }
+  Hit hit[N];
+  traceClosestPacket(camera, inside, hit);
+
+  Surface surf[N];
+  Material mat[N];
+  vec3r n[N], viewDir[N], shadowOrigin[N];
+  bool shaded[N], anyShaded = false;
+  [[unroll]] for (int k = 0; k < N; ++k) {
+    shaded[k] = hit[k].primitive != VKM_NO_HIT;
+#if VKM_TRANSPARENT_BACKGROUND
+    radiance[k] = vec3r(0);  // alpha 0 there: the background is left to the compositor
+#else
+    radiance[k] = vec3r(scene.background.rgb);
+#endif
+    anyShaded = anyShaded || shaded[k];
+  }
+  // A loop run once or not at all, not an `if`: llvmpipe runs both sides of every `if` under a
+  // mask but skips a loop whose condition holds on no lane, so a block of background costs nothing.
+  for (uint once = packetAnyLane(anyShaded) ? 0u : 1u; once < 1u; ++once) {
+    [[unroll]] for (int k = 0; k < N; ++k) {
+      if (!shaded[k]) continue;
+      cameraHitShading(camera[k], hit[k], surf[k], viewDir[k], n[k], mat[k]);
+#if VKM_AOVS
+      addPrimaryHit(aov[k], camera[k], hit[k], surf[k], n[k], mat[k]);
+#endif
+      radiance[k] = unlitTerm(mat[k], n[k]);
+      shadowOrigin[k] = shadowRayOrigin(camera[k], hit[k], surf[k], n[k]);
+    }
+    for (uint l = 0u; l < kLightCount; ++l)
+      addLightPacket(l, shaded, surf, mat, n, viewDir, shadowOrigin, radiance, rays);
+  }
+}
+
 void main() {
   uvec2 block;
   bool inTile = tileBlock(params, block);
@@ -79,79 +163,12 @@ void main() {
 #else
   for (uint s = params.sampleBegin; s < params.sampleEnd; ++s) {
 #endif
-    Ray camera[N];
-    [[unroll]] for (int k = 0; k < N; ++k) {
-      camera[k] = cameraRay(samplePosition(pixel[k], s));
-      rays[k] += inside[k] ? 1u : 0u;
-    }
-    Hit hit[N];
-    traceClosestPacket(camera, inside, hit);
-
-    // The surfaces and the ambient term, as render.comp's traceSample and shadeClassic.
-    Surface surf[N];
-    Material mat[N];
-    vec3r n[N], viewDir[N], shadowOrigin[N], radiance[N];
-    bool shaded[N], anyShaded = false;
-    [[unroll]] for (int k = 0; k < N; ++k) {
-      shaded[k] = hit[k].primitive != VKM_NO_HIT;
-#if VKM_TRANSPARENT_BACKGROUND
-      radiance[k] = vec3r(0);  // alpha 0 there: the background is left to the compositor
-#else
-      radiance[k] = vec3r(scene.background.rgb);
-#endif
-      anyShaded = anyShaded || shaded[k];
-    }
-    // A loop run once or not at all, not an `if`: llvmpipe runs both sides of every `if` under a
-    // mask but skips a loop whose condition holds on no lane, so a block of background costs nothing.
-    for (uint once = packetAnyLane(anyShaded) ? 0u : 1u; once < 1u; ++once) {
-      [[unroll]] for (int k = 0; k < N; ++k) {
-        if (!shaded[k]) continue;
-        cameraHitShading(camera[k], hit[k], surf[k], viewDir[k], n[k], mat[k]);
+    vec3r radiance[N];
 #if VKM_AOVS
-        addPrimaryHit(aov[k], camera[k], hit[k], surf[k], n[k], mat[k]);
+    samplePacket(pixel, inside, s, radiance, rays, aov);
+#else
+    samplePacket(pixel, inside, s, radiance, rays);
 #endif
-        radiance[k] = unlitTerm(mat[k], n[k]);
-        shadowOrigin[k] = shadowRayOrigin(camera[k], hit[k], surf[k], n[k]);
-      }
-
-      // Light by light: the shadow rays of the block as one packet (lightContribution's rules).
-      for (uint l = 0u; l < kLightCount; ++l) {
-        Light light = lights[l];
-        LightSample ls[N];
-        real nDotL[N], tMax[N];
-        bool lit[N];
-        Ray shadow[N];
-        [[unroll]] for (int k = 0; k < N; ++k) {
-          lit[k] = false;
-          tMax[k] = R(-1.0);
-          shadow[k] = Ray(vec3r(0), vec3r(0, 0, 1));
-          if (!shaded[k]) continue;
-          ls[k] = sampleLight(light, surf[k].position, n[k]);
-          nDotL[k] = dot(n[k], ls[k].toLight);
-          lit[k] = lightSampleCounts(ls[k], nDotL[k]);
-        }
-#if VKM_HAS_SHADOWS
-        if ((light.flags & VKM_LIGHT_CASTS_SHADOWS) != 0u) {
-          [[unroll]] for (int k = 0; k < N; ++k) {
-            if (!lit[k]) continue;
-            ++rays[k];
-            real segment = shadowSegment(ls[k], shadowOrigin[k]);
-            shadow[k] = Ray(shadowOrigin[k], ls[k].toLight);
-            lit[k] = !traceAnyOf(shadow[k], R(0.0), segment, /* sdf= */ true, l);  // analytic occluders
-            tMax[k] = lit[k] ? segment : R(-1.0);
-          }
-          bool occluded[N];
-          uint instance[N], triangle[N];
-          vec2r barycentric[N];
-          tracePacket(shadow, R(0.0), /* anyHit= */ true, tMax, occluded, instance, triangle, barycentric);
-          [[unroll]] for (int k = 0; k < N; ++k) lit[k] = lit[k] && !occluded[k];
-        }
-#endif
-        [[unroll]] for (int k = 0; k < N; ++k)
-          if (lit[k]) radiance[k] += ls[k].radiance * lightTerm(ls[k], mat[k], n[k], viewDir[k], nDotL[k]);
-      }
-    }
-
     [[unroll]] for (int k = 0; k < N; ++k) {
       if (any(isnan(radiance[k])) || any(isinf(radiance[k]))) {
         uint bad = 0u, over = 0u;

@@ -53,12 +53,55 @@ vec3r beerLambert(vec3r sigma, real distance) {
 #endif
 
 #if VKM_HAS_REFLECTION || VKM_HAS_TRANSPARENCY
+// The rays a hit spawns, each with the weight it carries: bit 0 of the result, `transmitted`
+// (refracted by Snell's law, or turned into reflection by total internal reflection); bit 1,
+// `reflected`. Rays lighter than min_contribution are not spawned.
+uint secondaryRays(PendingRay pr, Hit hit, Surface surf, Material mat, vec3r n, vec3r viewDir, bool entering,
+                   real width, out PendingRay transmitted, out PendingRay reflected) {
+  real minContribution = real(scene.quality.x);
+  real kr = real(mat.diffuseShine.z), kt = real(mat.diffuseShine.w);
+  // n_transmitted / n_incident: into this material from the current medium, or out of it into the
+  // medium around it.
+  uvec4 beyond = crossBoundary(pr.media, surf.material, entering);
+  real nIncident = entering ? mediumIor(innermost(pr.media)) : real(mat.optics.x);
+  real eta = mediumIor(innermost(beyond)) / nIncident;
+  real cosI = dot(n, viewDir);
+  vec3r fresnel = mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : fresnelOf(mat, cosI, eta);
+  vec3r reflectWeight = pr.weight * kr * fresnel;
+  vec3r transmitWeight = pr.weight * kt * (mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : vec3r(1) - fresnel);
+  vec3r d = -viewDir;
+  // The surface's curvature as the ray meets it (convex: positive), only where a ray is spawned.
+  real curvature = R(0.0);
+  if (max(maxComponent(reflectWeight), maxComponent(transmitWeight)) > minContribution) {
+    curvature = surfaceCurvature(hit, surf);
+    if (!entering) curvature = -curvature;
+  }
+  uint spawned = 0u;
+#if VKM_HAS_TRANSPARENCY
+  if (maxComponent(transmitWeight) > minContribution) {
+    vec3r refracted = refract(d, n, R(1.0) / eta);
+    if (refracted == vec3r(0)) {
+      reflectWeight += transmitWeight;  // total internal reflection
+    } else {
+      real spread = (pr.spread - (eta - R(1.0)) * curvature * width) / eta;
+      transmitted = PendingRay(Ray(spawnOrigin(surf, -n), refracted), transmitWeight, width, spread, pr.depth + 1u, beyond);
+      spawned |= 1u;
+    }
+  }
+#endif
+  if (maxComponent(reflectWeight) > minContribution) {
+    reflected = PendingRay(Ray(spawnOrigin(surf, n), reflect(d, n)), reflectWeight, width,
+                           pr.spread + R(2.0) * curvature * width, pr.depth + 1u, pr.media);
+    spawned |= 2u;
+  }
+  return spawned;
+}
+
 vec3r traceRadiance(Ray cameraRay, inout uint rays) {
   PendingRay stack[VKM_RAY_STACK_SIZE];
   int top = 0;
   stack[top++] = PendingRay(cameraRay, vec3r(1), R(0.0), real(scene.quality.y), 0u, uvec4(0));
   vec3r radiance = vec3r(0);
-  real minContribution = real(scene.quality.x);
   while (top > 0) {
     PendingRay pr = stack[--top];
     Hit hit = traceClosest(pr.ray, R(0.0), VKM_REAL_MAX);
@@ -87,38 +130,11 @@ vec3r traceRadiance(Ray cameraRay, inout uint rays) {
     radiance += pr.weight * shadeClassic(pr.ray, hit, surf, mat, n, viewDir, rays);
     if (pr.depth >= kMaxDepth) continue;
 
-    real kr = real(mat.diffuseShine.z), kt = real(mat.diffuseShine.w);
-    // n_transmitted / n_incident: into this material from the current medium, or out of it into the
-    // medium around it.
-    uvec4 beyond = crossBoundary(pr.media, surf.material, entering);
-    real nIncident = entering ? mediumIor(innermost(pr.media)) : real(mat.optics.x);
-    real eta = mediumIor(innermost(beyond)) / nIncident;
-    real cosI = dot(n, viewDir);
-    vec3r fresnel = mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : fresnelOf(mat, cosI, eta);
-    vec3r reflectWeight = pr.weight * kr * fresnel;
-    vec3r transmitWeight = pr.weight * kt * (mat.fresnel == VKM_FRESNEL_NONE ? vec3r(1) : vec3r(1) - fresnel);
-    vec3r d = -viewDir;
-    // The surface's curvature as the ray meets it (convex: positive), only where a ray is spawned.
-    real curvature = R(0.0);
-    if (max(maxComponent(reflectWeight), maxComponent(transmitWeight)) > minContribution) {
-      curvature = surfaceCurvature(hit, surf);
-      if (!entering) curvature = -curvature;
-    }
-#if VKM_HAS_TRANSPARENCY
-    if (maxComponent(transmitWeight) > minContribution) {
-      vec3r refracted = refract(d, n, R(1.0) / eta);
-      if (refracted == vec3r(0)) {
-        reflectWeight += transmitWeight;  // total internal reflection
-      } else if (top < VKM_RAY_STACK_SIZE) {
-        real spread = (pr.spread - (eta - R(1.0)) * curvature * width) / eta;
-        stack[top++] = PendingRay(Ray(spawnOrigin(surf, -n), refracted), transmitWeight, width, spread,
-                                  pr.depth + 1u, beyond);
-      }
-    }
-#endif
-    if (maxComponent(reflectWeight) > minContribution && top < VKM_RAY_STACK_SIZE)
-      stack[top++] = PendingRay(Ray(spawnOrigin(surf, n), reflect(d, n)), reflectWeight, width,
-                                pr.spread + R(2.0) * curvature * width, pr.depth + 1u, pr.media);
+    PendingRay transmitted, reflected;
+    uint spawned = secondaryRays(pr, hit, surf, mat, n, viewDir, entering, width, transmitted, reflected);
+    // Transmission first, as the bounded stack has room: reflection is dropped before it.
+    if ((spawned & 1u) != 0u && top < VKM_RAY_STACK_SIZE) stack[top++] = transmitted;
+    if ((spawned & 2u) != 0u && top < VKM_RAY_STACK_SIZE) stack[top++] = reflected;
   }
   return radiance;
 }

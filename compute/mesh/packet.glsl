@@ -85,6 +85,42 @@ bool packetNext(bool anyL, bool anyR, uint left, uint right, vec3 leftMinusRight
   return true;
 }
 
+// The packet's rays against the triangles of leaf `ref` (lane j < 3 fetches vertex j of each),
+// for tracePacketInstance.
+void intersectPacketLeaf(uint ref, WatertightRay local[VKM_PACKET_RAYS], uint instanceMaterial, uint index, int texel,
+                         real tMin, bool anyHit, inout real best[VKM_PACKET_RAYS], inout bool found[VKM_PACKET_RAYS],
+                         inout uint instance[VKM_PACKET_RAYS], inout uint triangle[VKM_PACKET_RAYS],
+                         inout vec2r barycentric[VKM_PACKET_RAYS]) {
+  uint first = ref & VKM_BVH_FIRST_MASK, count = ((ref >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
+  for (uint i = first; i < first + count; ++i) {
+    // Lane j < 3 fetches vertex j (v0.w: the triangle's id).
+    vec4 t = texelFetch(meshTriangleTexels, int(i) * 3 + min(texel, 2));
+    vec3 v0 = vec3(VKM_LANE(t.x, 0), VKM_LANE(t.y, 0), VKM_LANE(t.z, 0));
+    vec3 v1 = vec3(VKM_LANE(t.x, 1), VKM_LANE(t.y, 1), VKM_LANE(t.z, 1));
+    vec3 v2 = vec3(VKM_LANE(t.x, 2), VKM_LANE(t.y, 2), VKM_LANE(t.z, 2));
+    uint id = floatBitsToUint(VKM_LANE(t.w, 0));
+#if VKM_HAS_BACKFACE_CULLING
+    bool cullBack = backFaceCulled(id, instanceMaterial);
+#endif
+    [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+      real tHit;
+      vec2r b;
+      bool front;
+      bool hit = best[k] > tMin && intersectTriangle(local[k], v0, v1, v2, tMin, best[k], tHit, b, front);
+#if VKM_HAS_BACKFACE_CULLING
+      hit = hit && (front || !cullBack);
+#endif
+      if (hit) {
+        best[k] = anyHit ? R(-1.0) : tHit;  // a shadow ray is done: it drops out
+        found[k] = true;
+        instance[k] = index;
+        triangle[k] = id;
+        barycentric[k] = b;
+      }
+    }
+  }
+}
+
 // The packet's rays against one instance's triangles (the instance `index`): ray k takes part
 // when best[k] > tMin, and on a hit below best[k] takes it (anyHit: takes the first, then drops
 // out), noting found[k], instance[k], triangle[k] and barycentric[k].
@@ -127,34 +163,8 @@ void tracePacketInstance(MeshInstance inst, uint index, Ray rays[VKM_PACKET_RAYS
       uint ref = side == 0 ? left : right;
       if (!(side == 0 ? anyL : anyR) || (ref & VKM_BVH_LEAF) == 0u) continue;
       if (side == 0) anyL = false; else anyR = false;
-      uint first = ref & VKM_BVH_FIRST_MASK, count = ((ref >> VKM_BVH_COUNT_SHIFT) & 15u) + 1u;
-      for (uint i = first; i < first + count; ++i) {
-        // Lane j < 3 fetches vertex j (v0.w: the triangle's id).
-        vec4 t = texelFetch(meshTriangleTexels, int(i) * 3 + min(texel, 2));
-        vec3 v0 = vec3(VKM_LANE(t.x, 0), VKM_LANE(t.y, 0), VKM_LANE(t.z, 0));
-        vec3 v1 = vec3(VKM_LANE(t.x, 1), VKM_LANE(t.y, 1), VKM_LANE(t.z, 1));
-        vec3 v2 = vec3(VKM_LANE(t.x, 2), VKM_LANE(t.y, 2), VKM_LANE(t.z, 2));
-        uint id = floatBitsToUint(VKM_LANE(t.w, 0));
-#if VKM_HAS_BACKFACE_CULLING
-        bool cullBack = backFaceCulled(id, inst.material);
-#endif
-        [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
-          real tHit;
-          vec2r b;
-          bool front;
-          bool hit = best[k] > tMin && intersectTriangle(local[k], v0, v1, v2, tMin, best[k], tHit, b, front);
-#if VKM_HAS_BACKFACE_CULLING
-          hit = hit && (front || !cullBack);
-#endif
-          if (hit) {
-            best[k] = anyHit ? R(-1.0) : tHit;  // a shadow ray is done: it drops out
-            found[k] = true;
-            instance[k] = index;
-            triangle[k] = id;
-            barycentric[k] = b;
-          }
-        }
-      }
+      intersectPacketLeaf(ref, local, inst.material, index, texel, tMin, anyHit, best, found, instance, triangle,
+                          barycentric);
       if (anyHit && packetDone(best, tMin)) return;
     }
     if (!packetNext(anyL, anyR, left, right, leftMin + leftMax - rightMin - rightMax, order, stack, node)) break;

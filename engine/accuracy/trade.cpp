@@ -139,6 +139,86 @@ const TradePoint* mostAccurateWithin(const std::vector<TradePoint>& points, cons
   return best;
 }
 
+namespace {
+
+// Which knobs: those the scene uses, or those asked for.
+std::vector<const Knob*> sweptKnobs(const SceneDesc& scene, const TradeOptions& options) {
+  std::vector<const Knob*> knobs;
+  for (const Knob& k : knobTable()) {
+    bool asked = std::find(options.knobs.begin(), options.knobs.end(), k.name) != options.knobs.end();
+    if (options.knobs.empty() ? k.usedBy(scene) : asked) knobs.push_back(&k);
+  }
+  for (const std::string& name : options.knobs)
+    if (!findKnob(name)) fail(ErrorKind::Input, "unknown knob '" + name + "'");
+  return knobs;
+}
+
+// The reference, from the cache when the same scene, size and shaders made one before.
+void renderReference(const Context& ctx, const SceneDesc& scene, const std::string& sceneText,
+                     const TradeOptions& options, const RenderSettings& base, TradeResult& result) {
+  std::string key = referenceKey(sceneText, options, result.width, result.height);
+  if (auto bytes = processCache().load("reference", key))
+    if (auto image = unpackImage(*bytes, result.width, result.height)) {
+      result.reference = std::move(*image);
+      result.referenceCached = true;
+      return;
+    }
+  if (options.log) options.log("rendering the reference (double, " + std::to_string(options.referenceSpp) + " spp)");
+  SceneDesc refScene = scene;
+  RenderSettings refSettings = base;
+  refSettings.precision = applyQualityPreset(refScene, QualityPreset::Reference);
+  refSettings.samplesPerPixel = options.referenceSpp;
+  refSettings.progress = Progress::bar("render", options.progress);
+  Stopwatch watch;
+  result.reference = Renderer(ctx, refScene, refSettings).render();
+  result.referenceMs = watch.ms();
+  processCache().store("reference", key, packImage(result.reference));
+}
+
+// The scene's own settings, then each knob one value at a time, then the presets.
+std::vector<TradePoint> singleKnobPlan(const SceneDesc& scene, const RenderSettings& base,
+                                       const std::vector<const Knob*>& knobs) {
+  std::vector<TradePoint> plan{knobPoint("scene", {})};
+  for (const Knob* k : knobs) {
+    double own = k->current(scene, base);
+    for (double v : k->sweep)
+      if (v != own) plan.push_back(knobPoint("knob", {{k->name, v}}));
+  }
+  for (const char* preset : {"draft", "preview"}) {
+    TradePoint p;
+    p.group = "preset";
+    p.preset = preset;
+    p.label = std::string("preset ") + preset;
+    plan.push_back(p);
+  }
+  return plan;
+}
+
+// Combinations: each spp value on its own front with each other knob's front values.
+std::vector<TradePoint> combinationPlan(const std::vector<TradePoint>& measured, const std::vector<const Knob*>& knobs,
+                                        const std::string& metric) {
+  auto frontOf = [&](const std::string& name) {
+    std::vector<TradePoint> own;
+    for (const TradePoint& p : measured)
+      if (p.group == "scene" || (p.group == "knob" && p.knobs.count(name))) own.push_back(p);
+    markPareto(own, metric);
+    std::vector<double> values;
+    for (const TradePoint& p : own)
+      if (p.pareto && p.group == "knob") values.push_back(p.knobs.at(name));
+    return values;
+  };
+  std::vector<double> spps = frontOf("spp");
+  std::vector<TradePoint> combos;
+  for (const Knob* k : knobs) {
+    if (k->name == "spp") continue;
+    for (double v : frontOf(k->name))
+      for (double s : spps) combos.push_back(knobPoint("combination", {{"spp", s}, {k->name, v}}));
+  }
+  return combos;
+}
+
+}  // namespace
+
 TradeResult runTrade(const Context& ctx, const SceneDesc& scene, const std::string& sceneText,
                      const TradeOptions& options) {
   Stopwatch total;
@@ -154,84 +234,20 @@ TradeResult runTrade(const Context& ctx, const SceneDesc& scene, const std::stri
   RenderSettings base;
   base.width = result.width;
   base.height = result.height;
-
-  // Which knobs: those the scene uses, or those asked for.
-  std::vector<const Knob*> knobs;
-  for (const Knob& k : knobTable()) {
-    bool asked = std::find(options.knobs.begin(), options.knobs.end(), k.name) != options.knobs.end();
-    if (options.knobs.empty() ? k.usedBy(scene) : asked) knobs.push_back(&k);
-  }
-  for (const std::string& name : options.knobs)
-    if (!findKnob(name)) fail(ErrorKind::Input, "unknown knob '" + name + "'");
-
-  // The reference, from the cache when the same scene, size and shaders made one before.
-  std::string key = referenceKey(sceneText, options, result.width, result.height);
-  if (auto bytes = processCache().load("reference", key))
-    if (auto image = unpackImage(*bytes, result.width, result.height)) {
-      result.reference = std::move(*image);
-      result.referenceCached = true;
-    }
-  if (!result.referenceCached) {
-    if (options.log) options.log("rendering the reference (double, " + std::to_string(options.referenceSpp) + " spp)");
-    SceneDesc refScene = scene;
-    RenderSettings refSettings = base;
-    refSettings.precision = applyQualityPreset(refScene, QualityPreset::Reference);
-    refSettings.samplesPerPixel = options.referenceSpp;
-    refSettings.progress = Progress::bar("render", options.progress);
-    Stopwatch watch;
-    result.reference = Renderer(ctx, refScene, refSettings).render();
-    result.referenceMs = watch.ms();
-    processCache().store("reference", key, packImage(result.reference));
-  }
+  std::vector<const Knob*> knobs = sweptKnobs(scene, options);
+  renderReference(ctx, scene, sceneText, options, base, result);
 
   Sweep sweep(ctx, scene, options, base);
-  // The scene's own settings, then each knob one value at a time, then the presets.
-  std::vector<TradePoint> plan{knobPoint("scene", {})};
-  for (const Knob* k : knobs) {
-    double own = k->current(scene, base);
-    for (double v : k->sweep)
-      if (v != own) plan.push_back(knobPoint("knob", {{k->name, v}}));
-  }
-  for (const char* preset : {"draft", "preview"}) {
-    TradePoint p;
-    p.group = "preset";
-    p.preset = preset;
-    p.label = std::string("preset ") + preset;
-    plan.push_back(p);
-  }
-  {
+  auto measureAll = [&](const std::vector<TradePoint>& plan, bool first) {
     Progress progress("trade", plan.size(), options.progress);
     for (size_t i = 0; i < plan.size(); ++i) {
-      result.points.push_back(sweep.measure(plan[i], result.reference, i == 0 ? &result.sceneImage : nullptr));
+      result.points.push_back(sweep.measure(plan[i], result.reference, first && i == 0 ? &result.sceneImage : nullptr));
       progress.update(i + 1);
     }
-  }
-
-  // Combinations: each spp value on its own front with each other knob's front values.
-  if (options.combinations && findKnob("spp") && std::find(knobs.begin(), knobs.end(), findKnob("spp")) != knobs.end()) {
-    auto frontOf = [&](const std::string& name) {
-      std::vector<TradePoint> own;
-      for (const TradePoint& p : result.points)
-        if (p.group == "scene" || (p.group == "knob" && p.knobs.count(name))) own.push_back(p);
-      markPareto(own, options.metric);
-      std::vector<double> values;
-      for (const TradePoint& p : own)
-        if (p.pareto && p.group == "knob") values.push_back(p.knobs.at(name));
-      return values;
-    };
-    std::vector<double> spps = frontOf("spp");
-    std::vector<TradePoint> combos;
-    for (const Knob* k : knobs) {
-      if (k->name == "spp") continue;
-      for (double v : frontOf(k->name))
-        for (double s : spps) combos.push_back(knobPoint("combination", {{"spp", s}, {k->name, v}}));
-    }
-    Progress progress("trade", combos.size(), options.progress);
-    for (size_t i = 0; i < combos.size(); ++i) {
-      result.points.push_back(sweep.measure(combos[i], result.reference));
-      progress.update(i + 1);
-    }
-  }
+  };
+  measureAll(singleKnobPlan(scene, base, knobs), true);
+  if (options.combinations && findKnob("spp") && std::find(knobs.begin(), knobs.end(), findKnob("spp")) != knobs.end())
+    measureAll(combinationPlan(result.points, knobs, options.metric), false);
   markPareto(result.points, options.metric);
   result.seconds = total.ms() * 1e-3;
   return result;

@@ -123,17 +123,11 @@ std::vector<JsonObject> keyObjects(const JsonObject& o, std::string_view key,
   return keys;
 }
 
-void expandAnimation(const JsonObject& a, const std::string& label, int animation, JobDesc& job,
-                     std::map<std::string, SceneDesc>& scenes) {
-  std::string scenePath = resolve(job.file, a.string("scene"));
-  SceneDesc base = sceneFile(scenes, scenePath, sceneEdits(a));
-  applyImageOverrides(a, base);
-  FrameTask settings{0, a.string("output"), "", scenePath, base};
-  applyFrameSettings(a, settings);
-  base = settings.scene;
+// An animation's [first, last] frame numbers, checked: within +-kMaxFrameNumber (exact as doubles
+// for keyframe interpolation, and the loop over them cannot overflow), and within the limits of
+// one animation and one job.
+std::pair<int64_t, int64_t> frameRange(const JsonObject& a, const JobDesc& job) {
   const Json& range = a.raw("frames");
-  // Frame numbers within +-kMaxFrameNumber: exact as doubles (keyframe interpolation), and the
-  // loop over them cannot overflow.
   auto frameNumber = [&](size_t i) -> int64_t {
     const Json& v = range[i];
     bool ok = v.is_number_integer() && !(v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(kMaxFrameNumber)) &&
@@ -150,142 +144,184 @@ void expandAnimation(const JsonObject& a, const std::string& label, int animatio
     a.fail("frames", "more than " + std::to_string(kMaxAnimationFrames) + " frames in one animation");
   if (job.frames.size() + size_t(last - first + 1) > kMaxJobFrames)
     a.fail("frames", "the job would have more than " + std::to_string(kMaxJobFrames) + " frames");
-  std::string pattern = a.string("output");
-  if (first != last) formatFramePath(pattern, first, job.file, a.pointer("output"));  // checks the pattern
+  return {first, last};
+}
 
-  // Camera keys: position, look_at, up (interpolated, then made unit), fov.
+glm::dvec3 vecField(const JsonObject& k, std::string_view n) { return k.vec3(n); }
+glm::dvec3 rgbField(const JsonObject& k, std::string_view n) { return k.rgb(n); }
+glm::dvec3 directionField(const JsonObject& k, std::string_view n) { return k.direction(n); }
+
+// Camera keys: position, look_at, up (interpolated, then made unit), fov.
+struct CameraTrack {
   std::vector<Key<glm::dvec3>> positions, targets, ups;
   std::vector<Key<double>> fovs;
-  if (a.has("camera")) {
-    auto keys = keyObjects(a, "camera", {"frame", "position", "look_at", "up", "fov"});
-    auto vec = [](const JsonObject& k, std::string_view n) { return k.vec3(n); };
-    positions = readKeys<glm::dvec3>(keys, "position", vec);
-    targets = readKeys<glm::dvec3>(keys, "look_at", vec);
-    ups = readKeys<glm::dvec3>(keys, "up", [](const JsonObject& k, std::string_view n) { return k.direction(n); });
-    fovs = readKeys<double>(keys, "fov", [](const JsonObject& k, std::string_view n) {
-      double f = k.number(n);
-      if (!(f > 0 && f < 180)) k.fail(n, "must be in (0, 180) degrees, got " + formatNumber(f));
-      return f;
-    });
-  }
-  // Light keys: position, direction (made unit) and intensity (an RGB colour) of light `light`.
-  struct LightTrack {
-    size_t light;
-    std::vector<Key<glm::dvec3>> positions, intensities, directions;
-  };
-  std::vector<LightTrack> lightTracks;
-  if (a.has("lights")) {
-    const Json& tracks = arrayField(a, "lights");
-    for (size_t t = 0; t < tracks.size(); ++t) {
-      JsonObject track(tracks[t], a.pointer("lights") + "/" + std::to_string(t), a.file(), {"light", "keys"});
-      uint32_t index = track.integer("light", 0, 1u << 20);
-      if (index >= base.lights.size())
-        track.fail("light", "the scene has " + std::to_string(base.lights.size()) + " lights");
-      auto keys = keyObjects(track, "keys", {"frame", "position", "intensity", "direction"});
-      lightTracks.push_back({index, readKeys<glm::dvec3>(keys, "position", [](const JsonObject& k, std::string_view n) { return k.vec3(n); }),
-                             readKeys<glm::dvec3>(keys, "intensity", [](const JsonObject& k, std::string_view n) { return k.rgb(n); }),
-                             readKeys<glm::dvec3>(keys, "direction", [](const JsonObject& k, std::string_view n) { return k.direction(n); })});
-    }
-  }
-  // Object keys: the centre (sphere, box, disk) or base (cylinder, cone) of object `object`, and a
-  // rotation (degrees about x, y, z, applied as the scene's `transform.rotate`: z, then y, then x)
-  // and scale (a number or per axis) about that point, on top of the object's own transform.
-  struct ObjectTrack {
-    size_t object;
-    std::vector<Key<glm::dvec3>> centers, rotations, scales;
-  };
-  std::vector<ObjectTrack> objectTracks;
-  if (a.has("objects")) {
-    const Json& tracks = arrayField(a, "objects");
-    for (size_t t = 0; t < tracks.size(); ++t) {
-      JsonObject track(tracks[t], a.pointer("objects") + "/" + std::to_string(t), a.file(), {"object", "keys"});
-      uint32_t index = track.integer("object", 0, 1u << 24);
-      if (index >= base.primitives.size())
-        track.fail("object", "the scene has " + std::to_string(base.primitives.size()) + " objects");
-      auto keys = keyObjects(track, "keys", {"frame", "center", "rotate", "scale"});
-      auto vec = [](const JsonObject& k, std::string_view n) { return k.vec3(n); };
-      auto scale = [](const JsonObject& k, std::string_view n) {
-        glm::dvec3 s = k.raw(n).is_number() ? glm::dvec3(k.number(n)) : k.vec3(n);
-        for (int i = 0; i < 3; ++i)
-          if (!(std::abs(s[i]) >= 1e-30 && std::abs(s[i]) <= 1e30))
-            k.fail(n, "component magnitudes must be in [1e-30, 1e30] (a zero scale collapses the object)");
-        return s;
-      };
-      objectTracks.push_back({index, readKeys<glm::dvec3>(keys, "center", vec), readKeys<glm::dvec3>(keys, "rotate", vec),
-                              readKeys<glm::dvec3>(keys, "scale", scale)});
-    }
-  }
+};
+// Light keys: position, direction (made unit) and intensity (an RGB colour) of light `light`.
+struct LightTrack {
+  size_t light;
+  std::vector<Key<glm::dvec3>> positions, intensities, directions;
+};
+// Object keys: the centre (sphere, box, disk) or base (cylinder, cone) of object `object`, and a
+// rotation (degrees about x, y, z, applied as the scene's `transform.rotate`: z, then y, then x)
+// and scale (a number or per axis) about that point, on top of the object's own transform.
+struct ObjectTrack {
+  size_t object;
+  std::vector<Key<glm::dvec3>> centers, rotations, scales;
+};
+// Material keys: the diffuse colour of the material named `material`.
+struct MaterialTrack {
+  size_t material;
+  std::vector<Key<glm::dvec3>> colors;
+};
 
-  // Material keys: the diffuse colour of the material named `material`.
-  struct MaterialTrack {
-    size_t material;
-    std::vector<Key<glm::dvec3>> colors;
+CameraTrack readCameraTrack(const JsonObject& a) {
+  CameraTrack t;
+  if (!a.has("camera")) return t;
+  auto keys = keyObjects(a, "camera", {"frame", "position", "look_at", "up", "fov"});
+  t.positions = readKeys<glm::dvec3>(keys, "position", vecField);
+  t.targets = readKeys<glm::dvec3>(keys, "look_at", vecField);
+  t.ups = readKeys<glm::dvec3>(keys, "up", directionField);
+  t.fovs = readKeys<double>(keys, "fov", [](const JsonObject& k, std::string_view n) {
+    double f = k.number(n);
+    if (!(f > 0 && f < 180)) k.fail(n, "must be in (0, 180) degrees, got " + formatNumber(f));
+    return f;
+  });
+  return t;
+}
+
+// Each entry of a.key: {"NAME": index or name, "keys": [...]}, read by `read`.
+template <typename Track, typename Read>
+std::vector<Track> readTracks(const JsonObject& a, std::string_view key, std::string_view name, Read read) {
+  std::vector<Track> tracks;
+  if (!a.has(key)) return tracks;
+  const Json& list = arrayField(a, key);
+  for (size_t t = 0; t < list.size(); ++t)
+    tracks.push_back(read(JsonObject(list[t], a.pointer(key) + "/" + std::to_string(t), a.file(), {name, "keys"})));
+  return tracks;
+}
+
+std::vector<LightTrack> readLightTracks(const JsonObject& a, const SceneDesc& base) {
+  return readTracks<LightTrack>(a, "lights", "light", [&](const JsonObject& track) {
+    uint32_t index = track.integer("light", 0, 1u << 20);
+    if (index >= base.lights.size()) track.fail("light", "the scene has " + std::to_string(base.lights.size()) + " lights");
+    auto keys = keyObjects(track, "keys", {"frame", "position", "intensity", "direction"});
+    return LightTrack{index, readKeys<glm::dvec3>(keys, "position", vecField),
+                      readKeys<glm::dvec3>(keys, "intensity", rgbField),
+                      readKeys<glm::dvec3>(keys, "direction", directionField)};
+  });
+}
+
+std::vector<ObjectTrack> readObjectTracks(const JsonObject& a, const SceneDesc& base) {
+  auto scale = [](const JsonObject& k, std::string_view n) {
+    glm::dvec3 s = k.raw(n).is_number() ? glm::dvec3(k.number(n)) : k.vec3(n);
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(s[i]) >= 1e-30 && std::abs(s[i]) <= 1e30))
+        k.fail(n, "component magnitudes must be in [1e-30, 1e30] (a zero scale collapses the object)");
+    return s;
   };
-  std::vector<MaterialTrack> materialTracks;
-  if (a.has("materials")) {
-    const Json& tracks = arrayField(a, "materials");
-    for (size_t t = 0; t < tracks.size(); ++t) {
-      JsonObject track(tracks[t], a.pointer("materials") + "/" + std::to_string(t), a.file(), {"material", "keys"});
-      std::string name = track.string("material");
-      size_t index = base.materials.size();
-      for (size_t m = 0; m < base.materials.size(); ++m)
-        if (base.materials[m].name == name) index = m;
-      if (index == base.materials.size()) track.fail("material", "the scene has no material named '" + name + "'");
-      auto keys = keyObjects(track, "keys", {"frame", "color"});
-      materialTracks.push_back({index, readKeys<glm::dvec3>(keys, "color", [](const JsonObject& k, std::string_view n) { return k.rgb(n); })});
+  return readTracks<ObjectTrack>(a, "objects", "object", [&](const JsonObject& track) {
+    uint32_t index = track.integer("object", 0, 1u << 24);
+    if (index >= base.primitives.size())
+      track.fail("object", "the scene has " + std::to_string(base.primitives.size()) + " objects");
+    auto keys = keyObjects(track, "keys", {"frame", "center", "rotate", "scale"});
+    return ObjectTrack{index, readKeys<glm::dvec3>(keys, "center", vecField), readKeys<glm::dvec3>(keys, "rotate", vecField),
+                       readKeys<glm::dvec3>(keys, "scale", scale)};
+  });
+}
+
+std::vector<MaterialTrack> readMaterialTracks(const JsonObject& a, const SceneDesc& base) {
+  return readTracks<MaterialTrack>(a, "materials", "material", [&](const JsonObject& track) {
+    std::string name = track.string("material");
+    size_t index = base.materials.size();
+    for (size_t m = 0; m < base.materials.size(); ++m)
+      if (base.materials[m].name == name) index = m;
+    if (index == base.materials.size()) track.fail("material", "the scene has no material named '" + name + "'");
+    auto keys = keyObjects(track, "keys", {"frame", "color"});
+    return MaterialTrack{index, readKeys<glm::dvec3>(keys, "color", rgbField)};
+  });
+}
+
+// The camera at frame f (x = f), checked: a failure names the animation's camera and the frame.
+void applyCameraKeys(const JsonObject& a, const CameraTrack& t, int64_t f, CameraDesc& cam) {
+  double x = double(f);
+  if (!t.positions.empty()) cam.position = interpolate(t.positions, x);
+  if (!t.targets.empty()) cam.lookAt = interpolate(t.targets, x);
+  if (!t.fovs.empty()) cam.fovY = interpolate(t.fovs, x);
+  if (!t.ups.empty()) {
+    glm::dvec3 up = interpolate(t.ups, x);
+    if (!(glm::length(up) > 1e-9)) a.fail("camera", "at frame " + std::to_string(f) + " the interpolated up direction vanishes");
+    cam.up = glm::normalize(up);
+  }
+  glm::dvec3 view = cam.lookAt - cam.position;
+  if (!(glm::length(view) > 0)) a.fail("camera", "at frame " + std::to_string(f) + " the camera position meets look_at");
+  if (!(glm::length(glm::cross(view / glm::length(view), cam.up)) > 1e-9))
+    a.fail("camera", "at frame " + std::to_string(f) + " the camera looks along its up direction");
+}
+
+void applyLightKeys(const JsonObject& a, const std::vector<LightTrack>& tracks, int64_t f, SceneDesc& scene) {
+  double x = double(f);
+  for (const LightTrack& t : tracks) {
+    LightDesc& l = scene.lights[t.light];
+    if (!t.positions.empty()) l.position = interpolate(t.positions, x);
+    if (!t.intensities.empty()) l.intensity = glm::max(interpolate(t.intensities, x), glm::dvec3(0));
+    if (!t.directions.empty()) {
+      glm::dvec3 d = interpolate(t.directions, x);
+      if (!(glm::length(d) > 1e-9)) a.fail("lights", "at frame " + std::to_string(f) + " an interpolated light direction vanishes");
+      l.direction = glm::normalize(d);
     }
   }
+}
+
+// Each tracked object moved, then turned and scaled about its (moved) centre, over its own transform in `base`.
+void applyObjectKeys(const JsonObject& a, const std::vector<ObjectTrack>& tracks, int64_t f, const SceneDesc& base,
+                     SceneDesc& scene) {
+  double x = double(f);
+  for (const ObjectTrack& t : tracks) {
+    PrimitiveDesc& p = scene.primitives[t.object];
+    if (!t.centers.empty()) p.center = interpolate(t.centers, x);
+    if (t.rotations.empty() && t.scales.empty()) continue;
+    glm::dvec3 pivot(base.primitives[t.object].worldFromObject * glm::dvec4(p.center, 1.0));
+    glm::dvec3 r = t.rotations.empty() ? glm::dvec3(0) : interpolate(t.rotations, x);
+    glm::dvec3 s = t.scales.empty() ? glm::dvec3(1) : interpolate(t.scales, x);
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(s[i]) >= 1e-30))
+        a.fail("objects", "at frame " + std::to_string(f) + " the interpolated scale of object " +
+                              std::to_string(t.object) + " collapses it");
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), pivot);
+    m = glm::rotate(m, glm::radians(r.z), glm::dvec3(0, 0, 1));
+    m = glm::rotate(m, glm::radians(r.y), glm::dvec3(0, 1, 0));
+    m = glm::rotate(m, glm::radians(r.x), glm::dvec3(1, 0, 0));
+    m = glm::scale(m, s);
+    p.worldFromObject = glm::translate(m, -pivot) * base.primitives[t.object].worldFromObject;
+  }
+}
+
+void expandAnimation(const JsonObject& a, const std::string& label, int animation, JobDesc& job,
+                     std::map<std::string, SceneDesc>& scenes) {
+  std::string scenePath = resolve(job.file, a.string("scene"));
+  SceneDesc base = sceneFile(scenes, scenePath, sceneEdits(a));
+  applyImageOverrides(a, base);
+  FrameTask settings{0, a.string("output"), "", scenePath, base};
+  applyFrameSettings(a, settings);
+  base = settings.scene;
+  auto [first, last] = frameRange(a, job);
+  std::string pattern = a.string("output");
+  if (first != last) formatFramePath(pattern, first, job.file, a.pointer("output"));  // checks the pattern
+  CameraTrack camera = readCameraTrack(a);
+  std::vector<LightTrack> lightTracks = readLightTracks(a, base);
+  std::vector<ObjectTrack> objectTracks = readObjectTracks(a, base);
+  std::vector<MaterialTrack> materialTracks = readMaterialTracks(a, base);
 
   for (int64_t f = first; f <= last; ++f) {
     FrameTask task{static_cast<uint32_t>(job.frames.size()), "", label + " frame " + std::to_string(f), scenePath, base};
     task.precision = settings.precision;
     task.aovs = settings.aovs;
     task.alpha = settings.alpha;
-    double x = double(f);
-    CameraDesc& cam = task.scene.camera;
-    if (!positions.empty()) cam.position = interpolate(positions, x);
-    if (!targets.empty()) cam.lookAt = interpolate(targets, x);
-    if (!fovs.empty()) cam.fovY = interpolate(fovs, x);
-    if (!ups.empty()) {
-      glm::dvec3 up = interpolate(ups, x);
-      if (!(glm::length(up) > 1e-9)) a.fail("camera", "at frame " + std::to_string(f) + " the interpolated up direction vanishes");
-      cam.up = glm::normalize(up);
-    }
-    glm::dvec3 view = cam.lookAt - cam.position;
-    if (!(glm::length(view) > 0))
-      a.fail("camera", "at frame " + std::to_string(f) + " the camera position meets look_at");
-    if (!(glm::length(glm::cross(view / glm::length(view), cam.up)) > 1e-9))
-      a.fail("camera", "at frame " + std::to_string(f) + " the camera looks along its up direction");
-    for (const LightTrack& t : lightTracks) {
-      LightDesc& l = task.scene.lights[t.light];
-      if (!t.positions.empty()) l.position = interpolate(t.positions, x);
-      if (!t.intensities.empty()) l.intensity = glm::max(interpolate(t.intensities, x), glm::dvec3(0));
-      if (!t.directions.empty()) {
-        glm::dvec3 d = interpolate(t.directions, x);
-        if (!(glm::length(d) > 1e-9)) a.fail("lights", "at frame " + std::to_string(f) + " an interpolated light direction vanishes");
-        l.direction = glm::normalize(d);
-      }
-    }
+    applyCameraKeys(a, camera, f, task.scene.camera);
+    applyLightKeys(a, lightTracks, f, task.scene);
     for (const MaterialTrack& t : materialTracks)
-      if (!t.colors.empty()) task.scene.materials[t.material].color = glm::max(interpolate(t.colors, x), glm::dvec3(0));
-    for (const ObjectTrack& t : objectTracks) {
-      PrimitiveDesc& p = task.scene.primitives[t.object];
-      if (!t.centers.empty()) p.center = interpolate(t.centers, x);
-      if (t.rotations.empty() && t.scales.empty()) continue;
-      glm::dvec3 pivot(base.primitives[t.object].worldFromObject * glm::dvec4(p.center, 1.0));
-      glm::dvec3 r = t.rotations.empty() ? glm::dvec3(0) : interpolate(t.rotations, x);
-      glm::dvec3 s = t.scales.empty() ? glm::dvec3(1) : interpolate(t.scales, x);
-      for (int i = 0; i < 3; ++i)
-        if (!(std::abs(s[i]) >= 1e-30))
-          a.fail("objects", "at frame " + std::to_string(f) + " the interpolated scale of object " +
-                                std::to_string(t.object) + " collapses it");
-      glm::dmat4 m = glm::translate(glm::dmat4(1.0), pivot);
-      m = glm::rotate(m, glm::radians(r.z), glm::dvec3(0, 0, 1));
-      m = glm::rotate(m, glm::radians(r.y), glm::dvec3(0, 1, 0));
-      m = glm::rotate(m, glm::radians(r.x), glm::dvec3(1, 0, 0));
-      m = glm::scale(m, s);
-      p.worldFromObject = glm::translate(m, -pivot) * base.primitives[t.object].worldFromObject;
-    }
+      if (!t.colors.empty()) task.scene.materials[t.material].color = glm::max(interpolate(t.colors, double(f)), glm::dvec3(0));
+    applyObjectKeys(a, objectTracks, f, base, task.scene);
     if (!lightTracks.empty()) placeLightShapes(task.scene);  // shapes follow their lights
     if (lightTracks.empty() && objectTracks.empty() && materialTracks.empty()) task.views = animation;  // only the camera moves
     task.output = resolve(job.file, first == last ? pattern : formatFramePath(pattern, f, job.file, a.pointer("output")));

@@ -90,6 +90,64 @@ std::string aovImagePath(const std::string& output, AovKind kind) {
   return (out.parent_path() / (out.stem().string() + "_" + aovName(kind) + out.extension().string())).string();
 }
 
+namespace {
+
+// Depth or SDF steps, one channel: as stored, or for a picture mapped into [0, 1] (depth on a log
+// scale, white to dark grey, since a floor to the horizon spans decades; steps linearly), the range
+// recorded in the metadata.
+std::vector<float> scalarPicture(const RenderedImage& image, AovKind kind, bool picture, ImageMetadata& m) {
+  const size_t pixels = size_t(image.width) * image.height;
+  const AovImage& a = image.aovs;
+  const std::vector<float>& v = kind == AovKind::Depth ? a.depth : stepsOf(image);
+  std::vector<float> values = v;
+  if (!picture) return values;
+  auto hit = [&](size_t p) { return a.alpha[p] > 0; };
+  float lo = std::numeric_limits<float>::max(), hi = 0;
+  for (size_t p = 0; p < pixels; ++p)
+    if (kind == AovKind::Steps || hit(p)) lo = std::min(lo, v[p]), hi = std::max(hi, v[p]);
+  if (lo > hi) lo = hi = 0;
+  bool logScale = kind == AovKind::Depth && lo > 0 && hi > lo;
+  double span = logScale ? std::log(double(hi) / double(lo)) : hi > lo ? double(hi - lo) : 1.0;
+  for (size_t p = 0; p < pixels; ++p) {
+    double t = logScale ? std::log(double(v[p]) / double(lo)) / span : double(v[p] - lo) / span;
+    values[p] = kind == AovKind::Steps ? float(t) : hit(p) ? float(1.0 - 0.9 * t) : 0.0f;
+  }
+  m.text.push_back({"vkmarch:range", formatNumber(double(lo)) + " " + formatNumber(double(hi)) +
+                                         (kind == AovKind::Depth ? " (white to dark grey, log scale)" : " (black to white)")});
+  return values;
+}
+
+// Positions: as stored, or for a picture each axis mapped over the hit pixels' range into [0, 1],
+// the ranges recorded in the metadata.
+std::vector<float> positionPicture(const RenderedImage& image, bool picture, ImageMetadata& m) {
+  const size_t pixels = size_t(image.width) * image.height;
+  const AovImage& a = image.aovs;
+  std::vector<float> values = a.position;
+  if (!picture) return values;
+  auto hit = [&](size_t p) { return a.alpha[p] > 0; };
+  float lo[3], hi[3];
+  for (int c = 0; c < 3; ++c) lo[c] = std::numeric_limits<float>::max(), hi[c] = -lo[c];
+  for (size_t p = 0; p < pixels; ++p)
+    if (hit(p))
+      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], values[3 * p + size_t(c)]), hi[c] = std::max(hi[c], values[3 * p + size_t(c)]);
+  std::string range;
+  for (int c = 0; c < 3; ++c) {
+    if (lo[c] > hi[c]) lo[c] = hi[c] = 0;
+    range += std::string(range.empty() ? "" : ", ") + "xyz"[c] + " " + formatNumber(double(lo[c])) + " to " +
+             formatNumber(double(hi[c]));
+  }
+  for (size_t p = 0; p < pixels; ++p)
+    for (int c = 0; c < 3; ++c) {
+      float span = hi[c] > lo[c] ? hi[c] - lo[c] : 1.0f;
+      float& v = values[3 * p + size_t(c)];
+      v = hit(p) ? (v - lo[c]) / span : 0.0f;
+    }
+  m.text.push_back({"vkmarch:range", range});
+  return values;
+}
+
+}  // namespace
+
 void writeAovImage(const std::string& path, const RenderedImage& image, AovKind kind, const ImageMetadata& metadata,
                    int bits) {
   const size_t pixels = size_t(image.width) * image.height;
@@ -97,36 +155,20 @@ void writeAovImage(const std::string& path, const RenderedImage& image, AovKind 
   if (kind != AovKind::Steps) needAovs(image);
   const AovImage& a = image.aovs;
   ImageMetadata m = metadata;
-  auto hit = [&](size_t p) { return a.alpha[p] > 0; };
   int channels = 3;
   std::vector<float> values;
   switch (kind) {
     case AovKind::Depth:
-    case AovKind::Steps: {
-      const std::vector<float>& v = kind == AovKind::Depth ? a.depth : stepsOf(image);
+    case AovKind::Steps:
       channels = 1;
-      values = v;
-      if (!picture) break;
-      float lo = std::numeric_limits<float>::max(), hi = 0;
-      for (size_t p = 0; p < pixels; ++p)
-        if (kind == AovKind::Steps || hit(p)) lo = std::min(lo, v[p]), hi = std::max(hi, v[p]);
-      if (lo > hi) lo = hi = 0;
-      // Depth on a log scale (a floor to the horizon spans decades), steps linearly.
-      bool logScale = kind == AovKind::Depth && lo > 0 && hi > lo;
-      double span = logScale ? std::log(double(hi) / double(lo)) : hi > lo ? double(hi - lo) : 1.0;
-      for (size_t p = 0; p < pixels; ++p) {
-        double t = logScale ? std::log(double(v[p]) / double(lo)) / span : double(v[p] - lo) / span;
-        values[p] = kind == AovKind::Steps ? float(t) : hit(p) ? float(1.0 - 0.9 * t) : 0.0f;
-      }
-      m.text.push_back({"vkmarch:range", formatNumber(double(lo)) + " " + formatNumber(double(hi)) +
-                                             (kind == AovKind::Depth ? " (white to dark grey, log scale)" : " (black to white)")});
+      values = scalarPicture(image, kind, picture, m);
       break;
-    }
     case AovKind::Normal:
       values = a.normal;
       if (picture)
         for (size_t p = 0; p < pixels; ++p)
-          for (int c = 0; c < 3; ++c) values[3 * p + size_t(c)] = hit(p) ? 0.5f * a.normal[3 * p + size_t(c)] + 0.5f : 0.0f;
+          for (int c = 0; c < 3; ++c)
+            values[3 * p + size_t(c)] = a.alpha[p] > 0 ? 0.5f * a.normal[3 * p + size_t(c)] + 0.5f : 0.0f;
       break;
     case AovKind::Albedo: {
       if (!picture) {
@@ -140,29 +182,7 @@ void writeAovImage(const std::string& path, const RenderedImage& image, AovKind 
       writeImage(path, colour, m, {.exposure = 0, .alpha = false, .half = false, .bits = bits});
       return;
     }
-    case AovKind::Position: {
-      values = a.position;
-      if (!picture) break;
-      float lo[3], hi[3];
-      for (int c = 0; c < 3; ++c) lo[c] = std::numeric_limits<float>::max(), hi[c] = -lo[c];
-      for (size_t p = 0; p < pixels; ++p)
-        if (hit(p))
-          for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], values[3 * p + size_t(c)]), hi[c] = std::max(hi[c], values[3 * p + size_t(c)]);
-      std::string range;
-      for (int c = 0; c < 3; ++c) {
-        if (lo[c] > hi[c]) lo[c] = hi[c] = 0;
-        range += std::string(range.empty() ? "" : ", ") + "xyz"[c] + " " + formatNumber(double(lo[c])) + " to " +
-                 formatNumber(double(hi[c]));
-      }
-      for (size_t p = 0; p < pixels; ++p)
-        for (int c = 0; c < 3; ++c) {
-          float span = hi[c] > lo[c] ? hi[c] - lo[c] : 1.0f;
-          float& v = values[3 * p + size_t(c)];
-          v = hit(p) ? (v - lo[c]) / span : 0.0f;
-        }
-      m.text.push_back({"vkmarch:range", range});
-      break;
-    }
+    case AovKind::Position: values = positionPicture(image, picture, m); break;
     case AovKind::Id:
       values.resize(pixels * 3);
       if (picture) {

@@ -136,14 +136,11 @@ void checkImageFormat(const std::string& path, const ImageFormat& format) {
     fail(ErrorKind::Input, path + ": " + problem->field + ": " + problem->reason);
 }
 
-void writeImage(const std::string& path, const RenderedImage& image, const ImageMetadata& metadata,
-                const ImageFormat& format, const std::vector<ImageLayer>& layers) {
-  ImageEncoding encoding = checkOutputPath(path);
-  checkImageFormat(path, format);
-  std::string ext = lowerExtension(path);
-  if (!layers.empty() && ext != ".exr") fail(ErrorKind::Internal, path + ": only EXR files hold layers");
+namespace {
+
+// The colour (and alpha) as floats, times the exposure's gain; non-finite values made storable.
+std::vector<float> exposedColour(const RenderedImage& image, const ImageFormat& format) {
   const size_t pixels = size_t(image.width) * image.height;
-  if (format.alpha && image.aovs.alpha.size() != pixels) fail(ErrorKind::Internal, path + ": alpha: no coverage to write");
   const float gain = float(std::exp2(format.exposure));
   const int colour = format.alpha ? 4 : 3;
   std::vector<float> rgba(pixels * size_t(colour));
@@ -154,30 +151,18 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
     }
     if (format.alpha) rgba[p * 4 + 3] = image.aovs.alpha[p];
   }
-  if (ext == ".pfm") {
-    writePfm(path, image.width, image.height, 3, rgba.data());
-    return;
-  }
+  return rgba;
+}
 
-  int channels = colour;
+// The file's channels (colour, alpha, then each layer's), data window and per-channel formats.
+OIIO::ImageSpec imageFileSpec(const RenderedImage& image, const ImageMetadata& metadata, const ImageFormat& format,
+                              const std::vector<ImageLayer>& layers, ImageEncoding encoding, const std::string& ext) {
+  const int colour = format.alpha ? 4 : 3;
   std::vector<std::string> names{"R", "G", "B"};
   if (format.alpha) names.push_back("A");
   for (const ImageLayer& l : layers)
-    for (const std::string& c : l.channels) names.push_back(l.name + "." + c), ++channels;
-  OIIO::ImageSpec spec(int(image.width), int(image.height), colour, OIIO::TypeDesc::FLOAT);
-  if (format.alpha) spec.alpha_channel = 3;
-  OIIO::ImageBuf linear(spec, rgba.data());
-  OIIO::ImageBuf encoded;
-  if (encoding == ImageEncoding::Srgb8) {
-    // Premultiplied colour is un-premultiplied, converted and premultiplied again; the PNG writer
-    // stores it unassociated.
-    if (!OIIO::ImageBufAlgo::colorconvert(encoded, linear, "linear", "sRGB", true))
-      fail(ErrorKind::Internal, path + ": sRGB conversion failed: " + encoded.geterror());
-  } else {
-    encoded.copy(linear);
-  }
-
-  OIIO::ImageSpec fileSpec(int(image.width), int(image.height), channels, OIIO::TypeDesc::FLOAT);
+    for (const std::string& c : l.channels) names.push_back(l.name + "." + c);
+  OIIO::ImageSpec fileSpec(int(image.width), int(image.height), int(names.size()), OIIO::TypeDesc::FLOAT);
   fileSpec.channelnames = names;
   fileSpec.alpha_channel = format.alpha ? 3 : -1;
   fileSpec.attribute("oiio:ColorSpace", encoding == ImageEncoding::Srgb8 ? "sRGB" : "linear");
@@ -200,27 +185,19 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
       for (size_t c = 0; c < l.channels.size(); ++c)
         fileSpec.channelformats.push_back(l.integer ? OIIO::TypeDesc::UINT32 : OIIO::TypeDesc::FLOAT);
   }
+  return fileSpec;
+}
 
-  std::vector<float> all(pixels * size_t(channels));
-  if (!encoded.get_pixels(encoded.roi(), OIIO::TypeDesc::FLOAT, all.data(), size_t(channels) * sizeof(float)))
-    fail(ErrorKind::Internal, path + ": " + encoded.geterror());
-  size_t offset = size_t(colour);
-  for (const ImageLayer& l : layers) {
-    size_t n = l.channels.size();
-    if (l.values.size() != pixels * n) fail(ErrorKind::Internal, path + ": layer " + l.name + " has the wrong size");
-    for (size_t p = 0; p < pixels; ++p)
-      for (size_t c = 0; c < n; ++c) all[p * size_t(channels) + offset + c] = l.values[p * n + c];
-    offset += n;
-  }
-  if (fileSpec.channelformats.empty()) return writeThroughOiio(path, fileSpec, all.data());
-  // Per-channel formats: OpenImageIO's conversion to integers is normalised (2.0 would become
-  // UINT32_MAX), so the native bytes are packed here: half, float or the integer itself.
+// Per-channel formats: OpenImageIO's conversion to integers is normalised (2.0 would become
+// UINT32_MAX), so the native bytes are packed here: half, float or the integer itself.
+std::vector<unsigned char> nativeChannels(const std::vector<float>& all, const OIIO::ImageSpec& fileSpec) {
+  const size_t channels = size_t(fileSpec.nchannels), pixels = all.size() / channels;
   std::vector<unsigned char> native(pixels * fileSpec.pixel_bytes(true));
   unsigned char* dst = native.data();
   for (size_t p = 0; p < pixels; ++p)
-    for (int c = 0; c < channels; ++c) {
-      float v = all[p * size_t(channels) + size_t(c)];
-      OIIO::TypeDesc t = fileSpec.channelformats[size_t(c)];
+    for (size_t c = 0; c < channels; ++c) {
+      float v = all[p * channels + c];
+      OIIO::TypeDesc t = fileSpec.channelformats[c];
       if (t == OIIO::TypeDesc::HALF) {
         Imath::half h(v);
         std::memcpy(dst, &h, sizeof h);
@@ -234,7 +211,51 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
         dst += sizeof v;
       }
     }
-  writeThroughOiio(path, fileSpec, native.data(), OIIO::TypeDesc::UNKNOWN);
+  return native;
+}
+
+}  // namespace
+
+void writeImage(const std::string& path, const RenderedImage& image, const ImageMetadata& metadata,
+                const ImageFormat& format, const std::vector<ImageLayer>& layers) {
+  ImageEncoding encoding = checkOutputPath(path);
+  checkImageFormat(path, format);
+  std::string ext = lowerExtension(path);
+  if (!layers.empty() && ext != ".exr") fail(ErrorKind::Internal, path + ": only EXR files hold layers");
+  const size_t pixels = size_t(image.width) * image.height;
+  if (format.alpha && image.aovs.alpha.size() != pixels) fail(ErrorKind::Internal, path + ": alpha: no coverage to write");
+  const int colour = format.alpha ? 4 : 3;
+  std::vector<float> rgba = exposedColour(image, format);
+  if (ext == ".pfm") return writePfm(path, image.width, image.height, 3, rgba.data());
+
+  OIIO::ImageSpec spec(int(image.width), int(image.height), colour, OIIO::TypeDesc::FLOAT);
+  if (format.alpha) spec.alpha_channel = 3;
+  OIIO::ImageBuf linear(spec, rgba.data());
+  OIIO::ImageBuf encoded;
+  if (encoding == ImageEncoding::Srgb8) {
+    // Premultiplied colour is un-premultiplied, converted and premultiplied again; the PNG writer
+    // stores it unassociated.
+    if (!OIIO::ImageBufAlgo::colorconvert(encoded, linear, "linear", "sRGB", true))
+      fail(ErrorKind::Internal, path + ": sRGB conversion failed: " + encoded.geterror());
+  } else {
+    encoded.copy(linear);
+  }
+
+  OIIO::ImageSpec fileSpec = imageFileSpec(image, metadata, format, layers, encoding, ext);
+  const size_t channels = size_t(fileSpec.nchannels);
+  std::vector<float> all(pixels * channels);
+  if (!encoded.get_pixels(encoded.roi(), OIIO::TypeDesc::FLOAT, all.data(), channels * sizeof(float)))
+    fail(ErrorKind::Internal, path + ": " + encoded.geterror());
+  size_t offset = size_t(colour);
+  for (const ImageLayer& l : layers) {
+    size_t n = l.channels.size();
+    if (l.values.size() != pixels * n) fail(ErrorKind::Internal, path + ": layer " + l.name + " has the wrong size");
+    for (size_t p = 0; p < pixels; ++p)
+      for (size_t c = 0; c < n; ++c) all[p * channels + offset + c] = l.values[p * n + c];
+    offset += n;
+  }
+  if (fileSpec.channelformats.empty()) return writeThroughOiio(path, fileSpec, all.data());
+  writeThroughOiio(path, fileSpec, nativeChannels(all, fileSpec).data(), OIIO::TypeDesc::UNKNOWN);
 }
 
 void writeDataImage(const std::string& path, uint32_t width, uint32_t height, int channels,

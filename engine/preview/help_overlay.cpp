@@ -22,14 +22,10 @@ void checkImguiResult(VkResult result) {
 
 constexpr const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // fonts-dejavu-core
 
-}  // namespace
-
-HelpOverlay::HelpOverlay(const Context& ctx, GLFWwindow* window, const Swapchain& swapchain)
-    : ctx_(ctx), swapchain_(swapchain) {
-  if (!swapchain.drawable()) fail(ErrorKind::Device, "the window surface's images cannot be drawn on (no help overlay)");
-  // The pixels are already in the image: load them, draw over them, hand the image to present.
+// The pixels are already in the image: load them, draw over them, hand the image to present.
+VkRenderPass overlayRenderPass(const Context& ctx, VkFormat format) {
   VkAttachmentDescription colour{};
-  colour.format = swapchain.format();
+  colour.format = format;
   colour.samples = VK_SAMPLE_COUNT_1_BIT;
   colour.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
   colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
@@ -57,17 +53,32 @@ HelpOverlay::HelpOverlay(const Context& ctx, GLFWwindow* window, const Swapchain
   passInfo.pSubpasses = &subpass;
   passInfo.dependencyCount = 1;
   passInfo.pDependencies = &afterCopy;
-  VKM_CHECK(vkCreateRenderPass(ctx.device(), &passInfo, nullptr, &renderPass_));
+  VkRenderPass pass = VK_NULL_HANDLE;
+  VKM_CHECK(vkCreateRenderPass(ctx.device(), &passInfo, nullptr, &pass));
+  return pass;
+}
 
+// One combined image sampler: the font atlas.
+VkDescriptorPool fontDescriptorPool(const Context& ctx) {
   VkDescriptorPoolSize fontSampler{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
   VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   poolInfo.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
   poolInfo.maxSets = 1;
   poolInfo.poolSizeCount = 1;
   poolInfo.pPoolSizes = &fontSampler;
-  VKM_CHECK(vkCreateDescriptorPool(ctx.device(), &poolInfo, nullptr, &descriptorPool_));
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VKM_CHECK(vkCreateDescriptorPool(ctx.device(), &poolInfo, nullptr, &pool));
+  return pool;
+}
 
+}  // namespace
+
+HelpOverlay::HelpOverlay(const Context& ctx, GLFWwindow* window, const Swapchain& swapchain)
+    : ctx_(ctx), swapchain_(swapchain) {
+  if (!swapchain.drawable()) fail(ErrorKind::Device, "the window surface's images cannot be drawn on (no help overlay)");
   try {
+    renderPass_ = overlayRenderPass(ctx, swapchain.format());
+    descriptorPool_ = fontDescriptorPool(ctx);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGuiIO& io = ImGui::GetIO();

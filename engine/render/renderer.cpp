@@ -648,16 +648,12 @@ struct Renderer::Impl {
     VKM_CHECK(vkWaitForFences(ctx.device(), 1, &fence, VK_TRUE, UINT64_MAX));
   }
 
-  // Runs `dispatches` (which trace `traced` samples a pixel) and reads back the accumulator
-  // divided by `accumulated` samples.
-  RenderedImage render(const std::vector<DispatchRegion>& dispatches, uint32_t traced, uint32_t accumulated,
-                       FrameStats& stats) {
-    Stopwatch frameWatch;
-    stats = {};
-    // Progress in pixel samples, not dispatches: edge tiles are smaller.
-    uint64_t work = 0;
-    for (const DispatchRegion& r : dispatches) work += uint64_t(r.width) * r.height * (r.sampleEnd - r.sampleBegin);
-    uint64_t worked = 0;
+  // Submits `dispatches` in batches sized to the submission budget, reporting progress in pixel
+  // samples (edge tiles are smaller), and times them.
+  void runDispatches(const std::vector<DispatchRegion>& dispatches, FrameStats& stats) {
+    auto samples = [](const DispatchRegion& r) { return uint64_t(r.width) * r.height * (r.sampleEnd - r.sampleBegin); };
+    uint64_t work = 0, worked = 0;
+    for (const DispatchRegion& r : dispatches) work += samples(r);
     size_t done = 0, batch = 1;
     uint32_t submission = 0;
     while (done < dispatches.size()) {
@@ -671,8 +667,7 @@ struct Renderer::Impl {
       // Grow or shrink the batch so a submission takes about the budget.
       double perDispatch = std::max(ms / double(last - done), 1e-3);
       batch = std::clamp<size_t>(static_cast<size_t>(settings.submitBudgetMs / perDispatch), 1, 2 * (last - done));
-      for (size_t i = done; i < last; ++i)
-        worked += uint64_t(dispatches[i].width) * dispatches[i].height * (dispatches[i].sampleEnd - dispatches[i].sampleBegin);
+      for (size_t i = done; i < last; ++i) worked += samples(dispatches[i]);
       done = last;
       ++submission;
       const DispatchRegion& r = dispatches[last - 1];
@@ -683,17 +678,44 @@ struct Renderer::Impl {
     stats.submissions = submission;
     stats.dispatches = static_cast<uint32_t>(dispatches.size());
     if (!timestamps.valid()) stats.dispatchGpuMs = stats.dispatchWallMs;
+  }
 
-    Stopwatch readWatch;
-    recordReadback();
-    submitAndWait();
+  // The per-dispatch counters summed; the SDF step counts summed and kept per pixel (divided by
+  // the samples).
+  void readCounters(size_t dispatchCount, float scale, RenderedImage& image, FrameStats& stats) {
     counters.invalidate();
     const auto* c = static_cast<const uint32_t*>(counters.mapped());
-    for (size_t i = 0; i < dispatches.size(); ++i) {
+    for (size_t i = 0; i < dispatchCount; ++i) {
       stats.nonFiniteSamples += c[i * VKM_COUNTER_COUNT + VKM_COUNTER_NONFINITE];
       stats.clampedSamples += c[i * VKM_COUNTER_COUNT + VKM_COUNTER_CLAMPED];
       stats.sdfOvershoots += c[i * VKM_COUNTER_COUNT + VKM_COUNTER_SDF_OVERSHOOTS];
     }
+    if (!sdfStats.handle()) return;
+    sdfStats.invalidate();
+    const auto* counts = static_cast<const uint32_t*>(sdfStats.mapped());
+    size_t pixels = size_t(frame.width) * frame.height;
+    image.sdfSteps.resize(pixels);
+    for (size_t p = 0; p < pixels; ++p) {
+      const uint32_t* n = counts + 4 * p;
+      stats.sdf.steps += n[0];
+      stats.sdf.marches += n[1];
+      stats.sdf.stepLimitHits += n[2];
+      stats.sdf.maxSteps = std::max(stats.sdf.maxSteps, n[3]);
+      image.sdfSteps[p] = float(n[0]) * scale;
+    }
+  }
+
+  // Runs `dispatches` (which trace `traced` samples a pixel) and reads back the accumulator
+  // divided by `accumulated` samples.
+  RenderedImage render(const std::vector<DispatchRegion>& dispatches, uint32_t traced, uint32_t accumulated,
+                       FrameStats& stats) {
+    Stopwatch frameWatch;
+    stats = {};
+    runDispatches(dispatches, stats);
+
+    Stopwatch readWatch;
+    recordReadback();
+    submitAndWait();
     Buffer& result = readback.handle() ? readback : accumulator;
     result.invalidate();
     RenderedImage image;
@@ -707,19 +729,7 @@ struct Renderer::Impl {
     const auto* src = static_cast<const float*>(result.mapped());
     const float scale = 1.0f / static_cast<float>(accumulated);
     uint64_t rays = convertAccumulator(src, image.rgb.data(), pixels, scale);
-    if (sdfStats.handle()) {
-      sdfStats.invalidate();
-      const auto* counts = static_cast<const uint32_t*>(sdfStats.mapped());
-      image.sdfSteps.resize(pixels);
-      for (size_t p = 0; p < pixels; ++p) {
-        const uint32_t* n = counts + 4 * p;
-        stats.sdf.steps += n[0];
-        stats.sdf.marches += n[1];
-        stats.sdf.stepLimitHits += n[2];
-        stats.sdf.maxSteps = std::max(stats.sdf.maxSteps, n[3]);
-        image.sdfSteps[p] = float(n[0]) * scale;
-      }
-    }
+    readCounters(dispatches.size(), scale, image, stats);
     if (aovs.handle()) {
       image.aovs = readAovs(pixels, float(accumulated));
       image.idNames = idNames;

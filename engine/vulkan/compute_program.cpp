@@ -11,8 +11,51 @@
 namespace vkm {
 
 namespace {
+
 std::atomic<uint64_t> gCreated{0};
+
+// The compute pipeline of `spirv`'s main with its specialization constants (ids 0, 1, ... in
+// order); its shader module lives only as long as the creation.
+VkPipeline createPipeline(VkDevice device, VkPipelineCache cache, std::span<const uint32_t> spirv,
+                          std::span<const uint32_t> specialization, VkPipelineLayout layout) {
+  VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  moduleInfo.codeSize = spirv.size_bytes();
+  moduleInfo.pCode = spirv.data();
+  VkShaderModule module = VK_NULL_HANDLE;
+  VKM_CHECK(vkCreateShaderModule(device, &moduleInfo, nullptr, &module));
+  std::vector<VkSpecializationMapEntry> entries;
+  for (uint32_t i = 0; i < specialization.size(); ++i)
+    entries.push_back({i, static_cast<uint32_t>(i * sizeof(uint32_t)), sizeof(uint32_t)});
+  VkSpecializationInfo specInfo{static_cast<uint32_t>(entries.size()), entries.data(), specialization.size_bytes(),
+                                specialization.data()};
+  VkComputePipelineCreateInfo pipelineInfo{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  pipelineInfo.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  pipelineInfo.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  pipelineInfo.stage.module = module;
+  pipelineInfo.stage.pName = "main";
+  pipelineInfo.stage.pSpecializationInfo = specialization.empty() ? nullptr : &specInfo;
+  pipelineInfo.layout = layout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  VkResult result = vkCreateComputePipelines(device, cache, 1, &pipelineInfo, nullptr, &pipeline);
+  vkDestroyShaderModule(device, module, nullptr);
+  vkCheck(result, "vkCreateComputePipelines(device, cache, 1, &pipelineInfo, nullptr, &pipeline)", __FILE__, __LINE__);
+  return pipeline;
 }
+
+// A pool for one descriptor set of the given type counts.
+VkDescriptorPool createPool(VkDevice device, const std::map<VkDescriptorType, uint32_t>& typeCounts) {
+  std::vector<VkDescriptorPoolSize> sizes;
+  for (auto [type, count] : typeCounts) sizes.push_back({type, count});
+  VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  poolInfo.maxSets = 1;
+  poolInfo.poolSizeCount = static_cast<uint32_t>(sizes.size());
+  poolInfo.pPoolSizes = sizes.data();
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VKM_CHECK(vkCreateDescriptorPool(device, &poolInfo, nullptr, &pool));
+  return pool;
+}
+
+}  // namespace
 
 uint64_t ComputeProgram::created() { return gCreated.load(); }
 
@@ -49,7 +92,6 @@ ComputeProgram::ComputeProgram(const Context& ctx, std::span<const uint32_t> spi
                                std::span<const uint32_t> specialization, const std::string& name)
     : ctx_(ctx), name_(name), interface_(reflectShader(spirv, name)), pushConstantBytes_(pushConstantBytes) {
   VkDevice device = ctx.device();
-  VkShaderModule module = VK_NULL_HANDLE;
   try {
     std::vector<VkDescriptorSetLayoutBinding> layoutBindings = layoutFor(interface_, bindings, pushConstantBytes, name);
     std::map<VkDescriptorType, uint32_t> typeCounts;
@@ -71,43 +113,17 @@ ComputeProgram::ComputeProgram(const Context& ctx, std::span<const uint32_t> spi
     layoutInfo.pPushConstantRanges = &range;
     VKM_CHECK(vkCreatePipelineLayout(device, &layoutInfo, nullptr, &layout_));
 
-    VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    moduleInfo.codeSize = spirv.size_bytes();
-    moduleInfo.pCode = spirv.data();
-    VKM_CHECK(vkCreateShaderModule(device, &moduleInfo, nullptr, &module));
-
-    std::vector<VkSpecializationMapEntry> entries;
-    for (uint32_t i = 0; i < specialization.size(); ++i)
-      entries.push_back({i, static_cast<uint32_t>(i * sizeof(uint32_t)), sizeof(uint32_t)});
-    VkSpecializationInfo specInfo{static_cast<uint32_t>(entries.size()), entries.data(), specialization.size_bytes(),
-                                  specialization.data()};
-    VkComputePipelineCreateInfo pipelineInfo{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    pipelineInfo.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    pipelineInfo.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    pipelineInfo.stage.module = module;
-    pipelineInfo.stage.pName = "main";
-    pipelineInfo.stage.pSpecializationInfo = specialization.empty() ? nullptr : &specInfo;
-    pipelineInfo.layout = layout_;
-    VKM_CHECK(vkCreateComputePipelines(device, ctx.pipelineCache(), 1, &pipelineInfo, nullptr, &pipeline_));
+    pipeline_ = createPipeline(device, ctx.pipelineCache(), spirv, specialization, layout_);
     ++gCreated;
-    vkDestroyShaderModule(device, module, nullptr);
-    module = VK_NULL_HANDLE;
     ctx.setName(reinterpret_cast<uint64_t>(pipeline_), VK_OBJECT_TYPE_PIPELINE, name);
 
-    std::vector<VkDescriptorPoolSize> sizes;
-    for (auto [type, count] : typeCounts) sizes.push_back({type, count});
-    VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    poolInfo.maxSets = 1;
-    poolInfo.poolSizeCount = static_cast<uint32_t>(sizes.size());
-    poolInfo.pPoolSizes = sizes.data();
-    VKM_CHECK(vkCreateDescriptorPool(device, &poolInfo, nullptr, &pool_));
+    pool_ = createPool(device, typeCounts);
     VkDescriptorSetAllocateInfo allocInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     allocInfo.descriptorPool = pool_;
     allocInfo.descriptorSetCount = 1;
     allocInfo.pSetLayouts = &setLayout_;
     VKM_CHECK(vkAllocateDescriptorSets(device, &allocInfo, &set_));
   } catch (...) {
-    if (module) vkDestroyShaderModule(device, module, nullptr);
     release();
     throw;
   }
