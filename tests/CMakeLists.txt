@@ -49,3 +49,7 @@ set_tests_properties(preview_window PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)
 # The engine's folders are layers: every include points to its own folder or a lower layer.
 add_test(NAME engine_layering
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/robustness/layering_test.sh" "${PROJECT_SOURCE_DIR}/engine")
+# Functions a screen long: none in the engine or the shaders is over 60 lines.
+add_test(NAME function_length
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/robustness/function_length_test.sh" 60
+                 "${PROJECT_SOURCE_DIR}/engine" "${PROJECT_SOURCE_DIR}/compute")
