@@ -3,9 +3,10 @@
 
 Runs, one after the other on this machine: embree_compare (the 1M-triangle frame against Embree's
 one-ray API), bench_bvh_build (BVH builds against Embree's qualities), bench_minimal (the spheres
-scene against a minimal one-file shader), mitsuba_compare.py under the Python that has Mitsuba
+scene against a minimal one-file shader, and the all-SDF scene against a one-file sphere tracer),
+mitsuba_compare.py under the Python that has Mitsuba
 (--mitsuba-python; skipped with a note without it) and `vkmarch bench` for the mesh write, the
-frame overhead and the all-SDF scene. Prints a Markdown table and writes it as JSON (--json) and
+frame overhead. Prints a Markdown table and writes it as JSON (--json) and
 as a bar chart (--chart PNG, by tests/bench/bench_chart).
 
   tests/bench/peers.py [--build build/release] [--mitsuba-python V/bin/python] [--json F] [--chart F.png]
@@ -75,8 +76,9 @@ def main():
     spheres = vkmarch_bench(args.build, "scenes/spheres.json", args.frames)
     rows.append(("frame overhead at 1080p (frame - dispatch, spheres.json)",
                  spheres["frame_ms"]["median"] - spheres["dispatch_ms"]["median"], "", None, "< 3"))
-    sdf = vkmarch_bench(args.build, "scenes/bench_sdf.json", args.frames)
-    rows.append(("all-SDF scene dispatch (bench_sdf.json)", sdf["dispatch_ms"]["median"], "", None, "<= 120"))
+    sdf = run([os.path.join(bench, "bench_minimal"), "--sdf", "--frames", str(args.frames)])
+    rows.append(("all-SDF scene dispatch (bench_sdf.json, ground marched)", number(r"^engine .*median\s+([0-9.]+)", sdf),
+                 "minimal one-file sphere tracer", number(r"^minimal .*median\s+([0-9.]+)", sdf), "<= 120"))
 
     if args.mitsuba_python:
         out = run([args.mitsuba_python, os.path.join(ROOT, "tests", "bench", "mitsuba_compare.py"), "--build",
