@@ -40,15 +40,50 @@ struct MinimalParams {
   uint32_t size[4];
 };
 
-// A minimal shader from tests/bench, its bindings as given.
-std::unique_ptr<ComputeProgram> minimalProgram(const Context& ctx, const std::string& file,
-                                               std::span<const BindingSpec> bindings) {
-  std::ifstream in(VKMARCH_SOURCE_DIR "/tests/bench/" + file);
-  std::stringstream text;
-  text << in.rdbuf();
-  CompiledShader shader = compileShader({file, {}, "", text.str()});
-  return std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings, 0, std::span<const uint32_t>{}, "minimal");
-}
+// A minimal shader from tests/bench: its program (binding 0 the RGBA float image, then `bindings`),
+// its image, its timed dispatch.
+class MinimalShader {
+ public:
+  MinimalShader(const Context& ctx, const SceneDesc& scene, const std::string& file,
+                std::initializer_list<BindingSpec> more)
+      : ctx_(ctx), width_(scene.width), height_(scene.height) {
+    std::ifstream in(VKMARCH_SOURCE_DIR "/tests/bench/" + file);
+    std::stringstream text;
+    text << in.rdbuf();
+    CompiledShader shader = compileShader({file, {}, "", text.str()});
+    std::vector<BindingSpec> bindings{{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
+    bindings.insert(bindings.end(), more.begin(), more.end());
+    program_ = std::make_unique<ComputeProgram>(ctx, shader.spirv, bindings, 0, std::span<const uint32_t>{}, "minimal");
+    pixels_ = Buffer(ctx, size_t(width_) * height_ * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "pixels");
+    program_->bindBuffer(0, pixels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    timestamps_ = TimestampPool(ctx, 2);
+  }
+
+  // One frame; returns the dispatch's GPU milliseconds.
+  double render() { return bench::timedDispatch(ctx_, *program_, timestamps_, width_, height_); }
+
+  // RGBA floats of the last frame.
+  const float* pixels() {
+    pixels_.invalidate();
+    return static_cast<const float*>(pixels_.mapped());
+  }
+
+ protected:
+  // A buffer of `bytes` at `binding`, written once.
+  Buffer constant(uint32_t binding, const void* bytes, size_t size, VkBufferUsageFlags usage, VkDescriptorType type) {
+    Buffer b(ctx_, size, usage, MemoryUse::Upload, "minimal input");
+    b.write(bytes, size);
+    program_->bindBuffer(binding, b.handle(), type);
+    return b;
+  }
+
+ private:
+  const Context& ctx_;
+  uint32_t width_, height_;
+  std::unique_ptr<ComputeProgram> program_;
+  Buffer pixels_;
+  TimestampPool timestamps_;
+};
 
 // The camera's rays as both minimal shaders take them: eye, right and up scaled to the field of
 // view, forward.
@@ -63,14 +98,12 @@ void setCamera(Params& params, const SceneDesc& scene) {
   params.size[1] = scene.height;
 }
 
-class MinimalRenderer {
+// The spheres scene's shader (minimal_spheres.comp): spheres from a buffer, the ground y = 0.
+class MinimalRenderer : public MinimalShader {
  public:
   MinimalRenderer(const Context& ctx, const SceneDesc& scene)
-      : ctx_(ctx), width_(scene.width), height_(scene.height) {
-    BindingSpec bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                              {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                              {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
-    program_ = minimalProgram(ctx, "minimal_spheres.comp", bindings);
+      : MinimalShader(ctx, scene, "minimal_spheres.comp",
+                      {{1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}) {
 
     std::vector<MinimalSphere> spheres;
     const MaterialDesc* ground = &scene.materials[0];
@@ -94,33 +127,13 @@ class MinimalRenderer {
     set4(params.ground, ground->color, ground->ka);
     set4(params.groundKd, glm::dvec3(ground->kd, 0, 0));
 
-    pixels_ = Buffer(ctx, size_t(width_) * height_ * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "pixels");
-    spheres_ = Buffer(ctx, spheres.size() * sizeof(MinimalSphere), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload,
-                      "spheres");
-    spheres_.write(spheres.data(), spheres.size() * sizeof(MinimalSphere));
-    params_ = Buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "params");
-    params_.write(&params, sizeof(params));
-    program_->bindBuffer(0, pixels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    program_->bindBuffer(1, spheres_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    program_->bindBuffer(2, params_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
-    timestamps_ = TimestampPool(ctx, 2);
-  }
-
-  // One frame; returns the dispatch's GPU milliseconds.
-  double render() { return bench::timedDispatch(ctx_, *program_, timestamps_, width_, height_); }
-
-  // RGBA floats of the last frame.
-  const float* pixels() {
-    pixels_.invalidate();
-    return static_cast<const float*>(pixels_.mapped());
+    spheres_ = constant(1, spheres.data(), spheres.size() * sizeof(MinimalSphere), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                        VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    params_ = constant(2, &params, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
   }
 
  private:
-  const Context& ctx_;
-  uint32_t width_, height_;
-  std::unique_ptr<ComputeProgram> program_;
-  Buffer pixels_, spheres_, params_;
-  TimestampPool timestamps_;
+  Buffer spheres_, params_;
 };
 
 // The all-SDF scene's sphere tracer (minimal_sdf.comp): its shapes are in the shader, its camera,
@@ -131,14 +144,12 @@ struct MinimalSdfParams {
   uint32_t size[4];
 };
 
-class MinimalSdfRenderer {
+class MinimalSdfRenderer : public MinimalShader {
  public:
   MinimalSdfRenderer(const Context& ctx, const SceneDesc& scene)
-      : ctx_(ctx), width_(scene.width), height_(scene.height) {
+      : MinimalShader(ctx, scene, "minimal_sdf.comp", {{1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}) {
     if (scene.sdfObjects.size() != 4 || !scene.primitives.empty() || scene.lights.size() != 1)
       throw std::runtime_error(scene.file + ": minimal_sdf.comp traces scenes/bench_sdf.json with its ground an SDF");
-    BindingSpec bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
-    program_ = minimalProgram(ctx, "minimal_sdf.comp", bindings);
     MinimalSdfParams params{};
     setCamera(params, scene);
     set4(params.eye, scene.camera.position);
@@ -152,27 +163,11 @@ class MinimalSdfRenderer {
       set4(params.specularKs[i], m.specularColor, m.ks);
       set4(params.kdShininess[i], glm::dvec3(m.kd, m.shininess, 0));
     }
-    pixels_ = Buffer(ctx, size_t(width_) * height_ * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback, "pixels");
-    params_ = Buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload, "params");
-    params_.write(&params, sizeof(params));
-    program_->bindBuffer(0, pixels_.handle(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    program_->bindBuffer(1, params_.handle(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
-    timestamps_ = TimestampPool(ctx, 2);
-  }
-
-  double render() { return bench::timedDispatch(ctx_, *program_, timestamps_, width_, height_); }
-
-  const float* pixels() {
-    pixels_.invalidate();
-    return static_cast<const float*>(pixels_.mapped());
+    params_ = constant(1, &params, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
   }
 
  private:
-  const Context& ctx_;
-  uint32_t width_, height_;
-  std::unique_ptr<ComputeProgram> program_;
-  Buffer pixels_, params_;
-  TimestampPool timestamps_;
+  Buffer params_;
 };
 
 // Interleaved frames of the engine and the minimal shader, and the report.
