@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   pls->schr(0, 0.75);
   const double n = double(rows.size());
   pls->adv(0);
-  pls->vpor(0.36, 0.93, 0.08, 0.9);
+  pls->vpor(0.34, 0.99, 0.08, 0.9);
   pls->wind(0, 1.7, 0, n);  // room right of the longest bar for its figures
   pls->box("b", 0, 0, "b", 0, 0);
   pls->lab("relative time (each row: its longer bar = 1; shorter is faster)", "",

@@ -77,8 +77,8 @@ def main():
     rows.append(("frame overhead at 1080p (frame - dispatch, spheres.json)",
                  spheres["frame_ms"]["median"] - spheres["dispatch_ms"]["median"], "", None, "< 3"))
     sdf = run([os.path.join(bench, "bench_minimal"), "--sdf", "--frames", str(args.frames)])
-    rows.append(("all-SDF scene dispatch (bench_sdf.json, ground marched)", number(r"^engine .*median\s+([0-9.]+)", sdf),
-                 "minimal one-file sphere tracer", number(r"^minimal .*median\s+([0-9.]+)", sdf), "<= 120"))
+    rows.append(("all-SDF dispatch (ground marched)", number(r"^engine .*median\s+([0-9.]+)", sdf),
+                 "one-file sphere tracer", number(r"^minimal .*median\s+([0-9.]+)", sdf), "<= 120"))
 
     if args.mitsuba_python:
         out = run([args.mitsuba_python, os.path.join(ROOT, "tests", "bench", "mitsuba_compare.py"), "--build",
