@@ -47,13 +47,14 @@ struct PrimitiveDesc {
   PrimitiveKind kind = PrimitiveKind::Sphere;
   std::string where;                // JSON pointer, e.g. /objects/3
   uint32_t material = 0;            // index into SceneDesc::materials
-  glm::dvec3 center{0};             // sphere, disk; box centre
+  // Each kind's fields (scene/kinds/KIND.cpp reads and places them):
+  glm::dvec3 center{0};             // sphere, disk; box centre; plane point; cylinder, cone, capsule base
   glm::dvec3 normal{0, 1, 0};       // plane, disk
   glm::dvec3 size{1};               // box edge lengths
-  glm::dvec3 axis{0, 1, 0};         // cylinder, cone (base at `center`)
-  double radius = 1;                // sphere, disk, cylinder; cone base radius
+  glm::dvec3 axis{0, 1, 0};         // cylinder, cone, capsule (from the base at `center`)
+  double radius = 1;                // sphere, disk, cylinder, capsule; cone base radius
   double topRadius = 0;             // cone
-  double height = 1;                // cylinder, cone
+  double height = 1;                // cylinder, cone; capsule segment length
   glm::dmat4 worldFromObject{1.0};
   // A light's shape (LightDesc::shape): the shadow rays of that light pass through it, and those
   // of every light when it casts no shadows.
