@@ -19,9 +19,11 @@ SceneBounds sceneBounds(const SceneDesc& scene) {
     b.empty = false;
   };
   for (const PrimitiveDesc& p : scene.primitives) {
-    if (p.kind == PrimitiveKind::Plane || p.shapeOfLight != PrimitiveDesc::kNotALightShape) continue;
-    // A sphere around the primitive in its own placement, its box's corners through the transform.
+    if (p.shapeOfLight != PrimitiveDesc::kNotALightShape) continue;
+    // A sphere around the primitive in its own placement, its box's corners through the transform;
+    // unbounded kinds (planes) are left out.
     BoundingSphere sphere = kinds::extent(p).bound;
+    if (sphere.radius < 0) continue;
     glm::dvec3 c = sphere.center;
     double r = sphere.radius;
     for (int k = 0; k < 8; ++k) {

@@ -8,17 +8,14 @@ namespace vkm::kinds {
 
 JsonObject readCapsule(const Json& node, const std::string& pointer, const std::string& file, PrimitiveDesc& p) {
   JsonObject o(node, pointer, file, {"type", "material", "transform", "base", "axis", "radius", "height"});
-  p.center = o.vec3("base", glm::dvec3(0));
-  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+  readBaseAndAxis(o, p);
   p.radius = o.positive("radius", 0.5);
   p.height = o.nonNegative("height", 1.0);  // 0: a sphere
   return o;
 }
 
 void placeCapsule(const Placing& how, PlacedPrimitive& p) {
-  Axial a = placeAxial(how, p, how.desc.center, how.desc.axis);
-  p.record[0] = glm::dvec4(a.base, how.desc.radius * a.scale);
-  p.record[1] = glm::dvec4(a.axis, how.desc.height * a.scale);
+  placeBaseAxis(how, p);
 }
 
 KindExtent capsuleExtent(const PrimitiveDesc& p) {

@@ -9,8 +9,7 @@ namespace vkm::kinds {
 
 JsonObject readCone(const Json& node, const std::string& pointer, const std::string& file, PrimitiveDesc& p) {
   JsonObject o(node, pointer, file, {"type", "material", "transform", "base", "axis", "radius", "top_radius", "height"});
-  p.center = o.vec3("base", glm::dvec3(0));
-  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+  readBaseAndAxis(o, p);
   p.radius = o.nonNegative("radius", 1.0);
   p.topRadius = o.nonNegative("top_radius", 0.0);
   if (!(p.radius > 0 || p.topRadius > 0)) o.fail("radius", "radius and top_radius cannot both be 0");
@@ -19,9 +18,7 @@ JsonObject readCone(const Json& node, const std::string& pointer, const std::str
 }
 
 void placeCone(const Placing& how, PlacedPrimitive& p) {
-  Axial a = placeAxial(how, p, how.desc.center, how.desc.axis);
-  p.record[0] = glm::dvec4(a.base, how.desc.radius * a.scale);
-  p.record[1] = glm::dvec4(a.axis, how.desc.height * a.scale);
+  Axial a = placeBaseAxis(how, p);
   p.record[2] = glm::dvec4(how.desc.topRadius * a.scale, 0.0, 0.0, 0.0);
 }
 

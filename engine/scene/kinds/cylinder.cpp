@@ -9,17 +9,14 @@ namespace vkm::kinds {
 
 JsonObject readCylinder(const Json& node, const std::string& pointer, const std::string& file, PrimitiveDesc& p) {
   JsonObject o(node, pointer, file, {"type", "material", "transform", "base", "axis", "radius", "height"});
-  p.center = o.vec3("base", glm::dvec3(0));
-  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+  readBaseAndAxis(o, p);
   p.radius = o.positive("radius", 1.0);
   p.height = o.positive("height", 1.0);
   return o;
 }
 
 void placeCylinder(const Placing& how, PlacedPrimitive& p) {
-  Axial a = placeAxial(how, p, how.desc.center, how.desc.axis);
-  p.record[0] = glm::dvec4(a.base, how.desc.radius * a.scale);
-  p.record[1] = glm::dvec4(a.axis, how.desc.height * a.scale);
+  placeBaseAxis(how, p);
 }
 
 KindExtent cylinderExtent(const PrimitiveDesc& p) {

@@ -71,4 +71,19 @@ inline Axial placeAxial(const Placing& how, PlacedPrimitive& p, glm::dvec3 base,
   return {how.point(base), how.direction(axis), *how.similarity};
 }
 
+// Cylinders, cones and capsules: the fields they share, "base" and "axis" (unit).
+inline void readBaseAndAxis(const JsonObject& o, PrimitiveDesc& p) {
+  p.center = o.vec3("base", glm::dvec3(0));
+  p.axis = o.direction("axis", glm::dvec3(0, 1, 0));
+}
+
+// Their records' first two members: base and radius, axis and height; returns the placement for
+// any further lengths.
+inline Axial placeBaseAxis(const Placing& how, PlacedPrimitive& p) {
+  Axial a = placeAxial(how, p, how.desc.center, how.desc.axis);
+  p.record[0] = glm::dvec4(a.base, how.desc.radius * a.scale);
+  p.record[1] = glm::dvec4(a.axis, how.desc.height * a.scale);
+  return a;
+}
+
 }  // namespace vkm::kinds
