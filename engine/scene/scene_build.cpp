@@ -115,21 +115,26 @@ void readModelReferences(SceneDesc& scene) {
     scene.camera = applyCameraEdit(base, c.edit, scene.file, c.from.where);
     scene.cameraFromModel.reset();
   }
-  // Last first: an insertion leaves the places of those before it as they were.
-  for (auto l = scene.lightsFromModels.rbegin(); l != scene.lightsFromModels.rend(); ++l) {
-    auto [file, name] = files.resolve(l->from);
-    ModelExtras extras = files.extras(l->from, file);
-    if (extras.lights.empty()) files.fail(l->from, file + " holds no light vkmarch can use (point, spot or directional)");
+  // Read in the file's order (the first bad entry is the one reported), inserted last first (an
+  // insertion leaves the places of those before it as they were).
+  std::vector<std::vector<LightDesc>> read;
+  for (const LightsFromModel& l : scene.lightsFromModels) {
+    auto [file, name] = files.resolve(l.from);
+    ModelExtras extras = files.extras(l.from, file);
+    if (extras.lights.empty()) files.fail(l.from, file + " holds no light vkmarch can use (point, spot or directional)");
     std::vector<ModelLight> chosen = extras.lights;
-    if (!name.empty()) chosen = {files.named(l->from, extras.lights, name, file, "light")};
-    std::vector<LightDesc> lights;
+    if (!name.empty()) chosen = {files.named(l.from, extras.lights, name, file, "light")};
+    std::vector<LightDesc>& lights = read.emplace_back();
     for (ModelLight& m : chosen) {
-      m.light.where = l->from.where;
-      m.light.intensity *= l->intensityScale;
-      m.light.castsShadows = l->castsShadows;
+      m.light.where = l.from.where;
+      m.light.intensity *= l.intensityScale;
+      m.light.castsShadows = l.castsShadows;
       lights.push_back(m.light);
     }
-    scene.lights.insert(scene.lights.begin() + static_cast<std::ptrdiff_t>(l->at), lights.begin(), lights.end());
+  }
+  for (size_t i = read.size(); i-- > 0;) {
+    auto at = scene.lights.begin() + static_cast<std::ptrdiff_t>(scene.lightsFromModels[i].at);
+    scene.lights.insert(at, read[i].begin(), read[i].end());
   }
   scene.lightsFromModels.clear();
 }

@@ -288,4 +288,13 @@ TEST_F(ModelImportTest, ModelCamerasAndLightsAreReadByTheBuildInTheirPlaces) {
   EXPECT_NEAR(s.camera.position.y, 6.0, 1e-6);  // Top, at (0, 6, 0)
   EXPECT_EQ(s.camera.fovY, 50.0);               // the scene's field over the file's
   EXPECT_FALSE(s.cameraFromModel.has_value());
+
+  // Two bad entries: the first in the file is the one reported.
+  SceneDesc bad = describeScene(parseJson(R"({"lights": [{"from": "lit.gltf#Nope"}, {"from": "missing.gltf"}]})", file), file);
+  try {
+    buildScene(bad);
+    FAIL() << "built a scene naming a light the file lacks";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.json: /lights/0/from: "), std::string::npos) << e.what();
+  }
 }
