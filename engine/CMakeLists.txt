@@ -51,7 +51,9 @@ add_library(engine STATIC
   mesh/bvh.cpp
   mesh/bvh_sah_build.cpp
   mesh/bvh_morton_build.cpp
+  mesh/bvh_wide.cpp
   gpu/mesh_packing.cpp
+  gpu/wide_node.cpp
   render/mesh_buffers.cpp
   render/ray_query_scene.cpp
   render/dispatch_plan.cpp
@@ -119,7 +121,7 @@ if(VKMARCH_FUZZ)
   # it in the BVH builder, the mesh generator and the mesh packer, the 2.9M-triangle mesh test
   # takes 21 s, not 80 s, in the sanitize build.
   set_source_files_properties(mesh/bvh.cpp mesh/bvh_sah_build.cpp mesh/bvh_morton_build.cpp
-    mesh/mesh_generator.cpp gpu/mesh_packing.cpp
+    mesh/bvh_wide.cpp mesh/mesh_generator.cpp gpu/mesh_packing.cpp gpu/wide_node.cpp
     PROPERTIES COMPILE_OPTIONS -fno-sanitize=fuzzer-no-link)
 endif()
 

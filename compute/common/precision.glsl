@@ -104,5 +104,7 @@ real lessOf(real a, real b) { return a < b ? a : b; }
 real greaterOf(real a, real b) { return a > b ? a : b; }
 vec3r lessOf(vec3r a, vec3r b) { return mix(b, a, lessThan(a, b)); }
 vec3r greaterOf(vec3r a, vec3r b) { return mix(b, a, greaterThan(a, b)); }
+vec4r lessOf(vec4r a, vec4r b) { return mix(b, a, lessThan(a, b)); }
+vec4r greaterOf(vec4r a, vec4r b) { return mix(b, a, greaterThan(a, b)); }
 
 #endif

@@ -9,6 +9,7 @@
 #include "../common/affine.glsl"
 
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer BvhNodeArray { BvhNode v[]; };
+layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer BvhWideNodeArray { BvhWideNode v[]; };
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer MeshTriangleArray { MeshTriangle v[]; };
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer MeshInfoArray { MeshTriangleInfo v[]; };
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer MeshVertexArray { MeshVertex v[]; };
@@ -17,7 +18,7 @@ layout(std430, set = 0, binding = VKM_BINDING_MESH_INSTANCES) readonly buffer Me
 layout(std430, set = 0, binding = VKM_BINDING_MESH_TLAS) readonly buffer MeshTlasBuffer { BvhNode tlasNodes[]; };
 
 #if VKM_MESH_TEXELS
-// The traversal's two hot arrays as RGBA32F texel buffers: on lavapipe a texelFetch loads a texel
+// The traversal's two hot arrays as RGBA32F texel buffers (nodes binary or wide: 4 texels either way): on lavapipe a texelFetch loads a texel
 // per lane with vector code, where a load by device address becomes eight scalar loads (and a
 // storage-buffer load adds a bounds check to each); 1M-triangle benchmark: 1.6x faster.
 // textureBuffer, not samplerBuffer: a fetch needs no sampler (and SPIR-V frowns on sampled buffer images).
@@ -29,17 +30,24 @@ BvhNode meshNodeTexel(uint i) {
   return BvhNode(texelFetch(meshNodeTexels, t), texelFetch(meshNodeTexels, t + 1), texelFetch(meshNodeTexels, t + 2),
                  texelFetch(meshNodeTexels, t + 3));
 }
+BvhWideNode meshWideNodeTexel(uint i) {
+  int t = int(i) * 4;
+  return BvhWideNode(texelFetch(meshNodeTexels, t), texelFetch(meshNodeTexels, t + 1),
+                     texelFetch(meshNodeTexels, t + 2), texelFetch(meshNodeTexels, t + 3));
+}
 MeshTriangle meshTriangleTexel(uint i) {
   int t = int(i) * 3;
   return MeshTriangle(texelFetch(meshTriangleTexels, t), texelFetch(meshTriangleTexels, t + 1),
                       texelFetch(meshTriangleTexels, t + 2));
 }
 #define VKM_MESH_NODE(i) meshNodeTexel(i)
+#define VKM_MESH_WIDE_NODE(i) meshWideNodeTexel(i)
 #define VKM_MESH_TRIANGLE(i) meshTriangleTexel(i)
 #else
 // Device addresses measured faster on lavapipe than the same arrays bound as storage buffers
 // (1M-triangle benchmark: 780 against 983 ms).
 #define VKM_MESH_NODE(i) BvhNodeArray(uvec2(scene.meshNodesLo, scene.meshNodesHi)).v[i]
+#define VKM_MESH_WIDE_NODE(i) BvhWideNodeArray(uvec2(scene.meshNodesLo, scene.meshNodesHi)).v[i]
 #define VKM_MESH_TRIANGLE(i) MeshTriangleArray(uvec2(scene.meshTrianglesLo, scene.meshTrianglesHi)).v[i]
 #endif
 #define VKM_MESH_INFO(i) MeshInfoArray(uvec2(scene.meshInfosLo, scene.meshInfosHi)).v[i]

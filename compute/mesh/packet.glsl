@@ -121,29 +121,70 @@ void intersectPacketLeaf(uint ref, WatertightRay local[VKM_PACKET_RAYS], uint in
   }
 }
 
-// The packet's rays against one instance's triangles (the instance `index`): ray k takes part
-// when best[k] > tMin, and on a hit below best[k] takes it (anyHit: takes the first, then drops
-// out), noting found[k], instance[k], triangle[k] and barycentric[k].
-void tracePacketInstance(MeshInstance inst, uint index, Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit,
-                         inout real best[VKM_PACKET_RAYS], inout bool found[VKM_PACKET_RAYS],
-                         inout uint instance[VKM_PACKET_RAYS], inout uint triangle[VKM_PACKET_RAYS],
-                         inout vec2r barycentric[VKM_PACKET_RAYS]) {
-  WatertightRay local[VKM_PACKET_RAYS];
-  bool live = false;
-  [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
-    local[k] = watertightRay(instancePoint(inst, rays[k].origin), instanceVector(inst, rays[k].direction));
-    live = live || best[k] > tMin;
-  }
-  // A loop, not an `if` and an endless loop: llvmpipe runs both sides of every `if` under a
-  // mask, but skips a loop whose condition holds on no lane, so a packet with no live ray costs
-  // one vote.
-  bool walking = packetAnyLane(live);
-  // Children are ordered along the first ray of lane 0.
-  vec3 order = vec3(VKM_LANE(local[0].direction.x, 0), VKM_LANE(local[0].direction.y, 0),
-                    VKM_LANE(local[0].direction.z, 0));
+#if VKM_BVH_WIDE
+// The packet's OR over lanes of a 4-bit child mask.
+uint packetAnyLaneBits(uint bits) {
+  return (VKM_LANE(bits, 0) | VKM_LANE(bits, 1)) | (VKM_LANE(bits, 2) | VKM_LANE(bits, 3)) |
+         (VKM_LANE(bits, 4) | VKM_LANE(bits, 5)) | (VKM_LANE(bits, 6) | VKM_LANE(bits, 7));
+}
+
+// The bottom-level walk over 4-wide nodes for the packet (tracePacketInstance): a child is
+// visited when some ray of the packet hits its box; hit leaves at once, then the hit interior
+// children in their order along `order` (box centres), the nearest entered, the rest pushed.
+void walkPacketBvh(uint root, bool walking, WatertightRay local[VKM_PACKET_RAYS], vec3 order, uint instanceMaterial,
+                   uint index, real tMin, bool anyHit, inout real best[VKM_PACKET_RAYS],
+                   inout bool found[VKM_PACKET_RAYS], inout uint instance[VKM_PACKET_RAYS],
+                   inout uint triangle[VKM_PACKET_RAYS], inout vec2r barycentric[VKM_PACKET_RAYS]) {
   int texel = int(gl_SubgroupInvocationID & 3u);
   PacketStack stack = PacketStack(0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u);
-  uint node = inst.root;
+  uint node = root;
+  while (walking) {
+    // Lane j < 4 fetches the node's texel j (origin | exponents, lower, upper, children).
+    vec4 q = texelFetch(meshNodeTexels, int(node) * 4 + texel);
+    BvhWideNode n = BvhWideNode(vec4(VKM_LANE(q.x, 0), VKM_LANE(q.y, 0), VKM_LANE(q.z, 0), VKM_LANE(q.w, 0)),
+                                vec4(VKM_LANE(q.x, 1), VKM_LANE(q.y, 1), VKM_LANE(q.z, 1), 0.0),
+                                vec4(VKM_LANE(q.x, 2), VKM_LANE(q.y, 2), VKM_LANE(q.z, 2), 0.0),
+                                vec4(VKM_LANE(q.x, 3), VKM_LANE(q.y, 3), VKM_LANE(q.z, 3), VKM_LANE(q.w, 3)));
+    WideBoxes boxes = wideBoxes(n);
+    uvec4 refs = floatBitsToUint(n.children);
+    uint hits = 0u;  // bit c: a ray of this lane enters child c
+    [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+      vec4r tEnter;
+      uvec4 h = uvec4(hitWideBoxes(boxes, local[k], tMin, best[k], tEnter));
+      hits |= h.x | (h.y << 1u) | (h.z << 2u) | (h.w << 3u);
+    }
+    hits = packetAnyLaneBits(hits);
+    for (int c = 0; c < 4; ++c) {
+      if ((hits & (1u << c)) == 0u || refs[c] == VKM_BVH_EMPTY || (refs[c] & VKM_BVH_LEAF) == 0u) continue;
+      intersectPacketLeaf(refs[c], local, instanceMaterial, index, texel, tMin, anyHit, best, found, instance,
+                          triangle, barycentric);
+      if (anyHit && packetDone(best, tMin)) return;
+    }
+    uvec4 entered = (uvec4(hits) >> uvec4(0u, 1u, 2u, 3u)) & uvec4(equal(refs & VKM_BVH_LEAF, uvec4(0u)));
+    vec4 along = (boxes.loX + boxes.hiX) * order.x + (boxes.loY + boxes.hiY) * order.y + (boxes.loZ + boxes.hiZ) * order.z;
+    vec4r key = mix(vec4r(VKM_REAL_MAX), vec4r(along), bvec4(entered & 1u));
+    wideSort(key, refs);
+    if (key.w < VKM_REAL_MAX) packetPush(stack, refs.w);
+    if (key.z < VKM_REAL_MAX) packetPush(stack, refs.z);
+    if (key.y < VKM_REAL_MAX) packetPush(stack, refs.y);
+    if (key.x < VKM_REAL_MAX) {
+      node = refs.x;
+    } else {
+      if (stack.depth == 0u) break;
+      node = packetPop(stack);
+    }
+  }
+}
+#else
+// The bottom-level walk over binary nodes for the packet (tracePacketInstance): a child is
+// visited when some ray of the packet hits its box; the nearer along `order` first.
+void walkPacketBvh(uint root, bool walking, WatertightRay local[VKM_PACKET_RAYS], vec3 order, uint instanceMaterial,
+                   uint index, real tMin, bool anyHit, inout real best[VKM_PACKET_RAYS],
+                   inout bool found[VKM_PACKET_RAYS], inout uint instance[VKM_PACKET_RAYS],
+                   inout uint triangle[VKM_PACKET_RAYS], inout vec2r barycentric[VKM_PACKET_RAYS]) {
+  int texel = int(gl_SubgroupInvocationID & 3u);
+  PacketStack stack = PacketStack(0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u);
+  uint node = root;
   while (walking) {
     // Lane j < 4 fetches the node's texel j (left min | left ref, left max | right ref, right min, right max).
     vec4 q = texelFetch(meshNodeTexels, int(node) * 4 + texel);
@@ -163,12 +204,36 @@ void tracePacketInstance(MeshInstance inst, uint index, Ray rays[VKM_PACKET_RAYS
       uint ref = side == 0 ? left : right;
       if (!(side == 0 ? anyL : anyR) || (ref & VKM_BVH_LEAF) == 0u) continue;
       if (side == 0) anyL = false; else anyR = false;
-      intersectPacketLeaf(ref, local, inst.material, index, texel, tMin, anyHit, best, found, instance, triangle,
+      intersectPacketLeaf(ref, local, instanceMaterial, index, texel, tMin, anyHit, best, found, instance, triangle,
                           barycentric);
       if (anyHit && packetDone(best, tMin)) return;
     }
     if (!packetNext(anyL, anyR, left, right, leftMin + leftMax - rightMin - rightMax, order, stack, node)) break;
   }
+}
+#endif
+
+// The packet's rays against one instance's triangles (the instance `index`): ray k takes part
+// when best[k] > tMin, and on a hit below best[k] takes it (anyHit: takes the first, then drops
+// out), noting found[k], instance[k], triangle[k] and barycentric[k].
+void tracePacketInstance(MeshInstance inst, uint index, Ray rays[VKM_PACKET_RAYS], real tMin, bool anyHit,
+                         inout real best[VKM_PACKET_RAYS], inout bool found[VKM_PACKET_RAYS],
+                         inout uint instance[VKM_PACKET_RAYS], inout uint triangle[VKM_PACKET_RAYS],
+                         inout vec2r barycentric[VKM_PACKET_RAYS]) {
+  WatertightRay local[VKM_PACKET_RAYS];
+  bool live = false;
+  [[unroll]] for (int k = 0; k < VKM_PACKET_RAYS; ++k) {
+    local[k] = watertightRay(instancePoint(inst, rays[k].origin), instanceVector(inst, rays[k].direction));
+    live = live || best[k] > tMin;
+  }
+  // Children are ordered along the first ray of lane 0.
+  vec3 order = vec3(VKM_LANE(local[0].direction.x, 0), VKM_LANE(local[0].direction.y, 0),
+                    VKM_LANE(local[0].direction.z, 0));
+  // The walk is a loop on `walking`, not an `if` around an endless loop: llvmpipe runs both
+  // sides of every `if` under a mask, but skips a loop whose condition holds on no lane, so a
+  // packet with no live ray costs one vote.
+  walkPacketBvh(inst.root, packetAnyLane(live), local, order, inst.material, index, tMin, anyHit, best, found,
+                instance, triangle, barycentric);
 }
 
 // The mesh instance array as floats, for lane-distributed loads of top-level nodes (16 floats).

@@ -66,6 +66,47 @@ bool hitBox(vec3 lo, vec3 hi, WatertightRay r, real tMin, real tMax, out real tE
     } \
   }
 
+#include "wide_node.glsl"
+
+#if VKM_BVH_WIDE
+// The bottom-level walk over 4-wide nodes (VKM_BVH_WALK's contract): the four boxes are tested
+// together; hit leaves are visited at once, then the hit interior children still nearer than
+// BEST are sorted by entry distance, the nearest entered and the others pushed farthest first.
+#define VKM_BVH_WIDE_WALK(NODE, ROOT, RAY, TMIN, BEST, VISIT) \
+  { \
+    uint stack[VKM_BVH_STACK_SIZE + 1]; /* + 1: the pushes below store before they count */ \
+    uint depth = 0u, node = ROOT; \
+    for (;;) { \
+      BvhWideNode n = NODE(node); \
+      uvec4 refs = floatBitsToUint(n.children); \
+      vec4r tEnter; \
+      uvec4 hit = uvec4(hitWideBoxes(wideBoxes(n), RAY, TMIN, BEST, tEnter)); \
+      uvec4 inner = uvec4(equal(refs & VKM_BVH_LEAF, uvec4(0u))); \
+      /* The hit leaves, one bit a child: the loop runs as often as a lane has leaves to visit. */ \
+      uvec4 leafHit = hit & (uvec4(1u) - inner) & uvec4(notEqual(refs, uvec4(VKM_BVH_EMPTY))); \
+      for (uint leaves = leafHit.x | (leafHit.y << 1u) | (leafHit.z << 2u) | (leafHit.w << 3u); leaves != 0u; \
+           leaves &= leaves - 1u) { \
+        VISIT(refs[findLSB(leaves)]) \
+      } \
+      vec4r key = mix(vec4r(VKM_REAL_MAX), tEnter, bvec4(hit & inner & uvec4(lessThanEqual(tEnter, vec4r(BEST))))); \
+      wideSort(key, refs); \
+      /* Unconditional stores, counted where they are pushes: no masked scatter. */ \
+      stack[depth] = refs.w; \
+      depth += key.w < VKM_REAL_MAX ? 1u : 0u; \
+      stack[depth] = refs.z; \
+      depth += key.z < VKM_REAL_MAX ? 1u : 0u; \
+      stack[depth] = refs.y; \
+      depth += key.y < VKM_REAL_MAX ? 1u : 0u; \
+      if (key.x < VKM_REAL_MAX) { \
+        node = refs.x; \
+      } else { \
+        if (depth == 0u) break; \
+        node = stack[--depth]; \
+      } \
+    } \
+  }
+#endif
+
 #if VKM_HAS_BACKFACE_CULLING
 // Whether a triangle seen from behind is not hit: by its instance's material override where the
 // instance has one (`instanceMaterial`), else by the triangle's own material.
@@ -107,7 +148,11 @@ bool traverseMesh(uint root, WatertightRay r, real tMin, bool anyHit, uint insta
 #define VKM_TRIANGLE_LEAF(ref) \
   found = intersectLeaf(ref, r, tMin, anyHit, instanceMaterial, best, triangle, barycentric) || found; \
   if (found && anyHit) return true;
+#if VKM_BVH_WIDE
+  VKM_BVH_WIDE_WALK(VKM_MESH_WIDE_NODE, root, r, tMin, best, VKM_TRIANGLE_LEAF)
+#else
   VKM_BVH_WALK(VKM_MESH_NODE, root, r, tMin, best, VKM_TRIANGLE_LEAF)
+#endif
 #undef VKM_TRIANGLE_LEAF
   return found;
 }

@@ -60,7 +60,7 @@
 
 // Primitive kinds (VKM_PRIM_KIND_COUNT, VKM_PRIM_SDF, VKM_PRIM_MESH): primitive_kinds.h.
 
-// BVH child references (BvhNode): an interior node's index, or a leaf of 1..16 consecutive
+// BVH child references (BvhNode, BvhWideNode): an interior node's index, or a leaf of 1..16 consecutive
 // triangles (instances, at the top level), or nothing.
 #define VKM_BVH_LEAF        0x80000000u
 #define VKM_BVH_EMPTY       0xffffffffu

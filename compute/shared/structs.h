@@ -126,7 +126,7 @@ struct SceneHeader {
   real4 cutoffs;         // x SDF hit threshold floor (world units), y light cut-off: a point or spot
                          // light whose attenuated intensity (max rgb) is below it is skipped (0: never), zw unused
   // Device addresses (low, high 32 bits) of the mesh arrays, which may exceed maxStorageBufferRange.
-  uint meshNodesLo;      // BvhNode[] of every mesh's bottom level
+  uint meshNodesLo;      // BvhNode[] (BvhWideNode[] with VKM_BVH_WIDE) of every mesh's bottom level
   uint meshNodesHi;
   uint meshTrianglesLo;  // MeshTriangle[] in leaf order
   uint meshTrianglesHi;
@@ -173,6 +173,15 @@ struct BvhNode {
   f32x4 leftMax;         // xyz, w the right child's reference (uint bits)
   f32x4 rightMin;        // xyz, w unused
   f32x4 rightMax;        // xyz, w unused
+};
+// A 4-wide node (VKM_BVH_WIDE; mesh/bvh_wide.h), one cache line like BvhNode: child i's box on
+// axis a is origin[a] + q * 2^(e_a - 127) for its 8-bit q from `lower` and `upper`, rounded
+// outward on the host (gpu/wide_node.cpp), so a dequantised box always holds the child.
+struct BvhWideNode {
+  f32x4 origin;          // xyz the node box's minimum; w (uint bits) byte a: axis a's biased exponent e_a
+  f32x4 lower;           // x, y, z (uint bits): byte i is child i's quantised minimum on that axis; w unused
+  f32x4 upper;           // x, y, z (uint bits): the maxima; w unused
+  f32x4 children;        // the four children's references (uint bits); VKM_BVH_EMPTY past the last
 };
 struct MeshTriangle {    // object space, in leaf order
   f32x4 v0;              // xyz, w the triangle's id (uint bits) into MeshTriangleInfo[]

@@ -51,6 +51,7 @@ struct CommonOptions {
   std::string meshFetch = "auto";    // auto | texels | addresses
   std::string meshPackets = "on";    // on | off
   std::string bvhQuality;            // fast | balanced | high (unset: the scene's)
+  std::optional<uint32_t> bvhWidth;  // 2 | 4 (unset: the scene's)
   std::optional<double> lightCutoff;     // light culling threshold (unset: the scene's)
   std::optional<uint32_t> seed;          // sample-sequence seed (unset: the scene's)
   std::string sampler;                   // stratified | regular | sobol (unset: the scene's)

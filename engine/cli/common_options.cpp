@@ -163,6 +163,9 @@ void CommonOptions::addMeshOptions(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast (Morton order), balanced or high (binned SAH: slower build, cheaper tree)")
       ->check(CLI::IsMember({"fast", "balanced", "high"}));
+  app.add_option("--bvh-width", bvhWidth,
+                 "children a mesh BVH node: 2 (binary nodes) or 4 (wide nodes, boxes quantised to 8 bits)")
+      ->check(CLI::IsMember({2u, 4u}));
 }
 
 ContextOptions CommonOptions::contextOptions() const {
@@ -225,6 +228,7 @@ void CommonOptions::applyTo(SceneDesc& scene) const {
     q.sampler = sampler == "sobol" ? SamplerKind::Sobol : sampler == "regular" ? SamplerKind::Regular : SamplerKind::Stratified;
   if (!bvhQuality.empty())
     q.bvhQuality = bvhQuality == "fast" ? BvhQuality::Fast : bvhQuality == "high" ? BvhQuality::High : BvhQuality::Balanced;
+  if (bvhWidth) q.bvhWidth = *bvhWidth;
 }
 
 int validationExitCode(uint64_t messages) {

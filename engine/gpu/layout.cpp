@@ -78,6 +78,9 @@ template <typename L>
 constexpr bool checkMeshAndPassLayout() {
   constexpr size_t r4 = sizeof(typename L::real4);  // 16 or 32
   static_assert(sizeof(typename L::BvhNode) == 64 && offsetof(typename L::BvhNode, rightMax) == 48);
+  // Same size as a binary node: the node array, its texel view and its bounds serve both.
+  static_assert(sizeof(typename L::BvhWideNode) == sizeof(typename L::BvhNode) &&
+                offsetof(typename L::BvhWideNode, lower) == 16 && offsetof(typename L::BvhWideNode, children) == 48);
   static_assert(sizeof(typename L::MeshTriangle) == 48 && sizeof(typename L::MeshTriangleInfo) == 16 &&
                 sizeof(typename L::MeshVertex) == 32);
   using MI = typename L::MeshInstance;

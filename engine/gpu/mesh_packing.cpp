@@ -12,8 +12,11 @@
 
 #include "core/error.h"
 #include "core/threads.h"
+#include "core/timer.h"
 #include "gpu/affine_rows.h"
 #include "gpu/layout.h"
+#include "gpu/wide_node.h"
+#include "mesh/bvh_wide.h"
 #include "mesh/triangle_mesh.h"
 
 namespace vkm {
@@ -21,6 +24,7 @@ namespace {
 
 using F4 = gpu::LayoutF::f32x4;
 using GpuNode = gpu::LayoutF::BvhNode;
+using GpuWideNode = gpu::LayoutF::BvhWideNode;
 using GpuTriangle = gpu::LayoutF::MeshTriangle;
 using GpuInfo = gpu::LayoutF::MeshTriangleInfo;
 using GpuVertex = gpu::LayoutF::MeshVertex;
@@ -43,6 +47,13 @@ T* as(std::span<std::byte> bytes) {
   return reinterpret_cast<T*>(bytes.data());
 }
 
+// Leaf references: `leafBase` + the leaf's first primitive in leaf order, or with `byId` (leaves
+// of one primitive) the primitive's own id.
+uint32_t leafRef(const Bvh& bvh, const BvhNode& leaf, uint32_t leafBase, bool byId) {
+  uint32_t first = byId ? bvh.primitives[leaf.first] : leafBase + leaf.first;
+  return VKM_BVH_LEAF | ((leaf.count - 1) << VKM_BVH_COUNT_SHIFT) | first;
+}
+
 // GPU nodes of a binary BVH: one for the BVH's root when it is a leaf (the leaf left, nothing
 // right), else one per interior node holding both children's boxes.
 size_t gpuNodeCount(const Bvh& bvh) { return bvh.nodes[0].leaf() ? 1 : (bvh.nodes.size() - 1) / 2; }
@@ -52,13 +63,10 @@ size_t gpuNodeCount(const Bvh& bvh) { return bvh.nodes[0].leaf() ? 1 : (bvh.node
 // `leafBase` + their first primitive in leaf order, or with `byId` (leaves of one primitive) to
 // the primitive's own id; interior children to `nodeBase` + their GPU index.
 void writeNodes(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId, GpuNode* out) {
-  auto leafRef = [&](const BvhNode& leaf) {
-    uint32_t first = byId ? bvh.primitives[leaf.first] : leafBase + leaf.first;
-    return VKM_BVH_LEAF | ((leaf.count - 1) << VKM_BVH_COUNT_SHIFT) | first;
-  };
+  auto leafOf = [&](const BvhNode& leaf) { return leafRef(bvh, leaf, leafBase, byId); };
   const BvhNode& root = bvh.nodes[0];
   if (root.leaf()) {  // a tiny mesh: one node with the leaf left and nothing right
-    out[0] = {f4(root.bounds.min, leafRef(root)), f4(root.bounds.max, VKM_BVH_EMPTY), f4(root.bounds.min),
+    out[0] = {f4(root.bounds.min, leafOf(root)), f4(root.bounds.max, VKM_BVH_EMPTY), f4(root.bounds.min),
               f4(root.bounds.max)};
     return;
   }
@@ -71,13 +79,29 @@ void writeNodes(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId,
   }
   auto ref = [&](uint32_t child) {
     const BvhNode& c = bvh.nodes[child];
-    return c.leaf() ? leafRef(c) : nodeBase + rank[child];
+    return c.leaf() ? leafOf(c) : nodeBase + rank[child];
   };
   forEach(bvh.nodes.size(), [&](size_t i) {
     const BvhNode& n = bvh.nodes[i];
     if (n.leaf()) return;
     const Aabb &l = bvh.nodes[n.first].bounds, &r = bvh.nodes[n.first + 1].bounds;
     out[rank[i]] = {f4(l.min, ref(n.first)), f4(l.max, ref(n.first + 1)), f4(r.min), f4(r.max)};
+  });
+}
+
+// Writes a wide BVH's nodes to out[0, wide.nodes.size()), quantised (gpu/wide_node.h); leaves
+// refer to `leafBase` + their first primitive, interior children to `nodeBase` + their index.
+void writeWideNodes(const Bvh& bvh, const WideBvh& wide, uint32_t nodeBase, uint32_t leafBase, GpuWideNode* out) {
+  forEach(wide.nodes.size(), [&](size_t i) {
+    const WideBvhNode& w = wide.nodes[i];
+    Aabb boxes[kWideBvhArity];
+    uint32_t refs[kWideBvhArity];
+    for (uint32_t c = 0; c < w.count; ++c) {
+      const BvhNode& child = bvh.nodes[w.binary[c]];
+      boxes[c] = child.bounds;
+      refs[c] = w.wide[c] == kWideLeafChild ? leafRef(bvh, child, leafBase, false) : nodeBase + w.wide[c];
+    }
+    out[i] = gpu::quantiseWideNode(std::span(boxes, w.count), std::span(refs, w.count));
   });
 }
 
@@ -106,6 +130,7 @@ Aabb transformBounds(const Aabb& box, const glm::dmat4& m) {
 MeshBvhs buildMeshBvhs(const SceneDesc& scene) {
   MeshBvhs out;
   MeshLayout& layout = out.layout;
+  layout.wide = scene.quality.bvhWidth == 4;
   for (const MeshDesc& desc : scene.meshes) {
     const TriangleMesh& mesh = *desc.mesh;
     const size_t vertices = mesh.positions.size();
@@ -124,12 +149,23 @@ MeshBvhs buildMeshBvhs(const SceneDesc& scene) {
     for (const Aabb& b : boxes) meshBounds.grow(b);
     Bvh bvh = buildBvh(boxes, {.quality = scene.quality.bvhQuality, .threads = 0});
     layout.buildMs += bvh.buildMs;
-    layout.maxDepth = std::max(layout.maxDepth, bvh.depth);
     layout.roots.push_back(static_cast<uint32_t>(layout.nodeCount));  // the root comes first
     layout.firstVertex.push_back(static_cast<uint32_t>(layout.vertexCount));
     layout.firstTriangle.push_back(static_cast<uint32_t>(layout.triangleCount));
     layout.bounds.push_back(meshBounds);
-    layout.nodeCount += gpuNodeCount(bvh);
+    if (layout.wide) {
+      Stopwatch collapse;
+      WideBvh w = collapseToWide(bvh);
+      layout.buildMs += collapse.ms();
+      layout.maxDepth = std::max(layout.maxDepth, w.depth);
+      layout.maxStack = std::max(layout.maxStack, w.maxStack);
+      layout.nodeCount += w.nodes.size();
+      out.wide.push_back(std::move(w));
+    } else {
+      layout.maxDepth = std::max(layout.maxDepth, bvh.depth);
+      layout.maxStack = std::max(layout.maxStack, bvh.depth);
+      layout.nodeCount += gpuNodeCount(bvh);
+    }
     layout.triangleCount += mesh.triangles.size();
     layout.vertexCount += vertices;
     out.bvhs.push_back(std::move(bvh));
@@ -150,7 +186,10 @@ void writeMeshArrays(const SceneDesc& scene, const MeshBvhs& built, const MeshAr
     const TriangleMesh& mesh = *desc.mesh;
     const Bvh& bvh = built.bvhs[m];
     const uint32_t vertexBase = layout.firstVertex[m], triangleBase = layout.firstTriangle[m];
-    writeNodes(bvh, layout.roots[m], triangleBase, false, as<GpuNode>(out.nodes) + layout.roots[m]);
+    if (layout.wide)
+      writeWideNodes(bvh, built.wide[m], layout.roots[m], triangleBase, as<GpuWideNode>(out.nodes) + layout.roots[m]);
+    else
+      writeNodes(bvh, layout.roots[m], triangleBase, false, as<GpuNode>(out.nodes) + layout.roots[m]);
 
     GpuTriangle* triangles = as<GpuTriangle>(out.triangles) + triangleBase;
     forEach(bvh.primitives.size(), [&](size_t k) {

@@ -12,6 +12,7 @@
 
 #include "gpu/gpu_scene.h"
 #include "mesh/bvh.h"
+#include "mesh/bvh_wide.h"
 
 namespace vkm {
 
@@ -21,10 +22,12 @@ struct MeshLayout {
   std::vector<uint32_t> firstVertex, firstTriangle;  // per mesh, into vertices / infos
   std::vector<Aabb> bounds;                          // per mesh, object space
   uint64_t triangleCount = 0, nodeCount = 0, vertexCount = 0;
-  uint32_t maxDepth = 0;
-  double buildMs = 0;  // every bottom-level BVH
+  bool wide = false;      // 4-wide nodes (BvhWideNode, QualityDesc::bvhWidth 4), else binary (BvhNode)
+  uint32_t maxDepth = 0;  // node levels on the longest path
+  uint32_t maxStack = 0;  // the most traversal-stack entries a walk can need
+  double buildMs = 0;     // every bottom-level BVH, with the wide collapse
 
-  size_t nodeBytes() const;      // BvhNode[]
+  size_t nodeBytes() const;      // BvhNode[] or BvhWideNode[] (the same size)
   size_t triangleBytes() const;  // MeshTriangle[], in leaf order
   size_t infoBytes() const;      // MeshTriangleInfo[], in the meshes' order
   size_t vertexBytes() const;    // MeshVertex[]
@@ -34,10 +37,12 @@ struct MeshLayout {
 // The bottom levels, built.
 struct MeshBvhs {
   MeshLayout layout;
-  std::vector<Bvh> bvhs;  // per mesh
+  std::vector<Bvh> bvhs;      // per mesh
+  std::vector<WideBvh> wide;  // per mesh, collapsed from bvhs where layout.wide
 };
 
-// Checks the meshes' indices and builds a BVH per mesh (binned SAH or Morton, scene.quality).
+// Checks the meshes' indices and builds a BVH per mesh (binned SAH or Morton, scene.quality),
+// collapsed to a wide one where scene.quality.bvhWidth is 4.
 MeshBvhs buildMeshBvhs(const SceneDesc& scene);
 
 // Destinations of exactly the layout's sizes; `indices` empty where no index array is wanted.

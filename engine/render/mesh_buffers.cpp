@@ -44,9 +44,11 @@ MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision p
   stats_.nodes = layout.nodeCount;
   stats_.buildMs = layout.buildMs;
   stats_.depth = layout.maxDepth;
-  if (layout.maxDepth > VKM_BVH_STACK_SIZE || instances.depth > VKM_BVH_STACK_SIZE)
-    fail(ErrorKind::Input, scene.file + ": a mesh BVH is " + std::to_string(std::max(layout.maxDepth, instances.depth)) +
-                               " levels deep, more than the traversal stack's " + std::to_string(VKM_BVH_STACK_SIZE));
+  if (layout.maxStack > VKM_BVH_STACK_SIZE || instances.depth > VKM_BVH_STACK_SIZE)
+    fail(ErrorKind::Input, scene.file + ": walking a mesh BVH can need " +
+                               std::to_string(std::max(layout.maxStack, instances.depth)) +
+                               " stack entries, more than the traversal stack's " + std::to_string(VKM_BVH_STACK_SIZE) +
+                               (layout.wide ? " (a binary BVH, quality.bvh_width 2, needs fewer)" : ""));
   if (!scene.meshes.empty() && !ctx.info().bufferDeviceAddress)
     fail(ErrorKind::Device, scene.file + ": meshes need bufferDeviceAddress, which " + ctx.info().name + " lacks");
 

@@ -116,6 +116,7 @@ struct SetupStats {
   std::string meshBackend;    // "bvh" or "rayquery"
   std::string meshFetch;      // the BVH backend's reads: "texels" or "addresses" (empty for rayquery)
   bool meshPackets = false;   // the mesh traced in packets (render_packets.comp)
+  uint32_t meshBvhWidth = 0;  // children a bottom-level node: 2 or 4 (0 for rayquery)
 };
 
 }  // namespace vkm

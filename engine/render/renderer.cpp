@@ -217,6 +217,7 @@ struct Renderer::Impl {
       setup.meshBackend = features.meshRayQuery ? "rayquery" : "bvh";
       setup.meshFetch = features.meshRayQuery ? "" : features.meshTexels ? "texels" : "addresses";
       setup.meshPackets = features.meshPackets;
+      setup.meshBvhWidth = features.meshRayQuery ? 0 : features.meshWideNodes ? 4 : 2;
     }
   }
 

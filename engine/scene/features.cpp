@@ -52,6 +52,7 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed) {
   }
   f.meshes = !scene.meshInstances.empty();
   f.oneMeshInstance = scene.meshInstances.size() == 1;
+  f.meshWideNodes = f.meshes && scene.quality.bvhWidth == 4;
   return f;
 }
 
@@ -105,6 +106,7 @@ std::vector<ShaderDefine> ShaderPlan::defines() const {
   d.push_back({"VKM_MESH_RAYQUERY", flag(meshes && meshRayQuery)});
   d.push_back({"VKM_MESH_TEXELS", flag(meshes && !meshRayQuery && meshTexels)});
   d.push_back({"VKM_MESH_ONE_INSTANCE", flag(meshes && oneMeshInstance)});
+  d.push_back({"VKM_BVH_WIDE", flag(meshes && !meshRayQuery && meshWideNodes)});
   d.push_back({"VKM_MESH_PACKETS", flag(meshes && !meshRayQuery && meshTexels && meshPackets)});
   d.push_back({"VKM_PACKET_RAYS", std::to_string(kPacketRays)});
   d.push_back({"VKM_HAS_BACKFACE_CULLING", flag(meshes && backfaceCulling)});
@@ -155,7 +157,10 @@ std::string ShaderPlan::describe() const {
   if (softShadows) s += " | soft shadows";
   if (meshes)
     s += std::string(" | mesh(") +
-         (meshRayQuery ? "rayquery" : meshPackets ? "bvh, texels, packets" : meshTexels ? "bvh, texels" : "bvh") + ")";
+         (meshRayQuery ? "rayquery"
+                       : std::string(meshWideNodes ? "bvh4" : "bvh") + (meshTexels ? ", texels" : "") +
+                             (meshPackets ? ", packets" : "")) +
+         ")";
   if (shadows) s += " | shadows";
   if (aovs) s += transparentBackground ? " | aovs(alpha)" : " | aovs";
   s += precision == Precision::Double ? " | double" : " | float";

@@ -38,6 +38,7 @@ struct FeatureSet {
   bool sdfCentralNormals = false;           // SDF normals by central differences (else tetrahedron)
   bool meshes = false;                      // some mesh instance
   bool oneMeshInstance = false;             // exactly one (packets skip the top-level BVH)
+  bool meshWideNodes = false;               // bottom levels of 4-wide nodes (quality.bvh_width 4)
   bool backfaceCulling = false;             // some mesh triangle's material culls back faces
   bool operator==(const FeatureSet&) const = default;
 };

@@ -77,6 +77,7 @@ struct QualityDesc {
   SdfNormals sdfNormals = SdfNormals::Tetrahedron;  // 4 evaluations, or central differences (6)
   bool sdfBounds = true;            // march only inside each object's bounding volume
   BvhQuality bvhQuality = BvhQuality::Balanced;  // mesh BVH: faster build or faster traversal
+  uint32_t bvhWidth = 4;            // children a mesh BVH node: 4 (quantised BvhWideNode) or 2 (BvhNode)
   double lightCutoff = 0;           // point and spot lights weaker than this at a point are skipped there (0: never)
   uint32_t seed = 0;                // decorrelates sample sequences: renders with different seeds share no positions
   SamplerKind sampler = SamplerKind::Stratified;  // where a pixel's samples lie

@@ -442,7 +442,7 @@ void parseQuality(const JsonObject& root, SceneDesc& scene) {
   JsonObject q = root.object("quality", {"max_depth", "min_contribution", "sdf_max_steps", "sdf_threshold", "light_cutoff",
                                          "seed", "sampler", "aa_threshold", "aa_samples",
                                          "sdf_threshold_absolute", "sdf_max_distance", "sdf_relaxation",
-                                         "sdf_normals", "sdf_bounds", "bvh_quality"});
+                                         "sdf_normals", "sdf_bounds", "bvh_quality", "bvh_width"});
   scene.quality.maxDepth = q.integer("max_depth", 0, VKM_RAY_STACK_SIZE - 1, scene.quality.maxDepth);
   scene.quality.minContribution = q.nonNegative("min_contribution", scene.quality.minContribution);
   scene.quality.sdfMaxSteps = q.integer("sdf_max_steps", 1, 1u << 20, scene.quality.sdfMaxSteps);
@@ -461,6 +461,8 @@ void parseQuality(const JsonObject& root, SceneDesc& scene) {
                                           std::pair{"balanced", BvhQuality::Balanced},
                                           std::pair{"high", BvhQuality::High}},
                                          scene.quality.bvhQuality);
+  scene.quality.bvhWidth = q.integer("bvh_width", 2, 4, scene.quality.bvhWidth);
+  if (scene.quality.bvhWidth == 3) q.fail("bvh_width", "must be 2 or 4, got 3");
   scene.quality.lightCutoff = q.nonNegative("light_cutoff", scene.quality.lightCutoff);
   scene.quality.seed = q.integer("seed", 0, 0xffffffffu, scene.quality.seed);
   scene.quality.aaThreshold = q.nonNegative("aa_threshold", scene.quality.aaThreshold);

@@ -17,6 +17,7 @@
 #include "core/threads.h"
 #include "core/timer.h"
 #include "mesh/bvh.h"
+#include "mesh/bvh_wide.h"
 #include "mesh/mesh_generator.h"
 
 namespace {
@@ -81,7 +82,9 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, BvhQuality>> ours;
   for (const std::string& q : qualities)
     ours.push_back({"vkmarch " + q, q == "fast" ? BvhQuality::Fast : q == "high" ? BvhQuality::High : BvhQuality::Balanced});
+  // Each quality binary, then collapsed to 4 wide (the default bottom level: build + collapse).
   for (const auto& [name, q] : ours) rows.push_back({name, {}, 0});
+  for (const auto& [name, q] : ours) rows.push_back({name + ", 4-wide", {}, 0});
 #ifdef VKMARCH_HAVE_EMBREE
   RTCDevice device = rtcNewDevice(("threads=" + std::to_string(threads)).c_str());
   const std::pair<const char*, RTCBuildQuality> theirs[] = {{"Embree LOW", RTC_BUILD_QUALITY_LOW},
@@ -95,10 +98,14 @@ int main(int argc, char** argv) {
       Bvh bvh = buildBvh(boxes, {.quality = ours[i].second, .threads = threads});
       rows[i].ms.push_back(bvh.buildMs);
       rows[i].sah = sahCost(bvh);
+      Stopwatch collapse;
+      WideBvh wide = collapseToWide(bvh);
+      rows[ours.size() + i].ms.push_back(bvh.buildMs + collapse.ms());
+      if (wide.nodes.empty()) std::abort();
     }
 #ifdef VKMARCH_HAVE_EMBREE
     for (size_t i = 0; peers && i < std::size(theirs); ++i)
-      rows[ours.size() + i].ms.push_back(embreeBuild(device, mesh, theirs[i].second));
+      rows[2 * ours.size() + i].ms.push_back(embreeBuild(device, mesh, theirs[i].second));
 #endif
   }
   std::printf("%-18s %10s %10s %10s\n", "build", "median ms", "min ms", "SAH cost");

@@ -57,11 +57,12 @@ def main():
                  number(r"^Embree 3 \(.*\): ([0-9.]+) ms/frame", embree), "<= Mitsuba llvm"))
 
     build_out = run([os.path.join(bench, "bench_bvh_build"), "--runs", "5"])
-    ours_build = number(r"^vkmarch balanced\s+([0-9.]+)", build_out)
-    rows.append(("BVH build, 1M triangles (balanced)", ours_build, "Embree MEDIUM",
+    # The default bottom level: the binary build collapsed to 4 wide (Embree's trees are wide too).
+    ours_build = number(r"^vkmarch balanced, 4-wide\s+([0-9.]+)", build_out)
+    rows.append(("BVH build, 1M triangles (balanced, 4-wide)", ours_build, "Embree MEDIUM",
                  number(r"^Embree MEDIUM\s+([0-9.]+)", build_out), "<= Embree MEDIUM"))
-    rows.append(("BVH build, 1M triangles (fast)", number(r"^vkmarch fast\s+([0-9.]+)", build_out), "Embree LOW",
-                 number(r"^Embree LOW\s+([0-9.]+)", build_out), ""))
+    rows.append(("BVH build, 1M triangles (fast, 4-wide)", number(r"^vkmarch fast, 4-wide\s+([0-9.]+)", build_out),
+                 "Embree LOW", number(r"^Embree LOW\s+([0-9.]+)", build_out), ""))
 
     mesh = vkmarch_bench(args.build, "scenes/bench_mesh.json", 3)
     # Builds before the write was timed apart: the scene-buffer step less the BVH build.

@@ -123,9 +123,10 @@ TEST_F(MeshTest, HitsMatchBruteForceOnRandomRays) {
   }
 }
 
-// Every BVH quality (Morton order, binned SAH with 16 and 32 bins) is a different tree over the
-// same triangles, never a different answer: each finds what brute force finds, and renders
-// mesh.json as the default (balanced) tree does.
+// Every BVH quality (Morton order, binned SAH with 16 and 32 bins) and node width (binary, and
+// 4-wide with quantised boxes) is a different tree over the same triangles, never a different
+// answer: each finds what brute force finds (ray by ray), and renders mesh.json (in packets) as
+// the balanced binary tree, the reference path, does.
 TEST_F(MeshTest, EveryBvhQualityFindsTheSameHits) {
   SceneDesc scene = instancedScene();
   std::mt19937 rng(53);
@@ -135,11 +136,14 @@ TEST_F(MeshTest, EveryBvhQualityFindsTheSameHits) {
     glm::dvec3 o = 7.0 * glm::normalize(glm::dvec3{u(rng), u(rng), u(rng)}) + glm::dvec3(1, 0, -1.5);
     rays.push_back({o, glm::dvec3{1.5 * u(rng) + 1, 1.5 * u(rng), 2.5 * u(rng) - 1.5} - o});
   }
-  std::vector<float> images[3];
+  std::vector<float> images[6];
   const BvhQuality qualities[3] = {BvhQuality::Balanced, BvhQuality::Fast, BvhQuality::High};
-  for (int q = 0; q < 3; ++q) {
-    SCOPED_TRACE("quality " + std::to_string(int(qualities[q])));
+  for (int k = 0; k < 6; ++k) {
+    const int q = k % 3;
+    const uint32_t width = k < 3 ? 2 : 4;
+    SCOPED_TRACE("quality " + std::to_string(int(qualities[q])) + ", width " + std::to_string(width));
     scene.quality.bvhQuality = qualities[q];
+    scene.quality.bvhWidth = width;
     std::vector<ProbeResult> got = probe(scene, rays, Precision::Float);
     size_t hits = 0;
     for (size_t i = 0; i < rays.size(); ++i) {
@@ -153,19 +157,24 @@ TEST_F(MeshTest, EveryBvhQualityFindsTheSameHits) {
     EXPECT_GT(hits, 250u);
     SceneDesc file = loadScene(sourcePath("../scenes/mesh.json"));
     file.quality.bvhQuality = qualities[q];
+    file.quality.bvhWidth = width;
     RenderSettings settings;
     settings.width = 160, settings.height = 90;
-    images[q] = Renderer(gpu(), file, settings).render().rgb;
+    Renderer renderer(gpu(), file, settings);
+    EXPECT_EQ(renderer.setupStats().meshBvhWidth, width);
+    images[k] = renderer.render().rgb;
   }
-  for (int q = 1; q < 3; ++q) {
+  for (int k = 1; k < 6; ++k) {
     size_t differ = 0;
-    for (size_t i = 0; i < images[0].size(); ++i) differ += std::abs(images[q][i] - images[0][i]) > 1e-5f;
-    EXPECT_EQ(differ, 0u) << "quality " << int(qualities[q]) << " against balanced";
+    for (size_t i = 0; i < images[0].size(); ++i) differ += std::abs(images[k][i] - images[0][i]) > 1e-5f;
+    EXPECT_EQ(differ, 0u) << "quality " << int(qualities[k % 3]) << ", width " << (k < 3 ? 2 : 4)
+                          << " against balanced binary";
   }
 }
 
 // Rays aimed exactly at the vertices and edge midpoints of a closed mesh, from outside: with the
-// watertight test none slips through (a miss would show the background behind the sphere).
+// watertight test none slips through (a miss would show the background behind the sphere), nor
+// past a box: binary boxes or quantised 4-wide ones.
 TEST_F(MeshTest, RaysThroughSharedEdgesAndVerticesNeverMiss) {
   SceneDesc scene = parseScene("{}", "<test>");
   auto ball = std::make_shared<TriangleMesh>(icosphere(3));
@@ -196,9 +205,12 @@ TEST_F(MeshTest, RaysThroughSharedEdgesAndVerticesNeverMiss) {
   std::vector<Ray3> gridRays;
   for (int y = 1; y < 2 * n; ++y)
     for (int x = 1; x < 2 * n; ++x) gridRays.push_back({glm::dvec3(x * 0.5 / n, y * 0.5 / n, 1.0), glm::dvec3(0, 0, -1)});
+  for (uint32_t width : {4u, 2u})
   for (MeshFetch fetch : {MeshFetch::Texels, MeshFetch::Addresses})
   for (Precision p : {Precision::Float, Precision::Double}) {
-    SCOPED_TRACE(fetch == MeshFetch::Texels ? "texel buffers" : "device addresses");
+    SCOPED_TRACE(std::string(fetch == MeshFetch::Texels ? "texel buffers" : "device addresses") + ", width " +
+                 std::to_string(width));
+    scene.quality.bvhWidth = grid.quality.bvhWidth = width;
     size_t misses = 0;
     for (const ProbeResult& r : probe(scene, rays, p, false, fetch)) misses += !r.hit;
     EXPECT_EQ(misses, 0u) << "of " << rays.size() << " rays at the sphere's vertices and edges";

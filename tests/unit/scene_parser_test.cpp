@@ -31,7 +31,8 @@ std::string errorOf(const std::string& json) {
 // The speed/accuracy knobs of the quality block, and what a bad value says.
 TEST(SceneParser, ReadsQualityKnobs) {
   SceneDesc s = parseScene(R"({"objects": [{"type": "sphere"}], "quality": {"sampler": "sobol", "seed": 12,
-    "aa_threshold": 0.1, "aa_samples": 8, "light_cutoff": 0.002}})", "s.json");
+    "aa_threshold": 0.1, "aa_samples": 8, "light_cutoff": 0.002, "bvh_width": 2}})", "s.json");
+  EXPECT_EQ(s.quality.bvhWidth, 2u);
   EXPECT_EQ(s.quality.sampler, SamplerKind::Sobol);
   EXPECT_EQ(s.quality.seed, 12u);
   EXPECT_EQ(s.quality.aaThreshold, 0.1);
@@ -40,7 +41,12 @@ TEST(SceneParser, ReadsQualityKnobs) {
   SceneDesc d = parseScene(R"({"objects": [{"type": "sphere"}]})", "s.json");
   EXPECT_EQ(d.quality.sampler, SamplerKind::Stratified);
   EXPECT_EQ(d.quality.aaThreshold, 0.0);
+  EXPECT_EQ(d.quality.bvhWidth, 4u);
   EXPECT_NE(errorOf(R"({"quality": {"sampler": "halton"}})").find("/quality/sampler"), std::string::npos);
+  for (const char* width : {"3", "8", "1", "\"wide\""})
+    EXPECT_NE(errorOf(std::string(R"({"quality": {"bvh_width": )") + width + "}}").find("/quality/bvh_width"),
+              std::string::npos)
+        << width;
   EXPECT_NE(errorOf(R"({"quality": {"light_cutoff": -1}})").find("/quality/light_cutoff"), std::string::npos);
 }
 
