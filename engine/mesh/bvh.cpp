@@ -90,6 +90,13 @@ Bvh buildBvh(std::span<const Aabb> bounds, const BvhBuildOptions& options) {
   return bvh;
 }
 
+std::vector<Aabb> triangleBoxes(std::span<const glm::vec3> positions, std::span<const glm::uvec3> triangles) {
+  std::vector<Aabb> boxes(triangles.size());
+  for (size_t t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) boxes[t].grow(positions[triangles[t][k]]);
+  return boxes;
+}
+
 double sahCost(const Bvh& bvh) {
   double rootArea = double(bvh.nodes[0].bounds.area()), cost = 0;
   if (!(rootArea > 0)) return double(bvh.primitives.size());

@@ -58,6 +58,9 @@ inline constexpr uint32_t kBvhMaxLeafSize = 16;  // what the GPU node format can
 
 Bvh buildBvh(std::span<const Aabb> bounds, const BvhBuildOptions& options = {});
 
+// Each triangle's box (indices not checked: tests and benchmarks over generated meshes).
+std::vector<Aabb> triangleBoxes(std::span<const glm::vec3> positions, std::span<const glm::uvec3> triangles);
+
 // The SAH cost of a built tree (traversal 1, intersection 1 per primitive), for comparing qualities.
 double sahCost(const Bvh& bvh);
 

@@ -24,13 +24,6 @@ namespace {
 
 using namespace vkm;
 
-std::vector<Aabb> triangleBoxes(const TriangleMesh& mesh) {
-  std::vector<Aabb> boxes(mesh.triangles.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) boxes[t].grow(mesh.positions[mesh.triangles[t][k]]);
-  return boxes;
-}
-
 #ifdef VKMARCH_HAVE_EMBREE
 // One rtcCommitScene over the mesh's triangles at `quality`, in ms (the geometry set up outside).
 double embreeBuild(RTCDevice device, const TriangleMesh& mesh, RTCBuildQuality quality) {
@@ -70,7 +63,7 @@ int main(int argc, char** argv) {
   setThreadCount(threads);
   threads = threadCount();
   TriangleMesh mesh = torusKnot(triangles);
-  std::vector<Aabb> boxes = triangleBoxes(mesh);
+  std::vector<Aabb> boxes = triangleBoxes(mesh.positions, mesh.triangles);
   std::printf("%zu triangles, %u threads, %u runs each, interleaved\n", mesh.triangles.size(), threads, runs);
 
   struct Row {

@@ -11,13 +11,6 @@
 namespace vkm {
 namespace {
 
-std::vector<Aabb> triangleBoxes(const TriangleMesh& mesh) {
-  std::vector<Aabb> boxes(mesh.triangles.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) boxes[t].grow(mesh.positions[mesh.triangles[t][k]]);
-  return boxes;
-}
-
 // Every primitive in exactly one leaf; every node's box holds its children's (leaves: their
 // primitives'); leaves within the size limit; the depth what the builder reports.
 void checkInvariants(const Bvh& bvh, const std::vector<Aabb>& boxes, uint32_t maxLeaf) {
@@ -54,7 +47,7 @@ void checkInvariants(const Bvh& bvh, const std::vector<Aabb>& boxes, uint32_t ma
 
 TEST(Bvh, InvariantsHoldForEveryQuality) {
   TriangleMesh knot = torusKnot(30000);
-  std::vector<Aabb> boxes = triangleBoxes(knot);
+  std::vector<Aabb> boxes = triangleBoxes(knot.positions, knot.triangles);
   double previousCost = 1e30;
   for (BvhQuality q : {BvhQuality::Fast, BvhQuality::Balanced, BvhQuality::High}) {
     Bvh bvh = buildBvh(boxes, {q, 0});
@@ -70,7 +63,7 @@ TEST(Bvh, InvariantsHoldForEveryQuality) {
 // give the serial build's nodes and primitive order exactly.
 TEST(Bvh, ParallelBuildsEqualSerialOnes) {
   TriangleMesh knot = torusKnot(200000);  // big enough for parallel binning (64K) and subtrees (4K)
-  std::vector<Aabb> boxes = triangleBoxes(knot);
+  std::vector<Aabb> boxes = triangleBoxes(knot.positions, knot.triangles);
   for (BvhQuality q : {BvhQuality::Fast, BvhQuality::Balanced, BvhQuality::High}) {
     Bvh serial = buildBvh(boxes, {q, 1});
     for (uint32_t threads : {2u, 4u}) {

@@ -14,13 +14,6 @@
 namespace vkm {
 namespace {
 
-std::vector<Aabb> triangleBoxes(const TriangleMesh& mesh) {
-  std::vector<Aabb> boxes(mesh.triangles.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) boxes[t].grow(mesh.positions[mesh.triangles[t][k]]);
-  return boxes;
-}
-
 // The largest stack a walk of `wide` can hold: at each node every interior child but one is
 // pushed, and a child is entered with its parent's stack plus those pushes.
 uint32_t walkStackBound(const WideBvh& wide, const Bvh& binary, uint32_t node, uint32_t held) {
@@ -40,7 +33,8 @@ uint32_t walkStackBound(const WideBvh& wide, const Bvh& binary, uint32_t node, u
 }
 
 TEST(WideBvh, CollapseKeepsEveryLeafOnceAndBoundsTheStack) {
-  std::vector<Aabb> boxes = triangleBoxes(torusKnot(30000));
+  TriangleMesh knot = torusKnot(30000);
+  std::vector<Aabb> boxes = triangleBoxes(knot.positions, knot.triangles);
   for (BvhQuality q : {BvhQuality::Fast, BvhQuality::Balanced, BvhQuality::High}) {
     Bvh binary = buildBvh(boxes, {q, 0});
     WideBvh wide = collapseToWide(binary);
