@@ -49,7 +49,7 @@ struct CommonOptions {
   std::string sdfNormals, sdfBounds;
   std::string meshBackend = "auto";  // auto | bvh | rayquery
   std::string meshFetch = "auto";    // auto | texels | addresses
-  std::string meshPackets = "on";    // on | off
+  std::string meshPackets = "auto";  // auto | on | off
   std::string bvhQuality;            // fast | balanced | high (unset: the scene's)
   std::optional<uint32_t> bvhWidth;  // 2 | 4 (unset: the scene's)
   std::optional<double> lightCutoff;     // light culling threshold (unset: the scene's)

@@ -158,8 +158,9 @@ void CommonOptions::addMeshOptions(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "texels", "addresses"}))
       ->capture_default_str();
   app.add_option("--mesh-packets", meshPackets,
-                 "trace meshes in packets of 8 x 4 rays where scene and device allow (on), or ray by ray")
-      ->check(CLI::IsMember({"on", "off"}))
+                 "trace meshes in packets of 8 x 4 rays where scene and device allow (on), or ray by ray (off); "
+                 "auto: on, except that a one-frame render takes packets only when their shader is cached")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app.add_option("--bvh-quality", bvhQuality, "mesh BVH build: fast (Morton order), balanced or high (binned SAH: slower build, cheaper tree)")
       ->check(CLI::IsMember({"fast", "balanced", "high"}));
@@ -188,7 +189,7 @@ RenderSettings CommonOptions::renderSettings() const {
   settings.constantKnobs = constantKnobs;
   settings.uberShader = shader == "uber";
   settings.meshBackend = meshBackend == "bvh" ? MeshBackend::Bvh : meshBackend == "rayquery" ? MeshBackend::RayQuery : MeshBackend::Auto;
-  settings.meshPackets = meshPackets == "on";
+  settings.meshPackets = meshPackets != "off";
   settings.meshFetch = meshFetch == "texels" ? MeshFetch::Texels : meshFetch == "addresses" ? MeshFetch::Addresses : MeshFetch::Auto;
   return settings;
 }

@@ -188,6 +188,8 @@ int runRender(const RenderOptions& opt) {
 
   Context ctx(opt.common.contextOptions());
   RenderSettings settings = opt.common.renderSettings();
+  // One frame: a cold packet shader's JIT would cost more than packets save.
+  settings.packetsOnlyWhenCached = opt.common.meshPackets == "auto";
   nlohmann::json choice;
   if (opt.maxError >= 0 || opt.budgetMs >= 0)
     choice = chooseSetting({opt.scene, overrides, opt.maxError, opt.budgetMs, opt.metric}, ctx, scene, settings);

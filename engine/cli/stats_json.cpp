@@ -27,6 +27,7 @@ nlohmann::json sdfStatsJson(const SdfStats& s, double dispatchMs) {
 nlohmann::json meshStatsJson(const SetupStats& s) {
   return {{"backend", s.meshBackend},    {"fetch", s.meshFetch},         {"packets", s.meshPackets},
           {"bvh_width", s.meshBvhWidth},
+          {"packets_skipped_cold", s.meshPacketsSkippedCold},
           {"triangles", s.meshTriangles}, {"instances", s.meshInstances}, {"bvh_nodes", s.meshNodes},
           {"bvh_build_ms", s.bvhBuildMs}, {"accel_build_ms", s.accelBuildMs}, {"write_ms", s.meshWriteMs},
           {"gpu_bytes", s.meshGpuBytes}};

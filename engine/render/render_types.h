@@ -16,6 +16,10 @@ enum class MeshBackend { Auto, Bvh, RayQuery };
 // (no size limit but memory); auto: texels when they fit in maxTexelBufferElements.
 enum class MeshFetch { Auto, Texels, Addresses };
 
+// Pixel samples in one frame past which a cold packet shader's JIT pays (RenderSettings::
+// packetsOnlyWhenCached; the measurement is in renderer.cpp).
+inline constexpr uint64_t kColdPacketsPayOffSamples = 25'000'000;
+
 struct RenderSettings {
   uint32_t width = 0, height = 0;   // 0: the scene's
   uint32_t samplesPerPixel = 0;     // 0: the scene's
@@ -55,6 +59,11 @@ struct RenderSettings {
   // device allow (packetsFit and an 8-lane subgroup with ballot and shuffle: lavapipe), about 2x
   // faster there; false: ray by ray.
   bool meshPackets = true;
+  // One frame to render (a single `render`): packets only where the packet shader is in the
+  // caches or the frame has kColdPacketsPayOffSamples pixel samples or more. Cold, its JIT costs
+  // seconds on lavapipe, more than packets save on one frame (scenes/mesh.json at 640x360, empty
+  // caches: 10.4 s to the image, 3.9 s ray by ray).
+  bool packetsOnlyWhenCached = false;
   // Samples per pixel, max depth and SDF step limit as specialization constants (each new value a
   // new pipeline and JIT) instead of run-time header values; kept to measure what each costs.
   bool constantKnobs = false;
@@ -117,6 +126,7 @@ struct SetupStats {
   std::string meshFetch;      // the BVH backend's reads: "texels" or "addresses" (empty for rayquery)
   bool meshPackets = false;   // the mesh traced in packets (render_packets.comp)
   uint32_t meshBvhWidth = 0;  // children a bottom-level node: 2 or 4 (0 for rayquery)
+  bool meshPacketsSkippedCold = false;  // packets fit but their shader was cold (packetsOnlyWhenCached)
 };
 
 }  // namespace vkm

@@ -282,6 +282,15 @@ struct Renderer::Impl {
     features.meshPackets = settings.meshPackets && packetsFit(features) &&
                            ctx.info().subgroupSize == 8 && ctx.info().subgroupShuffle;
     features = withSettings(features);
+    // A cold packet shader pays for itself past about 25M pixel samples in one frame: its JIT
+    // cost 3.6 s more than the ray-by-ray one's on the 1M-triangle benchmark (lavapipe, 2 cores),
+    // and it saved 0.3 s a 1920 x 1080 frame (2M pixel samples).
+    const uint64_t pixelSamples = uint64_t(frame.width) * frame.height * frame.samplesPerPixel;
+    if (features.meshPackets && settings.packetsOnlyWhenCached && pixelSamples < kColdPacketsPayOffSamples &&
+        !shaderInCache({"render_packets.comp", features.defines(), features.sdfCode})) {
+      features.meshPackets = false;
+      setup.meshPacketsSkippedCold = true;
+    }
     specialization = sceneSpecialization(local, placed, frame, features);
     textureKeys = imageTextures(scene);
     setup.features = features.describe();

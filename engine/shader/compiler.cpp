@@ -163,13 +163,28 @@ std::vector<uint32_t> glslToSpirv(const ShaderProgramSource& source) {
   return spirv;
 }
 
+// This process's SPIR-V by cache key, and the lock over it and glslang.
+std::mutex gCacheMutex;
+std::map<std::string, std::vector<uint32_t>>& memoryCache() {
+  static std::map<std::string, std::vector<uint32_t>> cache;
+  return cache;
+}
+
 }  // namespace
+
+bool shaderInCache(const ShaderProgramSource& source) {
+  if (!cacheable()) return false;
+  std::string key = cacheKey(source);
+  std::lock_guard lock(gCacheMutex);
+  if (memoryCache().count(key)) return true;
+  std::error_code error;
+  return processCache().enabled() && std::filesystem::exists(processCache().entryPath("spirv", key), error);
+}
 
 CompiledShader compileShader(const ShaderProgramSource& source) {
   static GlslangProcess process;
-  static std::mutex mutex;
-  static std::map<std::string, std::vector<uint32_t>> cache;
-  std::lock_guard lock(mutex);
+  std::lock_guard lock(gCacheMutex);
+  auto& cache = memoryCache();
 
   std::string key = cacheKey(source);
   if (cacheable()) {

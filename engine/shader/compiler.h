@@ -36,6 +36,11 @@ struct CompiledShader {
 // shader source file and glslang's version, so any change to what would be compiled misses.
 CompiledShader compileShader(const ShaderProgramSource& source);
 
+// Whether compileShader would take `source` from a cache (this process's, or the persistent
+// one) rather than run glslang: the shader was built on this machine before, so its driver JIT
+// likely sits in the driver's own cache too (Mesa's, unless MESA_SHADER_CACHE_DIR moved).
+bool shaderInCache(const ShaderProgramSource& source);
+
 // How often this process ran glslang and took SPIR-V from each cache (--stats' compile counter).
 struct ShaderCounters {
   uint64_t compiles = 0, memoryHits = 0, diskHits = 0;

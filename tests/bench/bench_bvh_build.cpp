@@ -101,9 +101,9 @@ int main(int argc, char** argv) {
       rows[2 * ours.size() + i].ms.push_back(embreeBuild(device, mesh, theirs[i].second));
 #endif
   }
-  std::printf("%-18s %10s %10s %10s\n", "build", "median ms", "min ms", "SAH cost");
+  std::printf("%-26s %10s %10s %10s\n", "build", "median ms", "min ms", "SAH cost");
   for (const Row& row : rows) {
-    std::printf("%-18s %10.1f %10.1f ", row.name.c_str(), bench::median(row.ms), bench::minimum(row.ms));
+    std::printf("%-26s %10.1f %10.1f ", row.name.c_str(), bench::median(row.ms), bench::minimum(row.ms));
     if (row.sah > 0) std::printf("%10.1f\n", row.sah); else std::printf("%10s\n", "-");
   }
 #ifdef VKMARCH_HAVE_EMBREE

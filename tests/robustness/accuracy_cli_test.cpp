@@ -35,6 +35,10 @@ class AccuracyCliTest : public ::testing::Test {
     unsetenv("MESA_SHADER_CACHE_DIR");
   }
   std::string path(const std::string& name) const { return (dir / name).string(); }
+  std::string scene(const std::string& text) const {
+    std::ofstream(dir / "scene.json") << text;
+    return path("scene.json");
+  }
   std::string cache() const { return " --cache-dir " + path("cache"); }
   static nlohmann::json readJson(const std::string& file) { return nlohmann::json::parse(std::ifstream(file)); }
   std::string scenes = std::string(VKMARCH_TEST_SOURCE_DIR) + "/../scenes/";
@@ -191,6 +195,30 @@ TEST_F(AccuracyCliTest, KnobChangesCompileNothing) {
   EXPECT_EQ(second["shader"]["spirv"], "disk");
   EXPECT_EQ(second["shader"]["glslang_compiles"], 0);
   EXPECT_LT(second["times_ms"]["jit"].get<double>(), first["times_ms"]["jit"].get<double>() / 3);
+}
+
+// A one-frame render traces meshes in packets only once their shader is cached (its cold JIT
+// costs more than packets save on one frame); --mesh-packets on takes them anyway, and caches
+// them for the next render.
+TEST_F(AccuracyCliTest, OneFrameRendersTakePacketsOnlyWhenTheirShaderIsCached) {
+  std::string knot = scene(R"({"image": {"width": 48, "height": 32},
+    "camera": {"position": [0, 0.5, 4], "look_at": [0, 0, 0]},
+    "objects": [{"type": "mesh", "generator": {"type": "torus_knot", "triangles": 2000}}],
+    "lights": [{"type": "directional", "direction": [-0.3, -1, -0.5]}]})");
+  auto render = [&](const std::string& packets) {
+    CliRun r = runCli("render " + knot + " -o " + path("k.png") + " --stats " + path("s.json") + cache() + packets);
+    EXPECT_EQ(r.status, 0) << r.output;
+    return readJson(path("s.json"))["mesh"];
+  };
+  nlohmann::json cold = render("");
+  EXPECT_FALSE(cold["packets"].get<bool>());
+  EXPECT_TRUE(cold["packets_skipped_cold"].get<bool>());
+  nlohmann::json forced = render(" --mesh-packets on");
+  if (!forced["packets"].get<bool>()) GTEST_SKIP() << "the device traces no packets (no 8-lane subgroups)";
+  nlohmann::json cached = render("");
+  EXPECT_TRUE(cached["packets"].get<bool>());
+  EXPECT_FALSE(cached["packets_skipped_cold"].get<bool>());
+  EXPECT_FALSE(render(" --mesh-packets off")["packets"].get<bool>());
 }
 
 // A cold bench pays compile and JIT in set-up, reported apart; the first frame is an ordinary frame.
