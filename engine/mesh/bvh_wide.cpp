@@ -1,8 +1,11 @@
 #include "mesh/bvh_wide.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 
 #include "core/error.h"
+#include "core/threads.h"
 
 namespace vkm {
 namespace {
@@ -36,15 +39,17 @@ WideBvhNode openChildren(const Bvh& binary, uint32_t node) {
   return w;
 }
 
-}  // namespace
+struct Work {
+  uint32_t wide, binary, depth, stack;  // stack: entries held when the walk enters this node
+};
 
-WideBvh collapseToWide(const Bvh& binary) {
-  if (binary.nodes.empty()) fail(ErrorKind::Internal, "collapseToWide: an empty BVH");
-  WideBvh out;
-  struct Work {
-    uint32_t wide, binary, depth, stack;  // stack: entries held when the walk enters this node
-  };
-  std::vector<Work> work{{0, 0, 1, 0}};
+// Collapses the subtree under binary node `root` into `out` (its root at out.nodes[0]), entered
+// at `depth` with `stack` entries held. A child whose subtree holds fewer than `cut` primitives
+// (by `prims`, when given) is not collapsed but left to `frontier`: its slot is reserved and
+// filled by the caller.
+void collapseFrom(const Bvh& binary, Work root, WideBvh& out, const std::vector<uint32_t>* prims = nullptr,
+                  uint32_t cut = 0, std::vector<Work>* frontier = nullptr) {
+  std::vector<Work> work{{0, root.binary, root.depth, root.stack}};
   out.nodes.emplace_back();
   while (!work.empty()) {
     Work at = work.back();
@@ -63,10 +68,71 @@ WideBvh collapseToWide(const Bvh& binary) {
       }
       node.wide[c] = static_cast<uint32_t>(out.nodes.size());
       out.nodes.emplace_back();
-      work.push_back({node.wide[c], node.binary[c], at.depth + 1, at.stack + pushed});
+      Work child{node.wide[c], node.binary[c], at.depth + 1, at.stack + pushed};
+      if (prims && (*prims)[child.binary] < cut) frontier->push_back(child);
+      else work.push_back(child);
     }
     out.nodes[at.wide] = node;
   }
+}
+
+// Primitives under each binary node, children before parents; empty when some child comes
+// before its parent (then the collapse is serial).
+std::vector<uint32_t> subtreePrimitives(const Bvh& binary) {
+  std::vector<uint32_t> prims(binary.nodes.size());
+  for (size_t i = binary.nodes.size(); i-- > 0;) {
+    const BvhNode& n = binary.nodes[i];
+    if (n.leaf()) {
+      prims[i] = n.count;
+    } else {
+      if (n.first <= i) return {};
+      prims[i] = prims[n.first] + prims[n.first + 1];
+    }
+  }
+  return prims;
+}
+
+}  // namespace
+
+// The top of the tree serially, down to subtrees of under 1/256 of the primitives; those in
+// parallel, each into nodes of its own, then appended in frontier order. The result does not
+// depend on the thread count.
+WideBvh collapseToWide(const Bvh& binary) {
+  if (binary.nodes.empty()) fail(ErrorKind::Internal, "collapseToWide: an empty BVH");
+  WideBvh out;
+  constexpr uint32_t kSerialBelow = 65536;
+  std::vector<uint32_t> prims =
+      binary.primitives.size() < kSerialBelow ? std::vector<uint32_t>{} : subtreePrimitives(binary);
+  if (prims.empty()) {
+    collapseFrom(binary, {0, 0, 1, 0}, out);
+    return out;
+  }
+  std::vector<Work> frontier;
+  collapseFrom(binary, {0, 0, 1, 0}, out, &prims, std::max<uint32_t>(prims[0] / 256, 4096), &frontier);
+  std::vector<WideBvh> parts(frontier.size());
+  inHostThreads([&] {
+    tbb::parallel_for(size_t(0), frontier.size(), [&](size_t i) { collapseFrom(binary, frontier[i], parts[i]); });
+  });
+  // Part i's root goes to its reserved slot, its other nodes after the top's and earlier parts'.
+  std::vector<uint32_t> base(parts.size());
+  uint32_t next = static_cast<uint32_t>(out.nodes.size());
+  for (size_t i = 0; i < parts.size(); ++i) {
+    base[i] = next - 1;  // local index k >= 1 lands at base + k
+    next += static_cast<uint32_t>(parts[i].nodes.size() - 1);
+    out.depth = std::max(out.depth, parts[i].depth);
+    out.maxStack = std::max(out.maxStack, parts[i].maxStack);
+  }
+  out.nodes.resize(next);
+  inHostThreads([&] {
+    tbb::parallel_for(size_t(0), parts.size(), [&](size_t i) {
+      for (size_t k = 0; k < parts[i].nodes.size(); ++k) {
+        WideBvhNode n = parts[i].nodes[k];
+        for (uint32_t c = 0; c < n.count; ++c)
+          if (n.wide[c] != kWideLeafChild) n.wide[c] += base[i];
+        out.nodes[k == 0 ? frontier[i].wide : base[i] + k] = n;
+      }
+    });
+  });
   return out;
 }
 

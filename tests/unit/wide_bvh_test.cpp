@@ -6,6 +6,7 @@
 #include <bit>
 #include <random>
 
+#include "core/threads.h"
 #include "gpu/wide_node.h"
 #include "mesh/bvh.h"
 #include "mesh/bvh_wide.h"
@@ -32,11 +33,19 @@ uint32_t walkStackBound(const WideBvh& wide, const Bvh& binary, uint32_t node, u
   return most;
 }
 
+// Every quality on 30K triangles (collapsed serially), and 300K triangles (the top serially,
+// subtrees in parallel, stitched together).
 TEST(WideBvh, CollapseKeepsEveryLeafOnceAndBoundsTheStack) {
-  TriangleMesh knot = torusKnot(30000);
-  std::vector<Aabb> boxes = triangleBoxes(knot.positions, knot.triangles);
-  for (BvhQuality q : {BvhQuality::Fast, BvhQuality::Balanced, BvhQuality::High}) {
-    Bvh binary = buildBvh(boxes, {q, 0});
+  TriangleMesh small = torusKnot(30000), big = torusKnot(300000);
+  std::vector<Aabb> smallBoxes = triangleBoxes(small.positions, small.triangles);
+  std::vector<Aabb> bigBoxes = triangleBoxes(big.positions, big.triangles);
+  const std::pair<const std::vector<Aabb>*, BvhQuality> cases[] = {{&smallBoxes, BvhQuality::Fast},
+                                                                   {&smallBoxes, BvhQuality::Balanced},
+                                                                   {&smallBoxes, BvhQuality::High},
+                                                                   {&bigBoxes, BvhQuality::Balanced}};
+  for (const auto& [boxes, q] : cases) {
+    SCOPED_TRACE(std::to_string(boxes->size()) + " triangles, quality " + std::to_string(int(q)));
+    Bvh binary = buildBvh(*boxes, {q, 0});
     WideBvh wide = collapseToWide(binary);
     std::vector<int> leafSeen(binary.nodes.size(), 0);
     size_t referenced = 0, fourWay = 0;
@@ -74,6 +83,18 @@ TEST(WideBvh, CollapseKeepsEveryLeafOnceAndBoundsTheStack) {
     EXPECT_GT(fourWay * 3, wide.nodes.size()) << "at least a third of the nodes full";
     EXPECT_EQ(walkStackBound(wide, binary, 0, 0), wide.maxStack);
     EXPECT_LT(wide.depth, binary.depth);
+    // The same nodes on one thread.
+    setThreadCount(1);
+    WideBvh one = collapseToWide(binary);
+    setThreadCount(0);
+    ASSERT_EQ(one.nodes.size(), wide.nodes.size());
+    for (size_t i = 0; i < one.nodes.size(); ++i) {
+      ASSERT_EQ(one.nodes[i].count, wide.nodes[i].count) << "node " << i;
+      ASSERT_EQ(one.nodes[i].binary, wide.nodes[i].binary) << "node " << i;
+      ASSERT_EQ(one.nodes[i].wide, wide.nodes[i].wide) << "node " << i;
+    }
+    EXPECT_EQ(one.maxStack, wide.maxStack);
+    EXPECT_EQ(one.depth, wide.depth);
   }
 }
 
