@@ -18,9 +18,10 @@ layout(std430, set = 0, binding = VKM_BINDING_MESH_INSTANCES) readonly buffer Me
 layout(std430, set = 0, binding = VKM_BINDING_MESH_TLAS) readonly buffer MeshTlasBuffer { BvhNode tlasNodes[]; };
 
 #if VKM_MESH_TEXELS
-// The traversal's two hot arrays as RGBA32F texel buffers (nodes binary or wide: 4 texels either way): on lavapipe a texelFetch loads a texel
-// per lane with vector code, where a load by device address becomes eight scalar loads (and a
-// storage-buffer load adds a bounds check to each); 1M-triangle benchmark: 1.6x faster.
+// The traversal's two hot arrays as RGBA32F texel buffers (a node, binary or wide, is 4 texels):
+// on lavapipe a texelFetch loads a texel per lane with vector code, where a load by device address
+// becomes eight scalar loads (and a storage-buffer load adds a bounds check to each); 1M-triangle
+// benchmark: 1.6x faster.
 // textureBuffer, not samplerBuffer: a fetch needs no sampler (and SPIR-V frowns on sampled buffer images).
 #extension GL_EXT_samplerless_texture_functions : require
 layout(set = 0, binding = VKM_BINDING_MESH_NODE_TEXELS) uniform textureBuffer meshNodeTexels;

@@ -16,15 +16,15 @@ constexpr int kMinExponent = -126, kMaxExponent = 127;
 float dequantised(float origin, float scale, uint32_t q) { return origin + float(q) * scale; }
 
 // The smallest step 2^e whose 255 steps from `origin` reach `top`.
+// The extent is taken in double (a float box from -3e38 to 3e38 spans more than float holds) and
+// the estimate clamped before it becomes an int. At 2^127, 255 steps overflow to +inf, which
+// reaches any top, so the search always ends.
 int stepExponent(float origin, float top) {
-  float extent = top - origin;
-  int e = extent > 0 ? std::clamp(int(std::ceil(std::log2(double(extent) / 255.0))), kMinExponent, kMaxExponent)
+  double extent = double(top) - double(origin);
+  int e = extent > 0 ? int(std::clamp(std::ceil(std::log2(extent / 255.0)), double(kMinExponent), double(kMaxExponent)))
                      : kMinExponent;
   while (e > kMinExponent && dequantised(origin, std::ldexp(1.0f, e - 1), 255) >= top) --e;
-  while (dequantised(origin, std::ldexp(1.0f, e), 255) < top) {
-    if (e == kMaxExponent) fail(ErrorKind::Input, "a mesh box too large to quantise (coordinates near float's range)");
-    ++e;
-  }
+  while (e < kMaxExponent && dequantised(origin, std::ldexp(1.0f, e), 255) < top) ++e;
   return e;
 }
 

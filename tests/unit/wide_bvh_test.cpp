@@ -151,6 +151,13 @@ TEST(WideBvh, QuantisedBoxesHoldTheirChildrenAtEveryScale) {
       EXPECT_EQ(std::bit_cast<uint32_t>(w[c]), c < count ? 100 + c : VKM_BVH_EMPTY);
   }
   EXPECT_EQ(checked, 10000u);
+  // Children spanning float's whole range: the node's extent overflows float, its boxes still hold.
+  Aabb far[2];
+  far[0].grow(glm::vec3(-3e38f)), far[0].grow(glm::vec3(-1e38f));
+  far[1].grow(glm::vec3(1e38f)), far[1].grow(glm::vec3(3e38f));
+  const uint32_t farRefs[2] = {1, 2};
+  gpu::WideNode node = gpu::quantiseWideNode(far, farRefs);
+  for (uint32_t c = 0; c < 2; ++c) EXPECT_TRUE(gpu::dequantisedBox(node, c).contains(far[c])) << "child " << c;
 }
 
 }  // namespace
