@@ -16,6 +16,7 @@ add_library(engine STATIC
   core/image.cpp
   core/text.cpp
   core/threads.cpp
+  core/cpu_vector_width.cpp
   core/warning.cpp
   vulkan/check.cpp
   vulkan/context.cpp

@@ -59,6 +59,7 @@ struct CommonOptions {
   std::optional<uint32_t> aaSamples;
   bool constantKnobs = false;            // --constant-knobs: spp, depth, SDF steps as spec constants
   std::string shader = "specialized";    // specialized | uber
+  std::string cpuVectorWidth = "auto";   // auto | native | 128: lavapipe's (core/cpu_vector_width.h)
   CacheOptions cache;
   std::vector<std::string> sets;  // --set POINTER=VALUE
   uint32_t threads = 0;           // --threads (0: LP_NUM_THREADS or the cores)
@@ -68,8 +69,10 @@ struct CommonOptions {
   void add(CLI::App& app);
 
   SceneOverrides sceneOverrides() const { return overridesFromCommandLine(sets); }
-  // Applies the cache options too: call it before creating the Context.
-  ContextOptions contextOptions() const;
+  // Applies the cache, thread and vector-width options too: call it before creating the Context.
+  // `oneFramePixelSamples`: the pixel samples of the one frame this process renders (0: it renders
+  // more than one), which auto's vector width goes by.
+  ContextOptions contextOptions(uint64_t oneFramePixelSamples = 0) const;
   RenderSettings renderSettings() const;
   // Applies the quality knobs that live in the scene (Warn grids, secondary-ray limits).
   void applyTo(SceneDesc& scene) const;

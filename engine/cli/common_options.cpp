@@ -5,6 +5,7 @@
 #include "cache/disk_cache.h"
 #include "cli/device_option.h"
 #include "cli/number_checks.h"
+#include "core/cpu_vector_width.h"
 #include "core/error.h"
 #include "core/threads.h"
 #include "io/progress.h"
@@ -101,6 +102,13 @@ void CommonOptions::addShaderOptions(CLI::App& app) {
                  "feature, counts at run time: one pipeline for all such scenes, one JIT)")
       ->check(CLI::IsMember({"specialized", "uber"}))
       ->capture_default_str();
+  app.add_option("--cpu-vector-width", cpuVectorWidth,
+                 "lavapipe's SIMD width (LP_NATIVE_VECTOR_WIDTH): 128 halves its shader JIT and makes frames up to "
+                 "1.6x slower (same pixels); auto: 128 for a one-frame render of at most 4M pixel samples (width x "
+                 "height x spp) unless LP_NATIVE_VECTOR_WIDTH is set, else native. Each width keeps its own Mesa "
+                 "shader cache. A GPU is not affected")
+      ->check(CLI::IsMember({"auto", "native", "128"}))
+      ->capture_default_str();
   app.add_flag("--constant-knobs", constantKnobs,
                "compile spp, max depth and SDF steps in as specialization constants (each value a new pipeline; "
                "for measuring what run-time knobs cost)");
@@ -169,7 +177,15 @@ void CommonOptions::addMeshOptions(CLI::App& app) {
       ->check(CLI::IsMember({2u, 4u}));
 }
 
-ContextOptions CommonOptions::contextOptions() const {
+ContextOptions CommonOptions::contextOptions(uint64_t oneFramePixelSamples) const {
+  bool narrow = cpuVectorWidth == "128" ||
+                (cpuVectorWidth == "auto" && oneFramePixelSamples > 0 &&
+                 oneFramePixelSamples <= kNarrowJitMaxPixelSamples && !std::getenv("LP_NATIVE_VECTOR_WIDTH"));
+  // Before the cache options, which give Mesa's cache DIR/mesa only where it has no folder yet.
+  setCpuVectorWidth(narrow && narrowerThanNative() ? kNarrowVectorBits : 0,
+                    cache.disabled        ? std::filesystem::path()
+                    : cache.folder.empty() ? defaultCacheFolder()
+                                           : std::filesystem::path(cache.folder));
   cache.apply();
   setThreadCount(threads);
   ContextOptions options;

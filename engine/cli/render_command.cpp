@@ -172,6 +172,22 @@ void warnAboutFrame(const FrameStats& frame) {
                  static_cast<unsigned long long>(frame.clampedSamples));
 }
 
+// The pixel samples of the one frame this render traces, which auto's vector width goes by; 0
+// where it renders more (--max-error and --budget-ms measure settings first). Adaptive
+// antialiasing's extra samples are not known before the frame.
+uint64_t oneFramePixelSamples(const RenderOptions& opt, const SceneDesc& scene) {
+  if (opt.maxError >= 0 || opt.budgetMs >= 0) return 0;
+  uint64_t w = opt.common.width ? opt.common.width : scene.width;
+  uint64_t h = opt.common.height ? opt.common.height : scene.height;
+  const std::vector<uint32_t>& c = opt.crop;
+  if (c.size() == 4 && c[0] < c[2] && c[1] < c[3]) {
+    w = std::min<uint64_t>(w, c[2] - c[0]);
+    h = std::min<uint64_t>(h, c[3] - c[1]);
+  }
+  uint64_t spp = opt.common.spp ? opt.common.spp : scene.samplesPerPixel;
+  return std::max<uint64_t>(1, w * h * spp);
+}
+
 int runRender(const RenderOptions& opt) {
   Stopwatch total;
   const bool quiet = opt.common.quiet;  // errors and warnings only
@@ -186,7 +202,7 @@ int runRender(const RenderOptions& opt) {
   if (steps && scene.sdfObjects.empty())
     fail(ErrorKind::Input, scene.file + ": --aov steps: the scene has no SDF objects, so nothing is sphere-traced");
 
-  Context ctx(opt.common.contextOptions());
+  Context ctx(opt.common.contextOptions(oneFramePixelSamples(opt, scene)));
   RenderSettings settings = opt.common.renderSettings();
   // One frame: a cold packet shader's JIT would cost more than packets save.
   settings.packetsOnlyWhenCached = opt.common.meshPackets == "auto";

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cache/disk_cache.h"
+#include "core/cpu_vector_width.h"
 #include "core/threads.h"
 #include "io/atomic_file.h"
 #include "shader/compiler.h"
@@ -51,6 +52,7 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
       {"scene", r.scene},
       {"device", deviceJson(r.device)},
       {"threads", threadCount()},
+      {"cpu_vector_width", cpuVectorWidth() ? nlohmann::json(cpuVectorWidth()) : nlohmann::json("native")},
       {"width", r.width},
       {"height", r.height},
       {"samples_per_pixel", r.spp},

@@ -199,14 +199,15 @@ TEST_F(AccuracyCliTest, KnobChangesCompileNothing) {
 
 // A one-frame render traces meshes in packets only once their shader is cached (its cold JIT
 // costs more than packets save on one frame); --mesh-packets on takes them anyway, and caches
-// them for the next render.
+// them for the next render. At lavapipe's native width: packets need 8-lane subgroups.
 TEST_F(AccuracyCliTest, OneFrameRendersTakePacketsOnlyWhenTheirShaderIsCached) {
   std::string knot = scene(R"({"image": {"width": 48, "height": 32},
     "camera": {"position": [0, 0.5, 4], "look_at": [0, 0, 0]},
     "objects": [{"type": "mesh", "generator": {"type": "torus_knot", "triangles": 2000}}],
     "lights": [{"type": "directional", "direction": [-0.3, -1, -0.5]}]})");
   auto render = [&](const std::string& packets) {
-    CliRun r = runCli("render " + knot + " -o " + path("k.png") + " --stats " + path("s.json") + cache() + packets);
+    CliRun r = runCli("render " + knot + " -o " + path("k.png") + " --stats " + path("s.json") + cache() +
+                      " --cpu-vector-width native" + packets);
     EXPECT_EQ(r.status, 0) << r.output;
     return readJson(path("s.json"))["mesh"];
   };
@@ -219,6 +220,36 @@ TEST_F(AccuracyCliTest, OneFrameRendersTakePacketsOnlyWhenTheirShaderIsCached) {
   EXPECT_TRUE(cached["packets"].get<bool>());
   EXPECT_FALSE(cached["packets_skipped_cold"].get<bool>());
   EXPECT_FALSE(render(" --mesh-packets off")["packets"].get<bool>());
+}
+
+// A small one-frame render runs lavapipe at 128 bits (half the JIT) with a Mesa shader cache of
+// its own, a bigger frame or --cpu-vector-width native at lavapipe's width, and LP_NATIVE_VECTOR_WIDTH
+// set by the user wins over auto. The pixels are the same at both widths.
+TEST_F(AccuracyCliTest, SmallOneFrameRendersJitNarrowInACacheOfTheirOwn) {
+  unsetenv("MESA_SHADER_CACHE_DIR");  // --cache-dir puts Mesa's caches in it
+  auto render = [&](const std::string& options, const std::string& image, const std::string& env = "") {
+    CliRun r = runCli("render " + scenes + "spheres.json -o " + path(image) + " --stats " + path("s.json") + cache() +
+                          options, env);
+    EXPECT_EQ(r.status, 0) << r.output;
+    return readJson(path("s.json"));
+  };
+  nlohmann::json small = render(" --width 64 --height 36", "narrow.exr");
+  if (small["device"]["type"] != "CPU" || small["cpu_vector_width"] == "native")
+    GTEST_SKIP() << "not lavapipe on a CPU with vectors wider than 128 bits: " << small["device"]["name"];
+  EXPECT_EQ(small["cpu_vector_width"], 128);
+  EXPECT_NE(small["device"]["name"].get<std::string>().find("128 bits"), std::string::npos) << small["device"];
+  EXPECT_FALSE(fs::is_empty(dir / "cache" / "mesa-w128")) << "the narrow code is cached apart";
+
+  nlohmann::json native = render(" --width 64 --height 36 --cpu-vector-width native", "native.exr");
+  EXPECT_EQ(native["cpu_vector_width"], "native");
+  EXPECT_EQ(native["device"]["name"].get<std::string>().find("128 bits"), std::string::npos) << native["device"];
+  EXPECT_TRUE(fs::exists(dir / "cache" / "mesa")) << "native code goes to Mesa's folder for --cache-dir";
+  CliRun same = runCli("compare " + path("narrow.exr") + " " + path("native.exr") + " --metric max --max-error 0");
+  EXPECT_EQ(same.status, 0) << same.output;
+
+  // 2001 x 1000 x 2 samples: just over auto's 4M.
+  EXPECT_EQ(render(" --width 2001 --height 1000 --spp 2", "big.exr")["cpu_vector_width"], "native");
+  EXPECT_EQ(render(" --width 64 --height 36", "env.exr", "LP_NATIVE_VECTOR_WIDTH=256")["cpu_vector_width"], "native");
 }
 
 // A cold bench pays compile and JIT in set-up, reported apart; the first frame is an ordinary frame.
