@@ -105,8 +105,9 @@ void CommonOptions::addShaderOptions(CLI::App& app) {
   app.add_option("--cpu-vector-width", cpuVectorWidth,
                  "lavapipe's SIMD width (LP_NATIVE_VECTOR_WIDTH): 128 halves its shader JIT and makes frames up to "
                  "1.6x slower (same pixels); auto: 128 for a one-frame render of at most 4M pixel samples (width x "
-                 "height x spp) unless LP_NATIVE_VECTOR_WIDTH is set, else native. Each width keeps its own Mesa "
-                 "shader cache. A GPU is not affected")
+                 "height x spp) on lavapipe (--device cpu, or auto on a machine without GPU device nodes) unless "
+                 "LP_NATIVE_VECTOR_WIDTH is set, else native. Each width keeps its own Mesa shader cache. A GPU is "
+                 "not affected")
       ->check(CLI::IsMember({"auto", "native", "128"}))
       ->capture_default_str();
   app.add_flag("--constant-knobs", constantKnobs,
@@ -178,8 +179,12 @@ void CommonOptions::addMeshOptions(CLI::App& app) {
 }
 
 ContextOptions CommonOptions::contextOptions(uint64_t oneFramePixelSamples) const {
+  // auto: only where the device will be lavapipe (the width is read when the first Vulkan
+  // instance lists its devices, so the choice comes before any).
+  bool cpuDevice = device.kind == DeviceChoice::Kind::Cpu ||
+                   (device.kind == DeviceChoice::Kind::Auto && !gpuDeviceNodesPresent());
   bool narrow = cpuVectorWidth == "128" ||
-                (cpuVectorWidth == "auto" && oneFramePixelSamples > 0 &&
+                (cpuVectorWidth == "auto" && cpuDevice && oneFramePixelSamples > 0 &&
                  oneFramePixelSamples <= kNarrowJitMaxPixelSamples && !std::getenv("LP_NATIVE_VECTOR_WIDTH"));
   // Before the cache options, which give Mesa's cache DIR/mesa only where it has no folder yet.
   setCpuVectorWidth(narrow && narrowerThanNative() ? kNarrowVectorBits : 0,

@@ -1,6 +1,7 @@
 #include "core/cpu_vector_width.h"
 
 #include <cstdlib>
+#include <system_error>
 #include <string>
 
 namespace vkm {
@@ -14,6 +15,14 @@ bool narrowerThanNative() {
 #else
   return false;  // lavapipe's vectors are 128 bits on other CPUs
 #endif
+}
+
+bool gpuDeviceNodesPresent() {
+  std::error_code ec;
+  if (std::filesystem::exists("/dev/nvidia0", ec)) return true;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/dri", ec))
+    if (entry.path().filename().string().rfind("renderD", 0) == 0) return true;
+  return false;
 }
 
 void setCpuVectorWidth(uint32_t bits, const std::filesystem::path& cacheFolder) {

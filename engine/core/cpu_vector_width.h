@@ -24,6 +24,11 @@ inline constexpr uint64_t kNarrowJitMaxPixelSamples = 4'000'000;
 // narrowing changes anything.
 bool narrowerThanNative();
 
+// Whether the machine shows a GPU to Vulkan drivers (/dev/dri/renderD*, /dev/nvidia0), so that a
+// device left to auto may be one: then auto keeps the native width, and Mesa's GPU drivers, which
+// share MESA_SHADER_CACHE_DIR, keep their one cache.
+bool gpuDeviceNodesPresent();
+
 // Sets LP_NATIVE_VECTOR_WIDTH to `bits` for this process (0: leaves the environment as it is)
 // and points Mesa's shader cache at a folder of that width: MESA_SHADER_CACHE_DIR/vkmarch-wBITS
 // where that is set, else `cacheFolder`/mesa-wBITS (vkmarch's cache folder; nothing when empty).

@@ -222,14 +222,14 @@ TEST_F(AccuracyCliTest, OneFrameRendersTakePacketsOnlyWhenTheirShaderIsCached) {
   EXPECT_FALSE(render(" --mesh-packets off")["packets"].get<bool>());
 }
 
-// A small one-frame render runs lavapipe at 128 bits (half the JIT) with a Mesa shader cache of
+// A small one-frame render on lavapipe runs it at 128 bits (half the JIT) with a Mesa shader cache of
 // its own, a bigger frame or --cpu-vector-width native at lavapipe's width, and LP_NATIVE_VECTOR_WIDTH
 // set by the user wins over auto. The pixels are the same at both widths.
 TEST_F(AccuracyCliTest, SmallOneFrameRendersJitNarrowInACacheOfTheirOwn) {
   unsetenv("MESA_SHADER_CACHE_DIR");  // --cache-dir puts Mesa's caches in it
   auto render = [&](const std::string& options, const std::string& image, const std::string& env = "") {
-    CliRun r = runCli("render " + scenes + "spheres.json -o " + path(image) + " --stats " + path("s.json") + cache() +
-                          options, env);
+    CliRun r = runCli("render " + scenes + "spheres.json --device cpu -o " + path(image) + " --stats " + path("s.json") +
+                          cache() + options, env);
     EXPECT_EQ(r.status, 0) << r.output;
     return readJson(path("s.json"));
   };
