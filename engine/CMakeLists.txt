@@ -57,6 +57,7 @@ add_library(engine STATIC
   gpu/wide_node.cpp
   render/mesh_buffers.cpp
   render/ray_query_scene.cpp
+  render/accumulator_conversion.cpp
   render/dispatch_plan.cpp
   render/scene_buffers.cpp
   render/texture_set.cpp

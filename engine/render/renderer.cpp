@@ -18,6 +18,7 @@
 #include "core/timer.h"
 #include "gpu/gpu_scene.h"
 #include "gpu/layout.h"
+#include "render/accumulator_conversion.h"
 #include "render/dispatch_plan.h"
 #include "render/scene_buffers.h"
 #include "render/texture_set.h"
@@ -41,37 +42,12 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags 
   vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &b, 0, nullptr, 0, nullptr);
 }
 
-// Accumulator (rgb sum, ray count) to linear RGB: scales by 1/spp, replaces any non-finite value by
-// 0 and returns the rays counted. Large frames are split over the host's threads.
-uint64_t convertAccumulator(const float* src, float* dst, size_t pixels, float scale) {
-  auto convert = [=](size_t begin, size_t end) {
-    uint64_t rays = 0;
-    for (size_t p = begin; p < end; ++p) {
-      for (int ch = 0; ch < 3; ++ch) {
-        float v = src[p * 4 + ch] * scale;
-        dst[p * 3 + ch] = v - v == 0.0f ? v : 0.0f;  // false for NaN and Inf: never write one
-      }
-      rays += static_cast<uint32_t>(static_cast<int32_t>(src[p * 4 + 3]));  // exact: counts stay below 2^24
-    }
-    return rays;
-  };
-  if (pixels < (size_t(1) << 16) || threadCount() == 1) return convert(0, pixels);
-  // In the host's TBB threads (none started a frame).
-  uint64_t rays = 0;
-  inHostThreads([&] {
-    rays = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, pixels, 1 << 15), uint64_t(0),
-        [&](const tbb::blocked_range<size_t>& r, uint64_t sum) { return sum + convert(r.begin(), r.end()); },
-        std::plus<uint64_t>());
-  });
-  return rays;
-}
-
 }  // namespace
 
 struct Renderer::Impl {
   const Context& ctx;
   std::vector<float> spareRgb;  // a frame's colour memory handed back by recycle()
+  double lastDispatchMs = 0;    // the last submission's wall time a dispatch (first batch of the next frame)
   SceneDesc scene;
   RenderSettings settings;
   FrameSetup frame;
@@ -569,25 +545,30 @@ struct Renderer::Impl {
     return std::max(0.0, ms[0] - ms[1]);
   }
 
-  // Records dispatches [first, last) into one submission; the first also clears, the last reads back.
-  void record(const std::vector<DispatchRegion>& dispatches, size_t first, size_t last, uint32_t submission) {
+  // A frame's first commands: the counters cleared, and the outputs no dispatch writes.
+  void recordFrameStart(const DispatchRegion& first) {
+    vkCmdFillBuffer(cmd, counters.handle(), 0, VK_WHOLE_SIZE, 0);
+    // A refinement pass writes only its listed pixels; the rest must read as nothing traced
+    // (the frame's ray count sums every pixel), not as a previous pass's or the allocation's bytes.
+    // So must the pixels outside a crop, which no dispatch writes (cleared when a frame starts
+    // afresh, not when progressive samples add to it).
+    bool crop = settings.crop.active() && first.firstPass;
+    if (features.refineList || crop) vkCmdFillBuffer(cmd, accumulator.handle(), 0, VK_WHOLE_SIZE, 0);
+    if (crop && aovs.handle()) vkCmdFillBuffer(cmd, aovs.handle(), 0, VK_WHOLE_SIZE, 0);
+    if (crop && sdfStats.handle()) vkCmdFillBuffer(cmd, sdfStats.handle(), 0, VK_WHOLE_SIZE, 0);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  }
+
+  // Records dispatches [first, last) into one submission; the first also clears, and the frame's
+  // last makes the frame visible to the host (`readBack`).
+  void record(const std::vector<DispatchRegion>& dispatches, size_t first, size_t last, uint32_t submission,
+              bool readBack = false) {
     VKM_CHECK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VKM_CHECK(vkBeginCommandBuffer(cmd, &begin));
-    if (first == 0) {
-      vkCmdFillBuffer(cmd, counters.handle(), 0, VK_WHOLE_SIZE, 0);
-      // A refinement pass writes only its listed pixels; the rest must read as nothing traced
-      // (the frame's ray count sums every pixel), not as a previous pass's or the allocation's bytes.
-      // So must the pixels outside a crop, which no dispatch writes (cleared when a frame starts
-      // afresh, not when progressive samples add to it).
-      bool crop = settings.crop.active() && dispatches[0].firstPass;
-      if (features.refineList || crop) vkCmdFillBuffer(cmd, accumulator.handle(), 0, VK_WHOLE_SIZE, 0);
-      if (crop && aovs.handle()) vkCmdFillBuffer(cmd, aovs.handle(), 0, VK_WHOLE_SIZE, 0);
-      if (crop && sdfStats.handle()) vkCmdFillBuffer(cmd, sdfStats.handle(), 0, VK_WHOLE_SIZE, 0);
-      memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    }
+    if (first == 0) recordFrameStart(dispatches[0]);
     if (timestamps.valid()) {
       vkCmdResetQueryPool(cmd, timestamps.handle(), 2 * submission, 2);
       vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps.handle(), 2 * submission);
@@ -627,16 +608,14 @@ struct Renderer::Impl {
     }
     if (timestamps.valid())
       vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps.handle(), 2 * submission + 1);
+    if (readBack) recordReadback();
     VKM_CHECK(vkEndCommandBuffer(cmd));
   }
 
   // Makes the frame visible to the host: a barrier, and a copy where the accumulator is not mapped.
-  // A submission of its own, so the dispatch figures exclude it.
+  // At the end of the frame's last submission, after its closing timestamp, so the GPU dispatch
+  // figure excludes it and it costs no submission of its own.
   void recordReadback() {
-    VKM_CHECK(vkResetCommandBuffer(cmd, 0));
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VKM_CHECK(vkBeginCommandBuffer(cmd, &begin));
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                   VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
                   VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
@@ -646,7 +625,6 @@ struct Renderer::Impl {
       memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                     VK_ACCESS_HOST_READ_BIT);
     }
-    VKM_CHECK(vkEndCommandBuffer(cmd));
   }
 
   void submitAndWait() {
@@ -658,17 +636,26 @@ struct Renderer::Impl {
     VKM_CHECK(vkWaitForFences(ctx.device(), 1, &fence, VK_TRUE, UINT64_MAX));
   }
 
+  // The dispatches a frame's first submission takes: as many as the budget holds at the last
+  // submission's cost a dispatch, 1 for the first frame.
+  size_t learnedBatch(size_t count) const {
+    if (lastDispatchMs <= 0) return 1;
+    return std::clamp<size_t>(static_cast<size_t>(settings.submitBudgetMs / lastDispatchMs), 1, count);
+  }
+
   // Submits `dispatches` in batches sized to the submission budget, reporting progress in pixel
   // samples (edge tiles are smaller), and times them.
   void runDispatches(const std::vector<DispatchRegion>& dispatches, FrameStats& stats) {
     auto samples = [](const DispatchRegion& r) { return uint64_t(r.width) * r.height * (r.sampleEnd - r.sampleBegin); };
     uint64_t work = 0, worked = 0;
     for (const DispatchRegion& r : dispatches) work += samples(r);
-    size_t done = 0, batch = 1;
+    // The first batch from the last frame's cost a dispatch (a frame's submissions cost the
+    // dispatches' tail and a wake-up each: lavapipe, 1080p spheres.json, 6 a frame without this).
+    size_t done = 0, batch = learnedBatch(dispatches.size());
     uint32_t submission = 0;
     while (done < dispatches.size()) {
       size_t last = std::min(dispatches.size(), done + batch);
-      record(dispatches, done, last, submission);
+      record(dispatches, done, last, submission, last == dispatches.size());
       Stopwatch submitWatch;
       submitAndWait();
       double ms = submitWatch.ms();
@@ -677,6 +664,7 @@ struct Renderer::Impl {
       // Grow or shrink the batch so a submission takes about the budget.
       double perDispatch = std::max(ms / double(last - done), 1e-3);
       batch = std::clamp<size_t>(static_cast<size_t>(settings.submitBudgetMs / perDispatch), 1, 2 * (last - done));
+      lastDispatchMs = perDispatch;
       for (size_t i = done; i < last; ++i) worked += samples(dispatches[i]);
       done = last;
       ++submission;
@@ -724,8 +712,6 @@ struct Renderer::Impl {
     runDispatches(dispatches, stats);
 
     Stopwatch readWatch;
-    recordReadback();
-    submitAndWait();
     Buffer& result = readback.handle() ? readback : accumulator;
     result.invalidate();
     RenderedImage image;
