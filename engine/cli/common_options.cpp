@@ -103,8 +103,8 @@ void CommonOptions::addShaderOptions(CLI::App& app) {
       ->check(CLI::IsMember({"specialized", "uber"}))
       ->capture_default_str();
   app.add_option("--cpu-vector-width", cpuVectorWidth,
-                 "lavapipe's SIMD width (LP_NATIVE_VECTOR_WIDTH): 128 halves its shader JIT and makes frames up to "
-                 "1.6x slower (same pixels); auto: 128 for a one-frame render of at most 4M pixel samples (width x "
+                 "lavapipe's SIMD width (LP_NATIVE_VECTOR_WIDTH): 128 halves its shader JIT and makes frames 0.8-2.1x "
+                 "as long (same pixels); auto: 128 for a one-frame render of at most 4M pixel samples (width x "
                  "height x spp) on lavapipe (--device cpu, or auto on a machine without GPU device nodes) unless "
                  "LP_NATIVE_VECTOR_WIDTH is set, else native. Each width keeps its own Mesa shader cache. A GPU is "
                  "not affected")

@@ -1,7 +1,7 @@
 #pragma once
 // lavapipe's SIMD width (LP_NATIVE_VECTOR_WIDTH): llvmpipe compiles every shader for vectors of
 // that many bits, 8 float lanes at 256 (its native width on AVX2), 4 at 128. At 128 bits its LLVM
-// JIT takes half the time and frames take 1.0-1.6x as long (2-core AVX2 machine, shipped scenes;
+// JIT takes half the time and frames take 0.8-2.1x as long (2-core AVX2 machine, shipped scenes;
 // the pixels are the same bit for bit), so a small one-frame cold render is faster narrow and
 // anything that renders more is faster native.
 //

@@ -28,9 +28,17 @@ int main(int argc, char** argv) {
     double ours, theirs;
   };
   std::vector<Row> rows;
-  for (const auto& r : doc["rows"])
-    rows.push_back({r.at("work").get<std::string>(), r.at("peer").get<std::string>(), r.at("vkmarch_ms").get<double>(),
-                    r.at("peer_ms").get<double>()});
+  if (!doc["rows"].is_array()) {
+    std::fprintf(stderr, "bench_chart: %s: /rows: not an array\n", argv[1]);
+    return 1;
+  }
+  for (const auto& r : doc["rows"]) {
+    // Rows without a peer (peers.py's --json keeps them, with peer_ms null) have no bars to draw.
+    if (!r.is_object() || !r.value("peer_ms", nlohmann::json()).is_number() || !r.value("vkmarch_ms", nlohmann::json()).is_number())
+      continue;
+    auto text = [&](const char* key) { return r.contains(key) && r[key].is_string() ? r[key].get<std::string>() : ""; };
+    rows.push_back({text("work"), text("peer"), r["vkmarch_ms"].get<double>(), r["peer_ms"].get<double>()});
+  }
   if (rows.empty()) {
     std::fprintf(stderr, "bench_chart: %s: no row with a peer\n", argv[1]);
     return 1;
@@ -49,7 +57,7 @@ int main(int argc, char** argv) {
   pls->schr(0, 0.75);
   const double n = double(rows.size());
   pls->adv(0);
-  pls->vpor(0.34, 0.99, 0.08, 0.9);
+  pls->vpor(0.38, 0.99, 0.08, 0.9);  // room left of it for the longest work label
   pls->wind(0, 1.7, 0, n);  // room right of the longest bar for its figures
   pls->box("b", 0, 0, "b", 0, 0);
   pls->lab("relative time (each row: its longer bar = 1; shorter is faster)", "",
