@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -25,6 +26,8 @@ struct CacheOptions {
   // Configures the process's persistent cache, and Mesa's shader cache beside it when the folder
   // was chosen explicitly (unless MESA_SHADER_CACHE_DIR is set). Call before any Context exists.
   void apply() const;
+  // The folder the caches persist in: --cache-dir, else the default; empty with --no-cache.
+  std::filesystem::path resolvedFolder() const;
 };
 
 // --set /json/pointer=value (repeatable): edits of the scene's JSON before it is read.

@@ -24,17 +24,18 @@ void CacheOptions::add(CLI::App& app) {
   app.add_flag("--no-cache", disabled, "no persistent caches: neither vkmarch's nor Mesa's shader cache");
 }
 
+std::filesystem::path CacheOptions::resolvedFolder() const {
+  if (disabled) return {};
+  return folder.empty() ? defaultCacheFolder() : std::filesystem::path(folder);
+}
+
 void CacheOptions::apply() const {
+  configureProcessCache(resolvedFolder());
   if (disabled) {
-    configureProcessCache({});
     setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
     return;
   }
-  if (folder.empty()) {
-    configureProcessCache(defaultCacheFolder());
-    return;
-  }
-  configureProcessCache(folder);
+  if (folder.empty()) return;  // Mesa's own default folder
   if (!std::getenv("MESA_SHADER_CACHE_DIR"))
     setenv("MESA_SHADER_CACHE_DIR", (std::filesystem::path(folder) / "mesa").c_str(), 1);
 }
@@ -187,10 +188,7 @@ ContextOptions CommonOptions::contextOptions(uint64_t oneFramePixelSamples) cons
                 (cpuVectorWidth == "auto" && cpuDevice && oneFramePixelSamples > 0 &&
                  oneFramePixelSamples <= kNarrowJitMaxPixelSamples && !std::getenv("LP_NATIVE_VECTOR_WIDTH"));
   // Before the cache options, which give Mesa's cache DIR/mesa only where it has no folder yet.
-  setCpuVectorWidth(narrow && narrowerThanNative() ? kNarrowVectorBits : 0,
-                    cache.disabled        ? std::filesystem::path()
-                    : cache.folder.empty() ? defaultCacheFolder()
-                                           : std::filesystem::path(cache.folder));
+  setCpuVectorWidth(narrow && narrowerThanNative() ? kNarrowVectorBits : 0, cache.resolvedFolder());
   cache.apply();
   setThreadCount(threads);
   ContextOptions options;
