@@ -72,6 +72,8 @@ add_library(engine STATIC
   batch/batch_runner.cpp
   cache/disk_cache.cpp
   io/atomic_file.cpp
+  io/float_image.cpp
+  io/image_library.cpp
   io/image_reader.cpp
   io/heat_map.cpp
   io/aov_output.cpp
@@ -86,8 +88,24 @@ target_include_directories(engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${VKMARC
 target_link_libraries(engine
   PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
   PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV
-          glslang::glslang-default-resource-limits PkgConfig::SPIRV_CROSS PkgConfig::OIIO PkgConfig::PLPLOT assimp::assimp TBB::tbb)
+          glslang::glslang-default-resource-limits PkgConfig::SPIRV_CROSS PkgConfig::XXHASH PkgConfig::PLPLOT assimp::assimp TBB::tbb
+          ${CMAKE_DL_LIBS})
 target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)
+
+# OpenImageIO behind io/image_library.h: a module of its own, beside the executable (installed in
+# LIBDIR/vkmarch), that the engine loads on first use (see that header for why). The build tree's
+# copy is the loader's last resort, for the tests and benchmarks that run from there.
+add_library(vkmarch_image_io MODULE
+  image_module/oiio_files.cpp
+  image_module/oiio_algorithms.cpp
+  image_module/module_entry.cpp)
+target_include_directories(vkmarch_image_io PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(vkmarch_image_io PRIVATE vkmarch_warnings PkgConfig::OIIO)
+set_target_properties(vkmarch_image_io PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}"
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_dependencies(engine vkmarch_image_io)
+set_source_files_properties(io/image_library.cpp PROPERTIES
+  COMPILE_DEFINITIONS "VKMARCH_IMAGE_LIBRARY_BUILD_PATH=\"$<TARGET_FILE:vkmarch_image_io>\"")
 
 add_library(vkmarch_cli STATIC
   cli/common_options.cpp
@@ -110,7 +128,7 @@ add_library(vkmarch_cli STATIC
   preview/help_overlay.cpp
   preview/preview_window.cpp
   preview/preview_app.cpp)
-target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings glfw PkgConfig::OIIO PkgConfig::IMGUI)
+target_link_libraries(vkmarch_cli PUBLIC engine CLI11::CLI11 PRIVATE vkmarch_warnings glfw PkgConfig::IMGUI)
 target_compile_definitions(vkmarch_cli PRIVATE VKMARCH_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(engine PRIVATE VKMARCH_VERSION="${PROJECT_VERSION}")
 
@@ -128,9 +146,13 @@ if(VKMARCH_FUZZ)
 endif()
 
 # cmake --install BUILD [--prefix DIR]: the binary (shaders and the shipped scenes are embedded in
-# it, so it runs from anywhere), and the shader sources and scenes for reading, editing
+# it) with its image module in LIBDIR/vkmarch, and the shader sources and scenes for reading, editing
 # (VKMARCH_SHADER_DIR=PREFIX/share/vkmarch/compute reads shaders from disk) and as examples.
 include(GNUInstallDirs)
 install(TARGETS vkmarch RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(TARGETS vkmarch_image_io LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/vkmarch")
+file(RELATIVE_PATH VKMARCH_IMAGE_LIBRARY_FROM_BINDIR "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}/vkmarch")
+set_property(SOURCE io/image_library.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  "VKMARCH_IMAGE_LIBRARY_FROM_BINDIR=\"${VKMARCH_IMAGE_LIBRARY_FROM_BINDIR}\"")
 install(DIRECTORY "${VKMARCH_COMPUTE_DIR}/" DESTINATION "${CMAKE_INSTALL_DATADIR}/vkmarch/compute")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenes/" DESTINATION "${CMAKE_INSTALL_DATADIR}/vkmarch/scenes")

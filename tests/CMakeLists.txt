@@ -9,7 +9,7 @@ target_compile_definitions(vkmarch_test_support PUBLIC VKMARCH_TEST_SOURCE_DIR="
 # CPU-only tests: parsing, placement, planning, shader compilation.
 add_executable(unit_tests unit/scene_parser_test.cpp unit/shader_compile_test.cpp unit/shader_interface_test.cpp
   unit/bvh_test.cpp unit/wide_bvh_test.cpp unit/cache_test.cpp
-  unit/metrics_test.cpp unit/accumulator_conversion_test.cpp
+  unit/metrics_test.cpp unit/accumulator_conversion_test.cpp unit/float_image_test.cpp
   unit/mesh_loader_test.cpp)
 target_link_libraries(unit_tests PRIVATE vkmarch_test_support GTest::gtest_main PRIVATE vkmarch_warnings)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
@@ -27,7 +27,7 @@ gtest_discover_tests(gpu_tests DISCOVERY_TIMEOUT 60)
 # The CLI as users run it.
 add_executable(cli_tests robustness/bad_input_test.cpp robustness/batch_test.cpp robustness/accuracy_cli_test.cpp
   robustness/hardening_test.cpp robustness/command_line_test.cpp robustness/image_outputs_test.cpp
-  robustness/model_import_test.cpp)
+  robustness/model_import_test.cpp robustness/image_library_test.cpp)
 target_link_libraries(cli_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 target_compile_definitions(cli_tests PRIVATE VKMARCH_EXE="$<TARGET_FILE:vkmarch>")
 add_dependencies(cli_tests vkmarch)

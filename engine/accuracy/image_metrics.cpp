@@ -1,20 +1,19 @@
 #include "accuracy/image_metrics.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/error.h"
+#include "io/image_library.h"
 
 namespace vkm {
 namespace {
 
-OIIO::ImageBuf wrap(const RenderedImage& image) {
-  OIIO::ImageSpec spec(int(image.width), int(image.height), 3, OIIO::TypeDesc::FLOAT);
-  return OIIO::ImageBuf(spec, const_cast<float*>(image.rgb.data()));
+FloatImage floatImage(const RenderedImage& image) {
+  FloatImage f(int(image.width), int(image.height), 3);
+  f.values = image.rgb;
+  return f;
 }
 
 void checkSizes(const RenderedImage& test, const RenderedImage& reference) {
@@ -70,9 +69,8 @@ ImageMetrics compareImages(const RenderedImage& test, const RenderedImage& refer
   std::nth_element(errors.begin(), errors.begin() + std::ptrdiff_t(k), errors.end());
   m.p999 = double(errors[k]);
   // Yee et al.'s perceptual comparison as OpenImageIO implements it (100 cd/m^2, 45 degree view).
-  OIIO::ImageBufAlgo::CompareResults yee;
-  int failed = OIIO::ImageBufAlgo::compare_Yee(wrap(test), wrap(reference), yee, 100.0f, 45.0f);
-  m.yee = double(std::max(failed, 0)) / double(m.pixels);
+  int64_t failed = imageLibrary().perceptibleDifferences(floatImage(test), floatImage(reference));
+  m.yee = double(std::max<int64_t>(failed, 0)) / double(m.pixels);
   return m;
 }
 

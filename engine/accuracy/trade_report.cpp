@@ -1,8 +1,5 @@
 #include "accuracy/trade_report.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>

@@ -1,6 +1,5 @@
 #include "batch/batch_runner.h"
 
-#include <OpenImageIO/imagebuf.h>
 
 #include <algorithm>
 #include <atomic>
@@ -23,6 +22,8 @@
 #include "core/timer.h"
 #include "io/aov_output.h"
 #include "io/atomic_file.h"
+#include "io/image_library.h"
+#include "io/image_reader.h"
 #include "io/image_writer.h"
 #include "render/renderer.h"
 #include "scene/camera_relative.h"
@@ -200,9 +201,9 @@ class Writer {
 bool outputComplete(const std::string& path, uint32_t width, uint32_t height) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return false;
-  OIIO::ImageBuf image(path);
-  return image.read(0, 0, true, OIIO::TypeDesc::FLOAT) && image.spec().width == int(width) &&
-         image.spec().height == int(height);
+  FloatImage image;
+  return imageLibrary().readLinear(path, {}, {kMaxImageSide, kMaxImageBytes}, image).empty() &&
+         image.width == int(width) && image.height == int(height);
 }
 
 std::string fileChecksum(const std::string& path) {
@@ -272,7 +273,9 @@ class BatchRun {
         ctx_(options.context),
         batchViews_(options.viewBatching == ViewBatching::On ||
                     (options.viewBatching == ViewBatching::Auto && !ctx_.info().isCpu())),
-        watchdog_(options.frameTimeoutSeconds, options.onFrameTimeout) {}
+        watchdog_(options.frameTimeoutSeconds, options.onFrameTimeout) {
+    startLoadingImageLibrary();  // the frames' writer needs it; the device is loaded by now
+  }
 
   BatchResult run() {
     Stopwatch total;

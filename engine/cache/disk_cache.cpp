@@ -1,7 +1,7 @@
 #include "cache/disk_cache.h"
 
-#include <OpenImageIO/hash.h>
 #include <unistd.h>
+#include <xxhash.h>
 
 #include <atomic>
 #include <cctype>
@@ -17,14 +17,14 @@ namespace vkm {
 namespace {
 
 // Entry layout: magic, key size, payload size, payload fingerprint (u64 each), key, payload.
-constexpr char kMagic[8] = {'V', 'K', 'M', 'C', 'A', 'C', 'H', '1'};
+constexpr char kMagic[8] = {'V', 'K', 'M', 'C', 'A', 'C', 'H', '2'};  // 2: XXH3 fingerprints
 constexpr size_t kHeaderBytes = 8 + 3 * sizeof(uint64_t);
 
 std::atomic<uint64_t> gHits{0}, gMisses{0}, gRejected{0}, gStores{0};
 std::atomic<uint64_t> gTemporaries{0};
 
 uint64_t fingerprint(const void* data, size_t bytes) {
-  return OIIO::farmhash::Fingerprint64(static_cast<const char*>(data), bytes);
+  return XXH3_64bits(data, bytes);
 }
 
 // Kinds name sub-folders; keep them to letters, digits and '-'.

@@ -49,7 +49,7 @@ void configureProcessCache(const std::filesystem::path& folder);  // empty: disa
 // (empty when none of them is set).
 std::filesystem::path defaultCacheFolder();
 
-// 64-bit fingerprint of bytes (OpenImageIO's farmhash), as 16 hex digits.
+// 64-bit fingerprint of bytes (xxHash's XXH3), as 16 hex digits.
 std::string fingerprintHex(std::string_view bytes);
 
 }  // namespace vkm

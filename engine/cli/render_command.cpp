@@ -13,6 +13,7 @@
 #include "core/timer.h"
 #include "io/aov_output.h"
 #include "io/atomic_file.h"
+#include "io/image_library.h"
 #include "io/image_writer.h"
 #include "io/step_heat_map.h"
 #include "render/renderer.h"
@@ -203,6 +204,7 @@ int runRender(const RenderOptions& opt) {
     fail(ErrorKind::Input, scene.file + ": --aov steps: the scene has no SDF objects, so nothing is sphere-traced");
 
   Context ctx(opt.common.contextOptions(oneFramePixelSamples(opt, scene)));
+  startLoadingImageLibrary();  // for the image at the end, while the first frame compiles and renders
   RenderSettings settings = opt.common.renderSettings();
   // One frame: a cold packet shader's JIT would cost more than packets save.
   settings.packetsOnlyWhenCached = opt.common.meshPackets == "auto";

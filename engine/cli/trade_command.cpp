@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "core/threads.h"
 #include "core/error.h"
+#include "io/image_library.h"
 #include "scene/scene_loader.h"
 
 namespace vkm::cli {
@@ -93,6 +94,7 @@ int runTradeCommand(const TradeCliOptions& opt) {
   context.device = opt.device;
   context.validation = validationFromEnvironment();
   Context ctx(context);
+  startLoadingImageLibrary();  // for the report's images and Yee's metric
   std::printf("trade %s at %ux%u on %s: reference %u spp in double, %u timed frames a setting\n", scene.file.c_str(),
               options.width, options.height, ctx.info().name.c_str(), options.referenceSpp, options.frames);
   TradeResult result = runTrade(ctx, scene, identity, options);

@@ -1,14 +1,13 @@
 #include "io/heat_map.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "core/error.h"
+#include "io/image_library.h"
 
 namespace vkm {
 namespace {
@@ -36,15 +35,15 @@ struct LabelPlaces {
 // Each tick's number beside the bar at its height (`position`: a value's place on the bar, 0 to
 // 1), then the title above; false where text could not be drawn (no font).
 template <typename Position>
-bool drawLabels(OIIO::ImageBuf& display, const std::vector<float>& ticks, Position&& position, const std::string& title,
+bool drawLabels(FloatImage& display, const std::vector<float>& ticks, Position&& position, const std::string& title,
                 const LabelPlaces& at) {
-  const float white[3] = {1, 1, 1};
+  const ImageLibrary& library = imageLibrary();
+  const std::array<float, 3> white{1, 1, 1};
   for (float t : ticks) {
     int y = at.barBottom - 1 - int(position(t) * float(at.barBottom - 1 - at.barTop)) + at.fontSize / 3;
-    if (!OIIO::ImageBufAlgo::render_text(display, at.textX, y, label(t), at.fontSize, "DejaVuSans", white)) return false;
+    if (!library.drawText(display, at.textX, y, label(t), at.fontSize, white)) return false;
   }
-  return title.empty() ||
-         OIIO::ImageBufAlgo::render_text(display, at.barX, at.margin + at.fontSize, title, at.fontSize, "DejaVuSans", white);
+  return title.empty() || library.drawText(display, at.barX, at.margin + at.fontSize, title, at.fontSize, white);
 }
 
 }  // namespace
@@ -74,40 +73,36 @@ HeatMap drawHeatMap(std::span<const float> values, uint32_t width, uint32_t heig
   const int gap = std::max(6, w / 100), barWidth = std::max(12, w / 40), labelWidth = fontSize * 4;
   const int total = w + gap + barWidth + gap + labelWidth, margin = std::min(fontSize, h / 8);
   const int titleHeight = std::min(fontSize * 2, h / 4);
-  OIIO::ImageBuf field(OIIO::ImageSpec(total, h, 1, OIIO::TypeDesc::FLOAT));
+  FloatImage field(total, h, 1);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      float v = position(values[size_t(y) * width + size_t(x)]);
-      field.setpixel(x, y, &v);
-    }
+    for (int x = 0; x < w; ++x) *field.at(x, y) = position(values[size_t(y) * width + size_t(x)]);
   const int barTop = margin + titleHeight, barBottom = std::max(barTop + 2, h - margin);
   for (int y = barTop; y < std::min(barBottom, h); ++y) {
     float v = 1.0f - float(y - barTop) / float(barBottom - 1 - barTop);
-    for (int x = w + gap; x < w + gap + barWidth; ++x) field.setpixel(x, y, &v);
+    for (int x = w + gap; x < w + gap + barWidth; ++x) *field.at(x, y) = v;
   }
-  OIIO::ImageBuf display = OIIO::ImageBufAlgo::color_map(field, 0, "turbo");
-  if (display.has_error()) fail(ErrorKind::Internal, "colour map: " + display.geterror());
+  const ImageLibrary& library = imageLibrary();
+  FloatImage display;
+  if (std::string error = library.colourMap(field, "turbo", display); !error.empty()) fail(ErrorKind::Internal, error);
+  if (display.channels != 3 || display.width != total || display.height != h)
+    fail(ErrorKind::Internal, "colour map: " + std::to_string(display.channels) + " channels back, not RGB");
   // Outside the image and the bar: black.
-  const float black[3] = {0, 0, 0};
-  OIIO::ImageBufAlgo::fill(display, black, OIIO::ROI(w, w + gap, 0, h));
-  OIIO::ImageBufAlgo::fill(display, black, OIIO::ROI(w + gap + barWidth, total, 0, h));
-  OIIO::ImageBufAlgo::fill(display, black, OIIO::ROI(w + gap, w + gap + barWidth, 0, std::min(barTop, h)));
-  if (barBottom < h) OIIO::ImageBufAlgo::fill(display, black, OIIO::ROI(w + gap, w + gap + barWidth, barBottom, h));
+  const std::array<float, 4> black{0, 0, 0, 0};
+  fillRegion(display, w, w + gap, 0, h, black);
+  fillRegion(display, w + gap + barWidth, total, 0, h, black);
+  fillRegion(display, w + gap, w + gap + barWidth, 0, std::min(barTop, h), black);
+  if (barBottom < h) fillRegion(display, w + gap, w + gap + barWidth, barBottom, h, black);
 
   // Only where the image is tall enough for text: OIIO asserts on text outside the image.
   HeatMap map;
   map.labelled = h >= 6 * fontSize &&
                  drawLabels(display, scaleTicks(scale, logScale), position, scale.title,
                             {w + gap, w + gap + barWidth + gap / 2, barTop, barBottom, margin, fontSize});
-  (void)display.geterror();  // a missing font leaves the bar without numbers: not an error
-
-  OIIO::ImageBuf linear;
-  if (!OIIO::ImageBufAlgo::colorconvert(linear, display, "sRGB", "linear"))
-    fail(ErrorKind::Internal, "heat map colour conversion: " + linear.geterror());
+  if (std::string error = library.srgbToLinear(display); !error.empty())
+    fail(ErrorKind::Internal, "heat map colour conversion: " + error);
   map.image.width = uint32_t(total);
   map.image.height = height;
-  map.image.rgb.resize(size_t(total) * height * 3);
-  linear.get_pixels(OIIO::ROI(0, total, 0, h, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, map.image.rgb.data());
+  map.image.rgb = std::move(display.values);
   return map;
 }
 

@@ -1,12 +1,11 @@
 #pragma once
 // Reads image files as linear float: sRGB-encoded files (PNG, JPEG) are decoded.
-#include <OpenImageIO/imagebuf.h>
-
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "core/image.h"
+#include "io/float_image.h"
 
 namespace vkm {
 
@@ -18,7 +17,7 @@ inline constexpr uint64_t kMaxImageBytes = uint64_t(4) << 30;
 // All channels, linear; throws Error(Input) "cannot read image 'FILE': reason". With `bytes`, the
 // image is decoded from them (an image inside a model file), `file` naming it (its extension picks
 // the format).
-OIIO::ImageBuf readLinearImage(const std::string& file, const std::vector<unsigned char>* bytes = nullptr);
+FloatImage readLinearImage(const std::string& file, const std::vector<unsigned char>* bytes = nullptr);
 
 // Linear RGB (grey becomes RGB, alpha is dropped), in the renderer's image type.
 RenderedImage readRgbImage(const std::string& file);

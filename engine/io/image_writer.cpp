@@ -1,11 +1,7 @@
 #include "io/image_writer.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
-#include <Imath/half.h>
-
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <cmath>
@@ -13,22 +9,29 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 #include <system_error>
 #include <vector>
 
 #include "core/error.h"
 #include "core/text.h"
 #include "io/atomic_file.h"
+#include "io/image_library.h"
 
 namespace vkm {
 namespace {
 
 // The text the metadata gives, DateTime included where asked (OpenImageIO's EXR writer stamps the
 // current time where none is given, so a reproducible image gets a fixed one).
-void applyMetadata(OIIO::ImageSpec& s, const ImageMetadata& metadata) {
-  for (const auto& [name, value] : metadata.text) s.attribute(name, value);
-  if (metadata.worldToCamera) s.attribute("worldtocamera", OIIO::TypeMatrix44, &(*metadata.worldToCamera)[0][0]);
-  if (metadata.worldToNdc) s.attribute("worldtoscreen", OIIO::TypeMatrix44, &(*metadata.worldToNdc)[0][0]);
+void applyMetadata(ImageFileSpec& s, const ImageMetadata& metadata) {
+  s.text.insert(s.text.end(), metadata.text.begin(), metadata.text.end());
+  auto matrix = [](const glm::mat4& m) {
+    std::array<float, 16> values;
+    std::memcpy(values.data(), &m[0][0], sizeof values);
+    return values;
+  };
+  if (metadata.worldToCamera) s.matrices.emplace_back("worldtocamera", matrix(*metadata.worldToCamera));
+  if (metadata.worldToNdc) s.matrices.emplace_back("worldtoscreen", matrix(*metadata.worldToNdc));
   if (metadata.date == DateStamp::Library) return;
   std::time_t when = std::time(nullptr);
   std::tm parts{};
@@ -41,28 +44,21 @@ void applyMetadata(OIIO::ImageSpec& s, const ImageMetadata& metadata) {
   }
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y:%m:%d %H:%M:%S", &parts);
-  s.attribute("DateTime", stamp);
+  s.text.emplace_back("DateTime", stamp);
 }
 
-// Writes `pixels` as `fileSpec` says, through a temporary file: floats, or, where the spec has
-// per-channel formats, each channel in its own (`format` TypeUnknown: native data).
-void writeThroughOiio(const std::string& path, const OIIO::ImageSpec& fileSpec, const void* pixels,
-                      OIIO::TypeDesc format = OIIO::TypeDesc::FLOAT) {
-  std::string temp;
-  std::unique_ptr<OIIO::ImageOutput> file;
-  bool ok = false;
+// Writes `image` as `fileSpec` says, through a temporary file.
+void writeThroughLibrary(const std::string& path, const FloatImage& image, const ImageFileSpec& fileSpec) {
+  const ImageLibrary& library = imageLibrary();
+  std::string temp, error;
   {
-    TemporaryCreation creating;  // until the file exists (open creates it)
+    std::optional<TemporaryCreation> creating(std::in_place);  // until the file exists
     temp = temporaryPathFor(path);
-    file = OIIO::ImageOutput::create(temp);
-    ok = file && file->open(temp, fileSpec);
+    error = library.write(temp, image, fileSpec, [&] { creating.reset(); });
   }
-  ok = ok && file->write_image(format, pixels) && file->close();
-  if (!ok) {
-    std::string reason = file ? file->geterror() : OIIO::geterror();
-    if (file) file->close();
+  if (!error.empty()) {
     discardTemporary(temp);
-    fail(ErrorKind::Input, path + ": cannot write image: " + (reason.empty() ? std::string("unknown reason") : reason));
+    fail(ErrorKind::Input, path + ": cannot write image: " + error);
   }
   commitTemporary(temp, path);
 }
@@ -99,10 +95,6 @@ ImageEncoding checkOutputFormat(const std::string& path) {
   else
     fail(ErrorKind::Input, path + ": unsupported output format '" + (ext.empty() ? std::string("(none)") : ext) +
                                "' (use .exr, .hdr or .pfm for linear float, .png or .jpg for sRGB)");
-  // The format's writer must exist in this OpenImageIO build, known now rather than after the
-  // render (PFM is written here).
-  if (ext != ".pfm" && !OIIO::ImageOutput::create(path))
-    fail(ErrorKind::Input, path + ": this OpenImageIO build cannot write '" + ext + "' files (use .exr or .pfm for linear float)");
   return encoding;
 }
 
@@ -155,63 +147,34 @@ std::vector<float> exposedColour(const RenderedImage& image, const ImageFormat& 
 }
 
 // The file's channels (colour, alpha, then each layer's), data window and per-channel formats.
-OIIO::ImageSpec imageFileSpec(const RenderedImage& image, const ImageMetadata& metadata, const ImageFormat& format,
-                              const std::vector<ImageLayer>& layers, ImageEncoding encoding, const std::string& ext) {
+ImageFileSpec imageFileSpec(const ImageMetadata& metadata, const ImageFormat& format,
+                            const std::vector<ImageLayer>& layers, ImageEncoding encoding, const std::string& ext) {
   const int colour = format.alpha ? 4 : 3;
-  std::vector<std::string> names{"R", "G", "B"};
-  if (format.alpha) names.push_back("A");
+  ImageFileSpec fileSpec;
+  fileSpec.channelNames = {"R", "G", "B"};
+  if (format.alpha) fileSpec.channelNames.push_back("A");
   for (const ImageLayer& l : layers)
-    for (const std::string& c : l.channels) names.push_back(l.name + "." + c);
-  OIIO::ImageSpec fileSpec(int(image.width), int(image.height), int(names.size()), OIIO::TypeDesc::FLOAT);
-  fileSpec.channelnames = names;
-  fileSpec.alpha_channel = format.alpha ? 3 : -1;
-  fileSpec.attribute("oiio:ColorSpace", encoding == ImageEncoding::Srgb8 ? "sRGB" : "linear");
+    for (const std::string& c : l.channels) fileSpec.channelNames.push_back(l.name + "." + c);
+  fileSpec.alphaChannel = format.alpha ? 3 : -1;
+  fileSpec.text.emplace_back("oiio:ColorSpace", encoding == ImageEncoding::Srgb8 ? "sRGB" : "linear");
   applyMetadata(fileSpec, metadata);
   if (ext == ".exr" && metadata.fullWidth > 0) {
     fileSpec.x = metadata.originX;
     fileSpec.y = metadata.originY;
-    fileSpec.full_x = fileSpec.full_y = 0;
-    fileSpec.full_width = metadata.fullWidth;
-    fileSpec.full_height = metadata.fullHeight;
+    fileSpec.fullWidth = metadata.fullWidth;
+    fileSpec.fullHeight = metadata.fullHeight;
   }
   if (encoding == ImageEncoding::Srgb8) {
-    fileSpec.set_format(format.bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+    fileSpec.format = format.bits == 16 ? SampleType::UInt16 : SampleType::UInt8;
   } else if (format.half || !layers.empty()) {
-    // Colour (and alpha) half where asked; layers 32-bit float, ids 32-bit unsigned (set_format
-    // clears per-channel formats, so it comes first).
-    fileSpec.set_format(format.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    fileSpec.channelformats.assign(size_t(colour), format.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+    // Colour (and alpha) half where asked; layers 32-bit float, ids 32-bit unsigned.
+    fileSpec.format = format.half ? SampleType::Half : SampleType::Float;
+    fileSpec.channelFormats.assign(size_t(colour), fileSpec.format);
     for (const ImageLayer& l : layers)
-      for (size_t c = 0; c < l.channels.size(); ++c)
-        fileSpec.channelformats.push_back(l.integer ? OIIO::TypeDesc::UINT32 : OIIO::TypeDesc::FLOAT);
+      fileSpec.channelFormats.insert(fileSpec.channelFormats.end(), l.channels.size(),
+                                     l.integer ? SampleType::UInt32 : SampleType::Float);
   }
   return fileSpec;
-}
-
-// Per-channel formats: OpenImageIO's conversion to integers is normalised (2.0 would become
-// UINT32_MAX), so the native bytes are packed here: half, float or the integer itself.
-std::vector<unsigned char> nativeChannels(const std::vector<float>& all, const OIIO::ImageSpec& fileSpec) {
-  const size_t channels = size_t(fileSpec.nchannels), pixels = all.size() / channels;
-  std::vector<unsigned char> native(pixels * fileSpec.pixel_bytes(true));
-  unsigned char* dst = native.data();
-  for (size_t p = 0; p < pixels; ++p)
-    for (size_t c = 0; c < channels; ++c) {
-      float v = all[p * channels + c];
-      OIIO::TypeDesc t = fileSpec.channelformats[c];
-      if (t == OIIO::TypeDesc::HALF) {
-        Imath::half h(v);
-        std::memcpy(dst, &h, sizeof h);
-        dst += sizeof h;
-      } else if (t == OIIO::TypeDesc::UINT32) {
-        uint32_t u = v > 0 ? uint32_t(std::min(v, 4294967040.0f)) : 0u;
-        std::memcpy(dst, &u, sizeof u);
-        dst += sizeof u;
-      } else {
-        std::memcpy(dst, &v, sizeof v);
-        dst += sizeof v;
-      }
-    }
-  return native;
 }
 
 }  // namespace
@@ -228,34 +191,28 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
   std::vector<float> rgba = exposedColour(image, format);
   if (ext == ".pfm") return writePfm(path, image.width, image.height, 3, rgba.data());
 
-  OIIO::ImageSpec spec(int(image.width), int(image.height), colour, OIIO::TypeDesc::FLOAT);
-  if (format.alpha) spec.alpha_channel = 3;
-  OIIO::ImageBuf linear(spec, rgba.data());
-  OIIO::ImageBuf encoded;
+  FloatImage encoded(int(image.width), int(image.height), colour);
+  encoded.values = std::move(rgba);
   if (encoding == ImageEncoding::Srgb8) {
     // Premultiplied colour is un-premultiplied, converted and premultiplied again; the PNG writer
     // stores it unassociated.
-    if (!OIIO::ImageBufAlgo::colorconvert(encoded, linear, "linear", "sRGB", true))
-      fail(ErrorKind::Internal, path + ": sRGB conversion failed: " + encoded.geterror());
-  } else {
-    encoded.copy(linear);
+    std::string error = imageLibrary().linearToSrgb(encoded, format.alpha ? 3 : -1);
+    if (!error.empty()) fail(ErrorKind::Internal, path + ": " + error);
   }
-
-  OIIO::ImageSpec fileSpec = imageFileSpec(image, metadata, format, layers, encoding, ext);
-  const size_t channels = size_t(fileSpec.nchannels);
-  std::vector<float> all(pixels * channels);
-  if (!encoded.get_pixels(encoded.roi(), OIIO::TypeDesc::FLOAT, all.data(), channels * sizeof(float)))
-    fail(ErrorKind::Internal, path + ": " + encoded.geterror());
+  const ImageFileSpec fileSpec = imageFileSpec(metadata, format, layers, encoding, ext);
+  const size_t channels = fileSpec.channelNames.size();
+  FloatImage all(int(image.width), int(image.height), int(channels));
+  for (size_t p = 0; p < pixels; ++p)
+    std::copy_n(encoded.values.data() + p * size_t(colour), colour, all.values.data() + p * channels);
   size_t offset = size_t(colour);
   for (const ImageLayer& l : layers) {
     size_t n = l.channels.size();
     if (l.values.size() != pixels * n) fail(ErrorKind::Internal, path + ": layer " + l.name + " has the wrong size");
     for (size_t p = 0; p < pixels; ++p)
-      for (size_t c = 0; c < n; ++c) all[p * channels + offset + c] = l.values[p * n + c];
+      for (size_t c = 0; c < n; ++c) all.values[p * channels + offset + c] = l.values[p * n + c];
     offset += n;
   }
-  if (fileSpec.channelformats.empty()) return writeThroughOiio(path, fileSpec, all.data());
-  writeThroughOiio(path, fileSpec, nativeChannels(all, fileSpec).data(), OIIO::TypeDesc::UNKNOWN);
+  writeThroughLibrary(path, all, fileSpec);
 }
 
 void writeDataImage(const std::string& path, uint32_t width, uint32_t height, int channels,
@@ -276,11 +233,12 @@ void writeDataImage(const std::string& path, uint32_t width, uint32_t height, in
   }
   for (float& v : data)
     if (!std::isfinite(v)) v = 0;
-  OIIO::ImageSpec fileSpec(int(width), int(height), stored, OIIO::TypeDesc::FLOAT);
-  if (encoding == ImageEncoding::Srgb8)
-    fileSpec.set_format(bits == 16 && ext == ".png" ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+  FloatImage file(int(width), int(height), stored);
+  file.values = std::move(data);
+  ImageFileSpec fileSpec;
+  if (encoding == ImageEncoding::Srgb8) fileSpec.format = bits == 16 && ext == ".png" ? SampleType::UInt16 : SampleType::UInt8;
   applyMetadata(fileSpec, metadata);
-  writeThroughOiio(path, fileSpec, data.data());
+  writeThroughLibrary(path, file, fileSpec);
 }
 
 }  // namespace vkm

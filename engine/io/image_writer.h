@@ -32,9 +32,10 @@ struct ImageLayer {
   bool integer = false;       // stored as 32-bit unsigned integers (ids)
 };
 
-// The encoding for the path's extension; throws Error(Input) for an unsupported extension, one
-// this OpenImageIO build has no writer for, or a folder that does not exist or is not writable.
-// Call before rendering so a bad path costs nothing.
+// The encoding for the path's extension; throws Error(Input) for an unsupported extension, or a
+// folder that does not exist or is not writable. Call before rendering so a bad path costs nothing.
+// (Whether the image library has the extension's writer is known only once it is loaded, which
+// this does not wait for: Debian's OpenImageIO writes every extension taken here.)
 ImageEncoding checkOutputPath(const std::string& path);
 // The same without the folder checks (for outputs whose folders are yet to be made).
 ImageEncoding checkOutputFormat(const std::string& path);

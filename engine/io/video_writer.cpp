@@ -1,7 +1,5 @@
 #include "io/video_writer.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,6 +15,8 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "io/atomic_file.h"
+#include "io/float_image.h"
+#include "io/image_library.h"
 #include "io/image_reader.h"
 
 extern char** environ;
@@ -41,24 +41,23 @@ std::string findFfmpeg() {
 
 // One frame as 8-bit sRGB RGB, letterboxed into width x height.
 std::vector<unsigned char> encodeFrame(const std::string& file, int width, int height) {
+  const ImageLibrary& library = imageLibrary();
   RenderedImage rgb = readRgbImage(file);
-  OIIO::ImageBuf linear(OIIO::ImageSpec(int(rgb.width), int(rgb.height), 3, OIIO::TypeDesc::FLOAT), rgb.rgb.data());
-  if (int(rgb.width) != width || int(rgb.height) != height) {
-    double scale = std::min(double(width) / rgb.width, double(height) / rgb.height);
-    int w = std::max(1, int(rgb.width * scale)), h = std::max(1, int(rgb.height * scale));
-    OIIO::ImageBuf small = OIIO::ImageBufAlgo::resize(linear, "", 0.0f, OIIO::ROI(0, w, 0, h, 0, 1, 0, 3));
-    OIIO::ImageBuf boxed(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
-    OIIO::ImageBufAlgo::zero(boxed);
-    OIIO::ImageBufAlgo::paste(boxed, (width - w) / 2, (height - h) / 2, 0, 0, small);
-    if (small.has_error() || boxed.has_error()) fail(ErrorKind::Input, file + ": cannot scale the frame for the video");
+  FloatImage linear(int(rgb.width), int(rgb.height), 3);
+  linear.values = std::move(rgb.rgb);
+  if (linear.width != width || linear.height != height) {
+    double scale = std::min(double(width) / linear.width, double(height) / linear.height);
+    int w = std::max(1, int(linear.width * scale)), h = std::max(1, int(linear.height * scale));
+    FloatImage small, boxed(width, height, 3);
+    if (!library.resize(linear, w, h, small).empty()) fail(ErrorKind::Input, file + ": cannot scale the frame for the video");
+    pasteImage(boxed, (width - w) / 2, (height - h) / 2, small);
     linear = std::move(boxed);
   }
-  OIIO::ImageBuf clamped = OIIO::ImageBufAlgo::clamp(linear, 0.0f, 1.0f);
-  OIIO::ImageBuf encoded;
-  if (!OIIO::ImageBufAlgo::colorconvert(encoded, clamped, "linear", "sRGB", true))
-    fail(ErrorKind::Internal, file + ": sRGB conversion failed: " + encoded.geterror());
-  std::vector<unsigned char> bytes(size_t(width) * height * 3);
-  encoded.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, bytes.data());
+  for (float& v : linear.values) v = std::clamp(v, 0.0f, 1.0f);
+  if (std::string error = library.linearToSrgb(linear, -1); !error.empty()) fail(ErrorKind::Internal, file + ": " + error);
+  std::vector<unsigned char> bytes(linear.values.size());
+  for (size_t i = 0; i < bytes.size(); ++i)
+    bytes[i] = static_cast<unsigned char>(std::clamp(linear.values[i], 0.0f, 1.0f) * 255.0f + 0.5f);
   return bytes;
 }
 
@@ -78,10 +77,10 @@ bool writeAll(int fd, const unsigned char* data, size_t size) {
 std::pair<int, int> videoSize(const std::vector<std::string>& frames) {
   int width = 0, height = 0;
   for (const std::string& f : frames) {
-    OIIO::ImageBuf header(f);
-    if (!header.init_spec(f, 0, 0)) fail(ErrorKind::Input, "cannot read image '" + f + "': " + header.geterror());
-    const OIIO::ImageSpec& spec = header.spec();
-    if (int64_t(spec.width) * spec.height > int64_t(width) * height) width = spec.width, height = spec.height;
+    int w = 0, h = 0;
+    if (std::string error = imageLibrary().readSize(f, w, h); !error.empty())
+      fail(ErrorKind::Input, "cannot read image '" + f + "': " + error);
+    if (int64_t(w) * h > int64_t(width) * height) width = w, height = h;
   }
   return {std::max(2, width & ~1), std::max(2, height & ~1)};
 }

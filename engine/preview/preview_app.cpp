@@ -2,7 +2,6 @@
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
-#include <OpenImageIO/imagebuf.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "io/atomic_file.h"
+#include "io/image_library.h"
 #include "io/image_writer.h"
 #include "preview/camera_controller.h"
 #include "preview/help_overlay.h"
@@ -85,21 +85,16 @@ void encode(const RenderedImage& image, uint32_t w, uint32_t h, bool bgr, const 
 
 // Writes what the window shows (the presented bytes) as an 8-bit image, atomically.
 void writeScreenshot(const std::string& path, const std::vector<uint8_t>& pixels, uint32_t w, uint32_t h, bool bgr) {
-  std::vector<uint8_t> rgb(size_t(w) * h * 3);
+  // The bytes as [0, 1] values, stored as they are: 8 bits give each byte back exactly.
+  std::vector<float> rgb(size_t(w) * h * 3);
   for (size_t i = 0; i < size_t(w) * h; ++i) {
-    rgb[i * 3 + 0] = pixels[i * 4 + (bgr ? 2 : 0)];
-    rgb[i * 3 + 1] = pixels[i * 4 + 1];
-    rgb[i * 3 + 2] = pixels[i * 4 + (bgr ? 0 : 2)];
+    rgb[i * 3 + 0] = float(pixels[i * 4 + (bgr ? 2 : 0)]) / 255.0f;
+    rgb[i * 3 + 1] = float(pixels[i * 4 + 1]) / 255.0f;
+    rgb[i * 3 + 2] = float(pixels[i * 4 + (bgr ? 0 : 2)]) / 255.0f;
   }
-  OIIO::ImageSpec spec(int(w), int(h), 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "sRGB");
-  OIIO::ImageBuf buf(spec, rgb.data());
-  std::string temp = temporaryPathFor(path);
-  if (!buf.write(temp)) {
-    discardTemporary(temp);
-    fail(ErrorKind::Input, path + ": cannot write screenshot: " + buf.geterror());
-  }
-  commitTemporary(temp, path);
+  ImageMetadata metadata;
+  metadata.text.emplace_back("oiio:ColorSpace", "sRGB");
+  writeDataImage(path, w, h, 3, rgb, metadata);
 }
 
 double modificationTime(const std::string& path) {
@@ -495,6 +490,7 @@ int runPreview(const PreviewOptions& options) {
     h = std::max(1u, uint32_t(scene.height * fit));
   }
   PreviewWindow window(w, h, options.device);
+  startLoadingImageLibrary();  // for snapshots and screenshots, while the first frames render
   PreviewSession session(options, std::move(scene), window);
   return session.run();
 }

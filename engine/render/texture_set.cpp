@@ -1,13 +1,13 @@
 #include "render/texture_set.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "core/error.h"
+#include "io/image_library.h"
 #include "io/image_reader.h"
 #include "shared/constants.h"
 #include "vulkan/check.h"
@@ -21,33 +21,37 @@ namespace {
 constexpr VkFormat kFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 // Linear RGBA float pixels of an image file; sRGB-encoded files (PNG, JPEG) are decoded.
-OIIO::ImageBuf loadLinearRgba(const std::string& file, const std::vector<unsigned char>* embedded,
-                              const std::string& where, const std::string& sceneFile) {
-  OIIO::ImageBuf linear;
+FloatImage loadLinearRgba(const std::string& file, const std::vector<unsigned char>* embedded, const std::string& where,
+                          const std::string& sceneFile) {
+  FloatImage linear;
   try {
     linear = readLinearImage(file, embedded);
   } catch (const Error& e) {
     fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + e.what());
   }
   // Always four channels: grey becomes RGB, a missing alpha becomes 1.
-  int n = linear.nchannels();
-  int order[4] = {0, n >= 3 ? 1 : 0, n >= 3 ? 2 : 0, n == 4 ? 3 : (n == 2 ? 1 : -1)};
-  float fill[4] = {0, 0, 0, 1};
-  OIIO::ImageBuf rgba = OIIO::ImageBufAlgo::channels(linear, 4, order, fill);
-  if (rgba.has_error()) fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + rgba.geterror());
+  const int n = linear.channels;
+  const int order[4] = {0, n >= 3 ? 1 : 0, n >= 3 ? 2 : 0, n == 4 ? 3 : (n == 2 ? 1 : -1)};
+  FloatImage rgba(linear.width, linear.height, 4);
   // Texels go to the device as half floats: a value past the half range (65504) would become
   // infinity there and a black pixel; it is clamped to it, and a texel that is not a number, or
   // negative, is refused.
-  OIIO::ImageBufAlgo::PixelStats stats = OIIO::ImageBufAlgo::computePixelStats(rgba);
-  for (int c = 0; c < 4; ++c)
-    if (stats.nancount[size_t(c)] > 0 || stats.infcount[size_t(c)] > 0 || stats.min[size_t(c)] < 0)
+  std::array<size_t, 4> notFinite{};
+  std::array<float, 4> lowest;
+  lowest.fill(std::numeric_limits<float>::max());
+  for (size_t p = 0; p < linear.pixels(); ++p)
+    for (size_t c = 0; c < 4; ++c) {
+      float v = order[c] < 0 ? 1.0f : linear.values[p * size_t(n) + size_t(order[c])];
+      if (!std::isfinite(v)) ++notFinite[c];
+      else lowest[c] = std::min(lowest[c], v);
+      rgba.values[p * 4 + c] = std::clamp(v, 0.0f, 65504.0f);
+    }
+  for (size_t c = 0; c < 4; ++c)
+    if (notFinite[c] > 0 || lowest[c] < 0)
       fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + file + ": texels must be finite and not negative (" +
-                                 std::to_string(stats.nancount[size_t(c)] + stats.infcount[size_t(c)]) +
-                                 " not finite in channel " + std::to_string(c) + ", minimum " +
-                                 std::to_string(stats.min[size_t(c)]) + ")");
-  OIIO::ImageBuf clamped = OIIO::ImageBufAlgo::clamp(rgba, 0.0f, 65504.0f);
-  if (clamped.has_error()) fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + clamped.geterror());
-  return clamped;
+                                 std::to_string(notFinite[c]) + " not finite in channel " + std::to_string(c) +
+                                 ", minimum " + std::to_string(lowest[c]) + ")");
+  return rgba;
 }
 
 void imageBarrier(VkCommandBuffer cmd, VkImage image, uint32_t level, uint32_t levels, VkImageLayout from,
@@ -144,8 +148,8 @@ void TextureSet::release() {
 
 void TextureSet::load(const TextureKey& key, const std::vector<unsigned char>* embedded, const std::string& where,
                       const std::string& sceneFile) {
-  OIIO::ImageBuf rgba = loadLinearRgba(key.file, embedded, where, sceneFile);
-  const uint32_t width = static_cast<uint32_t>(rgba.spec().width), height = static_cast<uint32_t>(rgba.spec().height);
+  FloatImage rgba = loadLinearRgba(key.file, embedded, where, sceneFile);
+  const uint32_t width = static_cast<uint32_t>(rgba.width), height = static_cast<uint32_t>(rgba.height);
   const DeviceInfo& info = ctx_.info();
   if (width > info.maxImageDimension2D || height > info.maxImageDimension2D)
     fail(ErrorKind::Device, sceneFile + ": " + where + "/file: image " + std::to_string(width) + "x" +
@@ -162,8 +166,7 @@ void TextureSet::load(const TextureKey& key, const std::vector<unsigned char>* e
   // Half-float texels into a staging buffer.
   size_t bytes = size_t(width) * height * 4 * sizeof(uint16_t);
   Buffer staging(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload, "texture staging");
-  if (!rgba.get_pixels(rgba.roi(), OIIO::TypeDesc::HALF, staging.mapped()))
-    fail(ErrorKind::Input, sceneFile + ": " + where + "/file: " + rgba.geterror());
+  imageLibrary().toHalf(rgba.values, static_cast<uint16_t*>(staging.mapped()));
   staging.flush();
 
   textures_.emplace_back();

@@ -1,7 +1,7 @@
 #pragma once
-// A scene's image textures on the device: loaded with OpenImageIO (sRGB files decoded to linear),
-// uploaded as half-float RGBA, mip-mapped at load by blits, each with its own sampler (filter,
-// wrap). Textures are shared by every material that names the same file with the same sampling.
+// A scene's image textures on the device: loaded through the image library (io/image_library.h;
+// sRGB files decoded to linear), uploaded as half-float RGBA, mip-mapped at load by blits, each
+// with its own sampler (filter, wrap). Textures are shared by every material that names the same file with the same sampling.
 #include <vulkan/vulkan.h>
 
 #include <string>

@@ -13,6 +13,7 @@ layers=(
   "core"                      # errors, text, the image type, the C++ view of the shared hash and noise
   "cache desc"                # content-addressed files; plain descriptions of materials, cameras, lights
   "shader vulkan io"          # GLSL compiling; the device; image files and progress
+  "image_module"              # OpenImageIO behind io/image_library.h, a module loaded on first use
   "mesh"                      # triangle meshes, loaders, BVHs
   "scene"                     # scene descriptions, parsing, placement, features
   "gpu"                       # the GPU data layout of a scene
