@@ -274,7 +274,9 @@ class BatchRun {
         batchViews_(options.viewBatching == ViewBatching::On ||
                     (options.viewBatching == ViewBatching::Auto && !ctx_.info().isCpu())),
         watchdog_(options.frameTimeoutSeconds, options.onFrameTimeout) {
-    startLoadingImageLibrary();  // the frames' writer needs it; the device is loaded by now
+    // The frames' writer needs it. (The first frame's set-up waits for it: a dlopen holds the
+    // loader's TLS lock throughout, so the threads that set-up starts wait; a batch pays it once.)
+    startLoadingImageLibrary();
   }
 
   BatchResult run() {

@@ -204,7 +204,6 @@ int runRender(const RenderOptions& opt) {
     fail(ErrorKind::Input, scene.file + ": --aov steps: the scene has no SDF objects, so nothing is sphere-traced");
 
   Context ctx(opt.common.contextOptions(oneFramePixelSamples(opt, scene)));
-  startLoadingImageLibrary();  // for the image at the end, while the first frame compiles and renders
   RenderSettings settings = opt.common.renderSettings();
   // One frame: a cold packet shader's JIT would cost more than packets save.
   settings.packetsOnlyWhenCached = opt.common.meshPackets == "auto";
@@ -219,6 +218,10 @@ int runRender(const RenderOptions& opt) {
   if (!opt.crop.empty()) settings.crop = {opt.crop[0], opt.crop[1], opt.crop[2], opt.crop[3]};
   Renderer renderer(ctx, scene, settings);
   double toFirstDispatchMs = total.ms();  // start-up: load, device, compile, pipeline, JIT, upload
+  // For the image at the end, while the frame's JIT and dispatch run. Not before: a dlopen holds
+  // the loader's TLS lock throughout, and every thread the set-up starts (the pipeline's, TBB's)
+  // would wait for it.
+  startLoadingImageLibrary();
   FrameStats frame;
   RenderedImage image = renderer.render(&frame);
 

@@ -16,7 +16,6 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "io/atomic_file.h"
-#include "io/image_library.h"
 #include "io/image_writer.h"
 #include "preview/camera_controller.h"
 #include "preview/help_overlay.h"
@@ -490,7 +489,6 @@ int runPreview(const PreviewOptions& options) {
     h = std::max(1u, uint32_t(scene.height * fit));
   }
   PreviewWindow window(w, h, options.device);
-  startLoadingImageLibrary();  // for snapshots and screenshots, while the first frames render
   PreviewSession session(options, std::move(scene), window);
   return session.run();
 }
