@@ -26,6 +26,7 @@ find_package(TBB CONFIG REQUIRED)        # parallel BVH builds and mesh packing
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # its CMake config is broken on Debian 12
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)   # the disk cache's fingerprints
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)         # PNG outputs, without loading OpenImageIO
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)   # the speed/accuracy plots
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)         # the preview's help overlay
 pkg_check_modules(SPIRV_CROSS REQUIRED IMPORTED_TARGET spirv-cross-c-shared)  # shader interface reflection

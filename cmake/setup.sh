@@ -13,7 +13,7 @@ packages=(
   libplplot-dev plplot-driver-cairo
   clang libclang-rt-14-dev
   xvfb x11-apps xdotool ffmpeg libimgui-dev libspirv-cross-c-shared-dev libtbb-dev
-  libxxhash-dev slurm-wlm munge
+  libxxhash-dev libpng-dev slurm-wlm munge
 )
 
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi

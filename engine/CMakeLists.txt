@@ -74,6 +74,7 @@ add_library(engine STATIC
   io/atomic_file.cpp
   io/float_image.cpp
   io/image_library.cpp
+  io/png_file.cpp
   io/image_reader.cpp
   io/heat_map.cpp
   io/aov_output.cpp
@@ -88,7 +89,7 @@ target_include_directories(engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${VKMARC
 target_link_libraries(engine
   PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
   PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV
-          glslang::glslang-default-resource-limits PkgConfig::SPIRV_CROSS PkgConfig::XXHASH PkgConfig::PLPLOT assimp::assimp TBB::tbb
+          glslang::glslang-default-resource-limits PkgConfig::SPIRV_CROSS PkgConfig::XXHASH PkgConfig::PNG PkgConfig::PLPLOT assimp::assimp TBB::tbb
           ${CMAKE_DL_LIBS})
 target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)
 

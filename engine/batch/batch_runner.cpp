@@ -274,9 +274,11 @@ class BatchRun {
         batchViews_(options.viewBatching == ViewBatching::On ||
                     (options.viewBatching == ViewBatching::Auto && !ctx_.info().isCpu())),
         watchdog_(options.frameTimeoutSeconds, options.onFrameTimeout) {
-    // The frames' writer needs it. (The first frame's set-up waits for it: a dlopen holds the
-    // loader's TLS lock throughout, so the threads that set-up starts wait; a batch pays it once.)
-    startLoadingImageLibrary();
+    // Where the frames' writer needs it (PNG and PFM do not). The first frame's set-up waits for
+    // it: a dlopen holds the loader's TLS lock throughout, so the threads that set-up starts wait;
+    // a batch pays that once.
+    if (std::any_of(frames_.begin(), frames_.end(), [](const FrameTask* f) { return writerNeedsImageLibrary(f->output); }))
+      startLoadingImageLibrary();
   }
 
   BatchResult run() {

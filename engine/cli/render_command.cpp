@@ -109,6 +109,16 @@ std::vector<std::pair<AovKind, std::string>> aovFiles(const RenderOptions& opt) 
   return files;
 }
 
+// Begins loading the image library where an output needs it (not PNG or PFM; the steps heat map's
+// colours and text do), to run beside the frame's JIT and dispatch. Call it once the renderer is
+// built, not before: a dlopen holds the loader's TLS lock throughout, and every thread the set-up
+// starts (the pipeline's, TBB's) would wait for it.
+void startImageLibraryForOutputs(const RenderOptions& opt) {
+  bool needed = writerNeedsImageLibrary(opt.output);
+  for (const auto& [kind, path] : aovFiles(opt)) needed = needed || kind == AovKind::Steps || writerNeedsImageLibrary(path);
+  if (needed) startLoadingImageLibrary();
+}
+
 // Everything that can be checked before any work is checked first: no file is left behind. No
 // file is written twice, and no input is overwritten.
 void checkRenderOutputs(const RenderOptions& opt, bool steps) {
@@ -218,10 +228,7 @@ int runRender(const RenderOptions& opt) {
   if (!opt.crop.empty()) settings.crop = {opt.crop[0], opt.crop[1], opt.crop[2], opt.crop[3]};
   Renderer renderer(ctx, scene, settings);
   double toFirstDispatchMs = total.ms();  // start-up: load, device, compile, pipeline, JIT, upload
-  // For the image at the end, while the frame's JIT and dispatch run. Not before: a dlopen holds
-  // the loader's TLS lock throughout, and every thread the set-up starts (the pipeline's, TBB's)
-  // would wait for it.
-  startLoadingImageLibrary();
+  startImageLibraryForOutputs(opt);
   FrameStats frame;
   RenderedImage image = renderer.render(&frame);
 

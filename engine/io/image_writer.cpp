@@ -17,6 +17,7 @@
 #include "core/text.h"
 #include "io/atomic_file.h"
 #include "io/image_library.h"
+#include "io/png_file.h"
 
 namespace vkm {
 namespace {
@@ -47,14 +48,17 @@ void applyMetadata(ImageFileSpec& s, const ImageMetadata& metadata) {
   s.text.emplace_back("DateTime", stamp);
 }
 
-// Writes `image` as `fileSpec` says, through a temporary file.
+// Writes `image` as `fileSpec` says, through a temporary file: PNG with libpng, the rest through
+// the image library.
 void writeThroughLibrary(const std::string& path, const FloatImage& image, const ImageFileSpec& fileSpec) {
-  const ImageLibrary& library = imageLibrary();
+  const bool png = lowerExtension(path) == ".png";
+  const ImageLibrary* library = png ? nullptr : &imageLibrary();
   std::string temp, error;
   {
     std::optional<TemporaryCreation> creating(std::in_place);  // until the file exists
     temp = temporaryPathFor(path);
-    error = library.write(temp, image, fileSpec, [&] { creating.reset(); });
+    auto created = [&] { creating.reset(); };
+    error = png ? writePng(temp, image, fileSpec, created) : library->write(temp, image, fileSpec, created);
   }
   if (!error.empty()) {
     discardTemporary(temp);
@@ -96,6 +100,11 @@ ImageEncoding checkOutputFormat(const std::string& path) {
     fail(ErrorKind::Input, path + ": unsupported output format '" + (ext.empty() ? std::string("(none)") : ext) +
                                "' (use .exr, .hdr or .pfm for linear float, .png or .jpg for sRGB)");
   return encoding;
+}
+
+bool writerNeedsImageLibrary(const std::string& path) {
+  std::string ext = lowerExtension(path);
+  return ext != ".png" && ext != ".pfm";
 }
 
 ImageEncoding checkOutputPath(const std::string& path) {
@@ -146,6 +155,17 @@ std::vector<float> exposedColour(const RenderedImage& image, const ImageFormat& 
   return rgba;
 }
 
+// PNG's colour: sRGB-encoded and, with alpha, unassociated (the premultiplied linear colour
+// divided by the coverage first; nothing where nothing was covered).
+void unassociatedSrgb(FloatImage& image, bool alpha) {
+  const size_t channels = size_t(image.channels);
+  for (size_t p = 0; p < image.pixels(); ++p) {
+    float* v = image.values.data() + p * channels;
+    const float coverage = alpha ? v[3] : 1.0f;
+    for (size_t c = 0; c < 3; ++c) v[c] = coverage > 0 ? srgbEncode(std::clamp(v[c] / coverage, 0.0f, 1.0f)) : 0.0f;
+  }
+}
+
 // The file's channels (colour, alpha, then each layer's), data window and per-channel formats.
 ImageFileSpec imageFileSpec(const ImageMetadata& metadata, const ImageFormat& format,
                             const std::vector<ImageLayer>& layers, ImageEncoding encoding, const std::string& ext) {
@@ -193,10 +213,10 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
 
   FloatImage encoded(int(image.width), int(image.height), colour);
   encoded.values = std::move(rgba);
-  if (encoding == ImageEncoding::Srgb8) {
-    // Premultiplied colour is un-premultiplied, converted and premultiplied again; the PNG writer
-    // stores it unassociated.
-    std::string error = imageLibrary().linearToSrgb(encoded, format.alpha ? 3 : -1);
+  if (encoding == ImageEncoding::Srgb8 && ext == ".png") {
+    unassociatedSrgb(encoded, format.alpha);
+  } else if (encoding == ImageEncoding::Srgb8) {
+    std::string error = imageLibrary().linearToSrgb(encoded, -1);
     if (!error.empty()) fail(ErrorKind::Internal, path + ": " + error);
   }
   const ImageFileSpec fileSpec = imageFileSpec(metadata, format, layers, encoding, ext);

@@ -1,7 +1,8 @@
 #pragma once
 // Writes a rendered image by extension: .exr .hdr .pfm linear float; .png .jpg .jpeg sRGB (PNG 8 or
 // 16 bits a channel, JPEG 8). EXR can carry an alpha channel, half-float colour and extra layers
-// (the AOVs); PNG an alpha channel. PFM is written here (Debian's OpenImageIO has no PFM writer).
+// (the AOVs); PNG an alpha channel. PNG is written with libpng and PFM here (Debian's OpenImageIO
+// has no PFM writer), neither loading the image library; the rest go through it.
 // The file is written whole or not at all: to a temporary name in the same folder, then renamed.
 #include <glm/glm.hpp>
 
@@ -67,6 +68,10 @@ struct ImageMetadata {
   // display window). fullWidth 0: the image is the whole frame.
   int originX = 0, originY = 0, fullWidth = 0, fullHeight = 0;
 };
+
+// Whether writing the path's format loads the image library (OpenImageIO): all but PNG (libpng)
+// and PFM (written here).
+bool writerNeedsImageLibrary(const std::string& path);
 
 void writeImage(const std::string& path, const RenderedImage& image, const ImageMetadata& metadata = {},
                 const ImageFormat& format = {}, const std::vector<ImageLayer>& layers = {});

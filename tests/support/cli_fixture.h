@@ -32,10 +32,10 @@ class CliFixture : public ::testing::Test {
   }
 
   // Runs a command that must fail with `message`, exit status `status`, and leave no file but
-  // the inputs (.json and the extensions in `inputs`).
+  // the inputs (.json and the extensions in `inputs`); `-o dir/output` is appended.
   void expectFailure(const std::string& args, const std::string& message, int status = 1, const std::string& env = "",
-                     std::initializer_list<std::string> inputs = {}) {
-    std::filesystem::path out = dir / "out.png";
+                     std::initializer_list<std::string> inputs = {}, const std::string& output = "out.png") {
+    std::filesystem::path out = dir / output;
     CliRun r = runCli(args + " -o " + out.string(), env);
     EXPECT_EQ(r.status, status) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << "expected '" << message << "' in:\n" << r.output;
