@@ -1,10 +1,10 @@
 #pragma once
 // What vkmarch asks of OpenImageIO, behind one interface. The library lives in a module of its own,
 // libvkmarch_image_io.so (engine/image_module/), loaded on first use, or in the background once a
-// command has its Vulkan device (startLoadingImageLibrary). Debian 12's OpenImageIO brings about
-// 260 shared libraries (OpenCV, FFmpeg, GDAL, OpenVDB, Poppler, ...): linked into the executable,
-// the dynamic loader's symbol lookups over them cost every process 0.25-0.45 s before main, whether
-// it touches an image or not.
+// render's set-up is done (startLoadingImageLibrary). Debian 12's OpenImageIO brings about 260
+// shared libraries (OpenCV, FFmpeg, GDAL, OpenVDB, Poppler, ...): linked into the executable, the
+// dynamic loader's symbol lookups over them cost every process 0.25-0.45 s before main, whether it
+// touches an image or not. PNG files are written without it (io/png_file.h).
 //
 // Every call returns "" or the library's reason on one line; none throws. The module holds no
 // vkmarch code but this header's types, so it is built and versioned with the executable
@@ -89,9 +89,9 @@ class ImageLibrary {
 // Throws Error(Internal) naming the module and the reason where it cannot be loaded.
 const ImageLibrary& imageLibrary();
 
-// Begins loading the library on a thread of its own and returns. Call it once the Vulkan device
-// exists: the dynamic loader runs one load at a time, and the device's own (the driver, LLVM)
-// should not wait behind this one.
+// Begins loading the library on a thread of its own and returns. Call it once the set-up has
+// started its threads (the device's, the renderer's): glibc's dlopen holds the loader's TLS lock
+// for the whole load (0.3 s), and every thread start (and any other load) waits for it.
 void startLoadingImageLibrary();
 
 // Where the module is looked for, in order: $VKMARCH_IMAGE_LIBRARY (a file, and only it), beside
