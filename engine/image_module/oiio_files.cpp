@@ -157,8 +157,6 @@ std::string OiioImageLibrary::readSize(const std::string& file, int& width, int&
   return e.what();
 }
 
-bool OiioImageLibrary::canWrite(const std::string& path) const { return bool(OIIO::ImageOutput::create(path)); }
-
 std::string OiioImageLibrary::write(const std::string& path, const FloatImage& image, const ImageFileSpec& spec,
                                     const std::function<void()>& created) const try {
   if (image.values.size() != image.pixels() * size_t(image.channels)) return "the image's values do not fill it";

@@ -14,7 +14,6 @@ class OiioImageLibrary final : public ImageLibrary {
   std::string readLinear(const std::string& file, std::span<const unsigned char> encoded,
                          const ImageReadLimits& limits, FloatImage& out) const override;
   std::string readSize(const std::string& file, int& width, int& height) const override;
-  bool canWrite(const std::string& path) const override;
   std::string write(const std::string& path, const FloatImage& image, const ImageFileSpec& spec,
                     const std::function<void()>& created) const override;
 

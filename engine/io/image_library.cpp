@@ -22,6 +22,25 @@ struct Loaded {
   std::string error;
 };
 
+// Where the module is looked for, in the order imageLibrary's comment gives.
+std::vector<std::string> imageLibraryCandidates() {
+  if (const char* chosen = std::getenv("VKMARCH_IMAGE_LIBRARY"); chosen && *chosen) return {chosen};
+  std::vector<std::string> paths;
+  std::error_code ec;
+  std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    paths.push_back((exe.parent_path() / kModuleFile).string());
+#ifdef VKMARCH_IMAGE_LIBRARY_FROM_BINDIR
+    paths.push_back((exe.parent_path() / VKMARCH_IMAGE_LIBRARY_FROM_BINDIR / kModuleFile).lexically_normal().string());
+#endif
+  }
+#ifdef VKMARCH_IMAGE_LIBRARY_BUILD_PATH
+  if (std::find(paths.begin(), paths.end(), VKMARCH_IMAGE_LIBRARY_BUILD_PATH) == paths.end())
+    paths.push_back(VKMARCH_IMAGE_LIBRARY_BUILD_PATH);
+#endif
+  return paths;
+}
+
 // The first candidate that exists, loaded for the life of the process (never closed: OpenImageIO
 // keeps threads and caches until exit).
 Loaded load() {
@@ -53,24 +72,6 @@ std::shared_future<Loaded> loading(std::launch how) {
 }
 
 }  // namespace
-
-std::vector<std::string> imageLibraryCandidates() {
-  if (const char* chosen = std::getenv("VKMARCH_IMAGE_LIBRARY"); chosen && *chosen) return {chosen};
-  std::vector<std::string> paths;
-  std::error_code ec;
-  std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    paths.push_back((exe.parent_path() / kModuleFile).string());
-#ifdef VKMARCH_IMAGE_LIBRARY_FROM_BINDIR
-    paths.push_back((exe.parent_path() / VKMARCH_IMAGE_LIBRARY_FROM_BINDIR / kModuleFile).lexically_normal().string());
-#endif
-  }
-#ifdef VKMARCH_IMAGE_LIBRARY_BUILD_PATH
-  if (std::find(paths.begin(), paths.end(), VKMARCH_IMAGE_LIBRARY_BUILD_PATH) == paths.end())
-    paths.push_back(VKMARCH_IMAGE_LIBRARY_BUILD_PATH);
-#endif
-  return paths;
-}
 
 void startLoadingImageLibrary() { loading(std::launch::async); }
 

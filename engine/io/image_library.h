@@ -23,7 +23,7 @@ namespace vkm {
 
 // Bumped whenever ImageLibrary or the types it takes change: a module built for another version
 // is refused, never called.
-inline constexpr int kImageLibraryInterface = 1;
+inline constexpr int kImageLibraryInterface = 2;
 
 enum class SampleType : uint8_t { Float, Half, UInt8, UInt16, UInt32 };
 
@@ -60,8 +60,6 @@ class ImageLibrary {
                                  const ImageReadLimits& limits, FloatImage& out) const = 0;
   // The size from the header alone.
   virtual std::string readSize(const std::string& file, int& width, int& height) const = 0;
-  // Whether this build of the library has a writer for the path's extension.
-  virtual bool canWrite(const std::string& path) const = 0;
   // Writes `image` to `path` as `spec` says; `created` runs once the file exists.
   virtual std::string write(const std::string& path, const FloatImage& image, const ImageFileSpec& spec,
                             const std::function<void()>& created) const = 0;
@@ -86,17 +84,15 @@ class ImageLibrary {
 };
 
 // The library: loads it on the first call, or waits for the load startLoadingImageLibrary began.
-// Throws Error(Internal) naming the module and the reason where it cannot be loaded.
+// Throws Error(Internal) naming the module and the reason where it cannot be loaded. The module is
+// looked for, in order: $VKMARCH_IMAGE_LIBRARY (a file, and only it), beside the running
+// executable, in the installed layout's LIBDIR/vkmarch (from BINDIR: ../lib/vkmarch), then the
+// build tree's copy.
 const ImageLibrary& imageLibrary();
 
 // Begins loading the library on a thread of its own and returns. Call it once the set-up has
 // started its threads (the device's, the renderer's): glibc's dlopen holds the loader's TLS lock
 // for the whole load (0.3 s), and every thread start (and any other load) waits for it.
 void startLoadingImageLibrary();
-
-// Where the module is looked for, in order: $VKMARCH_IMAGE_LIBRARY (a file, and only it), beside
-// the running executable, in the installed layout's LIBDIR/vkmarch (from BINDIR: ../lib/vkmarch),
-// then the build tree's copy.
-std::vector<std::string> imageLibraryCandidates();
 
 }  // namespace vkm
