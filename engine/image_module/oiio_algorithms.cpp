@@ -1,6 +1,5 @@
 // OpenImageIO's image algorithms on FloatImages: colour encoding, scaling, text, colour maps and
 // Yee's perceptual comparison.
-#include <Imath/half.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <exception>
@@ -75,10 +74,6 @@ int64_t OiioImageLibrary::perceptibleDifferences(const FloatImage& test, const F
   return OIIO::ImageBufAlgo::compare_Yee(wrap(test), wrap(reference), yee, 100.0f, 45.0f);
 } catch (const std::exception&) {
   return -1;
-}
-
-void OiioImageLibrary::toHalf(std::span<const float> values, uint16_t* out) const {
-  for (size_t i = 0; i < values.size(); ++i) out[i] = Imath::half(values[i]).bits();
 }
 
 }  // namespace vkm::oiio

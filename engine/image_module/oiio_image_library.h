@@ -24,7 +24,6 @@ class OiioImageLibrary final : public ImageLibrary {
                 const std::array<float, 3>& colour) const override;
   std::string colourMap(const FloatImage& field, const std::string& map, FloatImage& out) const override;
   int64_t perceptibleDifferences(const FloatImage& test, const FloatImage& reference) const override;
-  void toHalf(std::span<const float> values, uint16_t* out) const override;
 };
 
 // A FloatImage's values seen as an ImageBuf (no copy; the image must outlive it).

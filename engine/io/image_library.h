@@ -23,7 +23,7 @@ namespace vkm {
 
 // Bumped whenever ImageLibrary or the types it takes change: a module built for another version
 // is refused, never called.
-inline constexpr int kImageLibraryInterface = 2;
+inline constexpr int kImageLibraryInterface = 3;
 
 enum class SampleType : uint8_t { Float, Half, UInt8, UInt16, UInt32 };
 
@@ -79,8 +79,6 @@ class ImageLibrary {
   // Pixels Yee et al.'s perceptual metric tells apart (100 cd/m^2, a 45 degree field of view), or
   // -1 where the comparison failed. Both images are linear RGB of one size.
   virtual int64_t perceptibleDifferences(const FloatImage& test, const FloatImage& reference) const = 0;
-  // Half floats, rounded to nearest even: `out` holds values.size() of them.
-  virtual void toHalf(std::span<const float> values, uint16_t* out) const = 0;
 };
 
 // The library: loads it on the first call, or waits for the load startLoadingImageLibrary began.

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "io/image_library.h"
+#include "io/png_file.h"
 
 namespace vkm {
 
@@ -11,7 +12,9 @@ FloatImage readLinearImage(const std::string& file, const std::vector<unsigned c
   FloatImage image;
   std::span<const unsigned char> bytes;
   if (encoded) bytes = std::span<const unsigned char>(encoded->data(), encoded->size());
-  std::string error = imageLibrary().readLinear(file, bytes, {kMaxImageSide, kMaxImageBytes}, image);
+  const ImageReadLimits limits{kMaxImageSide, kMaxImageBytes};
+  if (readPngLinear(file, bytes, limits, image)) return image;
+  std::string error = imageLibrary().readLinear(file, bytes, limits, image);
   if (!error.empty() || image.channels <= 0) fail(ErrorKind::Input, "cannot read image '" + file + "': " + error);
   return image;
 }

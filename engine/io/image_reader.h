@@ -1,5 +1,6 @@
 #pragma once
-// Reads image files as linear float: sRGB-encoded files (PNG, JPEG) are decoded.
+// Reads image files as linear float: sRGB-encoded files (PNG, JPEG) are decoded. 8-bit PNGs
+// without alpha are read with libpng (io/png_file.h), the rest by the image library.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -3,6 +3,7 @@
 #include <png.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <csetjmp>
@@ -77,7 +78,94 @@ std::vector<png_byte> storedSamples(const FloatImage& image, bool sixteen) {
   return bytes;
 }
 
+// Where a PNG's bytes come from: a file, or memory (an image inside a model file).
+struct PngSource {
+  FILE* file = nullptr;
+  std::span<const unsigned char> bytes;
+  size_t offset = 0;
+};
+
+void readFromMemory(png_structp png, png_bytep out, png_size_t count) {
+  auto* source = static_cast<PngSource*>(png_get_io_ptr(png));
+  if (count > source->bytes.size() - source->offset) png_error(png, "the image's bytes end early");
+  std::memcpy(out, source->bytes.data() + source->offset, count);
+  source->offset += count;
+}
+
+// The header: true for what readPngLinear takes (an 8-bit sRGB image without alpha), with the
+// transforms to 8-bit grey or RGB samples set; locals without destructors, as libpng may longjmp.
+bool readHeader(png_structp png, png_infop info, PngSource& source, const ImageReadLimits& limits, int& width,
+                int& height, int& channels) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  if (source.file) png_init_io(png, source.file);
+  else png_set_read_fn(png, &source, readFromMemory);
+  png_read_info(png, info);
+  png_uint_32 w = 0, h = 0;
+  int depth = 0, colourType = 0, interlace = 0;
+  png_get_IHDR(png, info, &w, &h, &depth, &colourType, &interlace, nullptr, nullptr);
+  if (depth > 8 || (colourType & PNG_COLOR_MASK_ALPHA) || png_get_valid(png, info, PNG_INFO_tRNS) ||
+      png_get_valid(png, info, PNG_INFO_iCCP) ||
+      (png_get_valid(png, info, PNG_INFO_gAMA) && !png_get_valid(png, info, PNG_INFO_sRGB)))
+    return false;
+  channels = (colourType & PNG_COLOR_MASK_COLOR) ? 3 : 1;
+  if (w == 0 || h == 0 || w > png_uint_32(limits.maxSide) || h > png_uint_32(limits.maxSide) ||
+      uint64_t(w) * h * uint64_t(channels) * 4 > limits.maxFloatBytes)
+    return false;
+  width = int(w);
+  height = int(h);
+  png_set_expand(png);  // palette to RGB, grey of 1, 2 or 4 bits to 8
+  if (interlace != PNG_INTERLACE_NONE) png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  return png_get_rowbytes(png, info) == size_t(width) * size_t(channels);
+}
+
+bool readRows(png_structp png, png_bytep* rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_image(png, rows);
+  png_read_end(png, nullptr);
+  return true;
+}
+
+// Linear values of the 256 sRGB-encoded 8-bit levels (IEC 61966-2-1), as OpenImageIO decodes them.
+const std::array<float, 256>& srgbLevels() {
+  static const std::array<float, 256> levels = [] {
+    std::array<float, 256> l{};
+    for (int i = 0; i < 256; ++i) {
+      float x = float(i) / 255.0f;
+      l[size_t(i)] = x <= 0.04045f ? x * (1.0f / 12.92f) : std::pow((x + 0.055f) * (1.0f / 1.055f), 2.4f);
+    }
+    return l;
+  }();
+  return levels;
+}
+
 }  // namespace
+
+bool readPngLinear(const std::string& path, std::span<const unsigned char> encoded, const ImageReadLimits& limits,
+                   FloatImage& out) {
+  PngSource source;
+  source.bytes = encoded;
+  if (encoded.empty() && !(source.file = std::fopen(path.c_str(), "rb"))) return false;
+  Failure failure;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &failure, onError, onWarning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  int width = 0, height = 0, channels = 0;
+  bool ok = info && readHeader(png, info, source, limits, width, height, channels);
+  std::vector<png_byte> samples;
+  if (ok) {
+    samples.resize(size_t(width) * size_t(height) * size_t(channels));
+    std::vector<png_bytep> rows(static_cast<size_t>(height));
+    for (size_t y = 0; y < rows.size(); ++y) rows[y] = samples.data() + y * size_t(width) * size_t(channels);
+    ok = readRows(png, rows.data());
+  }
+  if (png) png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+  if (source.file) std::fclose(source.file);
+  if (!ok) return false;
+  const std::array<float, 256>& levels = srgbLevels();
+  out = FloatImage(width, height, channels);
+  for (size_t i = 0; i < samples.size(); ++i) out.values[i] = levels[samples[i]];
+  return true;
+}
 
 float srgbEncode(float linear) {
   return linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;

@@ -1,8 +1,10 @@
 #pragma once
-// PNG files written with libpng directly, not through the image library: the common output of a
-// one-frame render then never loads OpenImageIO (0.3-0.45 s of one core on Debian 12, see
-// io/image_library.h), which was most of a warm render's time.
+// PNG files written and read with libpng directly, not through the image library: the common
+// output of a one-frame render, and a scene's 8-bit PNG textures, then never load OpenImageIO
+// (0.3-0.45 s of one core on Debian 12, see io/image_library.h), which was most of a warm
+// render's time.
 #include <functional>
+#include <span>
 #include <string>
 
 #include "io/float_image.h"
@@ -19,5 +21,13 @@ float srgbEncode(float linear);
 // chunk. `created` runs once the file exists. Returns "" or libpng's reason.
 std::string writePng(const std::string& path, const FloatImage& image, const ImageFileSpec& spec,
                      const std::function<void()>& created);
+
+// Reads an 8-bit PNG in sRGB without alpha (grey, RGB or palette; a gAMA chunk only beside an
+// sRGB one; no ICC profile) as linear values, decoded as the image library decodes them, from the
+// file or, with `encoded`, from those bytes. False, `out` untouched, for any other file: 16 bits,
+// alpha or tRNS, another colour space, past `limits`, not a PNG or unreadable, which the image
+// library then reads (and names the reason it is refused, where it is).
+bool readPngLinear(const std::string& path, std::span<const unsigned char> encoded, const ImageReadLimits& limits,
+                   FloatImage& out);
 
 }  // namespace vkm

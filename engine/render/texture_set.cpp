@@ -6,8 +6,12 @@
 #include <cstring>
 #include <limits>
 
+// Imath's float to half (round to nearest even; F16C where the build targets it), inline in its
+// header: no table, no library to link.
+#define IMATH_HALF_NO_LOOKUP_TABLE
+#include <Imath/half.h>
+
 #include "core/error.h"
-#include "io/image_library.h"
 #include "io/image_reader.h"
 #include "shared/constants.h"
 #include "vulkan/check.h"
@@ -166,7 +170,8 @@ void TextureSet::load(const TextureKey& key, const std::vector<unsigned char>* e
   // Half-float texels into a staging buffer.
   size_t bytes = size_t(width) * height * 4 * sizeof(uint16_t);
   Buffer staging(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload, "texture staging");
-  imageLibrary().toHalf(rgba.values, static_cast<uint16_t*>(staging.mapped()));
+  auto* halves = static_cast<uint16_t*>(staging.mapped());
+  for (size_t i = 0; i < rgba.values.size(); ++i) halves[i] = imath_float_to_half(rgba.values[i]);
   staging.flush();
 
   textures_.emplace_back();

@@ -9,9 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
+#include "io/image_library.h"
 #include "io/png_file.h"
 #include "support/cli_fixture.h"
 
@@ -100,6 +103,84 @@ TEST_F(ImageLibraryTest, PngSamplesAndTextReadBackAsWritten) {
   vkm::FloatImage grey(2, 2, 1);
   EXPECT_NE(vkm::writePng((dir / "nowhere" / "x.png").string(), grey, {}, [] {}).find("cannot create the file"),
             std::string::npos);
+}
+
+// A PNG of every 8-bit level (grey, or RGB with the levels rotated in G and B), written by
+// vkmarch's libpng writer.
+std::string levelsPng(const std::filesystem::path& dir, int channels, vkm::SampleType format, bool alpha = false) {
+  const int n = channels + (alpha ? 1 : 0);
+  vkm::FloatImage image(64, 4, n);
+  for (size_t p = 0; p < image.pixels(); ++p)
+    for (size_t c = 0; c < size_t(n); ++c) image.values[p * size_t(n) + c] = float((p + 85 * c) % 256) / 255.0f;
+  vkm::ImageFileSpec spec;
+  spec.format = format;
+  spec.alphaChannel = alpha ? n - 1 : -1;
+  spec.text = {{"oiio:ColorSpace", "sRGB"}};
+  const std::string path = (dir / ("levels" + std::to_string(n) + (format == vkm::SampleType::UInt8 ? "" : "w") + ".png")).string();
+  EXPECT_EQ(vkm::writePng(path, image, spec, [] {}), "");
+  return path;
+}
+
+// 8-bit PNGs without alpha are decoded by libpng, not the image library, to the same linear
+// values: from a file and from memory (a model's embedded image), every level.
+TEST_F(ImageLibraryTest, LibpngDecodesEightBitPngsAsTheImageLibraryDoes) {
+  const vkm::ImageReadLimits limits{1024, uint64_t(1) << 24};
+  for (int channels : {1, 3}) {
+    SCOPED_TRACE(channels);
+    const std::string path = levelsPng(dir, channels, vkm::SampleType::UInt8);
+    vkm::FloatImage ours, theirs, fromMemory;
+    ASSERT_TRUE(vkm::readPngLinear(path, {}, limits, ours));
+    ASSERT_EQ(vkm::imageLibrary().readLinear(path, {}, limits, theirs), "");
+    ASSERT_EQ(ours.channels, theirs.channels);
+    ASSERT_EQ(ours.width, theirs.width);
+    ASSERT_EQ(ours.height, theirs.height);
+    // The exact sRGB curve in float; OpenImageIO's decoding takes a fast pow, within 2e-5 of it
+    // (a twentieth of the half floats the textures are stored in).
+    double worstExact = 0, worstLibrary = 0;
+    for (size_t i = 0; i < ours.values.size(); ++i) {
+      const size_t pixel = i / size_t(channels), channel = i % size_t(channels);
+      const double level = double((pixel + 85 * channel) % 256) / 255.0;  // as levelsPng wrote it
+      const double exact = level <= 0.04045 ? level / 12.92 : std::pow((level + 0.055) / 1.055, 2.4);
+      const double scale = std::max(1e-3, exact);
+      worstExact = std::max(worstExact, std::abs(double(ours.values[i]) - exact) / scale);
+      worstLibrary = std::max(worstLibrary, std::abs(double(ours.values[i]) - double(theirs.values[i])) / scale);
+    }
+    EXPECT_LE(worstExact, 1e-6) << "relative difference to the sRGB curve (a few float roundings)";
+    EXPECT_LE(worstLibrary, 2e-5) << "relative difference to OpenImageIO's decoding";
+    std::ifstream in(path, std::ios::binary);
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_TRUE(vkm::readPngLinear("embedded.png", bytes, limits, fromMemory));
+    EXPECT_EQ(fromMemory.values, ours.values);
+    bytes.resize(bytes.size() / 2);  // cut short: refused, left to the image library
+    EXPECT_FALSE(vkm::readPngLinear("embedded.png", bytes, limits, fromMemory));
+  }
+}
+
+// What libpng's reader leaves to the image library: 16 bits, alpha, files past the limits, files
+// that are not PNGs or do not exist. `out` stays as it was.
+TEST_F(ImageLibraryTest, LibpngLeavesOtherImagesToTheImageLibrary) {
+  const vkm::ImageReadLimits limits{1024, uint64_t(1) << 24};
+  vkm::FloatImage out(1, 1, 1);
+  EXPECT_FALSE(vkm::readPngLinear(levelsPng(dir, 3, vkm::SampleType::UInt16), {}, limits, out));
+  EXPECT_FALSE(vkm::readPngLinear(levelsPng(dir, 3, vkm::SampleType::UInt8, /* alpha= */ true), {}, limits, out));
+  EXPECT_FALSE(vkm::readPngLinear(levelsPng(dir, 1, vkm::SampleType::UInt8), {}, {32, uint64_t(1) << 24}, out));
+  EXPECT_FALSE(vkm::readPngLinear(levelsPng(dir, 1, vkm::SampleType::UInt8), {}, {1024, 1000}, out));
+  EXPECT_FALSE(vkm::readPngLinear(scene("not.png", "{}"), {}, limits, out));
+  EXPECT_FALSE(vkm::readPngLinear((dir / "missing.png").string(), {}, limits, out));
+  EXPECT_EQ(out.width, 1);
+  EXPECT_EQ(out.values.size(), 1u);
+}
+
+// A scene with an 8-bit PNG texture, rendered to PNG, never maps OpenImageIO.
+TEST_F(ImageLibraryTest, APngTexturedSceneRenderedToPngDoesNotLoadOpenImageIO) {
+  const std::string texture = levelsPng(dir, 3, vkm::SampleType::UInt8);
+  std::string file = scene("t.json", R"({"image": {"width": 16, "height": 8},
+    "materials": {"m": {"texture": {"type": "image", "file": ")" + texture + R"("}}},
+    "objects": [{"type": "sphere", "center": [0, 0, -3], "radius": 1, "material": "m"}],
+    "lights": [{"type": "point", "position": [2, 2, 0]}]})");
+  CliRun png = runCli("render " + file + " -o " + (dir / "t.png").string(), "LD_DEBUG=files");
+  ASSERT_EQ(png.status, 0) << tail(png.output);
+  EXPECT_FALSE(loaded(png.output, "libOpenImageIO")) << "a PNG texture loaded OpenImageIO";
 }
 
 TEST_F(ImageLibraryTest, AMissingModuleIsOneMessageNamingIt) {
