@@ -53,6 +53,7 @@ add_library(engine STATIC
   mesh/bvh_sah_build.cpp
   mesh/bvh_morton_build.cpp
   mesh/bvh_wide.cpp
+  mesh/bvh_cache.cpp
   gpu/mesh_packing.cpp
   gpu/wide_node.cpp
   render/mesh_buffers.cpp

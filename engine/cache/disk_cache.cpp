@@ -50,30 +50,34 @@ std::filesystem::path DiskCache::entryPath(std::string_view kind, std::string_vi
 
 std::optional<std::vector<std::byte>> DiskCache::load(std::string_view kind, std::string_view key) const {
   if (!enabled()) return std::nullopt;
-  std::ifstream in(entryPath(kind, key), std::ios::binary);
+  std::ifstream in(entryPath(kind, key), std::ios::binary | std::ios::ate);
   if (!in) {
     ++gMisses;
     return std::nullopt;
   }
-  std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto reject = [] {
     ++gRejected;
     return std::nullopt;
   };
-  if (file.size() < kHeaderBytes || std::memcmp(file.data(), kMagic, 8) != 0) return reject();
+  // Read in three blocks, the payload straight into its vector: entries run to tens of MB (BVHs).
+  const auto fileBytes = static_cast<uint64_t>(in.tellg());
+  char header[kHeaderBytes];
+  in.seekg(0);
+  if (fileBytes < kHeaderBytes || !in.read(header, kHeaderBytes) || std::memcmp(header, kMagic, 8) != 0) return reject();
   uint64_t keyBytes, payloadBytes, payloadPrint;
-  std::memcpy(&keyBytes, file.data() + 8, 8);
-  std::memcpy(&payloadBytes, file.data() + 16, 8);
-  std::memcpy(&payloadPrint, file.data() + 24, 8);
-  if (keyBytes != key.size() || payloadBytes > file.size() || file.size() != kHeaderBytes + keyBytes + payloadBytes)
+  std::memcpy(&keyBytes, header + 8, 8);
+  std::memcpy(&payloadBytes, header + 16, 8);
+  std::memcpy(&payloadPrint, header + 24, 8);
+  if (keyBytes != key.size() || payloadBytes > fileBytes || fileBytes != kHeaderBytes + keyBytes + payloadBytes)
     return reject();
   // The whole key, not only its fingerprint: a colliding or foreign entry is never taken.
-  if (std::memcmp(file.data() + kHeaderBytes, key.data(), key.size()) != 0) return reject();
-  const char* payload = file.data() + kHeaderBytes + keyBytes;
-  if (fingerprint(payload, payloadBytes) != payloadPrint) return reject();
-  ++gHits;
+  std::string storedKey(keyBytes, '\0');
+  if (!in.read(storedKey.data(), static_cast<std::streamsize>(keyBytes)) || storedKey != key) return reject();
   std::vector<std::byte> out(payloadBytes);
-  std::memcpy(out.data(), payload, payloadBytes);
+  if (!in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(payloadBytes)) ||
+      fingerprint(out.data(), payloadBytes) != payloadPrint)
+    return reject();
+  ++gHits;
   return out;
 }
 

@@ -203,13 +203,13 @@ void printScene(const SceneDesc& scene, const SceneBench& b, const BenchOptions&
               b.setupMs, opt.cold ? " (cold caches)" : "", setup.compileMs, setup.spirvSource.c_str(), setup.pipelineMs,
               setup.jitMs, setup.uploadMs, b.firstFrameMs, b.setupMs + b.firstFrameMs);
   if (setup.meshInstances)
-    std::printf("  meshes         %llu triangles in %llu instances (%s): BVH build %.1f ms%s, written in %.1f ms, "
+    std::printf("  meshes         %llu triangles in %llu instances (%s): BVH %s %.1f ms%s, written in %.1f ms, "
                 "%.1f MiB on the device\n",
                 static_cast<unsigned long long>(setup.meshTriangles), static_cast<unsigned long long>(setup.meshInstances),
                 (setup.meshBackend + (setup.meshBvhWidth == 4 ? "4" : "") +
                  (setup.meshFetch.empty() ? "" : ", " + setup.meshFetch) +
                  (setup.meshPackets ? ", packets" : "")).c_str(),
-                setup.bvhBuildMs,
+                setup.bvhsCached ? "from the cache in" : "build", setup.bvhBuildMs,
                 setup.accelBuildMs > 0 ? (", driver structures " + std::to_string(int(setup.accelBuildMs + 0.5)) + " ms").c_str() : "",
                 setup.meshWriteMs, double(setup.meshGpuBytes) / double(1 << 20));
 }

@@ -30,7 +30,7 @@ nlohmann::json meshStatsJson(const SetupStats& s) {
           {"bvh_width", s.meshBvhWidth},
           {"packets_skipped_cold", s.meshPacketsSkippedCold},
           {"triangles", s.meshTriangles}, {"instances", s.meshInstances}, {"bvh_nodes", s.meshNodes},
-          {"bvh_build_ms", s.bvhBuildMs}, {"accel_build_ms", s.accelBuildMs}, {"write_ms", s.meshWriteMs},
+          {"bvh_build_ms", s.bvhBuildMs}, {"bvhs_cached", s.bvhsCached}, {"accel_build_ms", s.accelBuildMs}, {"write_ms", s.meshWriteMs},
           {"gpu_bytes", s.meshGpuBytes}};
 }
 

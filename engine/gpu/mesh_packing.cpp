@@ -10,12 +10,14 @@
 #include <cstring>
 #include <string>
 
+#include "cache/disk_cache.h"
 #include "core/error.h"
 #include "core/threads.h"
 #include "core/timer.h"
 #include "gpu/affine_rows.h"
 #include "gpu/layout.h"
 #include "gpu/wide_node.h"
+#include "mesh/bvh_cache.h"
 #include "mesh/bvh_wide.h"
 #include "mesh/triangle_mesh.h"
 
@@ -147,8 +149,10 @@ MeshBvhs buildMeshBvhs(const SceneDesc& scene) {
     if (!valid) fail(ErrorKind::Input, mesh.source + ": a triangle uses a vertex the mesh does not have");
     Aabb meshBounds;
     for (const Aabb& b : boxes) meshBounds.grow(b);
-    Bvh bvh = buildBvh(boxes, {.quality = scene.quality.bvhQuality, .threads = 0});
+    bool cached = false;
+    Bvh bvh = buildBvhCached(boxes, {.quality = scene.quality.bvhQuality, .threads = 0}, processCache(), cached);
     layout.buildMs += bvh.buildMs;
+    layout.cachedBvhs += cached ? 1 : 0;
     layout.roots.push_back(static_cast<uint32_t>(layout.nodeCount));  // the root comes first
     layout.firstVertex.push_back(static_cast<uint32_t>(layout.vertexCount));
     layout.firstTriangle.push_back(static_cast<uint32_t>(layout.triangleCount));

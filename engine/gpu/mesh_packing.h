@@ -25,7 +25,8 @@ struct MeshLayout {
   bool wide = false;      // 4-wide nodes (BvhWideNode, QualityDesc::bvhWidth 4), else binary (BvhNode)
   uint32_t maxDepth = 0;  // node levels on the longest path
   uint32_t maxStack = 0;  // the most traversal-stack entries a walk can need
-  double buildMs = 0;     // every bottom-level BVH, with the wide collapse
+  double buildMs = 0;     // every bottom-level BVH, with the wide collapse (or their cache lookups)
+  uint32_t cachedBvhs = 0;  // bottom levels loaded from the disk cache (mesh/bvh_cache.h), not built
 
   size_t nodeBytes() const;      // BvhNode[] or BvhWideNode[] (the same size)
   size_t triangleBytes() const;  // MeshTriangle[], in leaf order

@@ -43,6 +43,7 @@ MeshBuffers::MeshBuffers(const Context& ctx, const SceneDesc& scene, Precision p
   stats_.instances = scene.meshInstances.size();
   stats_.nodes = layout.nodeCount;
   stats_.buildMs = layout.buildMs;
+  stats_.cachedBvhs = layout.cachedBvhs;
   stats_.depth = layout.maxDepth;
   if (layout.maxStack > VKM_BVH_STACK_SIZE || instances.depth > VKM_BVH_STACK_SIZE)
     fail(ErrorKind::Input, scene.file + ": walking a mesh BVH can need " +

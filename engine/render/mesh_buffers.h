@@ -26,7 +26,8 @@ bool useMeshTexels(MeshFetch fetch, const SceneDesc& scene, const DeviceInfo& de
 
 struct MeshStats {
   uint64_t triangles = 0, instances = 0, nodes = 0;
-  double buildMs = 0;       // bottom-level BVHs (CPU)
+  double buildMs = 0;       // bottom-level BVHs (CPU), or their lookups in the disk cache
+  uint32_t cachedBvhs = 0;  // bottom levels loaded from the disk cache
   double accelBuildMs = 0;  // driver-built acceleration structures (ray-query backend)
   double writeMs = 0;       // the arrays written into device memory (or staging, and copied)
   uint64_t gpuBytes = 0;    // device memory of the mesh buffers

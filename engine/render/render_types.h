@@ -118,7 +118,8 @@ struct SetupStats {
   std::string features;      // ShaderPlan::describe()
   // Meshes (when the scene has some).
   uint64_t meshTriangles = 0, meshInstances = 0, meshNodes = 0;
-  double bvhBuildMs = 0;      // the project's bottom-level BVHs, on the CPU
+  double bvhBuildMs = 0;      // the project's bottom-level BVHs, on the CPU (or loaded from the disk cache)
+  uint32_t bvhsCached = 0;    // bottom levels loaded from the disk cache, not built
   double accelBuildMs = 0;    // the driver's acceleration structures (ray-query backend)
   double meshWriteMs = 0;     // the mesh arrays written into device memory (staged and copied on GPUs)
   uint64_t meshGpuBytes = 0;  // device memory of the mesh data

@@ -187,6 +187,7 @@ struct Renderer::Impl {
       setup.meshInstances = m->instances;
       setup.meshNodes = m->nodes;
       setup.bvhBuildMs = m->buildMs;
+      setup.bvhsCached = m->cachedBvhs;
       setup.accelBuildMs = m->accelBuildMs;
       setup.meshWriteMs = m->writeMs;
       setup.meshGpuBytes = m->gpuBytes;
