@@ -39,8 +39,6 @@ vec3r boxNormal(Box box, vec3r p) {
   return vec3r(0, 0, s.z);
 }
 
-real intersectBoxAround(Ray ray, Box box, real tMin, real tMax) { return intersectBox(ray, box, tMin, tMax); }
-
 real boxCurvature(Box box, vec3r p, vec3r n) { return R(0.0); }
 
 // Per face, the two face coordinates mapped onto [0, 1].

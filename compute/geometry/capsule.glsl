@@ -50,11 +50,6 @@ real intersectCapsule(Ray ray, Capsule capsule, real tMin, real tMax) {
   return best < tEnd ? best + tShift : tMax;
 }
 
-// Already started near the middle (a transformed record's ray): the same.
-real intersectCapsuleAround(Ray ray, Capsule capsule, real tMin, real tMax) {
-  return intersectCapsule(ray, capsule, tMin, tMax);
-}
-
 // Away from the nearest point of the segment.
 vec3r capsuleNormal(Capsule capsule, vec3r p) {
   vec3r axis = vec3r(capsule.axisHeight.xyz);

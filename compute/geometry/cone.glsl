@@ -69,8 +69,6 @@ vec3r coneNormal(Cone cone, vec3r p) {
   return normalize(radial / rho - k * axis);
 }
 
-real intersectConeAround(Ray ray, Cone cone, real tMin, real tMax) { return intersectCone(ray, cone, tMin, tMax); }
-
 // The side: half of cos(slope) / rho at the point; the caps are flat.
 real coneCurvature(Cone cone, vec3r p, vec3r n) {
   vec3r axis = vec3r(cone.axisHeight.xyz);

@@ -67,10 +67,6 @@ vec3r cylinderNormal(Cylinder cyl, vec3r p) {
   return radial / rho;
 }
 
-real intersectCylinderAround(Ray ray, Cylinder cyl, real tMin, real tMax) {
-  return intersectCylinder(ray, cyl, tMin, tMax);
-}
-
 // The side's one curved direction: half of 1/r; the caps are flat.
 real cylinderCurvature(Cylinder cyl, vec3r p, vec3r n) {
   vec3r axis = vec3r(cyl.axisHeight.xyz);

@@ -14,8 +14,6 @@ real intersectDisk(Ray ray, Disk disk, real tMin, real tMax) {
   return dot(offset, offset) <= radius * radius ? t : tMax;
 }
 
-real intersectDiskAround(Ray ray, Disk disk, real tMin, real tMax) { return intersectDisk(ray, disk, tMin, tMax); }
-
 vec3r diskNormal(Disk disk, vec3r p) { return vec3r(disk.normal.xyz); }
 
 real diskCurvature(Disk disk, vec3r p, vec3r n) { return R(0.0); }

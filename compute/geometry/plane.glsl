@@ -11,7 +11,6 @@ real intersectPlane(Ray ray, Plane plane, real tMin, real tMax) {
 }
 
 // Planes are never transformed (placement folds every transform into the record).
-real intersectPlaneAround(Ray ray, Plane plane, real tMin, real tMax) { return intersectPlane(ray, plane, tMin, tMax); }
 
 vec3r planeNormal(Plane plane, vec3r p) { return vec3r(plane.normalOffset.xyz); }
 

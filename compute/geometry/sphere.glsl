@@ -22,15 +22,11 @@ real intersectSphereRoots(Ray ray, Sphere sphere, real tMin, real tMax, bool cul
   return nearestQuadraticRoot(a, h, c, disc, tMin, tMax);
 }
 
+// A ray whose segment starts behind its origin (tMin < 0: trace.glsl's transformed records, whose
+// rays start at their closest approach to the centre) gets no early miss: rounding along the ray
+// can put that origin just outside a sphere it passes through.
 real intersectSphere(Ray ray, Sphere sphere, real tMin, real tMax) {
-  return intersectSphereRoots(ray, sphere, tMin, tMax, /* cull= */ true);
-}
-
-// For a ray started at its closest approach to the centre (trace.glsl's transformed records),
-// whose roots may lie behind its origin: no early miss (rounding along the ray can put that origin
-// just outside a sphere it passes through).
-real intersectSphereAround(Ray ray, Sphere sphere, real tMin, real tMax) {
-  return intersectSphereRoots(ray, sphere, tMin, tMax, /* cull= */ false);
+  return intersectSphereRoots(ray, sphere, tMin, tMax, /* cull= */ tMin >= R(0.0));
 }
 
 vec3r sphereNormal(Sphere sphere, vec3r p) {

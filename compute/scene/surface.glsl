@@ -145,24 +145,28 @@ Surface surfaceAt(Ray ray, Hit hit) {
     return s;
   }
 #endif
+  // The normal (and uv) in the record's own space: through its transform where it has one. One
+  // call of each per-kind routine, not one for each path: every call is inlined, and llvmpipe
+  // runs every case of their switches.
+  vec3r p = s.position;
 #if VKM_HAS_TRANSFORMS
   uint transform = primitives[hit.primitive].transform;
-  if (transform != VKM_NO_TRANSFORM) {
+  bool moved = transform != VKM_NO_TRANSFORM;
+  uint frame = moved ? transform : 0u;  // a valid index either way: both sides may be evaluated
+  if (moved) {
     s.error *= R(4.0);
-    vec3r local = pointToObject(s.position, transform);
-    vec3r localN = localNormal(prim, local);
-    s.normal = normalize(normalToWorld(localN, transform));
-    s.geometric = s.normal;
-#if VKM_HAS_TEXTURES
-    s.uv = primitiveUV(prim, local, localN, s.uvDensity);  // textures stick to the object
-#endif
-    return s;
+    p = pointToObject(s.position, frame);
   }
+  vec3r localN = localNormal(prim, p);
+  s.normal = normalize(moved ? normalToWorld(localN, frame) : localN);
+#else
+  bool moved = false;
+  vec3r localN = localNormal(prim, p);
+  s.normal = normalize(localN);
 #endif
-  s.normal = normalize(localNormal(prim, s.position));
   s.geometric = s.normal;
 #if VKM_HAS_TEXTURES
-  s.uv = primitiveUV(prim, s.position, s.normal, s.uvDensity);
+  s.uv = primitiveUV(prim, p, moved ? localN : s.normal, s.uvDensity);  // textures stick to the object
 #endif
   return s;
 }
@@ -176,16 +180,22 @@ real surfaceCurvature(Hit hit, Surface surf) {
 #if VKM_HAS_MESH
   if (prim.x == VKM_PRIM_MESH) return surf.curvature;
 #endif
+  vec3r p = surf.position, n = surf.normal;
 #if VKM_HAS_TRANSFORMS
   uint transform = primitives[hit.primitive].transform;
-  if (transform != VKM_NO_TRANSFORM) {
-    // Lengths scale by |normalToWorld(n)| / |n| across the surface (exact for a uniform scale).
-    vec3r local = pointToObject(surf.position, transform);
-    vec3r localN = localNormal(prim, local);
-    return localCurvature(prim, local, localN) * length(normalToWorld(localN, transform)) / length(localN);
+  bool moved = transform != VKM_NO_TRANSFORM;
+  uint frame = moved ? transform : 0u;
+  if (moved) {
+    p = pointToObject(surf.position, frame);
+    n = localNormal(prim, p);
   }
+  real k = localCurvature(prim, p, n);
+  // Lengths scale by |normalToWorld(n)| / |n| across the surface (exact for a uniform scale).
+  if (moved) k = k * length(normalToWorld(n, frame)) / length(n);
+  return k;
+#else
+  return localCurvature(prim, p, n);
 #endif
-  return localCurvature(prim, surf.position, surf.normal);
 }
 #endif
 

@@ -16,17 +16,18 @@
 // object units away (a sphere scaled (1e-6, 1, 1e6)) would otherwise cost the intersection every
 // digit its distance takes; t is measured from the original origin again afterwards.
 #if VKM_HAS_TRANSFORMS
+// One call of the kind's intersection for both (every call is inlined): an untransformed record's
+// ray with t0 = 0 gives the same t as the plain call, exactly.
 #define VKM_DEFINE_HIT(ID, Kind, kind, KIND, array, ANCHOR) \
   VKM_WHEN(VKM_HAS_##KIND)(real hit##Kind(uint i, uint base, Ray ray, real tMin, real tMax) { \
+    real t0 = R(0.0); \
     if (VKM_XFORM_##KIND != 0 && primitives[base + i].transform != VKM_NO_TRANSFORM) { \
-      Ray local = toObject(ray, primitives[base + i].transform); \
-      real t0 = max(dot(vec3r(array[i].ANCHOR.xyz) - local.origin, local.direction) / \
-                    dot(local.direction, local.direction), R(0.0)); \
-      local.origin += t0 * local.direction; \
-      real t = intersect##Kind##Around(local, array[i], tMin - t0, tMax - t0); \
-      return t >= tMax - t0 ? tMax : t + t0; \
+      ray = toObject(ray, primitives[base + i].transform); \
+      t0 = max(dot(vec3r(array[i].ANCHOR.xyz) - ray.origin, ray.direction) / dot(ray.direction, ray.direction), R(0.0)); \
+      ray.origin += t0 * ray.direction; \
     } \
-    return intersect##Kind(ray, array[i], tMin, tMax); \
+    real t = intersect##Kind(ray, array[i], tMin - t0, tMax - t0); \
+    return t >= tMax - t0 ? tMax : t + t0; \
   })
 #else
 #define VKM_DEFINE_HIT(ID, Kind, kind, KIND, array, ANCHOR) \

@@ -8,9 +8,9 @@
 //   ID      its number: 0, 1, ... in table order (VKM_PRIM_KIND, PrimitiveKind::Kind)
 //   Kind    its record struct in structs.h
 //   kind    the prefix of its functions in geometry/kind.glsl, all in the record's own space:
-//             real  intersectKind(Ray ray, Kind rec, real tMin, real tMax)   tMax where none
-//             real  intersectKindAround(...)   the same for a ray started at its closest approach
-//                   to ANCHOR (a transformed record's), whose roots may lie behind its origin
+//             real  intersectKind(Ray ray, Kind rec, real tMin, real tMax)   tMax where none;
+//                   tMin < 0 for a transformed record's ray, started at its closest approach to
+//                   ANCHOR, whose roots may lie behind its origin
 //             vec3r kindNormal(Kind rec, vec3r p)                 outward, unit
 //             real  kindCurvature(Kind rec, vec3r p, vec3r n)     mean curvature (ray cones)
 //             vec2  kindUv(Kind rec, vec3 p, vec3 n, out float density)   texture coordinates
