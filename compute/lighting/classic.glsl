@@ -33,8 +33,10 @@ vec3r shadowTransmittance(Ray ray, real tMax, bool sdf, uint light, inout uint r
   for (uint crossing = 0u; crossing < 16u; ++crossing) {
     Hit hit = traceClosestOf(ray, R(0.0), tMax, sdf, light);
     if (hit.primitive == VKM_NO_HIT) return transmitted;
-#if VKM_HAS_TEXTURES
-    real kt = real(surfaceMaterial(surfaceAt(ray, hit), R(0.0), R(1.0)).diffuseShine.w);  // k_t may be textured
+#if VKM_HAS_TEXTURED_TRANSPARENCY
+    // k_t is textured: the occluder's surface and texture (a second copy of both in the shader,
+    // which only such scenes pay for in JIT time).
+    real kt = real(surfaceMaterial(surfaceAt(ray, hit), R(0.0), R(1.0)).diffuseShine.w);
 #else
     real kt = real(materials[hit.material].diffuseShine.w);
 #endif

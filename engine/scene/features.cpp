@@ -33,6 +33,8 @@ FeatureSet analyseFeatures(const SceneDesc& scene, const PlacedScene& placed) {
     f.transparency = f.transparency || (m.kt > 0);
     if (m.texture.kind != TextureKind::Image) f.textures[static_cast<size_t>(m.texture.kind)] = true;
     f.absorption = f.absorption || (m.kt > 0 && (m.absorption.x > 0 || m.absorption.y > 0 || m.absorption.z > 0));
+    f.texturedTransparency = f.texturedTransparency ||
+                             (m.kt > 0 && m.texture.kind != TextureKind::None && m.texture.target == TextureTarget::Transparency);
   }
   for (const PrimitiveDesc& p : scene.primitives)
     f.lightShapes = f.lightShapes || p.shapeOfLight != PrimitiveDesc::kNotALightShape || !p.castsShadows;
@@ -73,7 +75,7 @@ ShaderPlan uberFeatures(ShaderPlan f) {
   f.pointLights = f.directionalLights = f.spotLights = f.warnLights = true;
   f.blinn = f.emission = f.lightShapes = true;
   f.fresnel.fill(true);
-  f.reflection = f.transparency = f.absorption = true;
+  f.reflection = f.transparency = f.absorption = f.texturedTransparency = true;
   f.textures.fill(true);
   f.shadows = true;
   f.runtimeCounts = true;
@@ -122,6 +124,7 @@ std::vector<ShaderDefine> ShaderPlan::defines() const {
   d.push_back({"VKM_HAS_REFLECTION", flag(reflection)});
   d.push_back({"VKM_HAS_TRANSPARENCY", flag(transparency)});
   d.push_back({"VKM_HAS_ABSORPTION", flag(absorption)});
+  d.push_back({"VKM_HAS_TEXTURED_TRANSPARENCY", flag(transparency && texturedTransparency)});
   d.push_back({"VKM_HAS_CHECKER", flag(textures[1])});
   d.push_back({"VKM_HAS_STRIPES", flag(textures[2])});
   d.push_back({"VKM_HAS_NOISE", flag(textures[3])});

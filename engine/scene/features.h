@@ -30,6 +30,7 @@ struct FeatureSet {
   bool reflection = false;                  // some k_r > 0 (and max_depth > 0)
   bool transparency = false;                // some k_t > 0
   bool absorption = false;                  // some transparent material absorbs
+  bool texturedTransparency = false;        // some transparent material's k_t is textured (target transparency)
   std::array<bool, 4> textures{};           // procedural patterns used, indexed by TextureKind
   uint32_t imageTextures = 0;               // distinct image textures (the sampler array's size)
   bool shadows = false;                     // some light casts shadows onto some primitive

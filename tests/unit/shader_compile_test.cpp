@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "scene/features.h"
+#include "scene/placement.h"
 #include "scene/scene_loader.h"
 #include "shader/compiler.h"
 
@@ -19,7 +20,7 @@ ShaderPlan allFeatures(Precision precision) {
   f.primitiveKinds.fill(true);
   f.transformedKinds.fill(true);
   f.pointLights = f.directionalLights = f.spotLights = f.warnLights = f.shadows = true;
-  f.blinn = f.reflection = f.transparency = f.absorption = true;
+  f.blinn = f.reflection = f.transparency = f.absorption = f.texturedTransparency = true;
   f.fresnel.fill(true);
   f.textures.fill(true);
   f.imageTextures = 3;
@@ -69,6 +70,28 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
         }
   }
   EXPECT_GE(entries, 2);
+}
+
+// A shadow ray crossing a transparent occluder looks up its textured k_t (a second copy of the
+// surface and texture code) only in scenes where a transparent material's texture drives k_t: a
+// checker on the floor beside a glass ball does not (whitted.json: JIT 1.25-1.29 -> 1.08-1.11 s,
+// frames 1.38x faster).
+TEST(ShaderCompile, TexturedTransparencyOnlyWhereATextureDrivesKt) {
+  auto define = [](const std::string& materials) {
+    SceneDesc scene = parseScene(R"({"materials": {)" + materials + R"(},
+      "objects": [{"type": "sphere", "material": "glass"}, {"type": "plane", "point": [0, -1, 0], "material": "floor"}],
+      "lights": [{"type": "point", "position": [2, 2, 2]}]})", "<test>");
+    PlacedScene placed = placeScene(scene);
+    for (const ShaderDefine& d : scenePlan(scene, placed, Precision::Float).defines())
+      if (d.name == "VKM_HAS_TEXTURED_TRANSPARENCY") return d.value;
+    return std::string("absent");
+  };
+  const std::string glass = R"("glass": {"kt": 0.9, "ior": 1.5})";
+  const std::string checkerFloor = R"("floor": {"texture": {"type": "checker"}})";
+  EXPECT_EQ(define(glass + ", " + checkerFloor), "0");
+  EXPECT_EQ(define(R"("glass": {"kt": 0.9, "texture": {"type": "stripes", "target": "transparency"}}, "floor": {})"), "1");
+  // A texture driving the k_t of an opaque material changes no shadow ray.
+  EXPECT_EQ(define(R"("glass": {"texture": {"type": "stripes", "target": "transparency"}}, "floor": {})"), "0");
 }
 
 TEST(ShaderCompile, EveryModuleIsEmbedded) {
