@@ -126,7 +126,8 @@ bool readRows(png_structp png, png_bytep* rows) {
   return true;
 }
 
-// Linear values of the 256 sRGB-encoded 8-bit levels (IEC 61966-2-1), as OpenImageIO decodes them.
+// Linear values of the 256 sRGB-encoded 8-bit levels (IEC 61966-2-1): the exact curve in float
+// (OpenImageIO's decoding, a fast pow, is within 2e-5 of it).
 const std::array<float, 256>& srgbLevels() {
   static const std::array<float, 256> levels = [] {
     std::array<float, 256> l{};

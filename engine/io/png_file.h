@@ -23,10 +23,11 @@ std::string writePng(const std::string& path, const FloatImage& image, const Ima
                      const std::function<void()>& created);
 
 // Reads an 8-bit PNG in sRGB without alpha (grey, RGB or palette; a gAMA chunk only beside an
-// sRGB one; no ICC profile) as linear values, decoded as the image library decodes them, from the
-// file or, with `encoded`, from those bytes. False, `out` untouched, for any other file: 16 bits,
-// alpha or tRNS, another colour space, past `limits`, not a PNG or unreadable, which the image
-// library then reads (and names the reason it is refused, where it is).
+// sRGB one; no ICC profile) as linear values (the exact sRGB curve, which the image library's
+// decoding is within 2e-5 of), from the file or, with `encoded`, from those bytes. False, `out`
+// untouched, for any other file: 16 bits, alpha or tRNS, another colour space, past `limits`, not
+// a PNG or unreadable, which the image library then reads (and names the reason it is refused,
+// where it is).
 bool readPngLinear(const std::string& path, std::span<const unsigned char> encoded, const ImageReadLimits& limits,
                    FloatImage& out);
 
