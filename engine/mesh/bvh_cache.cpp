@@ -23,23 +23,12 @@ constexpr uint32_t kBuilderVersion = 1;
 
 static_assert(sizeof(BvhNode) == 32, "BvhNode is stored raw");
 
-// Payload: max leaf size, depth, node and primitive counts (u64 each), the nodes, the primitives.
-std::vector<std::byte> pack(const Bvh& bvh) {
-  const uint64_t header[4] = {bvh.maxLeafSize, bvh.depth, bvh.nodes.size(), bvh.primitives.size()};
-  const size_t nodeBytes = bvh.nodes.size() * sizeof(BvhNode), primBytes = bvh.primitives.size() * sizeof(uint32_t);
-  std::vector<std::byte> out(sizeof header + nodeBytes + primBytes);
-  std::memcpy(out.data(), header, sizeof header);
-  std::memcpy(out.data() + sizeof header, bvh.nodes.data(), nodeBytes);
-  std::memcpy(out.data() + sizeof header + nodeBytes, bvh.primitives.data(), primBytes);
-  return out;
-}
-
 bool unpack(std::span<const std::byte> bytes, Bvh& bvh) {
   uint64_t header[4];
   if (bytes.size() < sizeof header) return false;
   std::memcpy(header, bytes.data(), sizeof header);
   const uint64_t nodes = header[2], prims = header[3];
-  if (header[0] > kBvhMaxLeafSize || nodes > bytes.size() / sizeof(BvhNode) ||
+  if (header[0] > kBvhMaxLeafSize || nodes > bytes.size() / sizeof(BvhNode) || prims > bytes.size() / sizeof(uint32_t) ||
       bytes.size() != sizeof header + nodes * sizeof(BvhNode) + prims * sizeof(uint32_t))
     return false;
   bvh.maxLeafSize = static_cast<uint32_t>(header[0]);
@@ -54,6 +43,16 @@ bool unpack(std::span<const std::byte> bytes, Bvh& bvh) {
 }
 
 }  // namespace
+
+std::vector<std::byte> packBvh(const Bvh& bvh) {
+  const uint64_t header[4] = {bvh.maxLeafSize, bvh.depth, bvh.nodes.size(), bvh.primitives.size()};
+  const size_t nodeBytes = bvh.nodes.size() * sizeof(BvhNode), primBytes = bvh.primitives.size() * sizeof(uint32_t);
+  std::vector<std::byte> out(sizeof header + nodeBytes + primBytes);
+  std::memcpy(out.data(), header, sizeof header);
+  std::memcpy(out.data() + sizeof header, bvh.nodes.data(), nodeBytes);
+  std::memcpy(out.data() + sizeof header + nodeBytes, bvh.primitives.data(), primBytes);
+  return out;
+}
 
 std::string bvhCacheKey(std::span<const Aabb> bounds, const BvhBuildOptions& options) {
   const std::string_view boxes(reinterpret_cast<const char*>(bounds.data()), bounds.size_bytes());
@@ -129,7 +128,7 @@ Bvh buildBvhCached(std::span<const Aabb> bounds, const BvhBuildOptions& options,
     }
   }
   Bvh bvh = buildBvh(bounds, options);
-  cache.store("bvh", key, pack(bvh));
+  cache.store("bvh", key, packBvh(bvh));
   return bvh;
 }
 

@@ -7,6 +7,7 @@
 // parent's) before it is used, and rebuilt where it fails.
 #include <span>
 #include <string>
+#include <vector>
 
 #include "cache/disk_cache.h"
 #include "mesh/bvh.h"
@@ -23,6 +24,10 @@ Bvh buildBvhCached(std::span<const Aabb> bounds, const BvhBuildOptions& options,
 
 // The entry's key: the builder's version, the options, the boxes' count and fingerprint.
 std::string bvhCacheKey(std::span<const Aabb> bounds, const BvhBuildOptions& options);
+
+// The entry's payload: max leaf size, depth, node and primitive counts (u64 each), the nodes, the
+// primitives.
+std::vector<std::byte> packBvh(const Bvh& bvh);
 
 // Whether `bvh` is a whole tree over `bounds`: what a loaded entry must be before it is used.
 bool bvhFitsBounds(const Bvh& bvh, std::span<const Aabb> bounds);

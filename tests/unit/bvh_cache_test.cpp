@@ -103,15 +103,7 @@ TEST_F(BvhCacheTest, AWholeEntryOfAWrongTreeIsRebuilt) {
   for (size_t i = 0; i < wrong.size(); ++i) {
     SCOPED_TRACE(i);
     EXPECT_FALSE(bvhFitsBounds(wrong[i], boxes));
-    // Stored as a build would store it: header, nodes, primitives.
-    const uint64_t header[4] = {wrong[i].maxLeafSize, wrong[i].depth, wrong[i].nodes.size(), wrong[i].primitives.size()};
-    std::vector<std::byte> payload(sizeof header + wrong[i].nodes.size() * sizeof(BvhNode) +
-                                   wrong[i].primitives.size() * sizeof(uint32_t));
-    std::memcpy(payload.data(), header, sizeof header);
-    std::memcpy(payload.data() + sizeof header, wrong[i].nodes.data(), wrong[i].nodes.size() * sizeof(BvhNode));
-    std::memcpy(payload.data() + sizeof header + wrong[i].nodes.size() * sizeof(BvhNode), wrong[i].primitives.data(),
-                wrong[i].primitives.size() * sizeof(uint32_t));
-    cache.store("bvh", key, payload);
+    cache.store("bvh", key, packBvh(wrong[i]));  // as a build would store it
     bool loaded = true;
     Bvh rebuilt = buildBvhCached(boxes, {}, cache, loaded);
     EXPECT_FALSE(loaded);
