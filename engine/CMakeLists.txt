@@ -14,6 +14,7 @@ file(GLOB VKMARCH_KIND_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/sc
 add_library(engine STATIC
   ${VKMARCH_KIND_SOURCES}
   core/image.cpp
+  core/large_array.cpp
   core/text.cpp
   core/threads.cpp
   core/cpu_vector_width.cpp

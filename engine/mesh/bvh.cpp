@@ -16,6 +16,56 @@
 namespace vkm {
 namespace bvh_detail {
 
+// A block's nodes are its subtree in the order the serial build writes them (a node's pair, then
+// its left subtree, then its right), which is the order this walk gives them: the walk renumbers
+// the nodes outside blocks, leaves each block a run of its size and copies the blocks in parallel,
+// their child indices moved with them.
+LargeArray<BvhNode> NodeStore::take() const {
+  std::vector<UsedBlock> blocks = blocks_;
+  std::sort(blocks.begin(), blocks.end(), [](const UsedBlock& a, const UsedBlock& b) { return a.first < b.first; });
+  size_t total = next_.load();
+  for (const UsedBlock& b : blocks) total -= b.end - b.used;
+  LargeArray<BvhNode> out(total);
+  struct Copy {
+    uint32_t from, count, to;
+  };
+  std::vector<Copy> copies;
+  out[0] = nodes_[0];
+  uint32_t next = 1;
+  std::vector<uint32_t> stack{0};
+  while (!stack.empty()) {
+    uint32_t at = stack.back();
+    stack.pop_back();
+    if (out[at].leaf()) continue;
+    uint32_t old = out[at].first;
+    auto b = std::lower_bound(blocks.begin(), blocks.end(), old,
+                              [](const UsedBlock& u, uint32_t slot) { return u.first < slot; });
+    out[at].first = next;
+    if (b != blocks.end() && b->first == old) {  // the node that reserved the block: its subtree is the block
+      copies.push_back({old, b->used - old, next});
+      next += b->used - old;
+      continue;
+    }
+    out[next] = nodes_[old];
+    out[next + 1] = nodes_[old + 1];
+    stack.push_back(next + 1);
+    stack.push_back(next);
+    next += 2;
+  }
+  if (next != total)
+    fail(ErrorKind::Internal, "BVH build: the packed tree has " + std::to_string(next) + " of " +
+                                  std::to_string(total) + " nodes");
+  tbb::parallel_for(size_t(0), copies.size(), [&](size_t c) {
+    const Copy& copy = copies[c];
+    for (uint32_t k = 0; k < copy.count; ++k) {
+      BvhNode n = nodes_[copy.from + k];
+      if (!n.leaf()) n.first = n.first - copy.from + copy.to;
+      out[copy.to + k] = n;
+    }
+  });
+  return out;
+}
+
 RangeBounds makeRefs(std::span<const Aabb> bounds, bool parallel, PrimRefs& refs) {
   refs.resize(bounds.size());
   auto fill = [&](const tbb::blocked_range<size_t>& r, RangeBounds acc) {
@@ -38,15 +88,14 @@ namespace {
 
 struct Settings {
   bool morton;  // Morton order (LBVH) rather than binned SAH
-  uint32_t bins;
-  uint32_t maxLeaf;
+  bvh_detail::SahOptions sah;  // the Morton build uses only its maxLeaf
 };
 
 Settings settingsFor(BvhQuality q) {
   switch (q) {
-    case BvhQuality::Fast: return {true, 0, 8};
-    case BvhQuality::High: return {false, 32, 4};
-    default: return {false, 16, 8};
+    case BvhQuality::Fast: return {true, {0, 0, 8}};
+    case BvhQuality::High: return {false, {32, 2, 4}};
+    default: return {false, {16, 20, 8}};
   }
 }
 
@@ -55,15 +104,15 @@ Bvh build(std::span<const Aabb> bounds, const Settings& settings, bool parallel)
   PrimRefs refs;
   RangeBounds all = makeRefs(bounds, parallel, refs);
   Bvh bvh;
-  if (settings.morton) buildMorton(refs, all, settings.maxLeaf, parallel, bvh);
-  else buildSah(refs, all, settings.bins, settings.maxLeaf, parallel, bvh);
+  if (settings.morton) buildMorton(refs, all, settings.sah.maxLeaf, parallel, bvh);
+  else buildSah(refs, all, settings.sah, parallel, bvh);
   bvh.primitives.resize(refs.size());
   auto ids = [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i < r.end(); ++i) bvh.primitives[i] = refs[i].id();
   };
   if (parallel) tbb::parallel_for(tbb::blocked_range<size_t>(0, refs.size(), 65536), ids);
   else ids(tbb::blocked_range<size_t>(0, refs.size()));
-  bvh.maxLeafSize = settings.maxLeaf;
+  bvh.maxLeafSize = settings.sah.maxLeaf;
   return bvh;
 }
 
@@ -74,7 +123,7 @@ Bvh buildBvh(std::span<const Aabb> bounds, const BvhBuildOptions& options) {
   Stopwatch watch;
   uint32_t threads = options.threads ? options.threads : threadCount();
   Settings settings = settingsFor(options.quality);
-  if (options.maxLeafSize) settings.maxLeaf = std::min(options.maxLeafSize, kBvhMaxLeafSize);
+  if (options.maxLeafSize) settings.sah.maxLeaf = std::min(options.maxLeafSize, kBvhMaxLeafSize);
   Bvh bvh;
   // No more than the machine runs at once (TBB warns on a bigger arena and ignores the rest).
   threads = std::min<uint32_t>(threads, static_cast<uint32_t>(tbb::info::default_concurrency()));

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/large_array.h"
+
 namespace vkm {
 
 struct Aabb {
@@ -47,7 +49,7 @@ struct BvhNode {
 };
 
 struct Bvh {
-  std::vector<BvhNode> nodes;        // nodes[0] is the root
+  LargeArray<BvhNode> nodes;         // nodes[0] is the root
   std::vector<uint32_t> primitives;  // primitive ids in leaf order
   uint32_t maxLeafSize = 0;
   uint32_t depth = 0;

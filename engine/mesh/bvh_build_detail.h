@@ -8,6 +8,7 @@
 #include <atomic>
 #include <bit>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <cstdint>
 #include <limits>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/large_array.h"
 #include "mesh/bvh.h"
 
 namespace vkm::bvh_detail {
@@ -56,22 +58,9 @@ struct PrimRef {
 };
 static_assert(sizeof(PrimRef) == 32);
 
-// Vectors whose resize leaves trivial elements uninitialised: the builders write every reference
-// before reading it, so clearing 32 MB for a million (and faulting its pages in on one thread)
-// would be wasted.
-template <typename T>
-struct UninitialisedAllocator : std::allocator<T> {
-  template <typename U>
-  struct rebind {
-    using other = UninitialisedAllocator<U>;
-  };
-  template <typename U, typename... Args>
-  void construct(U* p, Args&&... args) {
-    if constexpr (sizeof...(Args) == 0) ::new (static_cast<void*>(p)) U;
-    else ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-using PrimRefs = std::vector<PrimRef, UninitialisedAllocator<PrimRef>>;
+// References written whole before they are read: no clearing of 32 MB for a million (and no
+// faulting its pages in on one thread), huge pages where the system has them.
+using PrimRefs = LargeArray<PrimRef>;
 
 // A range's box and its centroids' box (centroids doubled, as PrimRef gives them).
 struct RangeBounds {
@@ -92,7 +81,8 @@ struct RangeBounds {
 // Children come in pairs. A subtree one thread builds alone takes a block of its own first
 // (room for the most it can need: two slots a primitive), so threads never contend for the
 // shared counter nor write into each other's cache lines; take() packs the tree without the
-// blocks' unused slots.
+// blocks' unused slots. The store stays on ordinary pages (not a LargeArray): its blocks use about
+// a quarter of their slots, and huge pages would clear all of them (64 MB for a million primitives).
 class NodeStore {
  public:
   // A subtree's slots: the next free one and the end.
@@ -120,30 +110,24 @@ class NodeStore {
     block->next += 2;
     return first;
   }
-  // The tree from the root (slot 0) with its pairs renumbered densely, depth first.
-  std::vector<BvhNode> take() const {
-    std::vector<BvhNode> out;
-    out.reserve(next_.load());
-    out.push_back(nodes_[0]);
-    std::vector<uint32_t> stack{0};
-    while (!stack.empty()) {
-      uint32_t at = stack.back();
-      stack.pop_back();
-      if (out[at].leaf()) continue;
-      uint32_t old = out[at].first, pair = static_cast<uint32_t>(out.size());
-      out.push_back(nodes_[old]);
-      out.push_back(nodes_[old + 1]);
-      out[at].first = pair;
-      stack.push_back(pair + 1);
-      stack.push_back(pair);
-    }
-    return out;
+  // Called by the node that reserved `block` (at slot `first`) once its subtree is built.
+  void finished(uint32_t first, const Block& block) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    blocks_.push_back({first, block.next, block.end});
   }
+  // The tree from the root (slot 0) with its pairs renumbered densely, depth first: the serial
+  // build's layout, whatever the threads did (mesh/bvh.cpp).
+  LargeArray<BvhNode> take() const;
 
  private:
   size_t capacity_;
   BvhNode* nodes_;
   std::atomic<uint32_t> next_{1};
+  struct UsedBlock {
+    uint32_t first, used, end;  // [first, used) holds the subtree's nodes, [used, end) is unused
+  };
+  std::mutex mutex_;
+  std::vector<UsedBlock> blocks_;
 };
 
 // Makes `node` (over `count` primitives) interior: takes its pair of children (from the subtree's
@@ -158,6 +142,7 @@ void buildChildren(NodeStore& nodes, BvhNode& node, uint32_t count, bool paralle
     own = nodes.reserve(count);
     block = &own;
   }
+  const uint32_t reserved = block == &own ? own.next : 0;
   uint32_t left = nodes.allocatePair(block);
   node.first = left;
   node.count = 0;
@@ -169,6 +154,7 @@ void buildChildren(NodeStore& nodes, BvhNode& node, uint32_t count, bool paralle
     leftTask();
     rightTask();
   }
+  if (block == &own) nodes.finished(reserved, own);
 }
 
 // The primitives' references (in input order) and their bounds, filled in parallel chunks when
@@ -177,8 +163,12 @@ RangeBounds makeRefs(std::span<const Aabb> bounds, bool parallel, PrimRefs& refs
 
 // Builds over `refs` (sorted in place) into `bvh` (nodes, primitives, depth) by binned SAH, or by
 // Morton order (LBVH): split where the centroids' Morton codes first differ.
-void buildSah(PrimRefs& refs, const RangeBounds& bounds, uint32_t bins, uint32_t maxLeaf, bool parallel,
-              Bvh& bvh);
+struct SahOptions {
+  uint32_t bins;              // a big node's, on each axis (at most 32)
+  uint32_t primitivesPerBin;  // a smaller node's: 4 and one a this many primitives
+  uint32_t maxLeaf;
+};
+void buildSah(PrimRefs& refs, const RangeBounds& bounds, const SahOptions& options, bool parallel, Bvh& bvh);
 void buildMorton(PrimRefs& refs, const RangeBounds& bounds, uint32_t maxLeaf, bool parallel, Bvh& bvh);
 
 }  // namespace vkm::bvh_detail

@@ -64,8 +64,9 @@ struct BinSet {
 
 class SahBuilder {
  public:
-  SahBuilder(PrimRefs& refs, uint32_t bins, uint32_t maxLeaf, bool parallel)
-      : bins_(bins), maxLeaf_(maxLeaf), parallel_(parallel), refs_(refs.data()), refCount_(refs.size()),
+  SahBuilder(PrimRefs& refs, const SahOptions& options, bool parallel)
+      : bins_(std::min(options.bins, kMaxBins)), primitivesPerBin_(std::max(options.primitivesPerBin, 1u)),
+        maxLeaf_(options.maxLeaf), parallel_(parallel), refs_(refs.data()), refCount_(refs.size()),
         nodes_(refs.size(), kParallelSubtree) {}
 
   void build(const RangeBounds& bounds, Bvh& bvh) {
@@ -147,22 +148,32 @@ class SahBuilder {
   // the pass gathers their centroids' boxes).
   uint32_t partition(uint32_t begin, uint32_t end, const BinMapping& map, const Split& split, RangeBounds& left,
                      RangeBounds& right) {
-    auto isLeft = [&](const PrimRef& p) { return uint32_t(map.bins(p)[split.axis]) < split.bin; };
+    // Only the split's axis: the same arithmetic as map.bins() on that lane, so the same bin.
+    const int axis = split.axis;
+    const float lo = map.lo[axis], scale = map.scale[axis], last = map.last[axis];
+    auto isLeft = [&, axis, lo, scale, last](const PrimRef& p) {
+      float c = p.lo[axis] + p.hi[axis];  // lanes 0-2 of centroid2()
+      return uint32_t(std::min(std::max((c - lo) * scale, 0.0f), last)) < split.bin;
+    };
+    // The centroids' boxes in locals, which stay in registers (through `left` and `right` each
+    // update was a load and a store).
+    Box4 leftCentroids = Box4::empty(), rightCentroids = Box4::empty();
     auto grow = [](Box4& centroids, const PrimRef& p) {
       f4 c = p.centroid2();
       centroids.grow(c, c);
     };
-    left.box = split.leftBox;
-    right.box = split.rightBox;
     uint32_t i = begin, j = end;
     for (;;) {
-      while (i < j && isLeft(refs_[i])) grow(left.centroids, refs_[i++]);
-      while (i < j && !isLeft(refs_[j - 1])) grow(right.centroids, refs_[--j]);
-      if (i >= j) return i;
+      while (i < j && isLeft(refs_[i])) grow(leftCentroids, refs_[i++]);
+      while (i < j && !isLeft(refs_[j - 1])) grow(rightCentroids, refs_[--j]);
+      if (i >= j) break;
       std::swap(refs_[i], refs_[j - 1]);
-      grow(left.centroids, refs_[i++]);
-      grow(right.centroids, refs_[--j]);
+      grow(leftCentroids, refs_[i++]);
+      grow(rightCentroids, refs_[--j]);
     }
+    left = {split.leftBox, leftCentroids};
+    right = {split.rightBox, rightCentroids};
+    return i;
   }
 
   // Builds node `index` over refs_[begin, end), whose bounds are `bounds`; returns the
@@ -182,9 +193,12 @@ class SahBuilder {
     // bench_mesh.json's tree unchanged, 63.3).
     if (count <= std::min(2u, maxLeaf_)) return makeLeaf();
 
-    // A node of few primitives bins them into as many bins as it has (at least 4): more would
-    // stay empty, and clearing and sweeping them was most of the build.
-    BinMapping map(bounds.centroids, std::clamp(count / 2, 4u, bins_));
+    // Bins by the node's size: 4 and one a primitivesPerBin primitives, at most the quality's. A
+    // small node's extra bins stay mostly empty, and clearing and sweeping them was most of its
+    // cost. Balanced takes Embree's binner's rule, 4 + count / 20: it built the 1M-triangle knot
+    // 9 % faster than count / 2 bins (at least 4) did, for an SAH cost 0.5 % higher (63.7 against
+    // 63.4). High keeps more, 4 + count / 2.
+    BinMapping map(bounds.centroids, std::min(bins_, 4u + count / primitivesPerBin_));
     Split split = bestSplit(begin, end, map);
     float area = node.bounds.area();
     float splitCost = kTraversalCost + (area > 0 ? split.cost / area : float(count));
@@ -211,7 +225,7 @@ class SahBuilder {
     return std::max(leftDepth, rightDepth);
   }
 
-  uint32_t bins_, maxLeaf_;
+  uint32_t bins_, primitivesPerBin_, maxLeaf_;
   bool parallel_;
   PrimRef* refs_;  // a plain pointer: through the vector, every access reloaded its data pointer
   size_t refCount_;
@@ -220,9 +234,8 @@ class SahBuilder {
 
 }  // namespace
 
-void buildSah(PrimRefs& refs, const RangeBounds& bounds, uint32_t bins, uint32_t maxLeaf, bool parallel,
-              Bvh& bvh) {
-  SahBuilder(refs, std::min(bins, kMaxBins), maxLeaf, parallel).build(bounds, bvh);
+void buildSah(PrimRefs& refs, const RangeBounds& bounds, const SahOptions& options, bool parallel, Bvh& bvh) {
+  SahBuilder(refs, options, parallel).build(bounds, bvh);
 }
 
 }  // namespace vkm::bvh_detail

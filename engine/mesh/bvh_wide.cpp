@@ -43,12 +43,24 @@ struct Work {
   uint32_t wide, binary, depth, stack;  // stack: entries held when the walk enters this node
 };
 
+// The primitives under binary node `node`. The builders partition their references in place, so
+// a subtree's leaves hold one run of Bvh::primitives: from its leftmost leaf's first to its
+// rightmost leaf's end. Only the parallel cut goes by it (a tree in another order collapses to
+// the same nodes, in less even parts); the walks stop where a child would not come after its
+// parent.
+uint32_t primitivesUnder(const Bvh& binary, uint32_t node) {
+  uint32_t lo = node, hi = node;
+  while (!binary.nodes[lo].leaf() && binary.nodes[lo].first > lo) lo = binary.nodes[lo].first;
+  while (!binary.nodes[hi].leaf() && binary.nodes[hi].first > hi) hi = binary.nodes[hi].first + 1;
+  uint32_t begin = binary.nodes[lo].first, end = binary.nodes[hi].first + binary.nodes[hi].count;
+  return end > begin ? end - begin : 0;
+}
+
 // Collapses the subtree under binary node `root` into `out` (its root at out.nodes[0]), entered
-// at `depth` with `stack` entries held. A child whose subtree holds fewer than `cut` primitives
-// (by `prims`, when given) is not collapsed but left to `frontier`: its slot is reserved and
-// filled by the caller.
-void collapseFrom(const Bvh& binary, Work root, WideBvh& out, const std::vector<uint32_t>* prims = nullptr,
-                  uint32_t cut = 0, std::vector<Work>* frontier = nullptr) {
+// at `depth` with `stack` entries held. With a `frontier`, a child whose subtree holds fewer than
+// `cut` primitives is not collapsed but left to the frontier: its slot is reserved and filled by
+// the caller.
+void collapseFrom(const Bvh& binary, Work root, WideBvh& out, uint32_t cut = 0, std::vector<Work>* frontier = nullptr) {
   std::vector<Work> work{{0, root.binary, root.depth, root.stack}};
   out.nodes.emplace_back();
   while (!work.empty()) {
@@ -69,27 +81,11 @@ void collapseFrom(const Bvh& binary, Work root, WideBvh& out, const std::vector<
       node.wide[c] = static_cast<uint32_t>(out.nodes.size());
       out.nodes.emplace_back();
       Work child{node.wide[c], node.binary[c], at.depth + 1, at.stack + pushed};
-      if (prims && (*prims)[child.binary] < cut) frontier->push_back(child);
+      if (frontier && primitivesUnder(binary, child.binary) < cut) frontier->push_back(child);
       else work.push_back(child);
     }
     out.nodes[at.wide] = node;
   }
-}
-
-// Primitives under each binary node, children before parents; empty when some child comes
-// before its parent (then the collapse is serial).
-std::vector<uint32_t> subtreePrimitives(const Bvh& binary) {
-  std::vector<uint32_t> prims(binary.nodes.size());
-  for (size_t i = binary.nodes.size(); i-- > 0;) {
-    const BvhNode& n = binary.nodes[i];
-    if (n.leaf()) {
-      prims[i] = n.count;
-    } else {
-      if (n.first <= i) return {};
-      prims[i] = prims[n.first] + prims[n.first + 1];
-    }
-  }
-  return prims;
 }
 
 }  // namespace
@@ -101,14 +97,13 @@ WideBvh collapseToWide(const Bvh& binary) {
   if (binary.nodes.empty()) fail(ErrorKind::Internal, "collapseToWide: an empty BVH");
   WideBvh out;
   constexpr uint32_t kSerialBelow = 65536;
-  std::vector<uint32_t> prims =
-      binary.primitives.size() < kSerialBelow ? std::vector<uint32_t>{} : subtreePrimitives(binary);
-  if (prims.empty()) {
+  uint32_t all = primitivesUnder(binary, 0);
+  if (all < kSerialBelow) {
     collapseFrom(binary, {0, 0, 1, 0}, out);
     return out;
   }
   std::vector<Work> frontier;
-  collapseFrom(binary, {0, 0, 1, 0}, out, &prims, std::max<uint32_t>(prims[0] / 256, 4096), &frontier);
+  collapseFrom(binary, {0, 0, 1, 0}, out, std::max<uint32_t>(all / 256, 4096), &frontier);
   std::vector<WideBvh> parts(frontier.size());
   inHostThreads([&] {
     tbb::parallel_for(size_t(0), frontier.size(), [&](size_t i) { collapseFrom(binary, frontier[i], parts[i]); });

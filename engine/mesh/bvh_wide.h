@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/large_array.h"
 #include "mesh/bvh.h"
 
 namespace vkm {
@@ -22,7 +23,7 @@ struct WideBvhNode {
 };
 
 struct WideBvh {
-  std::vector<WideBvhNode> nodes;  // nodes[0] is the root; siblings' nodes are adjacent
+  LargeArray<WideBvhNode> nodes;  // nodes[0] is the root; siblings' nodes are adjacent
   uint32_t depth = 0;              // wide levels on the longest path
   // The most entries a traversal's stack can hold: a visit pushes every hit interior child but
   // the one it enters, so along a path the pushes add up (bounded against VKM_BVH_STACK_SIZE).
