@@ -18,7 +18,7 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 add_executable(gpu_tests unit/intersection_test.cpp image/known_answer_test.cpp image/golden_test.cpp
   image/full_model_test.cpp image/image_texture_test.cpp robustness/extremes_test.cpp unit/sdf_test.cpp
   unit/mesh_test.cpp image/accuracy_test.cpp image/output_buffers_test.cpp
-  image/emission_test.cpp robustness/precision_suite_test.cpp)
+  image/emission_test.cpp robustness/precision_suite_test.cpp unit/device_memory_test.cpp)
 target_link_libraries(gpu_tests PRIVATE vkmarch_test_support GTest::gtest_main PkgConfig::OIIO vkmarch_warnings)
 # Its reference roots are long double on purpose: clang's -Wdouble-promotion flags every use.
 set_source_files_properties(unit/intersection_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-double-promotion)

@@ -152,6 +152,13 @@ DeviceInfo describe(VkInstance instance, VkPhysicalDevice device, uint32_t index
   info.maxStorageBufferRange = props.properties.limits.maxStorageBufferRange;
   info.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
   info.timestamps = queueHasTimestamps(instance, device, props.properties.limits);
+  if (info.isCpu() && hasDeviceExtension(device, VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME)) {
+    VkPhysicalDeviceExternalMemoryHostPropertiesEXT host{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_EXTERNAL_MEMORY_HOST_PROPERTIES_EXT};
+    VkPhysicalDeviceProperties2 hostProps{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    hostProps.pNext = &host;
+    vkGetPhysicalDeviceProperties2(device, &hostProps);
+    info.hostPointerAlignment = host.minImportedHostPointerAlignment;
+  }
   return info;
 }
 
@@ -362,6 +369,7 @@ void Context::createDevice() {
                           VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME})
       deviceExtensions_.push_back(e);
   }
+  if (info_.hostPointerAlignment) deviceExtensions_.push_back(VK_EXT_EXTERNAL_MEMORY_HOST_EXTENSION_NAME);
   VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   if (info_.apiVersion >= VK_API_VERSION_1_2) info.pNext = &features12;
   info.queueCreateInfoCount = 1;
@@ -371,6 +379,11 @@ void Context::createDevice() {
   info.ppEnabledExtensionNames = deviceExtensions_.data();
   VKM_CHECK(vkCreateDevice(physical_, &info, nullptr, &device_));
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
+  if (info_.hostPointerAlignment) {
+    hostPointerProperties_ = reinterpret_cast<PFN_vkGetMemoryHostPointerPropertiesEXT>(
+        vkGetDeviceProcAddr(device_, "vkGetMemoryHostPointerPropertiesEXT"));
+    if (!hostPointerProperties_) info_.hostPointerAlignment = 0;
+  }
 
   VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -395,6 +408,12 @@ uint32_t Context::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags requir
   }
   if (fallback < 0) fail(ErrorKind::Device, "the device has no memory type with the properties a buffer needs");
   return static_cast<uint32_t>(fallback);
+}
+
+uint32_t Context::hostPointerMemoryTypes(void* pointer) const {
+  VkMemoryHostPointerPropertiesEXT props{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
+  VKM_CHECK(hostPointerProperties_(device_, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT, pointer, &props));
+  return props.memoryTypeBits;
 }
 
 void Context::setName(uint64_t handle, VkObjectType type, const std::string& name) const {

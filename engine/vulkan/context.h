@@ -59,6 +59,9 @@ struct DeviceInfo {
   uint64_t maxStorageBufferRange = 0;
   uint64_t maxMemoryAllocationSize = 0;  // one buffer's memory (VkPhysicalDeviceMaintenance3Properties)
   uint32_t maxTexelBufferElements = 0;
+  // VK_EXT_external_memory_host on a CPU device: big buffers live in memory vkmarch allocates
+  // (vulkan/resources.cpp). 0: not used.
+  uint64_t hostPointerAlignment = 0;
 
   bool isCpu() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
   std::string typeName() const;
@@ -87,6 +90,8 @@ class Context {
   const DeviceInfo& info() const { return info_; }
 
   uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred) const;
+  // The memory types host memory at `pointer` can be imported as (info().hostPointerAlignment).
+  uint32_t hostPointerMemoryTypes(void* pointer) const;
 
   // Gives a Vulkan object a name that validation messages and debuggers show.
   void setName(uint64_t handle, VkObjectType type, const std::string& name) const;
@@ -122,6 +127,7 @@ class Context {
   VkCommandPool commandPool_ = VK_NULL_HANDLE;
   VkPipelineCache pipelineCache_ = VK_NULL_HANDLE;
   PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;
+  PFN_vkGetMemoryHostPointerPropertiesEXT hostPointerProperties_ = nullptr;
 };
 
 }  // namespace vkm

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "core/large_array.h"
 #include "vulkan/check.h"
 #include "vulkan/context.h"
 
@@ -9,12 +10,14 @@ namespace vkm {
 namespace {
 
 VkDeviceMemory allocate(const Context& ctx, VkMemoryRequirements req, VkMemoryPropertyFlags required,
-                        VkMemoryPropertyFlags preferred, uint32_t* typeIndex, bool deviceAddress = false) {
+                        VkMemoryPropertyFlags preferred, uint32_t* typeIndex, bool deviceAddress = false,
+                        const VkImportMemoryHostPointerInfoEXT* import = nullptr) {
   *typeIndex = ctx.findMemoryType(req.memoryTypeBits, required, preferred);
   VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   VkMemoryAllocateFlagsInfo flags{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO};
   flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
-  if (deviceAddress) info.pNext = &flags;
+  flags.pNext = import;
+  info.pNext = deviceAddress ? static_cast<const void*>(&flags) : import;
   info.allocationSize = req.size;
   info.memoryTypeIndex = *typeIndex;
   VkDeviceMemory memory = VK_NULL_HANDLE;
@@ -22,12 +25,22 @@ VkDeviceMemory allocate(const Context& ctx, VkMemoryRequirements req, VkMemoryPr
   return memory;
 }
 
+// A CPU device's buffers of this size or more live in memory vkmarch allocates and imports
+// (VK_EXT_external_memory_host): on transparent huge pages, which fault in at a fifth of the cost
+// of lavapipe's own memory (a shared memory file, whose pages are 4 KB).
+constexpr VkDeviceSize kHostMemoryMinBytes = VkDeviceSize(4) << 20;
+
 }  // namespace
 
 Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use,
                const std::string& name)
     : ctx_(&ctx), size_(size) {
+  const uint64_t hostAlignment = ctx.info().hostPointerAlignment;
+  const bool hostMemory = hostAlignment && size >= kHostMemoryMinBytes;
+  VkExternalMemoryBufferCreateInfo external{VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO};
+  external.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  info.pNext = hostMemory ? &external : nullptr;
   info.size = size;
   info.usage = usage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
@@ -52,7 +65,15 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
   uint32_t typeIndex = 0;
   try {
     bool addressable = usage & VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
-    memory_ = allocate(ctx, req, required, preferred, &typeIndex, addressable);
+    VkImportMemoryHostPointerInfoEXT import{VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT};
+    if (hostMemory) {
+      req.size = (req.size + hostAlignment - 1) / hostAlignment * hostAlignment;
+      host_ = allocateLargeArray(req.size);  // 2 MB aligned
+      req.memoryTypeBits &= ctx.hostPointerMemoryTypes(host_);
+      import.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+      import.pHostPointer = host_;
+    }
+    memory_ = allocate(ctx, req, required, preferred, &typeIndex, addressable, hostMemory ? &import : nullptr);
     VKM_CHECK(vkBindBufferMemory(ctx.device(), buffer_, memory_, 0));
     if (addressable) {
       VkBufferDeviceAddressInfo addressInfo{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
@@ -79,6 +100,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     address_ = std::exchange(o.address_, 0);
     size_ = std::exchange(o.size_, 0);
     mapped_ = std::exchange(o.mapped_, nullptr);
+    host_ = std::exchange(o.host_, nullptr);
     coherent_ = std::exchange(o.coherent_, false);
   }
   return *this;
@@ -110,9 +132,11 @@ void Buffer::reset() {
   if (!ctx_) return;
   if (buffer_) vkDestroyBuffer(ctx_->device(), buffer_, nullptr);
   if (memory_) vkFreeMemory(ctx_->device(), memory_, nullptr);
+  if (host_) freeLargeArray(host_);  // after the memory imported from it
   buffer_ = VK_NULL_HANDLE;
   memory_ = VK_NULL_HANDLE;
   mapped_ = nullptr;
+  host_ = nullptr;
   ctx_ = nullptr;
 }
 

@@ -48,6 +48,7 @@ class Buffer {
   VkDeviceMemory memory_ = VK_NULL_HANDLE;
   VkDeviceSize size_ = 0;
   void* mapped_ = nullptr;
+  void* host_ = nullptr;  // the host memory memory_ was imported from (CPU devices), else null
   VkDeviceAddress address_ = 0;
   bool coherent_ = false;
 };
