@@ -1,6 +1,7 @@
 #include "accuracy/trade.h"
 
 #include <algorithm>
+#include <span>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -37,7 +38,7 @@ std::vector<std::byte> packImage(const RenderedImage& image) {
   return bytes;
 }
 
-std::optional<RenderedImage> unpackImage(const std::vector<std::byte>& bytes, uint32_t w, uint32_t h) {
+std::optional<RenderedImage> unpackImage(std::span<const std::byte> bytes, uint32_t w, uint32_t h) {
   uint32_t size[2];
   if (bytes.size() < 8) return std::nullopt;
   std::memcpy(size, bytes.data(), 8);

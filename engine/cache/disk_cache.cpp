@@ -48,7 +48,7 @@ std::filesystem::path DiskCache::entryPath(std::string_view kind, std::string_vi
   return folder_ / safeKind(kind) / (fingerprintHex(key) + ".bin");
 }
 
-std::optional<std::vector<std::byte>> DiskCache::load(std::string_view kind, std::string_view key) const {
+std::optional<LargeArray<std::byte>> DiskCache::load(std::string_view kind, std::string_view key) const {
   if (!enabled()) return std::nullopt;
   std::ifstream in(entryPath(kind, key), std::ios::binary | std::ios::ate);
   if (!in) {
@@ -73,7 +73,7 @@ std::optional<std::vector<std::byte>> DiskCache::load(std::string_view kind, std
   // The whole key, not only its fingerprint: a colliding or foreign entry is never taken.
   std::string storedKey(keyBytes, '\0');
   if (!in.read(storedKey.data(), static_cast<std::streamsize>(keyBytes)) || storedKey != key) return reject();
-  std::vector<std::byte> out(payloadBytes);
+  LargeArray<std::byte> out(payloadBytes);
   if (!in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(payloadBytes)) ||
       fingerprint(out.data(), payloadBytes) != payloadPrint)
     return reject();

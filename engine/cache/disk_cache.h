@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/large_array.h"
+
 namespace vkm {
 
 struct DiskCacheCounters {
@@ -27,8 +29,9 @@ class DiskCache {
   bool enabled() const { return !folder_.empty(); }
   const std::filesystem::path& folder() const { return folder_; }
 
-  // The payload stored under (kind, key), or nothing when absent or not trustworthy.
-  std::optional<std::vector<std::byte>> load(std::string_view kind, std::string_view key) const;
+  // The payload stored under (kind, key), or nothing when absent or not trustworthy. A
+  // LargeArray: read straight into unzeroed memory (a BVH entry is tens of MB).
+  std::optional<LargeArray<std::byte>> load(std::string_view kind, std::string_view key) const;
   // Best effort: a cache that cannot be written is not an error (the render goes on).
   void store(std::string_view kind, std::string_view key, std::span<const std::byte> payload) const;
   // Where (kind, key) lives (tests corrupt it on purpose).

@@ -208,11 +208,13 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
   const size_t pixels = size_t(image.width) * image.height;
   if (format.alpha && image.aovs.alpha.size() != pixels) fail(ErrorKind::Internal, path + ": alpha: no coverage to write");
   const int colour = format.alpha ? 4 : 3;
-  std::vector<float> rgba = exposedColour(image, format);
-  if (ext == ".pfm") return writePfm(path, image.width, image.height, 3, rgba.data());
+  FloatImage encoded;  // no values of its own: they are the exposed colour, not a cleared copy
+  encoded.width = int(image.width);
+  encoded.height = int(image.height);
+  encoded.channels = colour;
+  encoded.values = exposedColour(image, format);
+  if (ext == ".pfm") return writePfm(path, image.width, image.height, 3, encoded.values.data());
 
-  FloatImage encoded(int(image.width), int(image.height), colour);
-  encoded.values = std::move(rgba);
   if (encoding == ImageEncoding::Srgb8 && ext == ".png") {
     unassociatedSrgb(encoded, format.alpha);
   } else if (encoding == ImageEncoding::Srgb8) {
@@ -221,6 +223,7 @@ void writeImage(const std::string& path, const RenderedImage& image, const Image
   }
   const ImageFileSpec fileSpec = imageFileSpec(metadata, format, layers, encoding, ext);
   const size_t channels = fileSpec.channelNames.size();
+  if (channels == size_t(colour)) return writeThroughLibrary(path, encoded, fileSpec);  // no layers
   FloatImage all(int(image.width), int(image.height), int(channels));
   for (size_t p = 0; p < pixels; ++p)
     std::copy_n(encoded.values.data() + p * size_t(colour), colour, all.values.data() + p * channels);

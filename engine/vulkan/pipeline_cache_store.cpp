@@ -23,7 +23,7 @@ std::string pipelineCacheKey(const VkPhysicalDeviceProperties& props) {
   return key + "\n" + props.deviceName;
 }
 
-bool pipelineCacheDataFits(const std::vector<std::byte>& data, const VkPhysicalDeviceProperties& props) {
+bool pipelineCacheDataFits(std::span<const std::byte> data, const VkPhysicalDeviceProperties& props) {
   VkPipelineCacheHeaderVersionOne header;
   if (data.size() < sizeof header) return false;
   std::memcpy(&header, data.data(), sizeof header);
@@ -34,7 +34,7 @@ bool pipelineCacheDataFits(const std::vector<std::byte>& data, const VkPhysicalD
 }
 
 VkPipelineCache createPersistentPipelineCache(VkDevice device, const VkPhysicalDeviceProperties& props) {
-  std::vector<std::byte> data;
+  LargeArray<std::byte> data;
   if (auto stored = processCache().load("pipelines", pipelineCacheKey(props)); stored && pipelineCacheDataFits(*stored, props))
     data = std::move(*stored);
   VkPipelineCacheCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};

@@ -5,6 +5,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,7 @@ namespace vkm {
 std::string pipelineCacheKey(const VkPhysicalDeviceProperties& props);
 
 // Whether `data` starts with a VkPipelineCacheHeaderVersionOne for exactly this device and driver.
-bool pipelineCacheDataFits(const std::vector<std::byte>& data, const VkPhysicalDeviceProperties& props);
+bool pipelineCacheDataFits(std::span<const std::byte> data, const VkPhysicalDeviceProperties& props);
 
 // Creates the device's pipeline cache, seeded from the persistent cache when a fitting entry exists.
 VkPipelineCache createPersistentPipelineCache(VkDevice device, const VkPhysicalDeviceProperties& props);

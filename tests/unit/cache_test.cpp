@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -45,7 +46,7 @@ TEST_F(DiskCacheTest, StoredEntriesLoadBack) {
   cache.store("spirv", "key one", bytesOf("payload one"));
   auto loaded = cache.load("spirv", "key one");
   ASSERT_TRUE(loaded);
-  EXPECT_EQ(*loaded, bytesOf("payload one"));
+  EXPECT_TRUE(std::ranges::equal(*loaded, bytesOf("payload one")));
   EXPECT_FALSE(cache.load("spirv", "key two"));
   EXPECT_FALSE(cache.load("pipelines", "key one"));  // kinds are separate
 }
