@@ -34,16 +34,6 @@ using GpuVertex = gpu::LayoutF::MeshVertex;
 F4 f4(glm::vec3 v, uint32_t bits) { return {v.x, v.y, v.z, std::bit_cast<float>(bits)}; }
 F4 f4(glm::vec3 v, float w = 0) { return {v.x, v.y, v.z, w}; }
 
-// Runs body(i) for i in [0, n) in parallel chunks, in the host's threads.
-template <typename Body>
-void forEach(size_t n, Body&& body) {
-  inHostThreads([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t i = r.begin(); i < r.end(); ++i) body(i);
-    });
-  });
-}
-
 template <typename T>
 T* as(std::span<std::byte> bytes) {
   return reinterpret_cast<T*>(bytes.data());
@@ -83,7 +73,7 @@ void writeNodes(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId,
     const BvhNode& c = bvh.nodes[child];
     return c.leaf() ? leafOf(c) : nodeBase + rank[child];
   };
-  forEach(bvh.nodes.size(), [&](size_t i) {
+  parallelFor(bvh.nodes.size(), [&](size_t i) {
     const BvhNode& n = bvh.nodes[i];
     if (n.leaf()) return;
     const Aabb &l = bvh.nodes[n.first].bounds, &r = bvh.nodes[n.first + 1].bounds;
@@ -94,7 +84,7 @@ void writeNodes(const Bvh& bvh, uint32_t nodeBase, uint32_t leafBase, bool byId,
 // Writes a wide BVH's nodes to out[0, wide.nodes.size()), quantised (gpu/wide_node.h); leaves
 // refer to `leafBase` + their first primitive, interior children to `nodeBase` + their index.
 void writeWideNodes(const Bvh& bvh, const WideBvh& wide, uint32_t nodeBase, uint32_t leafBase, GpuWideNode* out) {
-  forEach(wide.nodes.size(), [&](size_t i) {
+  parallelFor(wide.nodes.size(), [&](size_t i) {
     const WideBvhNode& w = wide.nodes[i];
     Aabb boxes[kWideBvhArity];
     uint32_t refs[kWideBvhArity];
@@ -138,7 +128,7 @@ MeshBvhs buildMeshBvhs(const SceneDesc& scene) {
     const size_t vertices = mesh.positions.size();
     std::vector<Aabb> boxes(mesh.triangles.size());
     std::atomic<bool> valid{true};
-    forEach(mesh.triangles.size(), [&](size_t t) {
+    parallelFor(mesh.triangles.size(), [&](size_t t) {
       const glm::uvec3& tri = mesh.triangles[t];
       if (std::max({tri.x, tri.y, tri.z}) >= vertices) {
         valid.store(false, std::memory_order_relaxed);
@@ -196,7 +186,7 @@ void writeMeshArrays(const SceneDesc& scene, const MeshBvhs& built, const MeshAr
       writeNodes(bvh, layout.roots[m], triangleBase, false, as<GpuNode>(out.nodes) + layout.roots[m]);
 
     GpuTriangle* triangles = as<GpuTriangle>(out.triangles) + triangleBase;
-    forEach(bvh.primitives.size(), [&](size_t k) {
+    parallelFor(bvh.primitives.size(), [&](size_t k) {
       uint32_t t = bvh.primitives[k];
       const glm::uvec3& tri = mesh.triangles[t];
       triangles[k] = {f4(mesh.positions[tri.x], triangleBase + t), f4(mesh.positions[tri.y]), f4(mesh.positions[tri.z])};
@@ -210,7 +200,7 @@ void writeMeshArrays(const SceneDesc& scene, const MeshBvhs& built, const MeshAr
     };
     GpuInfo* infos = as<GpuInfo>(out.infos) + triangleBase;
     glm::uvec3* indices = out.indices.empty() ? nullptr : as<glm::uvec3>(out.indices) + triangleBase;
-    forEach(mesh.triangles.size(), [&](size_t t) {
+    parallelFor(mesh.triangles.size(), [&](size_t t) {
       const glm::uvec3& tri = mesh.triangles[t];
       bool triangleFlat = flat || !usable(tri.x) || !usable(tri.y) || !usable(tri.z);
       uint32_t material = desc.materials[mesh.triangleMaterial[t]] | (triangleFlat ? VKM_MESH_FLAT : 0u);
@@ -218,7 +208,7 @@ void writeMeshArrays(const SceneDesc& scene, const MeshBvhs& built, const MeshAr
       if (indices) indices[t] = tri;
     });
     GpuVertex* vertices = as<GpuVertex>(out.vertices) + vertexBase;
-    forEach(mesh.positions.size(), [&](size_t v) {
+    parallelFor(mesh.positions.size(), [&](size_t v) {
       glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];
       glm::vec3 n = flat || !usable(uint32_t(v)) ? glm::vec3(0) : mesh.normals[v];
       vertices[v] = {f4(mesh.positions[v], uv.x), f4(n, uv.y)};

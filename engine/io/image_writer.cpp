@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "core/threads.h"
 #include "io/atomic_file.h"
 #include "io/image_library.h"
 #include "io/png_file.h"
@@ -145,13 +146,13 @@ std::vector<float> exposedColour(const RenderedImage& image, const ImageFormat& 
   const float gain = float(std::exp2(format.exposure));
   const int colour = format.alpha ? 4 : 3;
   std::vector<float> rgba(pixels * size_t(colour));
-  for (size_t p = 0; p < pixels; ++p) {
+  parallelFor(pixels, [&](size_t p) {
     for (int c = 0; c < 3; ++c) {
       float v = image.rgb[p * 3 + size_t(c)] * gain;
       rgba[p * size_t(colour) + size_t(c)] = std::isfinite(v) ? v : (v > 0 ? 3.4028235e38f : 0.0f);
     }
     if (format.alpha) rgba[p * 4 + 3] = image.aovs.alpha[p];
-  }
+  });
   return rgba;
 }
 
@@ -159,11 +160,11 @@ std::vector<float> exposedColour(const RenderedImage& image, const ImageFormat& 
 // divided by the coverage first; nothing where nothing was covered).
 void unassociatedSrgb(FloatImage& image, bool alpha) {
   const size_t channels = size_t(image.channels);
-  for (size_t p = 0; p < image.pixels(); ++p) {
+  parallelFor(image.pixels(), [&](size_t p) {
     float* v = image.values.data() + p * channels;
     const float coverage = alpha ? v[3] : 1.0f;
     for (size_t c = 0; c < 3; ++c) v[c] = coverage > 0 ? srgbEncode(std::clamp(v[c] / coverage, 0.0f, 1.0f)) : 0.0f;
-  }
+  });
 }
 
 // The file's channels (colour, alpha, then each layer's), data window and per-channel formats.

@@ -12,6 +12,8 @@
 #include <cstring>
 #include <vector>
 
+#include "core/threads.h"
+
 namespace vkm {
 namespace {
 
@@ -66,7 +68,7 @@ uint32_t quantize(float v, float maxValue) {
 // The samples as PNG stores them: bytes, or 16-bit big-endian.
 std::vector<png_byte> storedSamples(const FloatImage& image, bool sixteen) {
   std::vector<png_byte> bytes(image.values.size() * (sixteen ? 2 : 1));
-  for (size_t i = 0; i < image.values.size(); ++i) {
+  parallelFor(image.values.size(), [&](size_t i) {
     if (sixteen) {
       uint32_t q = quantize(image.values[i], 65535.0f);
       bytes[2 * i] = png_byte(q >> 8);
@@ -74,7 +76,7 @@ std::vector<png_byte> storedSamples(const FloatImage& image, bool sixteen) {
     } else {
       bytes[i] = png_byte(quantize(image.values[i], 255.0f));
     }
-  }
+  }, 65536);
   return bytes;
 }
 
