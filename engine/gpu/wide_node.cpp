@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cmath>
 
 #include "core/error.h"
 
@@ -14,29 +13,37 @@ namespace {
 constexpr int kMinExponent = -126, kMaxExponent = 127;
 
 float dequantised(float origin, float scale, uint32_t q) { return origin + float(q) * scale; }
+// 2^e for a normal exponent, from its bits (std::ldexp's value, without the library call).
+float powerOfTwo(int e) { return std::bit_cast<float>(uint32_t(e + 127) << 23); }
+double powerOfTwoDouble(int e) { return std::bit_cast<double>(uint64_t(e + 1023) << 52); }
+// floor(log2(x)) of a positive normal double: its exponent bits (std::ilogb without the call).
+int binaryExponent(double x) { return int((std::bit_cast<uint64_t>(x) >> 52) & 0x7ff) - 1023; }
 
-// The smallest step 2^e whose 255 steps from `origin` reach `top`.
-// The extent is taken in double (a float box from -3e38 to 3e38 spans more than float holds) and
-// the estimate clamped before it becomes an int. At 2^127, 255 steps overflow to +inf, which
-// reaches any top, so the search always ends.
+// The smallest step 2^e whose 255 steps from `origin` reach `top`. The estimate from the extent's
+// binary exponent (taken in double: a float box from -3e38 to 3e38 spans more than float holds)
+// is at most one off; the loops settle it, so the result is the smallest e whatever the estimate.
+// At 2^127, 255 steps overflow to +inf, which reaches any top, so the search always ends.
 int stepExponent(float origin, float top) {
   double extent = double(top) - double(origin);
-  int e = extent > 0 ? int(std::clamp(std::ceil(std::log2(extent / 255.0)), double(kMinExponent), double(kMaxExponent)))
-                     : kMinExponent;
-  while (e > kMinExponent && dequantised(origin, std::ldexp(1.0f, e - 1), 255) >= top) --e;
-  while (e < kMaxExponent && dequantised(origin, std::ldexp(1.0f, e), 255) < top) ++e;
+  int e = extent > 0 ? std::clamp(binaryExponent(extent / 255.0) + 1, kMinExponent, kMaxExponent) : kMinExponent;
+  while (e > kMinExponent && dequantised(origin, powerOfTwo(e - 1), 255) >= top) --e;
+  while (e < kMaxExponent && dequantised(origin, powerOfTwo(e), 255) < top) ++e;
   return e;
 }
 
-// The largest q whose value is at most `lo`, and the smallest whose value is at least `hi`.
-uint32_t quantiseDown(float origin, float scale, float lo) {
-  auto q = static_cast<uint32_t>(std::clamp(std::floor((double(lo) - double(origin)) / double(scale)), 0.0, 255.0));
+// The largest q whose value is at most `lo`, and the smallest whose value is at least `hi`; the
+// estimate (scale is a power of two, so its reciprocal is exact) is settled by the loops.
+uint32_t quantiseDown(float origin, double inverseScale, float scale, float lo) {
+  // lo >= origin, so the conversion's truncation is the floor.
+  auto q = static_cast<uint32_t>(std::clamp((double(lo) - double(origin)) * inverseScale, 0.0, 255.0));
   while (q < 255 && dequantised(origin, scale, q + 1) <= lo) ++q;
   while (q > 0 && dequantised(origin, scale, q) > lo) --q;
   return q;
 }
-uint32_t quantiseUp(float origin, float scale, float hi) {
-  auto q = static_cast<uint32_t>(std::clamp(std::ceil((double(hi) - double(origin)) / double(scale)), 0.0, 255.0));
+uint32_t quantiseUp(float origin, double inverseScale, float scale, float hi) {
+  double x = std::clamp((double(hi) - double(origin)) * inverseScale, 0.0, 255.0);
+  auto q = static_cast<uint32_t>(x);
+  q += double(q) < x ? 1 : 0;  // the ceiling (x >= 0)
   while (q > 0 && dequantised(origin, scale, q - 1) >= hi) --q;
   while (q < 255 && dequantised(origin, scale, q) < hi) ++q;
   return q;
@@ -58,13 +65,14 @@ WideNode quantiseWideNode(std::span<const Aabb> boxes, std::span<const uint32_t>
   for (int a = 0; a < 3; ++a) {
     float origin = all.min[a];
     int e = stepExponent(origin, all.max[a]);
-    float scale = std::ldexp(1.0f, e);
+    float scale = powerOfTwo(e);
+    double inverseScale = powerOfTwoDouble(-e);
     component(n.origin, a) = origin;
     exponents |= uint32_t(e + 127) << (8 * a);
     uint32_t lower = 0, upper = 0;
     for (size_t c = 0; c < boxes.size(); ++c) {
-      lower |= quantiseDown(origin, scale, boxes[c].min[a]) << (8 * c);
-      upper |= quantiseUp(origin, scale, boxes[c].max[a]) << (8 * c);
+      lower |= quantiseDown(origin, inverseScale, scale, boxes[c].min[a]) << (8 * c);
+      upper |= quantiseUp(origin, inverseScale, scale, boxes[c].max[a]) << (8 * c);
     }
     component(n.lower, a) = std::bit_cast<float>(lower);
     component(n.upper, a) = std::bit_cast<float>(upper);
