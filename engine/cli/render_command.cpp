@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <memory>
 
 #include "cli/commands.h"
@@ -199,21 +200,40 @@ uint64_t oneFramePixelSamples(const RenderOptions& opt, const SceneDesc& scene) 
   return std::max<uint64_t>(1, w * h * spp);
 }
 
+struct SceneAndDevice {
+  SceneDesc scene;
+  std::unique_ptr<Context> device;
+  double loadMs;  // the scene's description and build
+};
+
+// The device is made on a thread of its own while the scene's meshes and textures load (its
+// options, which set the environment lavapipe reads, on this thread first): neither needs the
+// other, and a mesh scene's load took as long as the device (30-50 ms each).
+SceneAndDevice loadWithDevice(const RenderOptions& opt, const SceneOverrides& overrides) {
+  Stopwatch loadWatch;
+  SceneDraft draft = describeSceneOrDefault(opt.scene, overrides);
+  ContextOptions contextOptions = opt.common.contextOptions(oneFramePixelSamples(opt, draft.scene));
+  auto deviceTask = std::async(std::launch::async, [&contextOptions] { return std::make_unique<Context>(contextOptions); });
+  SceneDesc scene = finishScene(std::move(draft));  // on a throw, the future waits for the device first
+  opt.common.applyTo(scene);
+  double loadMs = loadWatch.ms();
+  return {std::move(scene), deviceTask.get(), loadMs};
+}
+
 int runRender(const RenderOptions& opt) {
   Stopwatch total;
   const bool quiet = opt.common.quiet;  // errors and warnings only
   std::vector<AovKind> kinds = aovKinds(opt);
   bool steps = std::find(kinds.begin(), kinds.end(), AovKind::Steps) != kinds.end();
   checkRenderOutputs(opt, steps);
-  Stopwatch loadWatch;
   SceneOverrides overrides = opt.common.sceneOverrides();
-  SceneDesc scene = loadSceneOrDefault(opt.scene, overrides);
-  opt.common.applyTo(scene);
-  double loadMs = loadWatch.ms();
+  SceneAndDevice loaded = loadWithDevice(opt, overrides);
+  SceneDesc& scene = loaded.scene;
+  Context& ctx = *loaded.device;
+  const double loadMs = loaded.loadMs;
   if (steps && scene.sdfObjects.empty())
     fail(ErrorKind::Input, scene.file + ": --aov steps: the scene has no SDF objects, so nothing is sphere-traced");
 
-  Context ctx(opt.common.contextOptions(oneFramePixelSamples(opt, scene)));
   RenderSettings settings = opt.common.renderSettings();
   // One frame: a cold packet shader's JIT would cost more than packets save.
   settings.packetsOnlyWhenCached = opt.common.meshPackets == "auto";

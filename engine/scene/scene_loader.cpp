@@ -541,29 +541,41 @@ Json sceneRoot(const std::string& path) { return isMeshFile(path) ? modelSceneJs
 
 }  // namespace
 
-SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides) {
+namespace {
+
+SceneDraft describeSceneFile(const std::string& path, const SceneOverrides& overrides) {
   const bool model = isMeshFile(path);
   Json root = model ? modelSceneJson(path) : readJsonFile(path);
   bool ownCamera = model && modelSceneHasCamera(root);
   applyOverrides(root, overrides, path);
-  SceneDesc scene = sceneFromJson(root, path);
+  return {describeScene(root, path), model && !ownCamera, overrides};
+}
+
+}  // namespace
+
+SceneDesc finishScene(SceneDraft draft) {
+  SceneDesc& scene = draft.scene;
+  buildScene(scene);
+  if (!draft.frameModel) return std::move(scene);
   // A lone model's camera looks at all of it, unless the file has its own. Edits apply on top: an
   // edited position still looks at the model's centre, an edited look_at is seen from the framed
   // distance, edited fov and up are framed with, and both placed is the user's camera as written.
-  if (model && !ownCamera) {
-    auto edited = [&](const std::string& field) {
-      for (const SceneOverride& o : overrides)
-        if (o.pointer == "/camera" || o.pointer == "/camera/" + field || o.pointer.rfind("/camera/" + field + "/", 0) == 0)
-          return true;
-      return false;
-    };
-    const bool position = edited("position"), lookAt = edited("look_at");
-    CameraDesc framed = framedCamera(scene.camera, sceneBounds(scene), double(scene.width) / double(scene.height));
-    if (!position && !lookAt) scene.camera = framed;
-    else if (!position) scene.camera.position = scene.camera.lookAt + (framed.position - framed.lookAt);
-    else if (!lookAt) scene.camera.lookAt = framed.lookAt;
-  }
-  return scene;
+  auto edited = [&](const std::string& field) {
+    for (const SceneOverride& o : draft.overrides)
+      if (o.pointer == "/camera" || o.pointer == "/camera/" + field || o.pointer.rfind("/camera/" + field + "/", 0) == 0)
+        return true;
+    return false;
+  };
+  const bool position = edited("position"), lookAt = edited("look_at");
+  CameraDesc framed = framedCamera(scene.camera, sceneBounds(scene), double(scene.width) / double(scene.height));
+  if (!position && !lookAt) scene.camera = framed;
+  else if (!position) scene.camera.position = scene.camera.lookAt + (framed.position - framed.lookAt);
+  else if (!lookAt) scene.camera.lookAt = framed.lookAt;
+  return std::move(scene);
+}
+
+SceneDesc loadScene(const std::string& path, const SceneOverrides& overrides) {
+  return finishScene(describeSceneFile(path, overrides));
 }
 
 std::string sceneIdentity(const std::string& path, const SceneOverrides& overrides) {
@@ -578,17 +590,27 @@ std::string sceneIdentity(const std::string& path, const SceneOverrides& overrid
   return (ec ? path : canonical.string()) + "\n" + root.dump();
 }
 
-SceneDesc defaultScene(const SceneOverrides& overrides) {
+namespace {
+
+SceneDraft describeDefaultScene(const SceneOverrides& overrides) {
   const std::string file = "<built-in default scene>";
   auto text = findEmbedded(builtin_scenes::embeddedFiles(), "default.json");
   if (!text) fail(ErrorKind::Internal, "the built-in default scene is missing from this build");
   Json root = parseJson(std::string(*text), file);
   applyOverrides(root, overrides, file);
-  return sceneFromJson(root, file);
+  return {describeScene(root, file), false, overrides};
+}
+
+}  // namespace
+
+SceneDesc defaultScene(const SceneOverrides& overrides) { return finishScene(describeDefaultScene(overrides)); }
+
+SceneDraft describeSceneOrDefault(const std::string& path, const SceneOverrides& overrides) {
+  return path.empty() ? describeDefaultScene(overrides) : describeSceneFile(path, overrides);
 }
 
 SceneDesc loadSceneOrDefault(const std::string& path, const SceneOverrides& overrides) {
-  return path.empty() ? defaultScene(overrides) : loadScene(path, overrides);
+  return finishScene(describeSceneOrDefault(path, overrides));
 }
 
 }  // namespace vkm

@@ -27,6 +27,17 @@ SceneDesc defaultScene(const SceneOverrides& overrides = {});
 // The scene file at `path`, or the default scene for an empty path.
 SceneDesc loadSceneOrDefault(const std::string& path, const SceneOverrides& overrides = {});
 
+// loadSceneOrDefault's two steps apart, for a caller with work to do in between (render makes the
+// Vulkan device while the meshes load): the description reads the scene file alone (a model
+// file's scene reads the model), finishScene builds it and frames a lone model's camera.
+struct SceneDraft {
+  SceneDesc scene;  // described, not built
+  bool frameModel = false;
+  SceneOverrides overrides;
+};
+SceneDraft describeSceneOrDefault(const std::string& path, const SceneOverrides& overrides = {});
+SceneDesc finishScene(SceneDraft draft);
+
 // A canonical text of the scene file (its JSON re-serialised, so whitespace does not matter), or
 // of the built-in default scene for an empty path, with its edits: what persistent keys of a
 // scene's results use.
