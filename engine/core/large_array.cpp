@@ -9,8 +9,7 @@ namespace vkm {
 
 void* allocateLargeArray(size_t bytes) {
   constexpr size_t kHugePage = size_t(2) << 20;
-  constexpr size_t kLarge = size_t(4) << 20;
-  if (bytes < kLarge) {
+  if (bytes < kLargeArrayMinBytes) {
     void* p = std::malloc(bytes ? bytes : 1);
     if (!p) throw std::bad_alloc();
     return p;

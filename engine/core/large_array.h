@@ -12,6 +12,10 @@
 
 namespace vkm {
 
+// From this size on, allocateLargeArray's memory is 2 MB aligned and advised onto huge pages;
+// below it, it is malloc's.
+inline constexpr size_t kLargeArrayMinBytes = size_t(4) << 20;
+
 void* allocateLargeArray(size_t bytes);
 void freeLargeArray(void* p) noexcept;
 

@@ -1,8 +1,5 @@
 #include "gpu/mesh_packing.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <atomic>
 #include <bit>

@@ -27,8 +27,9 @@ VkDeviceMemory allocate(const Context& ctx, VkMemoryRequirements req, VkMemoryPr
 
 // A CPU device's buffers of this size or more live in memory vkmarch allocates and imports
 // (VK_EXT_external_memory_host): on transparent huge pages, which fault in at a fifth of the cost
-// of lavapipe's own memory (a shared memory file, whose pages are 4 KB).
-constexpr VkDeviceSize kHostMemoryMinBytes = VkDeviceSize(4) << 20;
+// of lavapipe's own memory (a shared memory file, whose pages are 4 KB). The large arrays' own
+// threshold, so the memory is always 2 MB aligned, as the import's alignment needs.
+constexpr VkDeviceSize kHostMemoryMinBytes = kLargeArrayMinBytes;
 
 }  // namespace
 
