@@ -21,6 +21,7 @@ add_library(engine STATIC
   core/warning.cpp
   vulkan/check.cpp
   vulkan/context.cpp
+  vulkan/driver_filter.cpp
   vulkan/resources.cpp
   vulkan/upload_batch.cpp
   vulkan/shader_interface.cpp

@@ -11,6 +11,7 @@
 #include "io/progress.h"
 #include "scene/scene_bounds.h"
 #include "scene/quality_preset.h"
+#include "vulkan/driver_filter.h"
 
 #include "cli/commands.h"
 #include "shared/constants.h"
@@ -189,6 +190,8 @@ ContextOptions CommonOptions::contextOptions(uint64_t oneFramePixelSamples) cons
                  oneFramePixelSamples <= kNarrowJitMaxPixelSamples && !std::getenv("LP_NATIVE_VECTOR_WIDTH"));
   // Before the cache options, which give Mesa's cache DIR/mesa only where it has no folder yet.
   setCpuVectorWidth(narrow && narrowerThanNative() ? kNarrowVectorBits : 0, cache.resolvedFolder());
+  // The device will be a CPU one: the loader need not open the GPU drivers (vulkan/driver_filter.h).
+  if (cpuDevice) openOnlyCpuDrivers();
   cache.apply();
   setThreadCount(threads);
   ContextOptions options;
