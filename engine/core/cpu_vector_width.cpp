@@ -19,7 +19,7 @@ bool narrowerThanNative() {
 
 bool gpuDeviceNodesPresent() {
   std::error_code ec;
-  if (std::filesystem::exists("/dev/nvidia0", ec)) return true;
+  if (std::filesystem::exists("/dev/nvidia0", ec) || std::filesystem::exists("/dev/dxg", ec)) return true;
   for (const auto& entry : std::filesystem::directory_iterator("/dev/dri", ec))
     if (entry.path().filename().string().rfind("renderD", 0) == 0) return true;
   return false;

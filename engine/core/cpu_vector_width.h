@@ -24,9 +24,10 @@ inline constexpr uint64_t kNarrowJitMaxPixelSamples = 4'000'000;
 // narrowing changes anything.
 bool narrowerThanNative();
 
-// Whether the machine shows a GPU to Vulkan drivers (/dev/dri/renderD*, /dev/nvidia0), so that a
-// device left to auto may be one: then auto keeps the native width, and Mesa's GPU drivers, which
-// share MESA_SHADER_CACHE_DIR, keep their one cache.
+// Whether the machine shows a GPU to Vulkan drivers (/dev/dri/renderD*, /dev/nvidia0, WSL's
+// /dev/dxg), so that a device left to auto may be one: then auto keeps the native width, Mesa's
+// GPU drivers, which share MESA_SHADER_CACHE_DIR, keep their one cache, and the loader opens every
+// driver (vulkan/driver_filter.h).
 bool gpuDeviceNodesPresent();
 
 // Sets LP_NATIVE_VECTOR_WIDTH to `bits` for this process (0: leaves the environment as it is)
