@@ -3,8 +3,9 @@
 // glslang emits every local as a variable behind loads and stores and every function as a call;
 // the passes inline, promote to SSA, fold and drop dead code before the driver sees the module.
 // lavapipe turns SPIR-V into NIR and optimises that at every vkCreateComputePipelines, cached or
-// not, and the pre-optimised module takes it a quarter to a third less time (README, "Shader
-// compile cost"). The SPIR-V cache keeps the result, so only a compile pays the passes.
+// not, and the pre-optimised module takes it 10-50 % less time (README, "SPIR-V
+// optimised before the driver sees it"). The SPIR-V cache keeps the result, so only a compile pays
+// the passes.
 #include <cstdint>
 #include <span>
 #include <string>
