@@ -16,7 +16,6 @@ include(EmbedFiles)
 
 find_package(Threads REQUIRED)          # glslang's config needs Threads::Threads first
 find_package(glslang CONFIG REQUIRED)
-find_package(SPIRV-Tools-opt CONFIG REQUIRED)  # spirv-opt's passes over glslang's SPIR-V
 find_package(Vulkan REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(glfw3 CONFIG REQUIRED)

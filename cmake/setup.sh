@@ -7,7 +7,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libvulkan-dev vulkan-validationlayers vulkan-tools glslang-dev glslang-tools spirv-tools
+  libvulkan-dev vulkan-validationlayers vulkan-tools glslang-dev glslang-tools
   libglm-dev libglfw3-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libassimp-dev assimp-testmodels libembree-dev fonts-dejavu-core
   libplplot-dev plplot-driver-cairo

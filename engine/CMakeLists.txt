@@ -28,7 +28,6 @@ add_library(engine STATIC
   vulkan/compute_program.cpp
   vulkan/pipeline_cache_store.cpp
   shader/compiler.cpp
-  shader/spirv_optimizer.cpp
   gpu/layout.cpp
   gpu/gpu_scene.cpp
   scene/json_reader.cpp
@@ -92,7 +91,7 @@ add_library(engine STATIC
 target_include_directories(engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${VKMARCH_COMPUTE_DIR}")
 target_link_libraries(engine
   PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json
-  PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV SPIRV-Tools-opt
+  PRIVATE vkmarch_warnings Threads::Threads glslang::glslang glslang::SPIRV
           glslang::glslang-default-resource-limits PkgConfig::SPIRV_CROSS PkgConfig::XXHASH PkgConfig::PNG PkgConfig::PLPLOT assimp::assimp TBB::tbb
           ${CMAKE_DL_LIBS})
 target_compile_definitions(engine PUBLIC GLM_FORCE_XYZW_ONLY)

@@ -198,10 +198,9 @@ void printScene(const SceneDesc& scene, const SceneBench& b, const BenchOptions&
   std::printf("  Mrays/s        median %8.1f   (%llu primary + %llu secondary: shadow, reflected, refracted; counted)\n",
               b.mrays.median, static_cast<unsigned long long>(b.last.primaryRays),
               static_cast<unsigned long long>(b.last.secondaryRays));
-  std::printf("  set-up ms      %.1f%s: compile %.1f (spirv-opt %.1f of it; SPIR-V %s), pipeline %.1f, JIT %.1f, "
-              "upload %.1f; first frame %.1f, so %.1f ms to the first image\n",
-              b.setupMs, opt.cold ? " (cold caches)" : "", setup.compileMs, setup.optimizeMs, setup.spirvSource.c_str(),
-              setup.pipelineMs,
+  std::printf("  set-up ms      %.1f%s: compile %.1f (SPIR-V %s), pipeline %.1f, JIT %.1f, upload %.1f; "
+              "first frame %.1f, so %.1f ms to the first image\n",
+              b.setupMs, opt.cold ? " (cold caches)" : "", setup.compileMs, setup.spirvSource.c_str(), setup.pipelineMs,
               setup.jitMs, setup.uploadMs, b.firstFrameMs, b.setupMs + b.firstFrameMs);
   if (setup.meshInstances)
     std::printf("  meshes         %llu triangles in %llu instances (%s): BVH %s %.1f ms%s, written in %.1f ms, "
@@ -229,7 +228,6 @@ nlohmann::json sceneJson(const SceneDesc& scene, const SceneBench& b, const Benc
           {"primary_rays", b.last.primaryRays},
           {"secondary_rays", b.last.secondaryRays},
           {"compile_ms", setup.compileMs},
-          {"spirv_opt_ms", setup.optimizeMs},
           {"spirv", setup.spirvSource},
           {"pipeline_ms", setup.pipelineMs},
           {"jit_ms", setup.jitMs},

@@ -60,7 +60,6 @@ nlohmann::json renderStatsJson(const RenderReport& r) {
       {"times_ms",
        {{"load", r.loadMs},
         {"compile", r.setup.compileMs},
-        {"compile_spirv_opt", r.setup.optimizeMs},
         {"pipeline", r.setup.pipelineMs},
         {"jit", r.setup.jitMs},
         {"upload", r.setup.uploadMs},

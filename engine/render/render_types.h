@@ -109,7 +109,6 @@ struct FrameStats {
 
 struct SetupStats {
   double compileMs = 0;      // GLSL -> SPIR-V (0 when cached)
-  double optimizeMs = 0;     // of compileMs: spirv-opt's passes
   std::string spirvSource;   // "compiled", "memory" or "disk"
   double pipelineMs = 0;     // vkCreateComputePipelines and layouts
   // The driver's JIT: the first dispatch of the new pipeline (one workgroup) minus the same

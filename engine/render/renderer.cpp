@@ -141,7 +141,6 @@ struct Renderer::Impl {
     CompiledShader shader = compileShader(
         {features.meshPackets ? "render_packets.comp" : "render.comp", features.defines(), features.sdfCode});
     setup.compileMs = shader.compileMs;
-    setup.optimizeMs = shader.optimizeMs;
     setup.spirvSource = shaderOriginName(shader.origin);
     Stopwatch pipelineWatch;
     std::vector<BindingSpec> bindings = renderBindings(features);
@@ -383,7 +382,6 @@ struct Renderer::Impl {
     refiner = std::make_unique<Renderer>(ctx, extra, s);
     const SetupStats& r = refiner->setupStats();
     setup.compileMs += r.compileMs;
-    setup.optimizeMs += r.optimizeMs;
     setup.pipelineMs += r.pipelineMs;
     setup.jitMs += r.jitMs;
   }

@@ -20,7 +20,6 @@
 #include "core/embedded_files.h"
 #include "core/error.h"
 #include "core/timer.h"
-#include "shader/spirv_optimizer.h"
 
 namespace vkm {
 namespace {
@@ -82,8 +81,7 @@ bool cacheable() {
 // Everything the SPIR-V depends on: the compiler and its settings, every shader source (embedded
 // in this binary), the entry, the defines and the generated code.
 std::string cacheKey(const ShaderProgramSource& source) {
-  return shaderCompilerIdentity() + (source.optimize ? "" : " unoptimised") + "\n" + source.entry + "\n" +
-         shaderPreamble(source) + "\n" + source.text + "\n" + source.generated;
+  return shaderCompilerIdentity() + "\n" + source.entry + "\n" + shaderPreamble(source) + "\n" + source.text + "\n" + source.generated;
 }
 
 std::atomic<uint64_t> gCompiles{0}, gMemoryHits{0}, gDiskHits{0};
@@ -108,7 +106,7 @@ const std::string& shaderCompilerIdentity() {
     for (const EmbeddedFile& f : shaders::embeddedFiles()) all += std::string(f.path) + '\0' + std::string(f.data) + '\0';
     glslang::Version v = glslang::GetVersion();
     return "glslang " + std::to_string(v.major) + "." + std::to_string(v.minor) + "." + std::to_string(v.patch) +
-           " vulkan1.2 spv1.5, " + spirvOptimizerIdentity() + ", sources " + fingerprintHex(all);
+           " vulkan1.2 spv1.5, sources " + fingerprintHex(all);
   }();
   return identity;
 }
@@ -156,6 +154,10 @@ std::vector<uint32_t> glslToSpirv(const ShaderProgramSource& source) {
 
   std::vector<uint32_t> spirv;
   spv::SpvBuildLogger logger;
+  // glslang runs spirv-opt only for HLSL or with optimizeSize, so this SPIR-V is glslang's own.
+  // spirv-opt's performance passes (-O) were measured (2026-12-25, README "Compile cost and
+  // caches"): lavapipe's pipeline creation 11-48 % shorter, but frames 10-25 % slower on
+  // spheres.json and bench_sdf.json, so they stay off.
   glslang::SpvOptions options;
   options.disableOptimizer = false;
   options.optimizeSize = false;
@@ -192,7 +194,7 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
   if (cacheable()) {
     if (auto it = cache.find(key); it != cache.end()) {
       ++gMemoryHits;
-      return {it->second, 0.0, 0.0, true, ShaderOrigin::Memory};
+      return {it->second, 0.0, true, ShaderOrigin::Memory};
     }
     // SPIR-V is a sequence of 32-bit words starting with the magic number.
     if (auto bytes = processCache().load("spirv", key); bytes && bytes->size() % 4 == 0 && bytes->size() >= 20) {
@@ -201,24 +203,20 @@ CompiledShader compileShader(const ShaderProgramSource& source) {
       if (words[0] == 0x07230203u) {
         ++gDiskHits;
         cache.emplace(key, words);
-        return {std::move(words), 0.0, 0.0, true, ShaderOrigin::Disk};
+        return {std::move(words), 0.0, true, ShaderOrigin::Disk};
       }
     }
   }
   ++gCompiles;
 
   Stopwatch watch;
-  std::vector<uint32_t> glslangSpirv = glslToSpirv(source);
-  Stopwatch optimizeWatch;
-  OptimizedSpirv spirv = source.optimize ? optimizeSpirv(glslangSpirv, source.entry)
-                                         : OptimizedSpirv{glslangSpirv, /* optimized= */ true};  // as asked: cacheable
-  double optimizeMs = optimizeWatch.ms(), ms = watch.ms();
-  // A failed optimisation is not cached: the next process tries again (and warns again).
-  if (cacheable() && spirv.optimized) {
-    cache.emplace(key, spirv.words);
-    processCache().store("spirv", key, asBytes(spirv.words));
+  std::vector<uint32_t> spirv = glslToSpirv(source);
+  double ms = watch.ms();
+  if (cacheable()) {
+    cache.emplace(key, spirv);
+    processCache().store("spirv", key, asBytes(spirv));
   }
-  return {std::move(spirv.words), ms, optimizeMs, false, ShaderOrigin::Compiled};
+  return {std::move(spirv), ms, false, ShaderOrigin::Compiled};
 }
 
 }  // namespace vkm

@@ -19,9 +19,6 @@ struct ShaderProgramSource {
   std::vector<ShaderDefine> defines;  // become the preamble, in this order
   std::string generated;              // scene-generated GLSL, served as #include "generated/scene.glsl"
   std::string text;                   // when set, the entry's source (a shader outside compute/)
-  // false: glslang's SPIR-V as it comes, without spirv-opt's passes (for checks that the GLSL
-  // compiles, where the passes' seconds on every variant buy nothing); part of the cache key.
-  bool optimize = true;
 };
 
 enum class ShaderOrigin { Compiled, Memory, Disk };
@@ -29,16 +26,14 @@ const char* shaderOriginName(ShaderOrigin origin);  // "compiled", "memory", "di
 
 struct CompiledShader {
   std::vector<uint32_t> spirv;
-  double compileMs = 0;   // GLSL -> optimised SPIR-V; 0 when it came from a cache
-  double optimizeMs = 0;  // of compileMs: spirv-opt's passes (shader/spirv_optimizer.h)
+  double compileMs = 0;  // glslang's time; 0 when it came from a cache
   bool cached = false;
   ShaderOrigin origin = ShaderOrigin::Compiled;
 };
 
 // Compiles, or takes the SPIR-V from the process's memory or from the persistent cache
 // (processCache(), kind "spirv"): keyed by the entry, the defines, the generated code, every
-// shader source file, glslang's version and the optimizer's, so any change to what would be
-// compiled misses. What it returns is glslang's SPIR-V after spirv-opt's performance passes.
+// shader source file and glslang's version, so any change to what would be compiled misses.
 CompiledShader compileShader(const ShaderProgramSource& source);
 
 // Whether compileShader would take `source` from a cache (this process's, or the persistent

@@ -1,6 +1,5 @@
 // Every entry shader compiles in float and in double with every feature define on (so every module
-// in compute/ is compiled), spirv-opt's passes take one variant of each, and a shader error names
-// the file and line.
+// in compute/ is compiled), and a shader error names the file and line.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -65,9 +64,7 @@ TEST(ShaderCompile, EveryEntryInBothPrecisions) {
           f.meshTexels = path == MeshPath::Texels;
           f.oneMeshInstance = oneInstance;
           f.meshPackets = packets;
-          // spirv-opt's passes (seconds on these every-feature shaders) once per entry and precision.
-          bool optimize = path == MeshPath::Texels && !oneInstance;
-          CompiledShader s = compileShader({file, f.defines(), f.sdfCode, "", optimize});
+          CompiledShader s = compileShader({file, f.defines(), f.sdfCode});
           EXPECT_GT(s.spirv.size(), 100u) << file;
           EXPECT_EQ(s.spirv[0], 0x07230203u) << file << ": not SPIR-V";
         }
