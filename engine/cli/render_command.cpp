@@ -208,7 +208,8 @@ struct SceneAndDevice {
 
 // The device is made on a thread of its own while the scene's meshes and textures load (its
 // options, which set the environment lavapipe reads, on this thread first): neither needs the
-// other (here the device takes 60-65 ms, a mesh scene's load 28-63).
+// other (here the device takes 40-55 ms with lavapipe's driver alone opened, a mesh scene's load
+// 28-63).
 SceneAndDevice loadWithDevice(const RenderOptions& opt, const SceneOverrides& overrides) {
   Stopwatch loadWatch;
   SceneDraft draft = describeSceneOrDefault(opt.scene, overrides);

@@ -1,7 +1,8 @@
 #pragma once
 // Which Vulkan drivers the loader opens. vkCreateInstance loads every installed driver (Debian's
-// Mesa brings six: Intel twice, AMD, virtio, gfxstream, lavapipe), 20-35 ms of a warm start here,
-// even where the device will be lavapipe because the machine has no GPU. Where the caller knows
+// Mesa brings six: Intel twice, AMD, virtio, gfxstream, lavapipe), even where the device will be
+// lavapipe because the machine has no GPU: `vkmarch devices` 0.10 s against 0.075 s with lavapipe
+// alone, a warm render's first dispatch about 10 ms later (spheres.json, median 75.1 -> 65.3 ms). Where the caller knows
 // the device will be a CPU one, the loader is handed the CPU drivers' manifests alone
 // (VK_DRIVER_FILES, loader 1.3.207 and later; older loaders ignore it and open all). Not
 // VK_LOADER_DRIVERS_SELECT: with it the loader reports every driver it skips as a warning, which
