@@ -59,7 +59,7 @@ struct PrimRef {
 static_assert(sizeof(PrimRef) == 32);
 
 // References written whole before they are read: no clearing of 32 MB for a million (and no
-// faulting its pages in on one thread), huge pages where the system has them.
+// faulting its pages in on one thread).
 using PrimRefs = LargeArray<PrimRef>;
 
 // A range's box and its centroids' box (centroids doubled, as PrimRef gives them).
@@ -81,8 +81,8 @@ struct RangeBounds {
 // Children come in pairs. A subtree one thread builds alone takes a block of its own first
 // (room for the most it can need: two slots a primitive), so threads never contend for the
 // shared counter nor write into each other's cache lines; take() packs the tree without the
-// blocks' unused slots. The store stays on ordinary pages (not a LargeArray): its blocks use about
-// a quarter of their slots, and huge pages would clear all of them (64 MB for a million primitives).
+// blocks' unused slots. Its blocks use about a quarter of their slots, so it must never be on huge
+// pages (they would clear all of them: 64 MB for a million primitives).
 class NodeStore {
  public:
   // A subtree's slots: the next free one and the end.

@@ -26,8 +26,8 @@ VkDeviceMemory allocate(const Context& ctx, VkMemoryRequirements req, VkMemoryPr
 }
 
 // A CPU device's buffers of this size or more live in memory vkmarch allocates and imports
-// (VK_EXT_external_memory_host): on transparent huge pages, which fault in at a fifth of the cost
-// of lavapipe's own memory (a shared memory file, whose pages are 4 KB). The large arrays' own
+// (VK_EXT_external_memory_host): anonymous memory (core/large_array.h), cheaper to fault in than
+// lavapipe's own, a shared memory file (64 MB: 30-39 ms against 52-62 ms). The large arrays' own
 // threshold, so the memory is always 2 MB aligned, as the import's alignment needs.
 constexpr VkDeviceSize kHostMemoryMinBytes = kLargeArrayMinBytes;
 
@@ -70,6 +70,7 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
     if (hostMemory) {
       req.size = (req.size + hostAlignment - 1) / hostAlignment * hostAlignment;
       host_ = allocateLargeArray(req.size);  // 2 MB aligned
+      hostBytes_ = req.size;
       req.memoryTypeBits &= ctx.hostPointerMemoryTypes(host_);
       import.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
       import.pHostPointer = host_;
@@ -102,6 +103,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     size_ = std::exchange(o.size_, 0);
     mapped_ = std::exchange(o.mapped_, nullptr);
     host_ = std::exchange(o.host_, nullptr);
+    hostBytes_ = std::exchange(o.hostBytes_, 0);
     coherent_ = std::exchange(o.coherent_, false);
   }
   return *this;
@@ -133,11 +135,12 @@ void Buffer::reset() {
   if (!ctx_) return;
   if (buffer_) vkDestroyBuffer(ctx_->device(), buffer_, nullptr);
   if (memory_) vkFreeMemory(ctx_->device(), memory_, nullptr);
-  if (host_) freeLargeArray(host_);  // after the memory imported from it
+  if (host_) freeLargeArray(host_, hostBytes_);  // after the memory imported from it
   buffer_ = VK_NULL_HANDLE;
   memory_ = VK_NULL_HANDLE;
   mapped_ = nullptr;
   host_ = nullptr;
+  hostBytes_ = 0;
   ctx_ = nullptr;
 }
 

@@ -49,6 +49,7 @@ class Buffer {
   VkDeviceSize size_ = 0;
   void* mapped_ = nullptr;
   void* host_ = nullptr;  // the host memory memory_ was imported from (CPU devices), else null
+  size_t hostBytes_ = 0;
   VkDeviceAddress address_ = 0;
   bool coherent_ = false;
 };

@@ -1,5 +1,5 @@
 // Buffers of a CPU device past 4 MB live in host memory vkmarch allocates and imports
-// (VK_EXT_external_memory_host, on transparent huge pages): the device reads and writes that
+// (VK_EXT_external_memory_host, 2 MB aligned): the device reads and writes that
 // memory like its own, under validation.
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ TEST_F(DeviceMemoryTest, ImportedHostMemoryIsTheDevicesMemory) {
   Buffer source(gpu(), kBytes, usage, MemoryUse::Upload, "imported source");
   Buffer target(gpu(), kBytes, usage, MemoryUse::Readback, "imported target");
   Buffer small(gpu(), 4096, usage, MemoryUse::Readback, "driver memory");
-  // Imported memory starts on a huge-page boundary (the driver's own pages are its file's).
+  // Imported memory starts on a 2 MB boundary (the driver's own pages are its file's).
   EXPECT_EQ(reinterpret_cast<uintptr_t>(source.mapped()) % (uintptr_t(2) << 20), 0u);
   EXPECT_EQ(reinterpret_cast<uintptr_t>(target.mapped()) % (uintptr_t(2) << 20), 0u);
 
