@@ -10,7 +10,7 @@ target_compile_definitions(vkmarch_test_support PUBLIC VKMARCH_TEST_SOURCE_DIR="
 add_executable(unit_tests unit/scene_parser_test.cpp unit/shader_compile_test.cpp unit/shader_interface_test.cpp
   unit/bvh_test.cpp unit/wide_bvh_test.cpp unit/cache_test.cpp unit/bvh_cache_test.cpp
   unit/metrics_test.cpp unit/accumulator_conversion_test.cpp unit/float_image_test.cpp
-  unit/mesh_loader_test.cpp unit/large_array_test.cpp unit/driver_filter_test.cpp)
+  unit/mesh_loader_test.cpp unit/large_array_test.cpp unit/held_array_test.cpp unit/driver_filter_test.cpp)
 target_link_libraries(unit_tests PRIVATE vkmarch_test_support GTest::gtest_main PRIVATE vkmarch_warnings)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 

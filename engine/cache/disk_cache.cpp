@@ -1,5 +1,8 @@
 #include "cache/disk_cache.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <xxhash.h>
 
@@ -12,13 +15,20 @@
 #include <fstream>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 namespace vkm {
 namespace {
 
-// Entry layout: magic, key size, payload size, payload fingerprint (u64 each), key, payload.
-constexpr char kMagic[8] = {'V', 'K', 'M', 'C', 'A', 'C', 'H', '2'};  // 2: XXH3 fingerprints
+// Entry layout: magic, key size, payload size, payload fingerprint (u64 each), key, zeros up to
+// the next multiple of kPayloadAlignment, payload.
+constexpr char kMagic[8] = {'V', 'K', 'M', 'C', 'A', 'C', 'H', '3'};  // 3: aligned payloads
 constexpr size_t kHeaderBytes = 8 + 3 * sizeof(uint64_t);
+constexpr size_t kPayloadAlignment = 64;
+
+size_t payloadOffset(uint64_t keyBytes) {
+  return (kHeaderBytes + keyBytes + kPayloadAlignment - 1) / kPayloadAlignment * kPayloadAlignment;
+}
 
 std::atomic<uint64_t> gHits{0}, gMisses{0}, gRejected{0}, gStores{0};
 std::atomic<uint64_t> gTemporaries{0};
@@ -48,37 +58,67 @@ std::filesystem::path DiskCache::entryPath(std::string_view kind, std::string_vi
   return folder_ / safeKind(kind) / (fingerprintHex(key) + ".bin");
 }
 
-std::optional<LargeArray<std::byte>> DiskCache::load(std::string_view kind, std::string_view key) const {
+CacheEntry::CacheEntry(void* mapping, size_t mappingBytes, size_t payloadOffset, size_t payloadBytes)
+    : mapping_(mapping),
+      mappingBytes_(mappingBytes),
+      data_(static_cast<const std::byte*>(mapping) + payloadOffset),
+      size_(payloadBytes) {}
+
+CacheEntry::CacheEntry(CacheEntry&& o) noexcept
+    : mapping_(std::exchange(o.mapping_, nullptr)),
+      mappingBytes_(std::exchange(o.mappingBytes_, 0)),
+      data_(std::exchange(o.data_, nullptr)),
+      size_(std::exchange(o.size_, 0)) {}
+
+CacheEntry& CacheEntry::operator=(CacheEntry&& o) noexcept {
+  if (this != &o) {
+    if (mapping_) munmap(mapping_, mappingBytes_);
+    mapping_ = std::exchange(o.mapping_, nullptr);
+    mappingBytes_ = std::exchange(o.mappingBytes_, 0);
+    data_ = std::exchange(o.data_, nullptr);
+    size_ = std::exchange(o.size_, 0);
+  }
+  return *this;
+}
+
+CacheEntry::~CacheEntry() {
+  if (mapping_) munmap(mapping_, mappingBytes_);
+}
+
+std::optional<CacheEntry> DiskCache::load(std::string_view kind, std::string_view key) const {
   if (!enabled()) return std::nullopt;
-  std::ifstream in(entryPath(kind, key), std::ios::binary | std::ios::ate);
-  if (!in) {
+  const int fd = open(entryPath(kind, key).c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
     ++gMisses;
     return std::nullopt;
   }
-  auto reject = [] {
+  struct stat st {};
+  const bool sized = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= off_t(kHeaderBytes);
+  // MAP_POPULATE: the pages are mapped in one call, not faulted in one by one.
+  void* map = sized ? mmap(nullptr, size_t(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0) : MAP_FAILED;
+  close(fd);  // the mapping keeps the file
+  if (map == MAP_FAILED) {
     ++gRejected;
     return std::nullopt;
-  };
-  // Read in three blocks, the payload straight into its vector: entries run to tens of MB (BVHs).
-  const auto fileBytes = static_cast<uint64_t>(in.tellg());
-  char header[kHeaderBytes];
-  in.seekg(0);
-  if (fileBytes < kHeaderBytes || !in.read(header, kHeaderBytes) || std::memcmp(header, kMagic, 8) != 0) return reject();
+  }
+  const auto* file = static_cast<const std::byte*>(map);
+  const uint64_t fileBytes = uint64_t(st.st_size);
   uint64_t keyBytes, payloadBytes, payloadPrint;
-  std::memcpy(&keyBytes, header + 8, 8);
-  std::memcpy(&payloadBytes, header + 16, 8);
-  std::memcpy(&payloadPrint, header + 24, 8);
-  if (keyBytes != key.size() || payloadBytes > fileBytes || fileBytes != kHeaderBytes + keyBytes + payloadBytes)
-    return reject();
+  std::memcpy(&keyBytes, file + 8, 8);
+  std::memcpy(&payloadBytes, file + 16, 8);
+  std::memcpy(&payloadPrint, file + 24, 8);
   // The whole key, not only its fingerprint: a colliding or foreign entry is never taken.
-  std::string storedKey(keyBytes, '\0');
-  if (!in.read(storedKey.data(), static_cast<std::streamsize>(keyBytes)) || storedKey != key) return reject();
-  LargeArray<std::byte> out(payloadBytes);
-  if (!in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(payloadBytes)) ||
-      fingerprint(out.data(), payloadBytes) != payloadPrint)
-    return reject();
+  const bool ours = std::memcmp(file, kMagic, 8) == 0 && keyBytes == key.size() && payloadBytes <= fileBytes &&
+                    fileBytes == payloadOffset(keyBytes) + payloadBytes &&
+                    std::memcmp(file + kHeaderBytes, key.data(), keyBytes) == 0 &&
+                    fingerprint(file + payloadOffset(keyBytes), payloadBytes) == payloadPrint;
+  if (!ours) {
+    munmap(map, fileBytes);
+    ++gRejected;
+    return std::nullopt;
+  }
   ++gHits;
-  return out;
+  return CacheEntry(map, fileBytes, payloadOffset(keyBytes), payloadBytes);
 }
 
 void DiskCache::store(std::string_view kind, std::string_view key, std::span<const std::byte> payload) const {
@@ -96,6 +136,8 @@ void DiskCache::store(std::string_view kind, std::string_view key, std::span<con
     out.write(kMagic, 8);
     out.write(reinterpret_cast<const char*>(sizes), sizeof sizes);
     out.write(key.data(), static_cast<std::streamsize>(key.size()));
+    const char zeros[kPayloadAlignment] = {};
+    out.write(zeros, static_cast<std::streamsize>(payloadOffset(key.size()) - kHeaderBytes - key.size()));
     out.write(reinterpret_cast<const char*>(payload.data()), static_cast<std::streamsize>(payload.size()));
     out.flush();
     if (!out) {

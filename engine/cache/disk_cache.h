@@ -13,12 +13,40 @@
 #include <string_view>
 #include <vector>
 
-#include "core/large_array.h"
-
 namespace vkm {
 
 struct DiskCacheCounters {
   uint64_t hits = 0, misses = 0, rejected = 0, stores = 0;
+};
+
+// A loaded entry's payload, mapped read-only from its file: the page cache's pages, so nothing is
+// copied nor faulted in fresh (a 1M-triangle BVH entry is 37 MB; reading it into fresh memory
+// cost 0.6 ms a MB of page faults on the 2-core VMs). Its bytes start 64-byte aligned, so a
+// payload of structs is read in place. The mapping stays valid while the entry lives: entries
+// are only ever replaced by renaming a new file over them, which leaves a mapped file as it was
+// (a file truncated in place by something else would fault the reader).
+class CacheEntry {
+ public:
+  CacheEntry() = default;
+  CacheEntry(void* mapping, size_t mappingBytes, size_t payloadOffset, size_t payloadBytes);
+  CacheEntry(CacheEntry&& o) noexcept;
+  CacheEntry& operator=(CacheEntry&& o) noexcept;
+  CacheEntry(const CacheEntry&) = delete;
+  CacheEntry& operator=(const CacheEntry&) = delete;
+  ~CacheEntry();
+
+  const std::byte* data() const { return data_; }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const std::byte* begin() const { return data_; }
+  const std::byte* end() const { return data_ + size_; }
+  operator std::span<const std::byte>() const { return {data_, size_}; }
+
+ private:
+  void* mapping_ = nullptr;
+  size_t mappingBytes_ = 0;
+  const std::byte* data_ = nullptr;
+  size_t size_ = 0;
 };
 
 class DiskCache {
@@ -29,9 +57,8 @@ class DiskCache {
   bool enabled() const { return !folder_.empty(); }
   const std::filesystem::path& folder() const { return folder_; }
 
-  // The payload stored under (kind, key), or nothing when absent or not trustworthy. A
-  // LargeArray: read straight into unzeroed memory (a BVH entry is tens of MB).
-  std::optional<LargeArray<std::byte>> load(std::string_view kind, std::string_view key) const;
+  // The payload stored under (kind, key), or nothing when absent or not trustworthy.
+  std::optional<CacheEntry> load(std::string_view kind, std::string_view key) const;
   // Best effort: a cache that cannot be written is not an error (the render goes on).
   void store(std::string_view kind, std::string_view key, std::span<const std::byte> payload) const;
   // Where (kind, key) lives (tests corrupt it on purpose).

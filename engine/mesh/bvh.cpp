@@ -106,12 +106,13 @@ Bvh build(std::span<const Aabb> bounds, const Settings& settings, bool parallel)
   Bvh bvh;
   if (settings.morton) buildMorton(refs, all, settings.sah.maxLeaf, parallel, bvh);
   else buildSah(refs, all, settings.sah, parallel, bvh);
-  bvh.primitives.resize(refs.size());
+  LargeArray<uint32_t> primitives(refs.size());
   auto ids = [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i < r.end(); ++i) bvh.primitives[i] = refs[i].id();
+    for (size_t i = r.begin(); i < r.end(); ++i) primitives[i] = refs[i].id();
   };
   if (parallel) tbb::parallel_for(tbb::blocked_range<size_t>(0, refs.size(), 65536), ids);
   else ids(tbb::blocked_range<size_t>(0, refs.size()));
+  bvh.primitives = std::move(primitives);
   bvh.maxLeafSize = settings.sah.maxLeaf;
   return bvh;
 }

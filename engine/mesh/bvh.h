@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/large_array.h"
+#include "core/held_array.h"
 
 namespace vkm {
 
@@ -48,9 +48,10 @@ struct BvhNode {
   bool leaf() const { return count > 0; }
 };
 
+// Built, or read in place from the disk cache (mesh/bvh_cache.h).
 struct Bvh {
-  LargeArray<BvhNode> nodes;         // nodes[0] is the root
-  std::vector<uint32_t> primitives;  // primitive ids in leaf order
+  HeldArray<BvhNode> nodes;        // nodes[0] is the root
+  HeldArray<uint32_t> primitives;  // primitive ids in leaf order
   uint32_t maxLeafSize = 0;
   uint32_t depth = 0;
   double buildMs = 0;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,7 +24,9 @@ constexpr uint32_t kBuilderVersion = 1;
 
 static_assert(sizeof(BvhNode) == 32, "BvhNode is stored raw");
 
-bool unpack(std::span<const std::byte> bytes, Bvh& bvh) {
+// The tree read in place from its entry, which the tree then keeps mapped.
+bool unpack(std::shared_ptr<const CacheEntry> entry, Bvh& bvh) {
+  const std::span<const std::byte> bytes = *entry;
   uint64_t header[4];
   if (bytes.size() < sizeof header) return false;
   std::memcpy(header, bytes.data(), sizeof header);
@@ -33,12 +36,12 @@ bool unpack(std::span<const std::byte> bytes, Bvh& bvh) {
     return false;
   bvh.maxLeafSize = static_cast<uint32_t>(header[0]);
   bvh.depth = static_cast<uint32_t>(header[1]);
-  // Copied into place without clearing the vectors first (tens of MB for a million triangles).
+  // The payload starts 64-byte aligned (CacheEntry), so the nodes and ids are aligned in it.
   const auto* nodeBytes = bytes.data() + sizeof header;
   const auto* nodesFirst = reinterpret_cast<const BvhNode*>(nodeBytes);
   const auto* primsFirst = reinterpret_cast<const uint32_t*>(nodeBytes + nodes * sizeof(BvhNode));
-  bvh.nodes.assign(nodesFirst, nodesFirst + nodes);
-  bvh.primitives.assign(primsFirst, primsFirst + prims);
+  bvh.nodes = HeldArray<BvhNode>(std::span(nodesFirst, nodes), entry);
+  bvh.primitives = HeldArray<uint32_t>(std::span(primsFirst, prims), entry);
   return true;
 }
 
@@ -119,9 +122,9 @@ Bvh buildBvhCached(std::span<const Aabb> bounds, const BvhBuildOptions& options,
   if (!cache.enabled() || bounds.size() < kBvhCacheMinPrimitives) return buildBvh(bounds, options);
   Stopwatch watch;
   const std::string key = bvhCacheKey(bounds, options);
-  if (auto bytes = cache.load("bvh", key)) {
+  if (auto entry = cache.load("bvh", key)) {
     Bvh bvh;
-    if (unpack(*bytes, bvh) && bvhFitsBounds(bvh, bounds)) {
+    if (unpack(std::make_shared<const CacheEntry>(std::move(*entry)), bvh) && bvhFitsBounds(bvh, bounds)) {
       bvh.buildMs = watch.ms();
       loaded = true;
       return bvh;

@@ -2,9 +2,10 @@
 // Built BVHs kept in the disk cache (kind "bvh"), so a big mesh's tree is built once per machine,
 // not once per process: a render farm's frames, a batch's jobs and every warm start of a mesh
 // scene load it instead (bench_mesh.json: 215 ms of SAH build for 1M triangles). The key is the
-// primitives' boxes (their XXH3), the build options and the builder's version; a loaded tree is
-// checked whole (every node and primitive in range and reached once, every box inside its
-// parent's) before it is used, and rebuilt where it fails.
+// primitives' boxes (their XXH3), the build options and the builder's version. A loaded tree is
+// read in place from its mapped entry (no copy) and checked whole (every node and primitive in
+// range and reached once, every box inside its parent's) before it is used, and rebuilt where it
+// fails.
 #include <span>
 #include <string>
 #include <vector>

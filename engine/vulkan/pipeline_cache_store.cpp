@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <optional>
 
 #include "cache/disk_cache.h"
 #include "vulkan/check.h"
@@ -34,15 +35,14 @@ bool pipelineCacheDataFits(std::span<const std::byte> data, const VkPhysicalDevi
 }
 
 VkPipelineCache createPersistentPipelineCache(VkDevice device, const VkPhysicalDeviceProperties& props) {
-  LargeArray<std::byte> data;
-  if (auto stored = processCache().load("pipelines", pipelineCacheKey(props)); stored && pipelineCacheDataFits(*stored, props))
-    data = std::move(*stored);
+  std::optional<CacheEntry> data = processCache().load("pipelines", pipelineCacheKey(props));
+  if (data && !pipelineCacheDataFits(*data, props)) data.reset();
   VkPipelineCacheCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
-  info.initialDataSize = data.size();
-  info.pInitialData = data.empty() ? nullptr : data.data();
+  info.initialDataSize = data ? data->size() : 0;
+  info.pInitialData = data ? data->data() : nullptr;
   VkPipelineCache cache = VK_NULL_HANDLE;
   VKM_CHECK(vkCreatePipelineCache(device, &info, nullptr, &cache));
-  gLoadedBytes = data.size();
+  gLoadedBytes = info.initialDataSize;
   return cache;
 }
 

@@ -1,4 +1,5 @@
-// The BVH disk cache: a tree stored by one build loads back whole and identical; a corrupt entry,
+// The BVH disk cache: a tree stored by one build loads back whole and identical, read in place
+// (and unchanged when the entry is replaced under it); a corrupt entry,
 // or one whose payload is whole but whose tree is not (a child before its parent, a primitive
 // twice or outside its leaf, a depth that is not the tree's), is rebuilt, never used; other
 // options are other entries.
@@ -54,8 +55,13 @@ TEST_F(BvhCacheTest, AStoredTreeLoadsBackIdentical) {
   EXPECT_FALSE(loaded);
   Bvh again = buildBvhCached(boxes, {}, cache, loaded);
   EXPECT_TRUE(loaded);
+  EXPECT_TRUE(again.nodes.borrowed() && again.primitives.borrowed()) << "read in place from the mapped entry";
   expectSameTree(again, built);
   expectSameTree(again, buildBvh(boxes, {}));
+  // Another process storing the key again renames a new file over the entry: the loaded tree
+  // still reads the one it mapped.
+  cache.store("bvh", bvhCacheKey(boxes, {}), packBvh(buildBvh(boxes, {.quality = BvhQuality::Fast})));
+  expectSameTree(again, built);
   // Another quality is another entry; a small mesh is never looked up.
   buildBvhCached(boxes, {.quality = BvhQuality::Fast}, cache, loaded);
   EXPECT_FALSE(loaded);
@@ -94,9 +100,9 @@ TEST_F(BvhCacheTest, AWholeEntryOfAWrongTreeIsRebuilt) {
   while (good.nodes[interior].leaf()) ++interior;
   while (!good.nodes[leaf].leaf()) ++leaf;
   std::vector<Bvh> wrong(4, good);
-  wrong[0].nodes[interior].first = 0;                    // a child before its parent (a cycle)
-  wrong[1].primitives[1] = wrong[1].primitives[0];       // a primitive twice, another never
-  wrong[2].nodes[leaf].bounds.max = wrong[2].nodes[leaf].bounds.min;  // a primitive outside its leaf
+  wrong[0].nodes.edit()[interior].first = 0;             // a child before its parent (a cycle)
+  wrong[1].primitives.edit()[1] = wrong[1].primitives[0];  // a primitive twice, another never
+  wrong[2].nodes.edit()[leaf].bounds.max = wrong[2].nodes[leaf].bounds.min;  // a primitive outside its leaf
   wrong[3].depth = good.depth - 1;                        // a stack sized too small
   DiskCache cache(dir);
   const std::string key = bvhCacheKey(boxes, {});

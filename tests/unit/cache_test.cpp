@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +50,19 @@ TEST_F(DiskCacheTest, StoredEntriesLoadBack) {
   EXPECT_TRUE(std::ranges::equal(*loaded, bytesOf("payload one")));
   EXPECT_FALSE(cache.load("spirv", "key two"));
   EXPECT_FALSE(cache.load("pipelines", "key one"));  // kinds are separate
+}
+
+// Payloads start 64-byte aligned whatever the key's length, so structs are read in place.
+TEST_F(DiskCacheTest, PayloadsAreReadInPlaceAligned) {
+  DiskCache cache(dir);
+  for (size_t keyLength : {0, 1, 31, 32, 33, 63, 64, 100}) {
+    const std::string key(keyLength, 'k'), payload = "payload of key " + std::to_string(keyLength);
+    cache.store("spirv", key, bytesOf(payload));
+    auto loaded = cache.load("spirv", key);
+    ASSERT_TRUE(loaded) << keyLength;
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(loaded->data()) % 64, 0u) << keyLength;
+    EXPECT_TRUE(std::ranges::equal(*loaded, bytesOf(payload))) << keyLength;
+  }
 }
 
 TEST_F(DiskCacheTest, DisabledCacheStoresNothing) {
