@@ -87,7 +87,8 @@ CacheEntry::~CacheEntry() {
 
 std::optional<CacheEntry> DiskCache::load(std::string_view kind, std::string_view key) const {
   if (!enabled()) return std::nullopt;
-  const int fd = open(entryPath(kind, key).c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: something other than a file under the entry's name (a FIFO) is refused, not waited on.
+  const int fd = open(entryPath(kind, key).c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     ++gMisses;
     return std::nullopt;
@@ -110,7 +111,7 @@ std::optional<CacheEntry> DiskCache::load(std::string_view kind, std::string_vie
   // The whole key, not only its fingerprint: a colliding or foreign entry is never taken.
   const bool ours = std::memcmp(file, kMagic, 8) == 0 && keyBytes == key.size() && payloadBytes <= fileBytes &&
                     fileBytes == payloadOffset(keyBytes) + payloadBytes &&
-                    std::memcmp(file + kHeaderBytes, key.data(), keyBytes) == 0 &&
+                    (keyBytes == 0 || std::memcmp(file + kHeaderBytes, key.data(), keyBytes) == 0) &&
                     fingerprint(file + payloadOffset(keyBytes), payloadBytes) == payloadPrint;
   if (!ours) {
     munmap(map, fileBytes);

@@ -2,6 +2,7 @@
 // concurrent writers never leave a torn entry, a pipeline cache from another driver is refused;
 // and knob values that are run-time never change what is compiled or specialised.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -101,6 +102,22 @@ TEST_F(DiskCacheTest, CorruptTruncatedAndForeignEntriesAreRejected) {
   // Rebuilt: a fresh store is trusted again.
   cache.store("spirv", "key", bytesOf(payload));
   EXPECT_TRUE(cache.load("spirv", "key"));
+}
+
+// Something other than a file under an entry's name (a folder, a FIFO that nobody writes) is
+// refused at once, not read or waited on.
+TEST_F(DiskCacheTest, AnEntryThatIsNoFileIsRefusedWithoutWaiting) {
+  DiskCache cache(dir);
+  cache.store("spirv", "fifo", bytesOf("x"));
+  cache.store("spirv", "folder", bytesOf("x"));
+  fs::remove(cache.entryPath("spirv", "fifo"));
+  ASSERT_EQ(mkfifo(cache.entryPath("spirv", "fifo").c_str(), 0600), 0);
+  fs::remove(cache.entryPath("spirv", "folder"));
+  fs::create_directory(cache.entryPath("spirv", "folder"));
+  const uint64_t rejectedBefore = cache.counters().rejected;
+  EXPECT_FALSE(cache.load("spirv", "fifo"));
+  EXPECT_FALSE(cache.load("spirv", "folder"));
+  EXPECT_EQ(cache.counters().rejected, rejectedBefore + 2);
 }
 
 // Processes storing different payloads under one key while others read: every read is one of
