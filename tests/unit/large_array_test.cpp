@@ -20,6 +20,8 @@ TEST(LargeArray, BigArraysAre2MbAligned) {
 
 TEST(LargeArray, AFreedBlockServesTheNextArrayOfItsSize) {
   const size_t before = largeArrayPoolBytes();
+  // Earlier tests in this process may have filled the pool (ctest runs each test alone).
+  if (before + (size_t(28) << 20) > kLargeArrayPoolBytes) GTEST_SKIP() << "the pool is full already";
   void* first = nullptr;
   {
     LargeArray<uint32_t> a(3'000'000);  // 12 MB
